@@ -1,0 +1,78 @@
+"""Input checks shared by the public API.
+
+Every check raises ``ValueError`` whose message names the parameter, the value
+it got and what is allowed, e.g. ``dx must be > 0, got -0.1``.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+
+def positive(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise unless it is finite and > 0."""
+    number = _finite_scalar(name, value)
+    if not number > 0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return number
+
+
+def non_negative(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise unless it is finite and >= 0."""
+    number = _finite_scalar(name, value)
+    if not number >= 0:
+        raise ValueError(f"{name} must be >= 0, got {value!r}")
+    return number
+
+
+def finite(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise unless it is a finite number."""
+    return _finite_scalar(name, value)
+
+
+def _finite_scalar(name: str, value: Any) -> float:
+    if isinstance(value, bool):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return number
+
+
+def finite_array(name: str, value: Any, shape: tuple[int | None, ...]) -> np.ndarray:
+    """Return ``value`` as a float64 array of the given shape (``None`` = any
+    length), or raise naming the parameter."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an array of numbers, got {type(value).__name__}") from None
+    if array.ndim != len(shape) or any(
+        want is not None and got != want for got, want in zip(array.shape, shape)
+    ):
+        wanted = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+        raise ValueError(f"{name} must have shape {wanted}, got {array.shape}")
+    if not np.all(np.isfinite(array)):
+        bad = int(np.count_nonzero(~np.isfinite(array)))
+        raise ValueError(f"{name} must be finite, got {bad} non-finite value(s)")
+    return array
+
+
+def positive_array(name: str, value: Any, shape: tuple[int | None, ...]) -> np.ndarray:
+    """Like :func:`finite_array`, and every entry must be > 0."""
+    array = finite_array(name, value, shape)
+    if array.size and not np.all(array > 0):
+        smallest = float(array.min())
+        raise ValueError(f"{name} must be > 0 everywhere, got minimum {smallest!r}")
+    return array
+
+
+def choice(name: str, value: Any, allowed: tuple[str, ...] | list[str]) -> str:
+    """Return ``value`` if it is one of ``allowed``, or raise listing them."""
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
+    return value

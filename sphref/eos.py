@@ -1,0 +1,93 @@
+"""Equations of state for weakly compressible SPH (SPEC §3).
+
+- Tait (the paper's eq. 8): ``P = (rho_ref c^2 / gamma) ((rho / rho_ref)^gamma - 1)``,
+  with ``gamma = 7`` (water-like) or ``gamma = 1``.
+- Linear (eq. 22): ``P = c^2 rho``. Always positive: it carries a background
+  pressure ``c^2 rho_ref``, which suppresses the tensile instability.
+
+Start density: particles start at ``rho_0 = rho_ref + delta_rho``. With Tait and
+``delta_rho = 0.02`` the start pressure is a positive background
+``≈ 0.0212 c^2``; with ``delta_rho = 0`` the pressure goes negative in a vortex
+core and the tensile instability can appear (the paper's Table III).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _checks
+
+
+@dataclass(frozen=True)
+class Tait:
+    """Tait equation of state, the paper's eq. 8."""
+
+    sound_speed: float
+    gamma: float = 7.0
+    reference_density: float = 1.0
+    key: str = "tait"
+
+    def __post_init__(self) -> None:
+        _checks.positive("sound_speed", self.sound_speed)
+        _checks.positive("gamma", self.gamma)
+        _checks.positive("reference_density", self.reference_density)
+
+    def pressure(self, density: np.ndarray) -> np.ndarray:
+        """``P = (rho_ref c^2 / gamma) ((rho/rho_ref)^gamma - 1)``."""
+        rho_ref = self.reference_density
+        stiffness = rho_ref * self.sound_speed**2 / self.gamma
+        ratio = np.asarray(density, dtype=np.float64) / rho_ref
+        if self.gamma == 7.0:
+            # repeated squaring: identical to ratio**7 in exact arithmetic,
+            # about 5x cheaper than a general power in the hot path
+            ratio2 = ratio * ratio
+            powered = ratio2 * ratio2 * ratio2 * ratio
+        elif self.gamma == 1.0:
+            powered = ratio
+        else:
+            powered = ratio**self.gamma
+        return stiffness * (powered - 1.0)
+
+
+@dataclass(frozen=True)
+class Linear:
+    """Linear equation of state ``P = c^2 rho``, the paper's eq. 22."""
+
+    sound_speed: float
+    reference_density: float = 1.0
+    key: str = "linear"
+
+    def __post_init__(self) -> None:
+        _checks.positive("sound_speed", self.sound_speed)
+        _checks.positive("reference_density", self.reference_density)
+
+    def pressure(self, density: np.ndarray) -> np.ndarray:
+        """``P = c^2 rho``."""
+        return self.sound_speed**2 * np.asarray(density, dtype=np.float64)
+
+
+EquationOfState = Tait | Linear
+
+#: Keys accepted by :func:`make`.
+KEYS = ("tait", "tait-gamma1", "linear")
+
+
+def make(key: str, sound_speed: float, *, reference_density: float = 1.0) -> EquationOfState:
+    """Equation of state by key: ``tait`` (gamma 7), ``tait-gamma1``, ``linear``."""
+    _checks.choice("eos", key, KEYS)
+    if key == "linear":
+        return Linear(sound_speed, reference_density)
+    return Tait(sound_speed, 7.0 if key == "tait" else 1.0, reference_density)
+
+
+def initial_density(reference_density: float, delta_rho: float) -> float:
+    """Start density ``rho_0 = rho_ref + delta_rho`` (SPEC §3)."""
+    rho0 = _checks.positive("reference_density", reference_density) + _checks.finite(
+        "delta_rho", delta_rho
+    )
+    if rho0 <= 0:
+        raise ValueError(
+            f"delta_rho must be > -reference_density ({-reference_density}), got {delta_rho!r}"
+        )
+    return rho0
