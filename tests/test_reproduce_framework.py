@@ -1,0 +1,64 @@
+"""The reproduce driver: cells write results as they finish, a rerun skips
+finished cells, an interrupted run keeps what it had, bad options fail cleanly."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from sphref import reproduce
+from sphref.reproduce import Cell
+
+
+def _cell(name: str, calls: list[str], fail: bool = False) -> Cell:
+    def run(cell_dir: Path, mode: str) -> dict:
+        calls.append(name)
+        if fail:
+            raise KeyboardInterrupt  # stands for a user interrupting a long cell
+        (cell_dir / "table.txt").write_text(name)
+        return {"markdown": f"table of {name} ({mode})", "value": len(name)}
+
+    return Cell(name=name, section="Section " + name[0], run=run)
+
+
+def test_cells_write_results_and_rerun_skips_them(tmp_path: Path) -> None:
+    calls: list[str] = []
+    cells = [_cell("alpha", calls), _cell("beta", calls)]
+    reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
+    assert calls == ["alpha", "beta"]
+    result = json.loads((tmp_path / "cells" / "alpha" / "result.json").read_text())
+    assert result["value"] == 5 and result["mode"] == "quick"
+    report = (tmp_path / "REPORT.md").read_text()
+    assert "table of alpha (quick)" in report and "table of beta (quick)" in report
+    reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
+    assert calls == ["alpha", "beta"], "finished cells must not run again"
+
+
+def test_interrupted_run_keeps_finished_cells(tmp_path: Path) -> None:
+    calls: list[str] = []
+    cells = [_cell("alpha", calls), _cell("beta", calls, fail=True)]
+    with pytest.raises(KeyboardInterrupt):
+        reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
+    assert (tmp_path / "cells" / "alpha" / "result.json").exists()
+    assert not (tmp_path / "cells" / "beta" / "result.json").exists()
+    report = (tmp_path / "REPORT.md").read_text()
+    assert "table of alpha" in report and "`beta` has not run" in report
+
+
+def test_opt_in_cells_run_only_when_named(tmp_path: Path) -> None:
+    calls: list[str] = []
+    big = Cell(name="huge", section="S", run=_cell("huge", calls).run, opt_in=True)
+    cells = [_cell("alpha", calls), big]
+    reproduce.reproduce(tmp_path, "full", cells=cells, log=lambda _: None)
+    assert calls == ["alpha"]
+    reproduce.reproduce(tmp_path, "full", only=["huge"], cells=cells, log=lambda _: None)
+    assert calls == ["alpha", "huge"]
+
+
+def test_unknown_cell_and_mode_are_rejected() -> None:
+    cells = [_cell("alpha", [])]
+    with pytest.raises(ValueError, match="--only must name known cells"):
+        reproduce.select(cells, "quick", ["nope"])
+    with pytest.raises(ValueError, match="mode must be one of"):
+        reproduce.select(cells, "medium", None)
