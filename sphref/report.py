@@ -1,0 +1,164 @@
+"""Small helpers that write the sections of ``REPORT.md`` deterministically.
+
+A report section is a title, a markdown table (our numbers with the paper's
+in the column beside them), figures, and a sentence per table saying where we
+agree and where not. These helpers only format; the sentences' content comes
+from the scenes. Formatting is deterministic: the same numbers always give
+the same bytes (fixed significant digits, no locale, no timestamps).
+
+Example::
+
+    cols = side_by_side_columns([("nr", "n_rings")], [("max RE", "max_re")])
+    text = markdown_table(cols, [{"n_rings": 22, "max_re": 3.1e-3, "max_re_paper": 3.28e-3}])
+
+Cost: negligible (string formatting). No command of its own; used by
+``sphref reproduce``.
+"""
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+#: What an empty cell shows (value not available, e.g. not recoverable from the scan).
+MISSING = "—"
+
+#: Suffix of the paper's column key beside ours (``max_re`` -> ``max_re_paper``).
+PAPER_SUFFIX = "_paper"
+
+
+def format_number(value: object, digits: int = 3) -> str:
+    """A cell: ``None`` -> ``—``; bools and strings as they are; integers
+    exactly; floats to ``digits`` significant digits (``%g``-style, so
+    ``0.0570`` -> ``0.057`` and ``3.28e-03`` -> ``0.00328``; below 1e-4 or from
+    1e6 in exponent form)."""
+    if isinstance(digits, bool) or int(digits) != digits or digits < 1:
+        raise ValueError(f"digits must be a whole number >= 1, got {digits!r}")
+    if value is None:
+        return MISSING
+    if isinstance(value, (bool, str)):
+        return str(value)
+    if isinstance(value, int):
+        return str(value)
+    try:
+        number = float(value)  # numpy scalars too
+    except (TypeError, ValueError):
+        raise ValueError(f"value must be a number, string or None, got {type(value).__name__}") from None
+    if math.isnan(number):
+        return "nan"
+    if math.isinf(number):
+        return "inf" if number > 0 else "-inf"
+    if number == 0.0:
+        return "0"
+    if float(number).is_integer() and abs(number) < 1e6 and not isinstance(value, float):
+        return str(int(number))
+    return f"{number:.{int(digits)}g}"
+
+
+@dataclass(frozen=True)
+class Column:
+    """A table column: its header, the row key it reads, its digits."""
+
+    header: str
+    key: str
+    digits: int = 3
+
+
+def side_by_side_columns(
+    keys: Sequence[tuple[str, str]], quantities: Sequence[tuple[str, str]], *, digits: int = 3
+) -> list[Column]:
+    """Columns for a comparison table: the ``keys`` (header, row key) first,
+    then for each quantity (header, row key) an "ours" column and a "paper"
+    column reading ``key + "_paper"``."""
+    columns = [Column(header, key, digits) for header, key in keys]
+    for header, key in quantities:
+        columns.append(Column(f"{header} (ours)", key, digits))
+        columns.append(Column(f"{header} (paper)", key + PAPER_SUFFIX, digits))
+    return columns
+
+
+def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object]]) -> str:
+    """A GitHub markdown table; a row without a column's key shows ``—``.
+    Numbers are right-aligned, everything else left-aligned by the first row."""
+    if not columns:
+        raise ValueError("columns must not be empty, got 0 columns")
+    header = "| " + " | ".join(c.header for c in columns) + " |"
+    aligns = []
+    for column in columns:
+        first = next((row.get(column.key) for row in rows if row.get(column.key) is not None), None)
+        numeric = isinstance(first, (int, float)) and not isinstance(first, bool)
+        aligns.append("---:" if numeric else ":---")
+    rule = "| " + " | ".join(aligns) + " |"
+    body = [
+        "| " + " | ".join(format_number(row.get(c.key), c.digits) for c in columns) + " |"
+        for row in rows
+    ]
+    return "\n".join([header, rule, *body]) + "\n"
+
+
+def ratio(ours: float | None, paper: float | None) -> float | None:
+    """``ours / paper``, or ``None`` when either is missing or the paper's is 0."""
+    if ours is None or paper is None or paper == 0 or not math.isfinite(float(ours)):
+        return None
+    return float(ours) / float(paper)
+
+
+def ratio_range_sentence(name: str, pairs: Sequence[tuple[float | None, float | None]]) -> str:
+    """One sentence on how far ours are from the paper's: the range of
+    ``ours/paper`` over the cells where both exist (deterministic wording)."""
+    ratios = [r for r in (ratio(o, p) for o, p in pairs) if r is not None]
+    if not ratios:
+        return f"{name}: no cell has both our value and the paper's."
+    low, high = min(ratios), max(ratios)
+    return (
+        f"{name}: over {len(ratios)} cell(s) with both values, ours/paper ranges from "
+        f"{format_number(low)} to {format_number(high)}."
+    )
+
+
+def figure(path: str | os.PathLike[str], caption: str, *, relative_to: str | os.PathLike[str]) -> str:
+    """Markdown that embeds the image ``path`` (made relative to the report's
+    directory ``relative_to``) with a caption line below it."""
+    if not caption:
+        raise ValueError("caption must be a non-empty string, got ''")
+    relative = Path(os.path.relpath(Path(path), Path(relative_to))).as_posix()
+    return f"![{caption}]({relative})\n\n*{caption}*\n"
+
+
+@dataclass
+class Section:
+    """A report section: title, then paragraphs/tables/figures in order."""
+
+    title: str
+    level: int = 2
+    parts: list[str] = field(default_factory=list)
+
+    def add(self, text: str) -> "Section":
+        """Append a paragraph, table or figure (trailing newlines normalised)."""
+        self.parts.append(text.rstrip("\n") + "\n")
+        return self
+
+    def render(self) -> str:
+        """The section's markdown: ``#``-title, parts separated by blank lines."""
+        level = int(self.level)
+        if not 1 <= level <= 6:
+            raise ValueError(f"level must be 1..6, got {self.level!r}")
+        return "\n".join([f"{'#' * level} {self.title}\n", *self.parts])
+
+
+def write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` to ``path`` (UTF-8, ``\\n`` newlines), creating folders."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target, "w", encoding="utf-8", newline="\n") as handle:
+        handle.write(text)
+    return target
+
+
+__all__ = [
+    "MISSING", "PAPER_SUFFIX", "Column", "Section", "figure", "format_number",
+    "markdown_table", "ratio", "ratio_range_sentence", "side_by_side_columns",
+    "write_text",
+]
