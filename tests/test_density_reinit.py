@@ -3,8 +3,8 @@
 Exactness claims are checked to round-off. Tolerance: each density is a sum
 of about 50 terms of size O(rho / 50) with weights from a 3x3 solve whose
 condition number is below 10 for these clouds, so the error is a few
-hundred ulps of rho at most; 1e-12 relative leaves a margin of ~50 over the
-observed ~2e-14.
+hundred ulps of rho at most; 1e-12 relative leaves a margin of ~1000 over the
+observed ~1e-15.
 """
 from __future__ import annotations
 
