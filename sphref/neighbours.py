@@ -5,6 +5,13 @@ is only used to find candidates, and the final cut ``r^2 <= radius^2`` is made
 here with the same arithmetic the kernel uses, so that a pair on the edge of
 the support is in or out consistently. Pairs are returned sorted (by ``i``,
 then ``j``) so that every sum over them has a fixed, reproducible order.
+
+:class:`NeighbourList` is the solver's reusable list (SPEC §5 cost): pairs
+within ``radius + skin``, rebuilt only when some particle has moved more
+than ``skin / 2`` since the last build (then no pair can have come closer
+than ``radius`` unseen). Pairs of two boundary particles can be dropped.
+Cost of a build: one k-d tree query plus one sort of the pair keys, about
+0.2 s for 64009 particles; a check costs O(N) per step.
 """
 from __future__ import annotations
 
@@ -49,6 +56,97 @@ def pairs_within(
     if not half:
         i, j = np.concatenate((i, j)), np.concatenate((j, i))
     return sort_pairs(i, j, x.size)
+
+
+class NeighbourList:
+    """Half pair list (``i < j``, sorted) within ``radius + skin``, reused
+    across steps.
+
+    ``drop_both``: boolean mask of particles whose mutual pairs are not
+    wanted (the boundary particles: a boundary-boundary pair changes nothing
+    that is integrated). ``always_rebuild=True`` rebuilds on every
+    :meth:`update` (the reference the skin is tested against).
+    """
+
+    def __init__(
+        self,
+        radius: float,
+        skin: float,
+        *,
+        drop_both: np.ndarray | None = None,
+        always_rebuild: bool = False,
+    ) -> None:
+        self.radius = _checks.positive("radius", radius)
+        self.skin = _checks.non_negative("skin", skin)
+        self.drop_both = None if drop_both is None else np.asarray(drop_both, dtype=bool)
+        self.always_rebuild = bool(always_rebuild)
+        self.i = np.empty(0, dtype=np.intp)
+        self.j = np.empty(0, dtype=np.intp)
+        self.n_builds = 0
+        self._x_built: np.ndarray | None = None
+        self._y_built: np.ndarray | None = None
+
+    @property
+    def n_pairs(self) -> int:
+        return int(self.i.size)
+
+    def needs_rebuild(self, x: np.ndarray, y: np.ndarray) -> bool:
+        """True when never built, or some particle moved more than ``skin/2``."""
+        if self._x_built is None or self.always_rebuild or self._x_built.shape != x.shape:
+            return True
+        ddx = x - self._x_built
+        ddy = y - self._y_built
+        moved2 = float(np.max(ddx * ddx + ddy * ddy)) if x.size else 0.0
+        return moved2 > (0.5 * self.skin) ** 2
+
+    def update(self, x: np.ndarray, y: np.ndarray) -> bool:
+        """Rebuild if needed; returns whether it did."""
+        if not self.needs_rebuild(x, y):
+            return False
+        self.build(x, y)
+        return True
+
+    def build(self, x: np.ndarray, y: np.ndarray) -> None:
+        """Find every pair within ``radius + skin`` now (sorted by ``i``, ``j``)."""
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        y = np.ascontiguousarray(y, dtype=np.float64)
+        n = x.size
+        reach = self.radius + self.skin
+        self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
+        if n >= 2:
+            tree = cKDTree(np.column_stack((x, y)))
+            candidates = tree.query_pairs(reach * _CANDIDATE_SLACK, output_type="ndarray")
+            del tree
+            # one int64 key per pair, i*n + j with i < j: sorting the keys sorts by
+            # (i, j), and the keys are unique, so any sort algorithm gives the
+            # same order (cheaper than an argsort plus two gathers)
+            lo = np.minimum(candidates[:, 0], candidates[:, 1]).astype(np.int64)
+            key = np.maximum(candidates[:, 0], candidates[:, 1]).astype(np.int64)
+            del candidates
+            key += lo * n
+            del lo
+            key.sort()
+            i = key // n
+            key -= i * n
+            j = key
+            del key
+            ddx = x[i] - x[j]
+            ddy = y[i] - y[j]
+            ddx *= ddx
+            ddy *= ddy
+            ddx += ddy
+            del ddy
+            keep = ddx <= reach * reach
+            del ddx
+            if self.drop_both is not None:
+                keep &= ~(self.drop_both[i] & self.drop_both[j])
+            if not keep.all():
+                i, j = i[keep], j[keep]
+            self.i = i.astype(np.intp, copy=False)
+            self.j = j.astype(np.intp, copy=False)
+        self._x_built = x.copy()
+        self._y_built = y.copy()
+        self.n_builds += 1
 
 
 def sort_pairs(i: np.ndarray, j: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:

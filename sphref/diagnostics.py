@@ -1,0 +1,106 @@
+"""Diagnostics of a particle state at an output time (SPEC §8).
+
+Over the fluid particles: maximum speed and where, kinetic energy
+``K = sum m |v|^2 / 2``, linear momentum ``sum m v``, angular momentum
+``L = sum m (r - c) x v`` about the scene's centre ``c``, density range; for
+a rotating scene with reference ``Omega`` the relative error of the paper's
+eq. 23, ``RE = sqrt(v_r^2 + (v_theta - Omega r)^2) / (Omega r)`` (centre
+particle excluded), maximum and where; and a radial profile of ``v_theta``
+(bin means) about the centre.
+
+Cost: O(N) per call, a handful of array passes.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .particles import Particles
+
+#: Fluid particles closer than this fraction of the mean spacing to the
+#: centre are excluded from RE (eq. 23 divides by Omega r).
+_CENTRE_EXCLUSION = 1e-9
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Where diagnostics measure from: the centre, an optional rigid
+    rotation rate for eq. 23, and the radial profile bins."""
+
+    centre: tuple[float, float] = (0.0, 0.0)
+    rotation_rate: float | None = None
+    profile_edges: np.ndarray | None = None
+
+
+def _polar(p: Particles, fluid: np.ndarray, frame: Frame):
+    cx, cy = frame.centre
+    rx = p.x[fluid] - cx
+    ry = p.y[fluid] - cy
+    r = np.hypot(rx, ry)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_theta = np.where(r > 0, (rx * p.vy[fluid] - ry * p.vx[fluid]) / r, 0.0)
+        v_r = np.where(r > 0, (rx * p.vx[fluid] + ry * p.vy[fluid]) / r, 0.0)
+    return rx, ry, r, v_r, v_theta
+
+
+def summary(p: Particles, frame: Frame = Frame(), fluid: np.ndarray | None = None) -> dict[str, float]:
+    """Scalar diagnostics of the fluid particles (see module docstring)."""
+    fluid = p.fluid if fluid is None else fluid
+    if fluid.size == 0:
+        raise ValueError("no fluid particles")
+    m = p.mass[fluid]
+    vx, vy = p.vx[fluid], p.vy[fluid]
+    speed2 = vx * vx + vy * vy
+    k = int(np.argmax(speed2))
+    rx, ry, r, v_r, v_theta = _polar(p, fluid, frame)
+    rho = p.rho[fluid]
+    out = {
+        "max_speed": math.sqrt(float(speed2[k])),
+        "max_speed_x": float(p.x[fluid[k]]),
+        "max_speed_y": float(p.y[fluid[k]]),
+        "max_speed_r": float(r[k]),
+        "kinetic_energy": 0.5 * float(np.sum(m * speed2)),
+        "momentum_x": float(np.sum(m * vx)),
+        "momentum_y": float(np.sum(m * vy)),
+        "angular_momentum": float(np.sum(m * (rx * vy - ry * vx))),
+        "rho_min": float(rho.min()),
+        "rho_max": float(rho.max()),
+    }
+    if frame.rotation_rate is not None:
+        re, where = rotation_error(p, frame, fluid)
+        out["max_relative_error"] = float(re[where]) if where >= 0 else math.nan
+        out["max_relative_error_r"] = float(r[where]) if where >= 0 else math.nan
+    return out
+
+
+def rotation_error(p: Particles, frame: Frame, fluid: np.ndarray | None = None):
+    """Eq. 23 per fluid particle, ``RE = sqrt(v_r^2 + (v_theta - Omega r)^2) / (Omega r)``;
+    returns ``(RE, index of its maximum)``; the centre particle gets ``nan`` (excluded)."""
+    fluid = p.fluid if fluid is None else fluid
+    omega = float(frame.rotation_rate)
+    _, _, r, v_r, v_theta = _polar(p, fluid, frame)
+    scale = np.max(r) if r.size else 1.0
+    excluded = r <= _CENTRE_EXCLUSION * scale
+    with np.errstate(invalid="ignore", divide="ignore"):
+        re = np.sqrt(v_r**2 + (v_theta - omega * r) ** 2) / np.abs(omega * r)
+    re[excluded] = np.nan
+    if np.all(np.isnan(re)):
+        return re, -1
+    return re, int(np.nanargmax(re))
+
+
+def radial_profile(p: Particles, frame: Frame, fluid: np.ndarray | None = None):
+    """``(bin centres, mean v_theta per bin, count per bin)`` about ``frame.centre``."""
+    fluid = p.fluid if fluid is None else fluid
+    edges = frame.profile_edges
+    _, _, r, _, v_theta = _polar(p, fluid, frame)
+    nbins = edges.size - 1
+    which = np.searchsorted(edges, r, side="right") - 1
+    inside = (which >= 0) & (which < nbins)
+    count = np.bincount(which[inside], minlength=nbins)
+    total = np.bincount(which[inside], weights=v_theta[inside], minlength=nbins)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
+    return 0.5 * (edges[1:] + edges[:-1]), mean, count

@@ -1,0 +1,58 @@
+"""Time step criteria and the leap-frog (SPEC §5).
+
+Step size (the paper's reference [18] set, ``h`` as the length scale)::
+
+    dt = CFL * min(h / c, h^2 / nu, sqrt(h / |a|_max), h / |v|_max),   CFL = 1/8
+
+:func:`time_step` returns the step and the name of the binding criterion.
+
+The scheme is kick-drift-kick leap-frog with one right-hand-side evaluation
+per step: the rates ``(a_n, drho_n)`` of the end of the previous step are
+reused, and the new rates are evaluated at the drifted positions with
+velocities and densities predicted to the end of the step::
+
+    v_half   = v_n + dt/2 a_n,           rho_half = rho_n + dt/2 drho_n
+    r_{n+1}  = r_n + dt v_half                                      (eq. 7)
+    v*       = v_half + dt/2 a_n,        rho*     = rho_half + dt/2 drho_n
+    a_{n+1}, drho_{n+1} = RHS(r_{n+1}, v*, rho*)                    (eqs. 5, 6)
+    v_{n+1}  = v_half + dt/2 a_{n+1},    rho_{n+1} = rho_half + dt/2 drho_{n+1}
+
+Positions are second order exactly as in velocity Verlet; the prediction
+``v* - v_{n+1} = O(dt^2)`` perturbs each step by ``O(dt^3)``, so the scheme
+stays second order globally (tests/test_solver_integrator.py measures it).
+Cost: a few O(N) array updates per step.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Courant factor of SPEC §5.
+CFL = 0.125
+
+#: Names of the criteria, in the order of SPEC §5.
+CRITERIA = ("sound", "viscous", "force", "velocity")
+
+
+def time_step(
+    h: float,
+    sound_speed: float,
+    nu: float,
+    max_acceleration: float,
+    max_speed: float,
+    *,
+    cfl: float = CFL,
+) -> tuple[float, str]:
+    """``(dt, criterion)``: the SPEC §5 step and which of its four limits binds.
+
+    Limits with a zero denominator (no viscosity, fluid at rest) are infinite.
+    """
+    limits = (
+        h / sound_speed,
+        h * h / nu if nu > 0 else math.inf,
+        math.sqrt(h / max_acceleration) if max_acceleration > 0 else math.inf,
+        h / max_speed if max_speed > 0 else math.inf,
+    )
+    k = int(np.argmin(limits))
+    return cfl * limits[k], CRITERIA[k]

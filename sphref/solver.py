@@ -1,0 +1,301 @@
+"""The WCSPH run loop (SPEC §3, §5, §6): a :class:`Simulation` owns the
+particles, the neighbour list, the right-hand side and the leap-frog, steps
+them to given output times and stops cleanly on blow-up.
+
+Blow-up (checked after every step, O(N)): a non-finite value, a fluid
+density outside ``Limits.density_band``, a particle outside
+``Limits.domain``, or kinetic energy above ``Limits.max_kinetic_energy``
+stops the run with a one-line :class:`BlowUp` reason (time, step, what);
+everything already handed to the output callback stays written.
+
+Cost per step: one neighbour-list check (a rebuild every ~10-20 steps), one
+right-hand side (:mod:`sphref.equations`), a few O(N) updates. Example::
+
+    sim = Simulation(particles, physics, walls=walls)
+    result = sim.run(10.0, output_times=np.arange(0, 10.01, 0.1), on_output=print_it)
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from . import kernel
+from .boundaries import Wall, bind_all
+from .equations import RightHandSide
+from .integrator import CFL, time_step
+from .neighbours import NeighbourList
+from .particles import Particles
+from .viscosity import ViscousTerm
+
+#: Default neighbour skin in units of h: rebuilds every ~10-20 steps for the
+#: paper's flows, at about 14 % more pairs than the bare support.
+DEFAULT_SKIN_IN_H = 0.2
+
+
+@dataclass(frozen=True)
+class Physics:
+    """What the right-hand side needs: smoothing length ``h``, sound speed
+    ``c`` (for the time step; the EOS carries its own), kinematic viscosity
+    ``nu`` (for the time step; the viscous term carries its own), the EOS
+    and the viscous term (``None``: inviscid)."""
+
+    h: float
+    sound_speed: float
+    nu: float
+    eos: object
+    viscous: ViscousTerm | None
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Sanity bounds whose violation is a blow-up.
+
+    ``density_band``: allowed fluid density range; ``domain``: box
+    ``(xmin, xmax, ymin, ymax)`` every particle must stay in (``None``: no
+    check); ``max_kinetic_energy``: bound on the fluid kinetic energy
+    (``None``: no check).
+    """
+
+    density_band: tuple[float, float] = (0.5, 2.0)
+    domain: tuple[float, float, float, float] | None = None
+    max_kinetic_energy: float | None = None
+
+
+@dataclass(frozen=True)
+class BlowUp:
+    """Why and when a run stopped early."""
+
+    t: float
+    step: int
+    what: str
+
+    def __str__(self) -> str:
+        return f"blow-up at t={self.t:.6g} (step {self.step}): {self.what}"
+
+
+@dataclass
+class RunResult:
+    """Outcome of :meth:`Simulation.run`."""
+
+    t: float
+    steps: int
+    blow_up: BlowUp | None
+    wall_seconds: float
+    timers: dict[str, float] = field(default_factory=dict)
+    neighbour_builds: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.blow_up is None
+
+
+class Simulation:
+    """WCSPH state plus the machinery to advance it (see module docstring).
+
+    ``walls``: boundary declarations covering every boundary particle
+    (SPEC §6; empty when the scene has no boundary). ``fixed_dt``: use this
+    step instead of the SPEC §5 criteria (refinement tests). ``skin``: the
+    neighbour skin (length); ``always_rebuild``: rebuild the list every step.
+    """
+
+    def __init__(
+        self,
+        particles: Particles,
+        physics: Physics,
+        *,
+        walls: Sequence[Wall] = (),
+        limits: Limits = Limits(),
+        cfl: float = CFL,
+        fixed_dt: float | None = None,
+        skin: float | None = None,
+        always_rebuild: bool = False,
+        start_time: float = 0.0,
+    ) -> None:
+        self.particles = particles
+        self.physics = physics
+        self.limits = limits
+        self.cfl = float(cfl)
+        self.fixed_dt = fixed_dt
+        self.t = float(start_time)
+        self.step_count = 0
+        self.motions = bind_all(list(walls), particles)
+        self._moving_motions = [m for m in self.motions if m.needs_update]
+        self._boundary = particles.boundary
+        self._any_boundary = self._boundary.size > 0
+        self._fluid = particles.fluid
+        skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
+        self.neighbours = NeighbourList(
+            kernel.support_radius(physics.h),
+            skin,
+            drop_both=particles.is_boundary if self._any_boundary else None,
+            always_rebuild=always_rebuild,
+        )
+        self.rhs = RightHandSide(physics.h, physics.eos, physics.viscous)
+        mass = particles.mass
+        self._uniform_mass = float(mass[0]) if mass.size and np.all(mass == mass[0]) else None
+        self.dt = math.nan
+        self.dt_criterion = ""
+        self.timers = {"neighbours": 0.0, "rhs": 0.0, "update": 0.0}
+        for m in self._moving_motions:
+            m.impose(particles, self.t)
+        self._evaluate(particles.vx, particles.vy, particles.rho)
+
+    # -- one step -------------------------------------------------------------
+
+    def _evaluate(self, vx: np.ndarray, vy: np.ndarray, rho: np.ndarray) -> None:
+        p = self.particles
+        t0 = time.perf_counter()
+        self.neighbours.update(p.x, p.y)
+        t1 = time.perf_counter()
+        drho, ax, ay = self.rhs.evaluate(
+            p.x, p.y, vx, vy, rho, p.mass, self.neighbours.i, self.neighbours.j,
+            uniform_mass=self._uniform_mass,
+        )
+        if self._any_boundary:  # SPEC §6: boundary particles are not integrated
+            drho[self._boundary] = 0.0
+            ax[self._boundary] = 0.0
+            ay[self._boundary] = 0.0
+        self.drho, self.ax, self.ay = drho, ax, ay
+        t2 = time.perf_counter()
+        self.timers["neighbours"] += t1 - t0
+        self.timers["rhs"] += t2 - t1
+
+    def next_dt(self) -> tuple[float, str]:
+        """The SPEC §5 step for the current state and its binding criterion."""
+        if self.fixed_dt is not None:
+            return float(self.fixed_dt), "fixed"
+        p = self.particles
+        a_max = math.sqrt(float(np.max(self.ax * self.ax + self.ay * self.ay)))
+        v_max = math.sqrt(float(np.max(p.vx * p.vx + p.vy * p.vy)))
+        ph = self.physics
+        return time_step(ph.h, ph.sound_speed, ph.nu, a_max, v_max, cfl=self.cfl)
+
+    def step(self, dt: float) -> None:
+        """Advance by ``dt`` with the kick-drift-kick leap-frog of :mod:`sphref.integrator`."""
+        t0 = time.perf_counter()
+        p = self.particles
+        half = 0.5 * dt
+        vx_half = p.vx + half * self.ax
+        vy_half = p.vy + half * self.ay
+        rho_half = p.rho + half * self.drho
+        p.x += dt * vx_half
+        p.y += dt * vy_half
+        vx_pred = vx_half + half * self.ax
+        vy_pred = vy_half + half * self.ay
+        rho_pred = rho_half + half * self.drho
+        self.t += dt
+        for m in self._moving_motions:
+            m.impose(p, self.t, velocity_arrays=(vx_pred, vy_pred))
+        self.timers["update"] += time.perf_counter() - t0
+        self._evaluate(vx_pred, vy_pred, rho_pred)
+        t0 = time.perf_counter()
+        vx_half += half * self.ax
+        vy_half += half * self.ay
+        rho_half += half * self.drho
+        p.vx, p.vy, p.rho = vx_half, vy_half, rho_half
+        for m in self._moving_motions:
+            m.impose(p, self.t)
+        self.step_count += 1
+        self.timers["update"] += time.perf_counter() - t0
+
+    # -- blow-up ----------------------------------------------------------------
+
+    def check(self) -> BlowUp | None:
+        """The first blow-up condition the current state meets, or ``None``."""
+        p = self.particles
+        lim = self.limits
+
+        def stop(what: str) -> BlowUp:
+            return BlowUp(self.t, self.step_count, what)
+
+        for name in ("x", "y", "vx", "vy", "rho"):
+            values = getattr(p, name)
+            if not math.isfinite(float(np.sum(values))):
+                k = int(np.flatnonzero(~np.isfinite(values))[0])
+                return stop(f"non-finite {name} ({values[k]}) at particle {k}")
+        rho = p.rho[self._fluid]
+        lo, hi = lim.density_band
+        if rho.size and (rho.min() < lo or rho.max() > hi):
+            k = int(self._fluid[np.argmin(rho) if rho.min() < lo else np.argmax(rho)])
+            return stop(f"density {p.rho[k]:.6g} outside [{lo:g}, {hi:g}] at particle {k} "
+                        f"({p.x[k]:.4g}, {p.y[k]:.4g})")
+        if lim.domain is not None:
+            xmin, xmax, ymin, ymax = lim.domain
+            outside = (p.x < xmin) | (p.x > xmax) | (p.y < ymin) | (p.y > ymax)
+            if outside.any():
+                k = int(np.flatnonzero(outside)[0])
+                return stop(f"particle {k} left the domain [{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}] "
+                            f"at ({p.x[k]:.4g}, {p.y[k]:.4g})")
+        if lim.max_kinetic_energy is not None:
+            f = self._fluid
+            ke = 0.5 * float(np.sum(p.mass[f] * (p.vx[f] ** 2 + p.vy[f] ** 2)))
+            if ke > lim.max_kinetic_energy:
+                return stop(f"kinetic energy {ke:.6g} above the bound {lim.max_kinetic_energy:.6g}")
+        return None
+
+    # -- the loop ---------------------------------------------------------------
+
+    def run(
+        self,
+        t_end: float,
+        output_times: Sequence[float] | np.ndarray = (),
+        on_output: Callable[["Simulation"], None] | None = None,
+        *,
+        progress: bool = False,
+        max_steps: int | None = None,
+    ) -> RunResult:
+        """Step to ``t_end``, landing exactly on each of ``output_times`` (and
+        calling ``on_output(self)`` there; an output time equal to the start
+        time is written before the first step). Stops at the first blow-up."""
+        start_wall = time.perf_counter()
+        outputs = sorted(float(t) for t in output_times if self.t - 1e-12 <= t <= t_end + 1e-12)
+        pending = list(outputs)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=float(t_end), initial=self.t, unit="t", unit_scale=False,
+                       bar_format="{l_bar}{bar}| t={n:.3f}/{total:.3f} [{elapsed}<{remaining}]{postfix}")
+        blow_up = self.check()
+        try:
+            if blow_up is None and pending and abs(pending[0] - self.t) <= 1e-12:
+                pending.pop(0)
+                self.dt, self.dt_criterion = self.next_dt()
+                if on_output:
+                    on_output(self)
+            while blow_up is None and self.t < t_end - 1e-12:
+                if max_steps is not None and self.step_count >= max_steps:
+                    break
+                dt, criterion = self.next_dt()
+                target = min(pending[0], t_end) if pending else t_end
+                clipped = False
+                if self.t + dt * (1.0 + 1e-6) >= target:
+                    # land exactly on the output time (a slightly shorter step)
+                    dt, clipped = target - self.t, True
+                self.dt, self.dt_criterion = dt, criterion
+                before = self.t
+                self.step(dt)
+                if clipped:
+                    self.t = target
+                blow_up = self.check()
+                if bar is not None:
+                    bar.update(self.t - before)
+                if blow_up is None and pending and self.t >= pending[0] - 1e-12:
+                    pending.pop(0)
+                    if on_output:
+                        on_output(self)
+        finally:
+            if bar is not None:
+                bar.close()
+        return RunResult(
+            t=self.t,
+            steps=self.step_count,
+            blow_up=blow_up,
+            wall_seconds=time.perf_counter() - start_wall,
+            timers=dict(self.timers),
+            neighbour_builds=self.neighbours.n_builds,
+        )
