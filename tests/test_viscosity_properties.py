@@ -1,0 +1,329 @@
+"""What each viscous term conserves and what it breaks (SPEC §4 table).
+
+Random clouds (hypothesis) vary the particle count, the spacing relative to
+``h``, masses, densities and velocities. "Round-off" tolerances are stated
+relative to the scale of the terms being summed, not to the result (which is
+zero):
+
+- ``S_a = sum_b m_b |G_ab|``: the absolute size of the terms in ``Pi_a``;
+- ``K_a = sum_b m_b ||dG_ab/dv_ab||``: the same per unit velocity difference
+  (every ``G_ab`` is linear in ``v_ab``), used when the round-off comes from
+  forming ``v_ab`` itself.
+
+A sequential sum of ``n`` terms has error at most ``n eps sum|terms|``; each
+``G_ab`` has a relative error of a few ``eps``. The factors used below are
+those bounds with a margin; ``N`` is the particle count.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sphref import kernel, neighbours, viscosity
+from sphref.viscosity import MODELS, PairData
+
+EPS = np.finfo(np.float64).eps
+CENTRAL = ("monaghan", "cleary")
+NON_CENTRAL = ("morris", "takeda", "takeda-shear")
+
+
+# --------------------------------------------------------------------- helpers
+def full_pairs(positions: np.ndarray, velocities: np.ndarray, densities: np.ndarray, h: float):
+    x, y = positions[:, 0], positions[:, 1]
+    a, b = neighbours.pairs_within(x, y, kernel.support_radius(h), half=False)
+    dx, dy = x[a] - x[b], y[a] - y[b]
+    r2 = dx * dx + dy * dy
+    keep = r2 > 0
+    a, b, dx, dy, r2 = a[keep], b[keep], dx[keep], dy[keep], r2[keep]
+    dvx = velocities[a, 0] - velocities[b, 0]
+    dvy = velocities[a, 1] - velocities[b, 1]
+    pair = PairData(dx, dy, dvx, dvy, r2, kernel.value_from_r2(r2, h), densities[a], densities[b])
+    return a, b, pair
+
+
+def term_scales(model, positions, velocities, masses, densities, mu, h, **kw):
+    """``(S_a, K_a)`` of the module docstring."""
+    n = positions.shape[0]
+    term = viscosity.make(model, mu, h, **kw)
+    a, b, pair = full_pairs(positions, velocities, densities, h)
+    gx, gy = term.pair_term(pair)
+    s = np.bincount(a, weights=masses[b] * np.hypot(gx, gy), minlength=n)
+    norms = np.zeros(a.size)
+    for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
+        unit = PairData(pair.dx, pair.dy, np.full(a.size, ux), np.full(a.size, uy), pair.r2, pair.w, pair.rho_a, pair.rho_b)
+        ex, ey = term.pair_term(unit)
+        norms += ex * ex + ey * ey
+    k = np.bincount(a, weights=masses[b] * np.sqrt(norms), minlength=n)
+    return s, k
+
+
+def cross(r: np.ndarray, f: np.ndarray) -> np.ndarray:
+    return r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]
+
+
+@st.composite
+def clouds(draw, min_size: int = 2, max_size: int = 50):
+    """A random cloud: ``(positions, velocities, masses, densities, mu, h)``."""
+    n = draw(st.integers(min_size, max_size))
+    h = draw(st.sampled_from([0.01, 0.3, 1.0, 4.0]))
+    h_over_dx = draw(st.floats(0.6, 2.5))  # from sparse (few neighbours) to dense
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    dx = h / h_over_dx
+    side = dx * np.sqrt(n)
+    origin = draw(st.sampled_from([0.0, 1.0, -30.0])) * side
+    positions = origin + side * rng.random((n, 2))
+    if n >= 3 and draw(st.booleans()):
+        positions[1] = positions[0]  # a coincident pair: dropped by the oracle
+    speed = draw(st.sampled_from([1e-3, 1.0, 50.0]))
+    velocities = speed * rng.uniform(-1.0, 1.0, (n, 2))
+    masses = dx * dx * rng.uniform(0.5, 2.0, n)
+    rho0 = draw(st.sampled_from([0.001, 1.0, 1000.0]))
+    densities = rho0 * rng.uniform(0.8, 1.25, n)
+    mu = draw(st.sampled_from([1e-3, 0.1, 2.0])) * rho0
+    return positions, velocities, masses, densities, mu, h
+
+
+def oracle(model, cloud, velocities=None, **kw):
+    positions, v, masses, densities, mu, h = cloud
+    return viscosity.acceleration(
+        model, positions, v if velocities is None else velocities, masses, densities, mu, h,
+        rho_ref=kw.pop("rho_ref", float(np.mean(densities))), **kw,
+    )
+
+
+PROPERTY_SETTINGS = settings(max_examples=25, deadline=None)
+
+
+# ------------------------------------------------------ Galilean invariance
+@pytest.mark.parametrize("model", MODELS)
+@PROPERTY_SETTINGS
+@given(cloud=clouds(), shift=st.tuples(st.floats(-100, 100), st.floats(-100, 100)))
+def test_galilean_invariance(model, cloud, shift):
+    positions, v, masses, densities, mu, h = cloud
+    rho_ref = float(np.mean(densities))
+    before = oracle(model, cloud, rho_ref=rho_ref)
+    after = oracle(model, cloud, velocities=v + np.array(shift), rho_ref=rho_ref)
+    _, k = term_scales(model, positions, v, masses, densities, mu, h, rho_ref=rho_ref)
+    # v_ab is formed from v + U: its error is <= 2 eps (|v|max + |U|) per
+    # component; the two sums then each add <= N eps S_a <= N eps K_a 2|v|max
+    speed = np.abs(v).max() + np.abs(shift).max()
+    tolerance = (8 + 4 * len(masses)) * EPS * speed * k
+    assert np.all(np.hypot(*(after - before).T) <= tolerance)
+
+
+# ------------------------------------------------------- linear momentum
+@pytest.mark.parametrize("model", MODELS)
+@PROPERTY_SETTINGS
+@given(cloud=clouds())
+def test_linear_momentum_is_conserved(model, cloud):
+    positions, v, masses, densities, mu, h = cloud
+    rho_ref = float(np.mean(densities))
+    pi = oracle(model, cloud, rho_ref=rho_ref)
+    s, _ = term_scales(model, positions, v, masses, densities, mu, h, rho_ref=rho_ref)
+    total = masses @ pi
+    # G_ba = -G_ab exactly; only the two levels of summation round
+    tolerance = 4 * len(masses) * EPS * (masses @ s)
+    assert np.hypot(*total) <= tolerance
+
+
+# ------------------------------------------------------ angular momentum
+@pytest.mark.parametrize("model", CENTRAL)
+@PROPERTY_SETTINGS
+@given(cloud=clouds())
+def test_angular_momentum_is_conserved_by_central_terms(model, cloud):
+    positions, v, masses, densities, mu, h = cloud
+    rho_ref = float(np.mean(densities))
+    pi = oracle(model, cloud, rho_ref=rho_ref)
+    s, _ = term_scales(model, positions, v, masses, densities, mu, h, rho_ref=rho_ref)
+    torque = masses @ cross(positions, pi)
+    radius = np.hypot(*positions.T)
+    # pairwise r_ab x G_ab = 0 up to rounding; summing r_a x Pi_a rounds at
+    # the scale |r_a| S_a
+    tolerance = 8 * len(masses) * EPS * (masses @ (radius * s))
+    assert abs(torque) <= tolerance
+
+
+@pytest.mark.parametrize(
+    "model, g_over_mu_w",
+    [
+        # two particles r_ab = (-h/2, 0), v_ab = (0, 1), v.r = 0, rho = 1:
+        # morris       G = -(4 mu / h^2) W v_ab
+        ("morris", lambda h: -4.0 / h**2),
+        # takeda       G = -mu W (4 r^2/h^4 - 14/(3 h^2)) v_ab = +(11/3) mu W / h^2 v_ab
+        ("takeda", lambda h: 11.0 / (3.0 * h**2)),
+        # takeda-shear G = -mu W (4/h^2)(r^2/h^2 - 1) v_ab = +3 mu W / h^2 v_ab
+        ("takeda-shear", lambda h: 3.0 / h**2),
+    ],
+)
+def test_angular_momentum_is_not_conserved_by_non_central_terms(model, g_over_mu_w):
+    h, mu, m = 0.8, 0.3, 0.7
+    positions = np.array([[0.0, 0.0], [0.5 * h, 0.0]])
+    velocities = np.array([[0.0, 1.0], [0.0, 0.0]])
+    pi = viscosity.acceleration(model, positions, velocities, np.full(2, m), np.ones(2), mu, h)
+    torque = m * cross(positions, pi).sum()
+    # sum_a m_a r_a x Pi_a = m^2 r_ab x G_ab = m^2 (-h/2) G_y
+    expected = m * m * (-0.5 * h) * g_over_mu_w(h) * mu * float(kernel.value(0.5 * h, h))
+    assert expected != 0.0
+    assert torque == pytest.approx(expected, rel=1e-13)
+    # the central terms conserve it on the same configuration
+    for central in CENTRAL:
+        pi = viscosity.acceleration(central, positions, velocities, np.full(2, m), np.ones(2), mu, h)
+        assert m * cross(positions, pi).sum() == 0.0
+
+
+# ---------------------------------------------------------- rigid rotation
+@pytest.mark.parametrize("model", CENTRAL)
+@PROPERTY_SETTINGS
+@given(cloud=clouds(), omega=st.floats(-10, 10).filter(lambda w: abs(w) > 1e-3))
+def test_rigid_rotation_is_exactly_free_for_central_terms(model, cloud, omega):
+    positions, _, masses, densities, mu, h = cloud
+    v = omega * np.column_stack((-positions[:, 1], positions[:, 0]))
+    rho_ref = float(np.mean(densities))
+    pi = oracle(model, cloud, velocities=v, rho_ref=rho_ref)
+    _, k = term_scales(model, positions, v, masses, densities, mu, h, rho_ref=rho_ref)
+    # v_ab . r_ab = 0 exactly in real arithmetic; in floats v_ab carries an
+    # error <= 2 eps |Omega| max|r| per component, and v_ab . r_ab a relative
+    # rounding of the products: |G_ab| <= few eps |Omega| max|r| ||dG/dv||
+    scale = abs(omega) * np.abs(positions).max()
+    assert np.all(np.hypot(*pi.T) <= 16 * EPS * scale * k)
+
+
+def lattice(n_side: int, dx: float) -> np.ndarray:
+    index = np.arange(-n_side, n_side + 1) * dx
+    gx, gy = np.meshgrid(index, index, indexing="xy")
+    return np.column_stack((gx.ravel(), gy.ravel()))
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("dx", [0.1, 0.05, 0.025])
+def test_rigid_rotation_on_a_lattice_vanishes_in_the_interior(model, dx):
+    """Measured finding: on a square lattice the interior value is not merely
+    falling with resolution, it is zero (round-off) at every resolution, for
+    every term. Reason: ``v = Omega x r`` is linear, so ``v_ab = Omega x r_ab``,
+    and every ``G_ab`` is then an odd function of ``r_ab``; a complete lattice
+    neighbourhood is point-symmetric, so the sum cancels pair by pair. Only
+    particles whose support is cut by the lattice edge see a nonzero value.
+    """
+    h = 1.33 * dx
+    positions = lattice(12, dx)
+    v = np.column_stack((-positions[:, 1], positions[:, 0]))
+    masses = np.full(len(positions), dx * dx)
+    densities = np.ones(len(positions))
+    pi = viscosity.acceleration(model, positions, v, masses, densities, 0.01, h)
+    _, k = term_scales(model, positions, v, masses, densities, 0.01, h)
+    interior = np.abs(positions).max(axis=1) <= 12 * dx - kernel.support_radius(h)
+    assert interior.sum() >= 25
+    magnitude = np.hypot(*pi.T)
+    # each G_ab has its v_ab rounded at 2 eps max|v|; 2 * 50 terms cancel
+    scale = np.abs(positions).max()
+    assert np.all(magnitude[interior] <= 64 * EPS * scale * k[interior])
+    if model in NON_CENTRAL:
+        # the edge is not symmetric: there the spurious value is O(nu Omega / dx)
+        assert magnitude[~interior].max() > 1e-3 * 0.01 / dx
+
+
+@pytest.mark.parametrize("model", NON_CENTRAL)
+def test_rigid_rotation_on_rings_does_not_fall_with_resolution(model):
+    """Measured finding (SPEC §4 says "only as resolution grows" for Morris):
+    on concentric rings (``sphref.layouts.rings``, ``h = 1.33 dr``) the
+    spurious acceleration near the centre does *not* fall as ``nr`` grows. The
+    layout within a few rings of the centre is the same in units of ``dr`` at
+    every ``nr`` and the field is linear, so ``Pi`` on ring ``k`` is
+    ``(nu Omega / dr) f_k`` with ``f_k`` independent of ``nr``: it grows like
+    ``1/dr``. Measured interior maxima (support inside the disc) at ring 1,
+    in units of ``nu Omega / dr``: morris 0.1037, takeda 0.0549, takeda-shear
+    0.0376 (i.e. 2.28, 1.21, 0.83 ``nu Omega / R`` for nr = 22).
+    """
+    from sphref import layouts
+
+    nu, omega = 0.01, 1.0
+    per_ring = []
+    for n_rings in (11, 22, 44):
+        lay = layouts.rings(n_rings, 1.0 / n_rings)
+        dr = lay.spacing
+        positions = np.column_stack((lay.x, lay.y))
+        v = omega * np.column_stack((-lay.y, lay.x))
+        pi = viscosity.acceleration(model, positions, v, lay.area, np.ones(lay.n_particles), nu, 1.33 * dr)
+        radius = np.hypot(lay.x, lay.y)
+        ring = np.rint(radius / dr).astype(int)
+        # rings 1..4 are interior at every n_rings used here (4 + 3.99 < 11)
+        per_ring.append(np.array([np.hypot(*pi[ring == k].T).max() * dr / (nu * omega) for k in range(1, 5)]))
+    # identical in units of nu Omega / dr: relative round-off only
+    np.testing.assert_allclose(per_ring[1], per_ring[0], rtol=1e-9)
+    np.testing.assert_allclose(per_ring[2], per_ring[0], rtol=1e-9)
+    expected_ring1 = {"morris": 0.1037, "takeda": 0.0549, "takeda-shear": 0.0376}[model]
+    assert per_ring[0][0] == pytest.approx(expected_ring1, abs=5e-4)
+
+
+# ------------------------------------------------------------- dissipation
+@pytest.mark.parametrize("model", ("monaghan", "cleary", "morris"))
+@PROPERTY_SETTINGS
+@given(cloud=clouds())
+def test_dissipative_terms_never_create_kinetic_energy(model, cloud):
+    positions, v, masses, densities, mu, h = cloud
+    rho_ref = float(np.mean(densities))
+    pi = oracle(model, cloud, rho_ref=rho_ref)
+    s, _ = term_scales(model, positions, v, masses, densities, mu, h, rho_ref=rho_ref)
+    power = float(np.sum(masses * np.einsum("ij,ij->i", v, pi)))
+    # each pair contributes m_a m_b v_ab . G_ab <= 0; rounding of the sum
+    tolerance = 4 * len(masses) * EPS * float(masses @ (np.hypot(*v.T) * s))
+    assert power <= tolerance
+    # and it really dissipates whenever some pair interacts with v_ab . (..) != 0
+    if np.any(s > 0) and model == "morris":
+        assert power < 0
+
+
+@pytest.mark.parametrize("model", ("takeda", "takeda-shear"))
+def test_takeda_can_create_kinetic_energy(model):
+    """Two close particles: for ``r < sqrt(7/6) h`` the Takeda pair weight has
+    the anti-diffusive sign (``lap W < 0`` near the centre), so
+    ``sum m v . Pi = m^2 v_ab . G_ab > 0``. And on a disordered random cloud
+    (seed 0, 200 particles, random velocities, ``h = 1.33 dx``) the total is
+    positive as well (measured: in 38 of seeds 0..39 it is)."""
+    h, mu, m = 1.0, 0.1, 1.0
+    positions = np.array([[0.0, 0.0], [0.5 * h, 0.0]])
+    velocities = np.array([[0.0, 1.0], [0.0, 0.0]])
+    pi = viscosity.acceleration(model, positions, velocities, np.full(2, m), np.ones(2), mu, h)
+    power = float(np.sum(m * np.einsum("ij,ij->i", velocities, pi)))
+    g_over_mu_w = {"takeda": 11.0 / 3.0, "takeda-shear": 3.0}[model] / h**2
+    assert power == pytest.approx(m * m * g_over_mu_w * mu * float(kernel.value(0.5 * h, h)), rel=1e-13)
+    assert power > 0
+
+    rng = np.random.default_rng(0)
+    n, dx = 200, 1.0
+    positions = np.sqrt(n) * dx * rng.random((n, 2))
+    velocities = rng.uniform(-1, 1, (n, 2))
+    masses = np.full(n, dx * dx)
+    pi = viscosity.acceleration(model, positions, velocities, masses, np.ones(n), mu, 1.33 * dx)
+    power = float(np.sum(masses * np.einsum("ij,ij->i", velocities, pi)))
+    s, _ = term_scales(model, positions, velocities, masses, np.ones(n), mu, 1.33 * dx)
+    # positive far beyond round-off (relative margin >> n eps)
+    assert power > 1e-3 * float(masses @ (np.hypot(*velocities.T) * s))
+
+
+# ---------------------------------------------------------- cleary == monaghan
+@PROPERTY_SETTINGS
+@given(cloud=clouds(), rho=st.floats(1e-3, 1e3))
+def test_cleary_with_xi_4_equals_monaghan_at_uniform_reference_density(cloud, rho):
+    positions, v, masses, _, mu, h = cloud
+    densities = np.full(len(masses), rho)
+    args = (positions, v, masses, densities, mu, h)
+    monaghan = viscosity.acceleration("monaghan", *args, rho_ref=rho)
+    cleary = viscosity.acceleration("cleary", *args, xi=4.0, rho_ref=rho)
+    s, _ = term_scales("monaghan", *args, rho_ref=rho)
+    # the same terms with the constants grouped differently: a few eps each
+    assert np.all(np.hypot(*(cleary - monaghan).T) <= 16 * EPS * s)
+
+
+def test_cleary_fitted_xi_scales_linearly():
+    rng = np.random.default_rng(3)
+    positions = rng.random((60, 2)) * 6
+    v = rng.uniform(-1, 1, (60, 2))
+    args = (positions, v, np.ones(60), rng.uniform(0.9, 1.1, 60), 0.1, 1.0)
+    four = viscosity.acceleration("cleary", *args)
+    fitted = viscosity.acceleration("cleary", *args, xi=viscosity.CLEARY_FITTED_XI)
+    s, _ = term_scales("cleary", *args)
+    assert np.all(np.hypot(*(fitted - four * (4.9633 / 4.0)).T) <= 16 * EPS * 4.9633 / 4 * s)
