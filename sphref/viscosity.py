@@ -130,7 +130,9 @@ class Cleary:
         h = self.smoothing_length
         coefficient = -4.0 * self.xi * self.dynamic_viscosity / (h * h)
         v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy
-        scalar = coefficient * v_dot_r * pair.w / (pair.r2 * pair.rho_a * pair.rho_b)
+        # rho_a * rho_b first: the product is then symmetric in (a, b) to the
+        # bit, so G_ba = -G_ab exactly (r2 * rho_a * rho_b is not)
+        scalar = coefficient * v_dot_r * pair.w / (pair.r2 * (pair.rho_a * pair.rho_b))
         return scalar * pair.dx, scalar * pair.dy
 
 

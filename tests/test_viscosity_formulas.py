@@ -1,0 +1,91 @@
+"""The oracle against an independent brute-force transcription of SPEC §4's
+first column (the kernel-gradient forms, before the Gaussian simplification
+the code uses), on random clouds with unequal masses and densities.
+
+A double loop over all ``(a, b)`` with ``0 < r <= 3h``, written with
+``sphref.kernel.gradient``, ``laplacian`` and ``hessian``. Both sides sum the
+same terms, each with a few roundings, in different orders, so they agree to
+``(16 + 2 n) eps S_a`` with ``S_a = sum_b m_b |G_ab|`` and ``n`` neighbours.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sphref import kernel, viscosity
+
+EPS = np.finfo(np.float64).eps
+
+
+def brute_force(model, positions, velocities, masses, densities, mu, h, xi=4.0, rho_ref=1.0):
+    n = len(masses)
+    result = np.zeros((n, 2))
+    scale = np.zeros(n)
+    neighbours = np.zeros(n)
+    nu = mu / rho_ref
+    for a in range(n):
+        for b in range(n):
+            r_ab = positions[a] - positions[b]
+            r2 = float(r_ab @ r_ab)
+            if r2 == 0.0 or r2 > (3 * h) ** 2:
+                continue
+            v_ab = velocities[a] - velocities[b]
+            grad = np.array(kernel.gradient(r_ab[0], r_ab[1], h), dtype=float)
+            rho_a, rho_b, m_b = densities[a], densities[b], masses[b]
+            if model == "monaghan":
+                rho_ab = 0.5 * (rho_a + rho_b)
+                term = m_b * (8 * nu / rho_ab) * (v_ab @ r_ab / r2) * grad
+            elif model == "cleary":
+                harmonic = 4 * mu * mu / (mu + mu)
+                term = (xi * m_b / (rho_a * rho_b)) * harmonic * (v_ab @ r_ab / r2) * grad
+            elif model == "morris":
+                term = (m_b * (mu + mu) / (rho_a * rho_b)) * (r_ab @ grad / r2) * v_ab
+            else:
+                lap = float(kernel.laplacian(np.sqrt(r2), h))
+                hxx, hxy, hyy = (float(c) for c in kernel.hessian(r_ab[0], r_ab[1], h))
+                bracket = lap * v_ab
+                if model == "takeda":
+                    bracket = bracket + np.array([[hxx, hxy], [hxy, hyy]]) @ v_ab / 3.0
+                term = -(mu / rho_a) * (m_b / rho_b) * bracket
+            result[a] += term
+            scale[a] += np.hypot(*term)
+            neighbours[a] += 1
+    return result, scale, neighbours
+
+
+@pytest.mark.parametrize("model", viscosity.MODELS)
+@pytest.mark.parametrize("seed", [0, 1])
+def test_oracle_matches_the_spec_formulas(model, seed):
+    rng = np.random.default_rng(seed)
+    n, h = 70, 0.4
+    positions = rng.random((n, 2)) * 2.5
+    velocities = rng.normal(size=(n, 2))
+    masses = 0.09 * rng.uniform(0.5, 2.0, n)
+    densities = rng.uniform(0.7, 1.4, n)
+    mu, rho_ref = 0.05, 1.1
+    xi = 4.0 if seed == 0 else viscosity.CLEARY_FITTED_XI
+    expected, scale, count = brute_force(model, positions, velocities, masses, densities, mu, h, xi, rho_ref)
+    got = viscosity.acceleration(model, positions, velocities, masses, densities, mu, h, xi=xi, rho_ref=rho_ref)
+    assert count.min() >= 5
+    assert np.all(np.hypot(*(got - expected).T) <= (16 + 2 * count) * EPS * scale)
+
+
+def test_pair_terms_are_antisymmetric_and_linear_in_v():
+    """The contract the solver builds on: ``G_ba = -G_ab`` (bitwise) and
+    ``G`` linear in ``v_ab``."""
+    rng = np.random.default_rng(5)
+    m = 500
+    dx, dy = rng.uniform(-1.2, 1.2, (2, m))
+    dvx, dvy = rng.normal(size=(2, m))
+    r2 = dx * dx + dy * dy
+    w = kernel.value_from_r2(r2, 0.4)
+    rho_a, rho_b = rng.uniform(0.8, 1.2, (2, m))
+    for model in viscosity.MODELS:
+        term = viscosity.make(model, 0.1, 0.4)
+        forward = term.pair_term(viscosity.PairData(dx, dy, dvx, dvy, r2, w, rho_a, rho_b))
+        backward = term.pair_term(viscosity.PairData(-dx, -dy, -dvx, -dvy, r2, w, rho_b, rho_a))
+        assert np.array_equal(forward[0], -backward[0]) and np.array_equal(forward[1], -backward[1])
+        doubled = term.pair_term(viscosity.PairData(dx, dy, 2 * dvx, 2 * dvy, r2, w, rho_a, rho_b))
+        assert np.array_equal(doubled[0], 2 * forward[0]) and np.array_equal(doubled[1], 2 * forward[1])
+        assert term.divides_by_r2 == (model in ("monaghan", "cleary"))
+        assert term.key == model
