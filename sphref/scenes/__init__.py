@@ -1,0 +1,32 @@
+"""Scene registry: ``sphref run NAME`` looks scenes up here.
+
+A scene module defines a :class:`~sphref.scenes._base.Scene` subclass and
+decorates it with :func:`register`; importing this package imports the
+known scene modules. See :mod:`sphref.scenes._base` for what a scene declares.
+"""
+from __future__ import annotations
+
+from ._base import CommonParams, Scene, Setup, param, run_scene
+
+SCENES: dict[str, Scene] = {}
+
+
+def register(cls: type[Scene]) -> type[Scene]:
+    """Class decorator adding a scene (one instance) under ``cls.name``."""
+    if not cls.name or cls.name in SCENES:
+        raise ValueError(f"scene name {cls.name!r} is empty or already registered")
+    SCENES[cls.name] = cls()
+    return cls
+
+
+def get(name: str) -> Scene:
+    """The registered scene ``name`` (``ValueError`` listing the known ones)."""
+    if name not in SCENES:
+        raise ValueError(f"unknown scene {name!r}; known: {', '.join(sorted(SCENES))}")
+    return SCENES[name]
+
+
+# the scene modules register themselves on import
+from . import lamb_oseen  # noqa: E402,F401
+
+__all__ = ["SCENES", "CommonParams", "Scene", "Setup", "get", "param", "register", "run_scene"]

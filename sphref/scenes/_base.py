@@ -1,0 +1,204 @@
+"""What a scene is and how one runs: the base every scene of SPEC §8 builds on.
+
+A scene is a subclass of :class:`Scene` registered with
+:func:`sphref.scenes.register`. It declares
+
+- ``name`` (the CLI word, ``sphref run NAME``) and ``summary``;
+- ``Params``: a frozen dataclass whose fields all have defaults, each made
+  with :func:`param` (units, help text, choices, check) — the CLI options
+  and their ``--help`` are generated from it; :class:`CommonParams` holds
+  the physics every scene shares (viscous term, EOS, dx, h/dx, c, nu, ...);
+- :meth:`Scene.build`: particles, walls (SPEC §6; none if the scene has
+  none), blow-up limits, diagnostics frame and optionally an exact
+  maximum-speed curve, as a :class:`Setup`.
+
+:func:`run_scene` validates, builds, runs and writes (see
+:mod:`sphref.output`); the CLI and each scene's ``run(params, out_dir)``
+call it. Cost: that of the run; building a layout is O(N).
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, ClassVar
+
+import numpy as np
+
+from .. import __version__, _checks, diagnostics, eos, viscosity
+from ..boundaries import Wall
+from ..output import RunWriter
+from ..particles import Particles
+from ..solver import Limits, Physics, RunResult, Simulation
+
+
+def param(default: Any, help: str, *, units: str = "", choices: tuple | None = None,
+          check: str | None = "positive") -> Any:
+    """A scene parameter: a dataclass field carrying CLI metadata.
+
+    ``check``: ``positive``, ``non_negative``, ``finite``, ``whole`` (an int
+    >= 0) or ``None`` (choices / booleans).
+    """
+    return field(default=default, metadata={"help": help, "units": units,
+                                             "choices": choices, "check": check})
+
+
+@dataclass(frozen=True)
+class CommonParams:
+    """Physics and run control shared by every scene (SPEC §2-§5)."""
+
+    viscous_term: str = param("morris", "viscous term (SPEC §4)", choices=viscosity.MODELS, check=None)
+    eos: str = param("tait", "equation of state: tait (gamma 7), tait-gamma1, linear (SPEC §3)",
+                     choices=eos.KEYS, check=None)
+    delta_rho: float = param(0.02, "start density offset: rho_0 = rho_ref + delta_rho, rho_ref = 1",
+                             units="kg/m^2", check="finite")
+    dx: float = param(0.1, "initial particle spacing", units="m")
+    h_over_dx: float = param(1.33, "smoothing length over spacing, h/dx")
+    sound_speed: float = param(5.0, "numerical sound speed c", units="m/s")
+    viscosity: float = param(0.1, "kinematic viscosity nu (mu = nu rho_ref)", units="m^2/s",
+                             check="non_negative")
+    end_time: float = param(10.0, "simulated end time", units="s")
+    output_interval: float = param(0.1, "time between diagnostics rows", units="s")
+    snapshot_interval: float = param(1.0, "time between particle snapshots", units="s")
+    cfl: float = param(0.125, "Courant factor of the time step (SPEC §5)")
+    density_band: float = param(0.3, "blow-up if a fluid density leaves rho_0 (1 +- this)")
+    kinetic_energy_growth: float = param(
+        1.5, "blow-up if kinetic energy exceeds this times its start value (or 1 if it starts at 0)")
+    skin_over_h: float = param(0.2, "neighbour-list skin over h (rebuilt when a particle moved skin/2)")
+
+
+@dataclass
+class Setup:
+    """A built scene, ready to run."""
+
+    particles: Particles
+    walls: list[Wall]
+    physics: Physics
+    limits: Limits
+    frame: diagnostics.Frame
+    exact_max_speed: Callable[[np.ndarray], np.ndarray] | None = None
+    start_time: float = 0.0
+    extra_config: dict = field(default_factory=dict)
+
+
+class Scene:
+    """Base class of the scenes (see module docstring)."""
+
+    name: ClassVar[str] = ""
+    summary: ClassVar[str] = ""
+    Params: ClassVar[type] = CommonParams
+
+    def validate(self, params) -> None:
+        """Raise ``ValueError`` naming the first bad parameter (metadata checks,
+        then :meth:`check`, then a trial :meth:`build`-level layout check)."""
+        for f in dataclasses.fields(params):
+            value = getattr(params, f.name)
+            meta = f.metadata
+            option = "--" + f.name.replace("_", "-")
+            if meta.get("choices") is not None:
+                _checks.choice(option, value, meta["choices"])
+            check = meta.get("check")
+            if check == "positive":
+                _checks.positive(option, value)
+            elif check == "non_negative":
+                _checks.non_negative(option, value)
+            elif check == "finite":
+                _checks.finite(option, value)
+            elif check == "whole":
+                if isinstance(value, bool) or int(value) != value or value < 0:
+                    raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
+        if params.density_band >= 1.0:
+            raise ValueError(f"--density-band must be < 1, got {params.density_band!r}")
+        self.check(params)
+
+    def check(self, params) -> None:
+        """Scene-specific checks (override)."""
+
+    def build(self, params) -> Setup:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    # helpers for subclasses -------------------------------------------------
+
+    @staticmethod
+    def physics(params) -> Physics:
+        """EOS, viscous term and time-step data from the common parameters."""
+        h = params.h_over_dx * params.dx
+        rho_ref = 1.0
+        return Physics(
+            h=h,
+            sound_speed=params.sound_speed,
+            nu=params.viscosity,
+            eos=eos.make(params.eos, params.sound_speed, reference_density=rho_ref),
+            viscous=viscosity.make(params.viscous_term, params.viscosity * rho_ref, h,
+                                   rho_ref=rho_ref),
+        )
+
+    @staticmethod
+    def start_density(params) -> float:
+        return eos.initial_density(1.0, params.delta_rho)
+
+
+def output_times(start: float, end: float, interval: float) -> np.ndarray:
+    """``start, start + interval, ...`` up to and including ``end``."""
+    n = int(np.floor((end - start) / interval + 1e-9))
+    times = start + interval * np.arange(n + 1)
+    if end - times[-1] > 1e-9 * max(1.0, end):
+        times = np.append(times, end)
+    return times
+
+
+def resolved_config(scene: Scene, params, setup: Setup) -> dict:
+    """Every resolved parameter plus particle counts and package version."""
+    config = {"scene": scene.name, **dataclasses.asdict(params)}
+    config.update(
+        smoothing_length=setup.physics.h,
+        rho_ref=1.0,
+        rho_0=float(setup.particles.rho[0]),
+        n_particles=setup.particles.n,
+        n_fluid=setup.particles.n_fluid,
+        n_boundary=setup.particles.n - setup.particles.n_fluid,
+        walls=[{"kind": w.kind, "omega": w.omega, "centre": list(w.centre),
+                "n_particles": int(np.size(w.indices))} for w in setup.walls],
+        density_band_absolute=list(setup.limits.density_band),
+        domain_box=None if setup.limits.domain is None else list(setup.limits.domain),
+        max_kinetic_energy=setup.limits.max_kinetic_energy,
+        package_version=__version__,
+    )
+    config.update(setup.extra_config)
+    return config
+
+
+def prepare_out_dir(out_dir: str | os.PathLike, *, overwrite: bool) -> Path:
+    """Check (without creating anything) that ``out_dir`` may be written."""
+    path = Path(out_dir)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"--out {str(path)!r} exists and is not a directory")
+    if path.is_dir() and any(path.iterdir()) and not overwrite:
+        raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
+    return path
+
+
+def run_scene(scene: Scene, params, out_dir: str | os.PathLike, *, progress: bool = False,
+              overwrite: bool = True) -> RunResult:
+    """Validate, build, run and write one scene (the Python API behind
+    ``sphref run``). Raises ``ValueError`` before writing anything if a
+    parameter is bad; a blow-up is reported in the result, not raised."""
+    scene.validate(params)
+    setup = scene.build(params)
+    path = prepare_out_dir(out_dir, overwrite=overwrite)
+    sim = Simulation(
+        setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
+        cfl=params.cfl, skin=params.skin_over_h * setup.physics.h, start_time=setup.start_time,
+    )
+    writer = RunWriter(
+        path, resolved_config(scene, params, setup), setup.frame,
+        snapshot_times=output_times(setup.start_time, params.end_time, params.snapshot_interval),
+        exact_max_speed=setup.exact_max_speed,
+        label=f"{scene.name}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
+    )
+    result = sim.run(params.end_time,
+                     output_times(setup.start_time, params.end_time, params.output_interval),
+                     writer.on_output, progress=progress)
+    writer.finish(result)
+    return result

@@ -1,0 +1,97 @@
+"""Scene 4 of SPEC §8: the diffusing Lamb–Oseen vortex (the paper's Table V).
+
+Initial velocity ``v_theta = q r0^2 (1 - exp(-r^2/r0^2)) / r`` (vorticity
+``2 q exp(-r^2)`` for ``r0 = 1``), uniform density ``rho_0``, inside a circle
+(rings) or a square (lattice) of size ``D`` whose outer four rows are fixed
+boundary particles at zero velocity. The maximum fluid speed is compared
+with the exact ``0.63817 q r0^2 / s``, ``s^2 = r0^2 + 4 nu t``
+(:func:`analytic.lamb_oseen.max_speed`).
+
+Defaults: Table V case 4 (circle, ``D = 24.8``, ``dx = 0.1``, 13038
+particles), ``q = 0.5``, ``r0 = 1``, ``nu = 0.1`` (Re = 10), ``c = 5``, to
+``t = 10``, Tait with ``delta_rho = 0.02`` (SPEC §3: a positive background
+pressure, no tensile instability; the paper's Lamb–Oseen runs use it).
+
+Cost: about 1500 steps of ~0.07 s at the defaults (a few minutes).
+Command: ``sphref run lamb-oseen --out runs/lamb-oseen``; Python:
+``run(Params(domain="square", dx=0.2), "runs/lo")``.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from analytic import lamb_oseen as exact
+
+from .. import diagnostics, layouts, particles
+from ..boundaries import Wall
+from ..solver import Limits, RunResult
+from . import register
+from ._base import CommonParams, Scene, Setup, param, run_scene
+
+
+@dataclass(frozen=True)
+class Params(CommonParams):
+    """Lamb–Oseen parameters (defaults: the paper's Table V case 4)."""
+
+    domain: str = param("circle", "domain shape: circle (rings) or square (lattice)",
+                        choices=("circle", "square"), check=None)
+    domain_size: float = param(24.8, "domain size D: circle diameter or square side", units="m")
+    boundary_rows: int = param(4, "rows of fixed boundary particles (SPEC §6)", check="whole")
+    q: float = param(0.5, "vortex strength q (v_theta = q r0^2 (1 - exp(-r^2/r0^2))/r)",
+                     units="m/s", check="finite")
+    r0: float = param(1.0, "initial core radius r0", units="m")
+
+
+@register
+class LambOseen(Scene):
+    name = "lamb-oseen"
+    summary = "diffusing Lamb–Oseen vortex in a circle or square (SPEC §8 scene 4, Table V)"
+    Params = Params
+
+    def check(self, params: Params) -> None:
+        if params.boundary_rows % 2 or params.boundary_rows == 0:
+            raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
+        layouts._cells(params.domain_size, params.dx)  # D/dx an even whole number
+
+    def layout(self, params: Params) -> layouts.Layout:
+        if params.domain == "square":
+            return layouts.square(params.domain_size, params.dx, boundary_rows=params.boundary_rows)
+        return layouts.circle(params.domain_size, params.dx, boundary_rows=params.boundary_rows)
+
+    def build(self, params: Params) -> Setup:
+        layout = self.layout(params)
+        rho0 = self.start_density(params)
+        r = np.hypot(layout.x, layout.y)
+        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vx = np.where(r > 0, -v_theta * layout.y / r, 0.0)
+            vy = np.where(r > 0, v_theta * layout.x / r, 0.0)
+        vx[layout.is_boundary] = 0.0  # four fixed rows at rest (SPEC §8)
+        vy[layout.is_boundary] = 0.0
+        p = particles.from_layout(layout, rho0, vx, vy)
+        # a particle beyond the outermost boundary row (plus one spacing) has escaped
+        reach = float(max(np.abs(layout.x).max(), np.abs(layout.y).max())) + params.dx
+        ke0 = 0.5 * float(np.sum(p.mass * (p.vx**2 + p.vy**2)))
+        limits = Limits(
+            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
+            domain=(-reach, reach, -reach, reach),
+            max_kinetic_energy=params.kinetic_energy_growth * (ke0 if ke0 > 0 else 1.0),
+        )
+        fluid_radius = params.domain_size / 2 - (params.boundary_rows // 2) * params.dx
+        frame = diagnostics.Frame(centre=(0.0, 0.0),
+                                  profile_edges=np.arange(0.0, fluid_radius + 1e-9, 2 * params.dx))
+
+        def exact_max_speed(t):
+            return exact.max_speed(t, q=params.q, r0=params.r0, nu=params.viscosity)[0]
+
+        return Setup(p, [Wall(p.boundary, "fixed")], self.physics(params), limits, frame,
+                     exact_max_speed=exact_max_speed)
+
+
+def run(params: Params = Params(), out_dir: str | os.PathLike = "runs/lamb-oseen", *,
+        progress: bool = False) -> RunResult:
+    """Run the Lamb–Oseen scene with ``params`` into ``out_dir`` (Python API)."""
+    return run_scene(LambOseen(), params, out_dir, progress=progress)
