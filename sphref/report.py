@@ -84,7 +84,7 @@ def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object
     Numbers are right-aligned, everything else left-aligned by the first row."""
     if not columns:
         raise ValueError("columns must not be empty, got 0 columns")
-    header = "| " + " | ".join(c.header for c in columns) + " |"
+    header = "| " + " | ".join(_cell(c.header) for c in columns) + " |"
     aligns = []
     for column in columns:
         first = next((row.get(column.key) for row in rows if row.get(column.key) is not None), None)
@@ -92,10 +92,15 @@ def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object
         aligns.append("---:" if numeric else ":---")
     rule = "| " + " | ".join(aligns) + " |"
     body = [
-        "| " + " | ".join(format_number(row.get(c.key), c.digits) for c in columns) + " |"
+        "| " + " | ".join(_cell(format_number(row.get(c.key), c.digits)) for c in columns) + " |"
         for row in rows
     ]
     return "\n".join([header, rule, *body]) + "\n"
+
+
+def _cell(text: str) -> str:
+    """Escape the markdown table separator inside a cell."""
+    return text.replace("|", "\\|")
 
 
 def ratio(ours: float | None, paper: float | None) -> float | None:

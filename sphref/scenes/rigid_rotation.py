@@ -236,12 +236,13 @@ class Hypothesis:
 
     def decades_per_ten_rings(self, model: str, statistic: str = "max") -> float:
         """Average ``log10`` fall of ``statistic`` per ten rings between the
-        smallest and largest ``nr`` (the paper's: 5.0 for MVT, 4.8 for TVT)."""
+        smallest and largest ``nr`` (the paper's: 5.5 for MVT, 4.9 for TVT),
+        rounded to 0.01 (round-off noise reads as 0)."""
         picked = sorted((r.n_rings, getattr(r, statistic)) for r in self.rows if r.model == model)
         (n0, v0), (n1, v1) = picked[0], picked[-1]
         if v0 <= 0 or v1 <= 0:
             return math.inf
-        return 10.0 * (math.log10(v0) - math.log10(v1)) / (n1 - n0)
+        return round(10.0 * (math.log10(v0) - math.log10(v1)) / (n1 - n0), 2) + 0.0
 
 
 def paper_decades_per_ten_rings(model: str) -> float:

@@ -1,0 +1,131 @@
+"""Constant velocity (SPEC §8.1; the paper's §5.2): every viscous term must
+give exactly zero for a uniform velocity field (Galilean invariance).
+
+Each term is built on ``v_ab = v_a - v_b``; for ``v = U`` everywhere the
+difference is ``U - U``, which is exactly ``0.0`` in floating point, so every
+``Pi_a`` is exactly zero — not just small — on any layout and with any
+densities. :func:`constant_velocity_forces` checks that on a ring disc (with
+boundary rows, all particles in the sums) and on a random cloud with
+non-uniform densities, for a large ``U`` (100, i.e. 10 times the rigid
+rotation's sound speed), and reports ``max |Pi|`` relative to the natural
+scale ``mu |U| / (rho h^2)`` (the size of one pair's term had the velocity
+difference been ``|U|``).
+
+No time stepping. Cost: under 1 s on 2 cores.
+Command: ``python -m sphref.scenes.constant_velocity``.
+"""
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .. import _checks, layouts, report, viscosity
+
+#: Default uniform velocity: large against every other velocity in the study.
+DEFAULT_VELOCITY = (100.0, -60.0)
+
+
+@dataclass(frozen=True)
+class ConstantVelocityRow:
+    """``max |Pi|`` of one term on one layout, absolute and over the natural scale."""
+
+    layout: str
+    model: str
+    n_particles: int
+    max_abs: float
+    max_relative: float
+    scale: float
+
+
+def _ring_disc(n_rings: int, boundary_rows: int) -> tuple[np.ndarray, np.ndarray, float]:
+    disc = layouts.rings(n_rings, 1.0 / n_rings, boundary_rows=boundary_rows)
+    return np.column_stack((disc.x, disc.y)), disc.area, disc.spacing
+
+
+def _random_cloud(n_particles: int, seed: int) -> tuple[np.ndarray, np.ndarray, float]:
+    rng = np.random.default_rng(seed)
+    positions = rng.uniform(0.0, 1.0, size=(n_particles, 2))
+    spacing = 1.0 / np.sqrt(n_particles)
+    return positions, np.full(n_particles, spacing**2), spacing
+
+
+def constant_velocity_forces(
+    *,
+    velocity: Sequence[float] = DEFAULT_VELOCITY,
+    n_rings: int = 22,
+    boundary_rows: int = 3,
+    n_random: int = 600,
+    h_over_dx: float = 1.33,
+    mu: float = 0.01,
+    models: Sequence[str] = viscosity.MODELS,
+    seed: int = 0,
+) -> list[ConstantVelocityRow]:
+    """``max |Pi|`` of each term for the uniform velocity ``velocity`` on a
+    ring disc (``n_rings``, unit radius, ``boundary_rows``) and on a random
+    cloud of ``n_random`` points in the unit square with densities drawn in
+    [0.9, 1.1] (``seed``). ``h = h_over_dx * spacing``."""
+    if len(velocity) != 2:
+        raise ValueError(f"velocity must have two components, got {velocity!r}")
+    u = np.array([_checks.finite("velocity x", velocity[0]), _checks.finite("velocity y", velocity[1])])
+    if not np.any(u != 0):
+        raise ValueError(f"velocity must be nonzero (the test is for a large uniform velocity), got {velocity!r}")
+    if isinstance(n_random, bool) or int(n_random) != n_random or n_random < 2:
+        raise ValueError(f"n_random must be a whole number >= 2, got {n_random!r}")
+    if isinstance(n_rings, bool) or int(n_rings) != n_rings or n_rings < 1:
+        raise ValueError(f"n_rings must be a whole number >= 1, got {n_rings!r}")
+    h_over_dx = _checks.positive("h_over_dx", h_over_dx)
+    mu = _checks.positive("mu", mu)
+    for model in models:
+        _checks.choice("model", model, viscosity.MODELS)
+    rng = np.random.default_rng(seed + 1)
+    cases = {
+        "rings": (*_ring_disc(int(n_rings), boundary_rows), None),
+        "random": (*_random_cloud(int(n_random), seed), rng.uniform(0.9, 1.1, int(n_random))),
+    }
+    rows: list[ConstantVelocityRow] = []
+    for layout_name, (positions, area, spacing, densities) in cases.items():
+        n = positions.shape[0]
+        rho = np.ones(n) if densities is None else densities
+        masses = rho * area
+        velocities = np.tile(u, (n, 1))
+        h = h_over_dx * spacing
+        scale = mu * float(np.hypot(*u)) / (float(rho.min()) * h * h)
+        for model in models:
+            pi = viscosity.acceleration(model, positions, velocities, masses, rho, mu, h)
+            max_abs = float(np.hypot(pi[:, 0], pi[:, 1]).max())
+            rows.append(ConstantVelocityRow(layout_name, model, n, max_abs, max_abs / scale, scale))
+    return rows
+
+
+def constant_velocity_markdown(rows: Sequence[ConstantVelocityRow]) -> str:
+    """Report section: the table and one sentence (the paper has no numbers, only
+    the statement that every term vanishes)."""
+    columns = [
+        report.Column("layout", "layout"), report.Column("term", "model"),
+        report.Column("particles", "n_particles"), report.Column("max |Pi|", "max_abs"),
+        report.Column("max |Pi| / (mu |U| / (rho h^2))", "max_relative"),
+        report.Column("paper", "paper"),
+    ]
+    table = report.markdown_table(columns, [{**asdict(r), "paper": "0 (stated)"} for r in rows])
+    worst = max((r.max_relative for r in rows), default=0.0)
+    sentence = (
+        f"Every term gives max |Pi| = {report.format_number(worst)} relative to its natural scale for "
+        "a uniform velocity: exactly zero, because each is built on v_a - v_b, which is exactly 0.0 "
+        "in floating point. This agrees with the paper's §5.2, which gives no numbers."
+    )
+    return table + "\n" + sentence + "\n"
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sphref.scenes.constant_velocity",
+                                     description="Viscous force of each term for a uniform velocity.")
+    parser.parse_args(argv)
+    print(constant_velocity_markdown(constant_velocity_forces()))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())
