@@ -396,10 +396,12 @@ class SpectralVorticitySolver:
             ]
         ) * area
         axis = np.linalg.eigh(inertia)[1][:, -1]  # principal axis: the line through both vortices
-        side = dxg * axis[0] + dyg * axis[1] > 0.0
+        # Weight each cell by the exact fraction of its area on the positive side
+        # of the cut (a sharp 0/1 mask would make the half-plane sums only O(dx)).
+        fraction = _cell_fraction_beyond_line(dxg * axis[0] + dyg * axis[1], axis, self.dx)
         halves = []
-        for mask in (side, ~side):
-            wm = np.where(mask, w, 0.0)
+        for weight in (fraction, 1.0 - fraction):
+            wm = w * weight
             g_half = wm.sum() * area
             cx = (wm * xg).sum() * area / g_half
             cy = (wm * yg).sum() * area / g_half
@@ -429,6 +431,25 @@ class SpectralVorticitySolver:
             "angular_impulse": float((w * (dxg**2 + dyg**2)).sum() * area),
             "edge_vorticity": float(edge),
         }
+
+
+def _cell_fraction_beyond_line(distance: NDArray[np.float64], normal: NDArray[np.float64], h: float) -> NDArray[np.float64]:
+    """Area fraction of the square cell of side ``h`` centred at signed distance ``distance`` on the side ``n . p > 0``.
+
+    The projection of a uniform square onto the unit normal ``n`` is the sum of
+    two uniform variables of half-widths ``a = |n_x| h/2``, ``b = |n_y| h/2``
+    (``a >= b`` after sorting): a trapezoidal density whose CDF is piecewise
+    quadratic.  The fraction is that CDF at ``distance``.
+    """
+    a, b = sorted((abs(float(normal[0])) * h / 2.0, abs(float(normal[1])) * h / 2.0), reverse=True)
+    z = distance
+    if b < 1e-12 * h:  # axis-aligned cut: uniform projection
+        return np.clip(0.5 + z / (2.0 * a), 0.0, 1.0)
+    lower = (z + a + b) ** 2 / (8.0 * a * b)
+    middle = 0.5 + z / (2.0 * a)
+    upper = 1.0 - (a + b - z) ** 2 / (8.0 * a * b)
+    out = np.where(z <= -a + b, lower, np.where(z < a - b, middle, upper))
+    return np.where(z <= -a - b, 0.0, np.where(z >= a + b, 1.0, out))
 
 
 def pair_initial_vorticity(
