@@ -32,31 +32,59 @@ PAIR_CHUNK = 200_000
 _TINY_R2 = 1e-300
 
 
-def continuity_pair(pair: PairData, grad_factor: np.ndarray) -> np.ndarray:
+def continuity_pair(
+    pair: PairData, grad_factor: np.ndarray, *, out: np.ndarray | None = None,
+    scratch: np.ndarray | None = None,
+) -> np.ndarray:
     """``v_ab . grad_a W_ab`` per pair (eq. 5: ``d rho_a/dt = sum_b m_b v_ab . grad_a W_ab``).
 
     Symmetric in ``a, b`` (both factors change sign), so particle ``b`` gets
     ``m_a`` times the same value.
     """
-    rate = pair.dvx * pair.dx
-    rate += pair.dvy * pair.dy
+    rate = np.multiply(pair.dvx, pair.dx, out=out)
+    # fused: rate += dvy * dy without a temporary (reuse grad_factor's shape)
+    rate += np.multiply(pair.dvy, pair.dy, out=scratch) if scratch is not None else pair.dvy * pair.dy
     rate *= grad_factor
     return rate
 
 
 def pressure_pair(
-    pair: PairData, grad_factor: np.ndarray, p_over_rho2_a: np.ndarray, p_over_rho2_b: np.ndarray
+    pair: PairData, grad_factor: np.ndarray, p_over_rho2_a: np.ndarray, p_over_rho2_b: np.ndarray,
+    *, out: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``G_ab = -(P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab`` (eq. 6), antisymmetric."""
-    scalar = p_over_rho2_a + p_over_rho2_b
+    """``G_ab = -(P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab`` (eq. 6), antisymmetric.
+
+    Overwrites ``p_over_rho2_a`` (a per-chunk gather) with the pair scalar.
+    """
+    scalar = np.add(p_over_rho2_a, p_over_rho2_b, out=p_over_rho2_a)
     scalar *= grad_factor
     np.negative(scalar, out=scalar)
-    return scalar * pair.dx, scalar * pair.dy
+    out_x, out_y = out if out is not None else (None, None)
+    return np.multiply(scalar, pair.dx, out=out_x), np.multiply(scalar, pair.dy, out=out_y)
 
 
 def viscous_pair(term: ViscousTerm, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
     """``G_ab`` of the viscous term (``Pi_a = sum_b m_b G_ab``, SPEC §4)."""
     return term.pair_term(pair)
+
+
+class _Workspace:
+    """Preallocated per-chunk buffers: every hot-loop operation writes into
+    one of these (``out=``), so no chunk-sized array is allocated per step
+    (fresh 1.6 MB arrays cost page faults, measured 2x on the whole RHS)."""
+
+    FLOAT_NAMES = ("x_a", "dx", "dy", "dvx", "dvy", "r2", "w", "grad", "rho_a", "rho_b",
+                   "p_a", "p_b", "rate", "tmp", "gx", "gy")
+
+    def __init__(self, size: int) -> None:
+        for name in self.FLOAT_NAMES:
+            setattr(self, name, np.empty(size))
+        self.inside = np.empty(size, dtype=bool)
+        self.local = np.empty(size, dtype=np.intp)
+
+    def view(self, n: int) -> dict[str, np.ndarray]:
+        names = self.FLOAT_NAMES + ("inside", "local")
+        return {name: getattr(self, name)[:n] for name in names}
 
 
 class RightHandSide:
@@ -75,6 +103,7 @@ class RightHandSide:
         self.chunk = int(chunk)
         self._bounds_key: tuple | None = None
         self._bounds: list[tuple[int, int, int, int, int, int]] = []
+        self._work: _Workspace | None = None
 
     def _chunk_bounds(self, i: np.ndarray, j: np.ndarray, n: int):
         # (start, stop, a_lo, a_hi, b_lo, b_hi) per chunk: depends only on the
@@ -95,7 +124,8 @@ class RightHandSide:
         """Return ``(drho_dt, ax, ay)`` for all particles.
 
         ``i, j``: sorted half pair list. ``uniform_mass``: the common mass when
-        all particles have it (skips two gathers per pair).
+        all particles have it (then the mass factor is applied per particle
+        after the sums instead of per pair).
         """
         n = x.size
         h2 = self.h * self.h
@@ -106,6 +136,9 @@ class RightHandSide:
         p_over_rho2 = self.eos.pressure(rho) / (rho * rho)
         viscous = self.viscous
         safe_r2 = viscous is not None and viscous.divides_by_r2
+        if self._work is None or self._work.x_a.size < min(self.chunk, i.size):
+            self._work = _Workspace(max(1, min(self.chunk, i.size)))
+        take, sub, mul = np.take, np.subtract, np.multiply
 
         drho = np.zeros(n)
         ax = np.zeros(n)
@@ -113,52 +146,61 @@ class RightHandSide:
         for start, stop, a_lo, a_hi, b_lo, b_hi in self._chunk_bounds(i, j, n):
             a = i[start:stop]
             b = j[start:stop]
-            dx = x[a]
-            dx -= x[b]
-            dy = y[a]
-            dy -= y[b]
-            r2 = dx * dx
-            r2 += dy * dy
-            w = r2 * minus_inv_h2
+            v = self._work.view(stop - start)
+            x_a, tmp = v["x_a"], v["tmp"]
+            dx, dy, dvx, dvy = v["dx"], v["dy"], v["dvx"], v["dvy"]
+            for field_values, diff in ((x, dx), (y, dy), (vx, dvx), (vy, dvy)):
+                take(field_values, a, out=x_a)
+                take(field_values, b, out=diff)
+                sub(x_a, diff, out=diff)
+            r2, w = v["r2"], v["w"]
+            mul(dx, dx, out=r2)
+            mul(dy, dy, out=tmp)
+            r2 += tmp
+            mul(r2, minus_inv_h2, out=w)
             np.exp(w, out=w)
             w *= norm
-            w *= r2 <= support2  # the skin's extra pairs: outside the support, W = 0
-            dvx = vx[a]
-            dvx -= vx[b]
-            dvy = vy[a]
-            dvy -= vy[b]
+            np.less_equal(r2, support2, out=v["inside"])
+            w *= v["inside"]  # the skin's extra pairs: outside the support, W = 0
+            rho_a, rho_b = take(rho, a, out=v["rho_a"]), take(rho, b, out=v["rho_b"])
             if safe_r2:
-                r2_for_terms = np.maximum(r2, _TINY_R2)
+                r2_for_terms = np.maximum(r2, _TINY_R2, out=tmp)
             else:
                 r2_for_terms = r2
-            pair = PairData(dx, dy, dvx, dvy, r2_for_terms, w, rho[a], rho[b])
-            grad_factor = w * grad_scale
+            pair = PairData(dx, dy, dvx, dvy, r2_for_terms, w, rho_a, rho_b)
+            grad_factor = mul(w, grad_scale, out=v["grad"])
 
-            rate = continuity_pair(pair, grad_factor)
-            gx, gy = pressure_pair(pair, grad_factor, p_over_rho2[a], p_over_rho2[b])
+            rate = continuity_pair(pair, grad_factor, out=v["rate"], scratch=x_a)
+            gx, gy = pressure_pair(pair, grad_factor, take(p_over_rho2, a, out=v["p_a"]),
+                                   take(p_over_rho2, b, out=v["p_b"]), out=(v["gx"], v["gy"]))
             if viscous is not None:
                 vgx, vgy = viscous_pair(viscous, pair)
                 gx += vgx
                 gy += vgy
 
-            a_local = a - a_lo
-            b_local = b - b_lo
+            local = v["local"]
             na, nb = a_hi - a_lo, b_hi - b_lo
-            if uniform_mass is not None:
-                m = uniform_mass
-                drho[a_lo:a_hi] += m * np.bincount(a_local, rate, na)
-                drho[b_lo:b_hi] += m * np.bincount(b_local, rate, nb)
-                ax[a_lo:a_hi] += m * np.bincount(a_local, gx, na)
-                ax[b_lo:b_hi] -= m * np.bincount(b_local, gx, nb)
-                ay[a_lo:a_hi] += m * np.bincount(a_local, gy, na)
-                ay[b_lo:b_hi] -= m * np.bincount(b_local, gy, nb)
+            sub(a, a_lo, out=local)
+            if uniform_mass is None:
+                m_b = take(mass, b, out=tmp)
+                sums_a = (np.bincount(local, rate * m_b, na), np.bincount(local, gx * m_b, na),
+                          np.bincount(local, gy * m_b, na))
+                m_a = take(mass, a, out=tmp)
+                rate *= m_a
+                gx *= m_a
+                gy *= m_a
             else:
-                m_a = mass[a]
-                m_b = mass[b]
-                drho[a_lo:a_hi] += np.bincount(a_local, rate * m_b, na)
-                drho[b_lo:b_hi] += np.bincount(b_local, rate * m_a, nb)
-                ax[a_lo:a_hi] += np.bincount(a_local, gx * m_b, na)
-                ax[b_lo:b_hi] -= np.bincount(b_local, gx * m_a, nb)
-                ay[a_lo:a_hi] += np.bincount(a_local, gy * m_b, na)
-                ay[b_lo:b_hi] -= np.bincount(b_local, gy * m_a, nb)
+                sums_a = (np.bincount(local, rate, na), np.bincount(local, gx, na),
+                          np.bincount(local, gy, na))
+            drho[a_lo:a_hi] += sums_a[0]
+            ax[a_lo:a_hi] += sums_a[1]
+            ay[a_lo:a_hi] += sums_a[2]
+            sub(b, b_lo, out=local)
+            drho[b_lo:b_hi] += np.bincount(local, rate, nb)
+            ax[b_lo:b_hi] -= np.bincount(local, gx, nb)
+            ay[b_lo:b_hi] -= np.bincount(local, gy, nb)
+        if uniform_mass is not None:
+            drho *= uniform_mass
+            ax *= uniform_mass
+            ay *= uniform_mass
         return drho, ax, ay
