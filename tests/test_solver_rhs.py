@@ -1,0 +1,105 @@
+"""The right-hand side (eqs. 5, 6 and the viscous terms) against a direct
+double loop over all ordered pairs, on a jittered cloud.
+
+Tolerance: 1e-12 relative to the largest rate; the fast code sums half pairs
+in chunks, the reference all ordered pairs per particle, so only summation
+order (round-off, ~50 terms of ~1e-16 each) differs.
+"""
+import numpy as np
+import pytest
+
+from sphref import eos, equations, kernel, neighbours, viscosity
+from sphref.viscosity import MODELS
+
+from _solver_helpers import jittered_cloud
+
+
+def _reference(x, y, vx, vy, rho, mass, h, state_eos, model, nu):
+    """Direct sums over b != a within 3h (SPEC §3 eqs. 5, 6; viscosity oracle)."""
+    n = x.size
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    gx, gy = kernel.gradient(dx, dy, h)
+    dvx = vx[:, None] - vx[None, :]
+    dvy = vy[:, None] - vy[None, :]
+    drho = np.sum(mass[None, :] * (dvx * gx + dvy * gy), axis=1)
+    p = state_eos.pressure(rho) / rho**2
+    coef = -(p[:, None] + p[None, :]) * mass[None, :]
+    ax = np.sum(coef * gx, axis=1)
+    ay = np.sum(coef * gy, axis=1)
+    visc = viscosity.acceleration(model, np.column_stack((x, y)), np.column_stack((vx, vy)),
+                                  mass, rho, nu, h)
+    return drho, ax + visc[:, 0], ay + visc[:, 1]
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("uniform", [True, False])
+def test_rhs_equals_direct_sums(model, uniform):
+    layout, x, y, rng = jittered_cloud()
+    n = x.size
+    h, nu = 1.33 * 0.1, 0.1
+    vx, vy = rng.normal(size=n), rng.normal(size=n)
+    rho = 1.02 + 0.01 * rng.uniform(-1, 1, n)
+    mass = np.full(n, 0.0102) if uniform else 0.0102 * rng.uniform(0.8, 1.2, n)
+    state_eos = eos.make("tait", 5.0)
+    # a skinned list: the extra pairs beyond 3h must contribute nothing
+    nl = neighbours.NeighbourList(kernel.support_radius(h), 0.5 * h)
+    nl.build(x, y)
+    # chunk smaller than the list so that the chunk seams are exercised
+    rhs = equations.RightHandSide(h, state_eos, viscosity.make(model, nu, h), chunk=997)
+    got = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j,
+                       uniform_mass=float(mass[0]) if uniform else None)
+    want = _reference(x, y, vx, vy, rho, mass, h, state_eos, model, nu)
+    for g, w in zip(got, want):
+        assert np.max(np.abs(g - w)) <= 1e-12 * np.max(np.abs(w))
+
+
+def test_dropping_boundary_pairs_leaves_fluid_rates_unchanged():
+    layout, x, y, rng = jittered_cloud()
+    n = x.size
+    h = 0.133
+    vx, vy, rho = rng.normal(size=n), rng.normal(size=n), np.full(n, 1.02)
+    mass = np.full(n, 0.0102)
+    rhs = equations.RightHandSide(h, eos.make("tait", 5.0), viscosity.make("monaghan", 0.1, h))
+    full = neighbours.NeighbourList(3 * h, 0.0)
+    dropped = neighbours.NeighbourList(3 * h, 0.0, drop_both=layout.is_boundary)
+    full.build(x, y)
+    dropped.build(x, y)
+    assert dropped.n_pairs < full.n_pairs
+    fluid = ~layout.is_boundary
+    a = rhs.evaluate(x, y, vx, vy, rho, mass, full.i, full.j, uniform_mass=0.0102)
+    b = rhs.evaluate(x, y, vx, vy, rho, mass, dropped.i, dropped.j, uniform_mass=0.0102)
+    for ga, gb in zip(a, b):
+        # a boundary-boundary pair never touches a fluid particle: identical bits
+        assert np.array_equal(ga[fluid], gb[fluid])
+
+
+def test_rhs_is_deterministic():
+    layout, x, y, rng = jittered_cloud()
+    n = x.size
+    h = 0.133
+    vx, vy, rho, mass = rng.normal(size=n), rng.normal(size=n), np.full(n, 1.02), np.full(n, 0.01)
+    nl = neighbours.NeighbourList(3 * h, 0.1 * h)
+    nl.build(x, y)
+    rhs = equations.RightHandSide(h, eos.make("linear", 5.0), viscosity.make("takeda", 0.1, h), chunk=500)
+    first = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
+    second = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
+    for f, s in zip(first, second):
+        assert np.array_equal(f, s)
+
+
+def test_linear_momentum_conserved_by_pair_antisymmetry():
+    # sum_a m_a dv_a/dt = 0 exactly in exact arithmetic (G_ba = -G_ab); round-off bound 1e-13
+    layout, x, y, rng = jittered_cloud()
+    n = x.size
+    h = 0.133
+    vx, vy = rng.normal(size=n), rng.normal(size=n)
+    rho = 1.0 + 0.05 * rng.uniform(size=n)
+    mass = 0.01 * rng.uniform(0.5, 1.5, n)
+    nl = neighbours.NeighbourList(3 * h, 0.0)
+    nl.build(x, y)
+    rhs = equations.RightHandSide(h, eos.make("tait", 5.0), viscosity.make("morris", 0.1, h))
+    _, ax, ay = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
+    scale = np.sum(mass * np.abs(ax))
+    assert abs(np.sum(mass * ax)) <= 1e-13 * scale
+    assert abs(np.sum(mass * ay)) <= 1e-13 * np.sum(mass * np.abs(ay))
