@@ -123,9 +123,9 @@ _FFT_WORKERS = 2  # this machine has 2 cores; results do not depend on the threa
 class PairConfig:
     """All parameters of one vortex-pair run (the defaults are the shipped reference's)."""
 
-    box: float = 40.0
+    box: float = 80.0
     n: int = 256
-    dt: float = 0.05
+    dt: float = 0.1
     t_end: float = 14.0
     output_interval: float = 0.1
     nu: float = math.pi / 100.0

@@ -114,7 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="tiny grids, short run: checks the script only")
     args = parser.parse_args(argv)
 
-    base = PairConfig(t_end=args.t_end, output_interval=0.25)
+    # Study base (explicit, independent of the shipped defaults): L = 40, N = 256, dt = 0.05.
+    base = PairConfig(box=40.0, n=256, dt=0.05, t_end=args.t_end, output_interval=0.25, image_correction=True)
     if args.quick:
         base = replace(base, t_end=min(args.t_end, 3.0))
         resolution = [replace(base, n=n) for n in (64, 96)]
