@@ -235,7 +235,8 @@ def test_rigid_rotation_on_rings_does_not_fall_with_resolution(model):
     ``(nu Omega / dr) f_k`` with ``f_k`` independent of ``nr``: it grows like
     ``1/dr``. Measured interior maxima (support inside the disc) at ring 1,
     in units of ``nu Omega / dr``: morris 0.1037, takeda 0.0549, takeda-shear
-    0.0376 (i.e. 2.28, 1.21, 0.83 ``nu Omega / R`` for nr = 22).
+    0.0376 (i.e. 2.28, 1.21, 0.83 ``nu Omega / R`` for nr = 22; SPEC §4 quotes
+    1.27 and 1.04, which are the values for nint ring counts: next test).
     """
     from sphref import layouts
 
@@ -327,3 +328,30 @@ def test_cleary_fitted_xi_scales_linearly():
     fitted = viscosity.acceleration("cleary", *args, xi=viscosity.CLEARY_FITTED_XI)
     s, _ = term_scales("cleary", *args)
     assert np.all(np.hypot(*(fitted - four * (4.9633 / 4.0)).T) <= 16 * EPS * 4.9633 / 4 * s)
+
+
+def test_spec_ring_figures_come_from_nint_ring_counts():
+    """SPEC §4 quotes, for 22 rings in rigid rotation, interior spurious
+    accelerations up to 1.27 nu Omega (morris) and 1.04 nu Omega (takeda).
+    ``sphref.layouts.rings(22, 1/22)`` (``floor(2 pi k)`` per ring, SPEC §7)
+    gives 2.28 and 1.21 (ring 1, see the test above). The SPEC figures are
+    reproduced with ``nint(2 pi k)`` particles per ring (the scan's reading):
+    measured 1.278 (morris, ring 1) and 1.046 (takeda, ring 2), with
+    ``h = 1.33 dr``, ``R = 1`` (so nu Omega / R = nu Omega), support inside
+    the disc."""
+    n_rings, dr = 22, 1.0 / 22
+    xs, ys = [0.0], [0.0]
+    for k in range(1, n_rings + 1):
+        count = int(np.rint(2 * np.pi * k))
+        angle = 2 * np.pi * np.arange(count) / count
+        xs.extend(k * dr * np.cos(angle))
+        ys.extend(k * dr * np.sin(angle))
+    x, y = np.array(xs), np.array(ys)
+    h = 1.33 * dr
+    interior = np.hypot(x, y) <= 1.0 - kernel.support_radius(h) + 1e-12
+    positions = np.column_stack((x, y))
+    v = np.column_stack((-y, x))
+    for model, spec in (("morris", 1.27), ("takeda", 1.04)):
+        pi = viscosity.acceleration(model, positions, v, np.full(x.size, dr * dr), np.ones(x.size), 1.0, h)
+        # SPEC gives two or three digits: agree to its last digit (+-0.01)
+        assert np.hypot(*pi[interior].T).max() == pytest.approx(spec, abs=0.01)
