@@ -5,7 +5,8 @@ spacing ``dx``), ``h = 1.33 dx``: about ``pi (3.99)^2 ≈ 50`` neighbours each.
 Each (N, model) is run ``--repeats`` times after one warm-up call; the table
 gives the median wall-clock time (``time.perf_counter``) and, for context, the
 time of the neighbour search alone (``pairs_within``, full list, as the oracle
-calls it).
+calls it). Process CPU time is printed beside wall time, and the load average
+at the end: on a shared machine the CPU time is the steadier number.
 
     python benchmarks/oracle_timing.py                 # 10^4 and 10^5 particles
     python benchmarks/oracle_timing.py --sizes 10000 --repeats 7 --json out.json
@@ -34,14 +35,18 @@ def cloud(n: int, seed: int = 0, dx: float = 1.0):
     return positions, velocities, masses, densities, 1.33 * dx
 
 
-def median_time(function, repeats: int) -> tuple[float, list[float]]:
+def median_time(function, repeats: int) -> tuple[float, list[float], float]:
+    """Median wall-clock time, all wall-clock times, median CPU time of this
+    process (``time.process_time``: less sensitive to other jobs on a shared
+    machine; NumPy here is single-threaded, so the two agree on an idle one)."""
     function()  # warm-up
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         function()
         times.append(time.perf_counter() - start)
-    return statistics.median(times), times
+        cpu.append(time.process_time() - start_cpu)
+    return statistics.median(times), times, statistics.median(cpu)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -57,33 +62,40 @@ def main(argv: list[str] | None = None) -> int:
         positions, velocities, masses, densities, h = cloud(n)
         a, _ = neighbours.pairs_within(positions[:, 0], positions[:, 1], kernel.support_radius(h), half=False)
         mean_neighbours = a.size / n
-        search, _ = median_time(
+        search, _, search_cpu = median_time(
             lambda: neighbours.pairs_within(positions[:, 0], positions[:, 1], kernel.support_radius(h), half=False),
             args.repeats,
         )
         for model in args.models:
-            median, times = median_time(
+            median, times, cpu = median_time(
                 lambda: viscosity.acceleration(model, positions, velocities, masses, densities, 0.01, h),
                 args.repeats,
             )
             rows.append(
-                dict(n=n, model=model, median_s=median, times_s=times, neighbours_per_particle=mean_neighbours,
-                     pair_search_median_s=search)
+                dict(n=n, model=model, median_s=median, times_s=times, cpu_median_s=cpu,
+                     neighbours_per_particle=mean_neighbours, pair_search_median_s=search,
+                     pair_search_cpu_median_s=search_cpu)
             )
-            print(f"{n:>8d} {model:13s} {median:9.4f} s   (search alone {search:.4f} s, "
+            print(f"{n:>8d} {model:13s} {median:9.4f} s wall, {cpu:.4f} s cpu  (search alone {search:.4f} s, "
                   f"{mean_neighbours:.1f} neighbours, runs {', '.join(f'{t:.3f}' for t in times)})",
                   flush=True)
 
+    try:
+        load = " (load average %.1f %.1f %.1f)" % os.getloadavg()
+    except OSError:
+        load = ""
     print()
+    print(f"median of {args.repeats} runs, wall-clock / process CPU seconds{load}")
     print(f"| N | " + " | ".join(args.models) + " | pair search alone |")
     print("|---:|" + "---:|" * (len(args.models) + 1))
     for n in args.sizes:
-        cells = [f"{r['median_s']:.3f} s" for r in rows if r["n"] == n]
-        search = next(r["pair_search_median_s"] for r in rows if r["n"] == n)
-        print(f"| {n} | " + " | ".join(cells) + f" | {search:.3f} s |")
+        cells = [f"{r['median_s']:.3f} / {r['cpu_median_s']:.3f}" for r in rows if r["n"] == n]
+        first = next(r for r in rows if r["n"] == n)
+        print(f"| {n} | " + " | ".join(cells)
+              + f" | {first['pair_search_median_s']:.3f} / {first['pair_search_cpu_median_s']:.3f} |")
 
     if args.json:
-        meta = dict(python=sys.version.split()[0], numpy=np.__version__, machine=platform.machine(),
+        meta = dict(loadavg_end=list(os.getloadavg()), python=sys.version.split()[0], numpy=np.__version__, machine=platform.machine(),
                     processor=platform.processor(), cpus=os.cpu_count(), repeats=args.repeats,
                     command="python benchmarks/oracle_timing.py " + " ".join(argv if argv is not None else sys.argv[1:]))
         with open(args.json, "w") as handle:
