@@ -1,0 +1,26 @@
+"""The study: every table and figure of the paper as a reproducible cell.
+
+Each module here (one per scene of SPEC §8) exposes ``cells() ->
+list[sphref.reproduce.Cell]``; :func:`cells` concatenates them in report
+order. ``sphref reproduce`` runs them (see :mod:`sphref.reproduce`).
+"""
+from __future__ import annotations
+
+import importlib
+
+#: report order: the scenes of SPEC §8
+MODULES = ("static", "rigid_rotation", "spin_down", "lamb_oseen", "vortex_pair")
+
+
+def cells() -> list:
+    """All cells of the study, in report order."""
+    gathered = []
+    for name in MODULES:
+        try:
+            module = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as error:
+            if error.name != f"{__name__}.{name}":
+                raise  # a real import error inside an existing module
+            continue  # that section of the study is not built yet
+        gathered.extend(module.cells())
+    return gathered
