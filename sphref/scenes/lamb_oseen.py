@@ -43,6 +43,10 @@ class Params(CommonParams):
     q: float = param(0.5, "vortex strength q (v_theta = q r0^2 (1 - exp(-r^2/r0^2))/r)",
                      units="m/s", check="finite")
     r0: float = param(1.0, "initial core radius r0", units="m")
+    initial_density: str = param(
+        "balanced", "start density: balanced (the vortex's pressure field, dP/dr = rho v^2/r) "
+        "or uniform (rho_0 everywhere: the imbalance radiates sound waves)",
+        choices=("balanced", "uniform"), check=None)
 
 
 @register
@@ -72,6 +76,9 @@ class LambOseen(Scene):
         vx[layout.is_boundary] = 0.0  # four fixed rows at rest (SPEC §8)
         vy[layout.is_boundary] = 0.0
         p = particles.from_layout(layout, rho0, vx, vy)
+        if params.initial_density == "balanced":
+            fluid = ~layout.is_boundary
+            p.rho[fluid] = balanced_density(r[fluid], params, rho0)
         # a particle beyond the outermost boundary row (plus one spacing) has escaped
         reach = float(max(np.abs(layout.x).max(), np.abs(layout.y).max())) + params.dx
         ke0 = 0.5 * float(np.sum(p.mass * (p.vx**2 + p.vy**2)))
@@ -89,6 +96,41 @@ class LambOseen(Scene):
 
         return Setup(p, [Wall(p.boundary, "fixed")], self.physics(params), limits, frame,
                      exact_max_speed=exact_max_speed)
+
+
+def balanced_density(r: np.ndarray, params: Params, rho0: float) -> np.ndarray:
+    """Density whose EOS pressure balances the initial vortex (cyclostrophic balance).
+
+    ``P(r) = P(rho_0) - rho_0 int_r^inf v_theta^2 / r' dr'`` (zero deficit at
+    infinity, so walls far away stay at ``rho_0``), inverted through the EOS
+    by Newton's method. Starting from uniform density instead leaves a
+    pressure deficit of ``rho q^2 ln 2`` at the centre unbalanced; it radiates
+    sound waves of velocity amplitude ~``q^2 / c`` that bounce in the box and
+    bias the maximum particle speed upward by several per cent. Masses stay
+    ``rho_0 dx^2`` (the particle volumes then differ from ``dx^2`` by < 1 %).
+    """
+    from .. import eos as eos_module
+
+    state_eos = eos_module.make(params.eos, params.sound_speed)
+    # v^2/r integrated on a fine grid out to 10x the domain, the tail q^2 r0^4/(2 R^2) added
+    grid = np.linspace(0.0, 10.0 * params.domain_size, 200_001)
+    v = exact.tangential_velocity(grid, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        integrand = np.where(grid > 0, v * v / grid, 0.0)
+    pieces = 0.5 * (integrand[1:] + integrand[:-1]) * np.diff(grid)
+    outward = np.concatenate((np.cumsum(pieces[::-1])[::-1], [0.0]))  # int_r^Rmax
+    outward += (params.q * params.r0**2) ** 2 / (2.0 * grid[-1] ** 2)
+    deficit = rho0 * np.interp(r, grid, outward)
+    target = state_eos.pressure(np.asarray([rho0]))[0] - deficit
+    rho = np.full(r.shape, rho0)
+    for _ in range(30):
+        step = 1e-7 * rho0
+        slope = (state_eos.pressure(rho + step) - state_eos.pressure(rho - step)) / (2 * step)
+        change = (state_eos.pressure(rho) - target) / slope
+        rho -= change
+        if np.max(np.abs(change)) < 1e-15 * rho0:
+            break
+    return rho
 
 
 def run(params: Params = Params(), out_dir: str | os.PathLike = "runs/lamb-oseen", *,
