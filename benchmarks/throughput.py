@@ -1,0 +1,108 @@
+"""Throughput benchmark of the WCSPH solver (issue 4, deliverable 8).
+
+The Lamb–Oseen square of side D = 24.8 at dx = 0.2, 0.1, 0.05 (16641, 64009,
+251001 particles), Morris term, Tait with delta_rho = 0.02, c = 5, for a
+fixed number of steps (neighbour rebuilds happen as they would in a run, so
+their cost is amortised as in production). Each case runs in its own
+subprocess so that its peak RSS is its own.
+
+Prints a table and, with ``--json PATH``, writes for each case:
+``n_particles``, ``n_pairs``, ``steps``, ``particle_steps_per_s``,
+``seconds_per_step`` split into ``neighbours`` / ``rhs`` / ``update``,
+``neighbour_builds``, ``peak_rss_bytes``, ``rss_bytes_per_particle``.
+
+Targets (2-core machine, one process): >= 1.0 M particle-steps/s at 64009
+particles, time per step linear in N within 20 % from 16641 to 251001,
+peak RSS <= 2 KB per particle at 251001.
+
+Cost: about 1.5 minutes. Command::
+
+    python benchmarks/throughput.py --json benchmarks/throughput.json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+
+CASES = (0.2, 0.1, 0.05)
+
+
+def run_case(dx: float, steps: int) -> dict:
+    from sphref.scenes import lamb_oseen
+    from sphref.solver import Simulation
+
+    params = lamb_oseen.Params(domain="square", domain_size=24.8, dx=dx, viscous_term="morris")
+    scene = lamb_oseen.LambOseen()
+    scene.validate(params)
+    setup = scene.build(params)
+    sim = Simulation(setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
+                     skin=params.skin_over_h * setup.physics.h)
+    for key in sim.timers:  # the start-up evaluation is not a step
+        sim.timers[key] = 0.0
+    builds0 = sim.neighbours.n_builds
+    start = time.perf_counter()
+    result = sim.run(1e9, max_steps=steps)
+    wall = time.perf_counter() - start
+    assert result.ok and result.steps == steps
+    n = sim.particles.n
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
+    return {
+        "dx": dx,
+        "n_particles": n,
+        "n_pairs": sim.neighbours.n_pairs,
+        "steps": steps,
+        "wall_seconds": wall,
+        "particle_steps_per_s": n * steps / wall,
+        "seconds_per_step": {k: v / steps for k, v in sim.timers.items()} | {"total": wall / steps},
+        "neighbour_builds": sim.neighbours.n_builds - builds0,
+        "peak_rss_bytes": peak,
+        "rss_bytes_per_particle": peak / n,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--json", metavar="PATH", help="write the results as JSON here")
+    parser.add_argument("--steps", type=int, default=60, help="steps per case (default: 60)")
+    parser.add_argument("--case", type=float, help=argparse.SUPPRESS)  # child process
+    args = parser.parse_args(argv)
+    if args.case is not None:
+        print(json.dumps(run_case(args.case, args.steps)))
+        return 0
+    results = []
+    for dx in CASES:
+        child = subprocess.run([sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)],
+                               capture_output=True, text=True, check=True)
+        results.append(json.loads(child.stdout.strip().splitlines()[-1]))
+        r = results[-1]
+        s = r["seconds_per_step"]
+        print(f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} {r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s  "
+              f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
+              f"update {s['update']:.4f}) builds {r['neighbour_builds']}  "
+              f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = {r['rss_bytes_per_particle']:.0f} B/particle",
+              flush=True)
+    per_particle = [r["seconds_per_step"]["total"] / r["n_particles"] for r in results]
+    linearity = per_particle[-1] / per_particle[0]
+    summary = {
+        "cases": results,
+        "time_per_step_per_particle_ratio_largest_to_smallest": linearity,
+        "targets": {
+            "particle_steps_per_s_at_64009_ge_1e6": results[1]["particle_steps_per_s"] >= 1e6,
+            "linear_within_20_percent": abs(linearity - 1.0) <= 0.2,
+            "peak_rss_le_2KB_per_particle_at_251001": results[2]["rss_bytes_per_particle"] <= 2048,
+        },
+    }
+    print(f"time per step per particle, largest/smallest: {linearity:.3f}; targets: {summary['targets']}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(summary, f, indent=2)
+            f.write("\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
