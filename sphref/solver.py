@@ -164,6 +164,12 @@ class Simulation:
         self.timers["neighbours"] += t1 - t0
         self.timers["rhs"] += t2 - t1
 
+    def refresh(self) -> None:
+        """Re-evaluate the right-hand side for the current state, after code
+        outside the loop changed it (density re-initialisation, relaxation)."""
+        p = self.particles
+        self._evaluate(p.vx, p.vy, p.rho)
+
     def next_dt(self) -> tuple[float, str]:
         """The SPEC §5 step for the current state and its binding criterion."""
         if self.fixed_dt is not None:
@@ -247,10 +253,13 @@ class Simulation:
         *,
         progress: bool = False,
         max_steps: int | None = None,
+        after_step: Sequence[Callable[["Simulation"], None]] = (),
     ) -> RunResult:
         """Step to ``t_end``, landing exactly on each of ``output_times`` (and
         calling ``on_output(self)`` there; an output time equal to the start
-        time is written before the first step). Stops at the first blow-up."""
+        time is written before the first step). Stops at the first blow-up.
+        ``after_step``: callbacks ``f(self)`` run after every step, before the
+        blow-up check (e.g. :mod:`sphref.techniques` density re-initialisation)."""
         start_wall = time.perf_counter()
         outputs = sorted(float(t) for t in output_times if self.t - 1e-12 <= t <= t_end + 1e-12)
         pending = list(outputs)
@@ -281,6 +290,8 @@ class Simulation:
                 self.step(dt)
                 if clipped:
                     self.t = target
+                for callback in after_step:
+                    callback(self)
                 blow_up = self.check()
                 if bar is not None:
                     bar.update(self.t - before)
