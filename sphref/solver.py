@@ -166,8 +166,11 @@ class Simulation:
 
     def refresh(self) -> None:
         """Re-evaluate the right-hand side for the current state, after code
-        outside the loop changed it (density re-initialisation, relaxation)."""
+        outside the loop changed it (density re-initialisation, relaxation);
+        moving walls are first put back on their trajectories at ``self.t``."""
         p = self.particles
+        for m in self._moving_motions:
+            m.impose(p, self.t)
         self._evaluate(p.vx, p.vy, p.rho)
 
     def next_dt(self) -> tuple[float, str]:
