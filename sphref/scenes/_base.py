@@ -66,6 +66,13 @@ class CommonParams:
     kinetic_energy_growth: float = param(
         1.5, "blow-up if kinetic energy exceeds this times its start value (or 1 if it starts at 0)")
     skin_over_h: float = param(0.2, "neighbour-list skin over h (rebuilt when a particle moved skin/2)")
+    relax: bool = param(False, "initial relaxation: damped run until kinetic energy < 1/10 of its start, "
+                        "then the initial flow re-imposed on the relaxed positions (sphref.techniques)",
+                        check=None)
+    relax_damping_time: float = param(1.0, "e-folding time tau of the relaxation damping dv/dt = -v/tau",
+                                      units="s")
+    reinit_every: int = param(0, "MLS density re-initialisation every N steps (0 = never; the paper: 5-20)",
+                              check="whole")
 
 
 @dataclass
@@ -80,6 +87,9 @@ class Setup:
     exact_max_speed: Callable[[np.ndarray], np.ndarray] | None = None
     start_time: float = 0.0
     extra_config: dict = field(default_factory=dict)
+    #: the exact initial fluid state ``(x, y) -> (vx, vy, rho)``, re-imposed
+    #: after relaxation (``None``: interpolated from the initial particles)
+    initial_state: Callable | None = None
 
 
 class Scene:
@@ -191,6 +201,10 @@ def run_scene(scene: Scene, params, out_dir: str | os.PathLike, *, progress: boo
         setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
         cfl=params.cfl, skin=params.skin_over_h * setup.physics.h, start_time=setup.start_time,
     )
+    from .. import techniques  # relaxation / density re-initialisation (CommonParams options)
+
+    after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
+    setup.extra_config.update(technique_info)
     writer = RunWriter(
         path, resolved_config(scene, params, setup), setup.frame,
         snapshot_times=output_times(setup.start_time, params.end_time, params.snapshot_interval),
@@ -199,6 +213,6 @@ def run_scene(scene: Scene, params, out_dir: str | os.PathLike, *, progress: boo
     )
     result = sim.run(params.end_time,
                      output_times(setup.start_time, params.end_time, params.output_interval),
-                     writer.on_output, progress=progress)
+                     writer.on_output, progress=progress, after_step=after_step)
     writer.finish(result)
     return result
