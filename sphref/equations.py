@@ -6,8 +6,9 @@ pair quantity ``G_ab`` with ``G_ba = -G_ab`` (or, for the continuity
 equation, the pair-symmetric ``v_ab . grad_a W_ab``), so one term can be
 swapped without touching the others. :class:`RightHandSide` makes a single
 pass over the pair list in chunks of :data:`PAIR_CHUNK` pairs; for each chunk
-it gathers the pair data once, calls the three term functions and scatters
-their sums onto both particles of each pair with ``np.bincount`` (fixed order:
+it gathers the pair data once, calls the three term functions and adds
+their sums onto both particles of each pair: segment sums (``np.add.reduceat``)
+over the sorted ``a`` side, ``np.bincount`` over the ``b`` side (fixed order:
 same inputs, same bits).
 
 With the Gaussian kernel (SPEC §2) ``grad_a W_ab = F_ab r_ab`` with
@@ -102,11 +103,11 @@ class RightHandSide:
         self.viscous = viscous
         self.chunk = int(chunk)
         self._bounds_key: tuple | None = None
-        self._bounds: list[tuple[int, int, int, int, int, int]] = []
+        self._bounds: list[tuple] = []
         self._work: _Workspace | None = None
 
     def _chunk_bounds(self, i: np.ndarray, j: np.ndarray, n: int):
-        # (start, stop, a_lo, a_hi, b_lo, b_hi) per chunk: depends only on the
+        # (start, stop, a particles, their run starts, b_lo, b_hi) per chunk: depends only on the
         # pair list, so it is computed once per neighbour build
         key = (id(i), id(j), i.size, n)
         if key != self._bounds_key:
@@ -115,7 +116,12 @@ class RightHandSide:
                 stop = min(start + self.chunk, i.size)
                 a = i[start:stop]
                 b = j[start:stop]
-                bounds.append((start, stop, int(a[0]), int(a[-1]) + 1, int(b.min()), int(b.max()) + 1))
+                # a is sorted: its runs are contiguous, so the a-side sums are
+                # segment sums (np.add.reduceat, ~3x faster than a bincount over
+                # runs of equal indices, whose adds wait on each other)
+                run_starts = np.flatnonzero(np.diff(a, prepend=-1))
+                bounds.append((start, stop, a[run_starts].copy(), run_starts,
+                               int(b.min()), int(b.max()) + 1))
             self._bounds, self._bounds_key = bounds, key
         return self._bounds
 
@@ -143,7 +149,8 @@ class RightHandSide:
         drho = np.zeros(n)
         ax = np.zeros(n)
         ay = np.zeros(n)
-        for start, stop, a_lo, a_hi, b_lo, b_hi in self._chunk_bounds(i, j, n):
+        reduceat = np.add.reduceat
+        for start, stop, a_particles, run_starts, b_lo, b_hi in self._chunk_bounds(i, j, n):
             a = i[start:stop]
             b = j[start:stop]
             v = self._work.view(stop - start)
@@ -179,22 +186,22 @@ class RightHandSide:
                 gy += vgy
 
             local = v["local"]
-            na, nb = a_hi - a_lo, b_hi - b_lo
-            sub(a, a_lo, out=local)
+            nb = b_hi - b_lo
             if uniform_mass is None:
                 m_b = take(mass, b, out=tmp)
-                sums_a = (np.bincount(local, rate * m_b, na), np.bincount(local, gx * m_b, na),
-                          np.bincount(local, gy * m_b, na))
+                sums_a = (reduceat(rate * m_b, run_starts), reduceat(gx * m_b, run_starts),
+                          reduceat(gy * m_b, run_starts))
                 m_a = take(mass, a, out=tmp)
                 rate *= m_a
                 gx *= m_a
                 gy *= m_a
             else:
-                sums_a = (np.bincount(local, rate, na), np.bincount(local, gx, na),
-                          np.bincount(local, gy, na))
-            drho[a_lo:a_hi] += sums_a[0]
-            ax[a_lo:a_hi] += sums_a[1]
-            ay[a_lo:a_hi] += sums_a[2]
+                sums_a = (reduceat(rate, run_starts), reduceat(gx, run_starts),
+                          reduceat(gy, run_starts))
+            # a_particles are distinct, so the fancy += adds each sum once
+            drho[a_particles] += sums_a[0]
+            ax[a_particles] += sums_a[1]
+            ay[a_particles] += sums_a[2]
             sub(b, b_lo, out=local)
             drho[b_lo:b_hi] += np.bincount(local, rate, nb)
             ax[b_lo:b_hi] -= np.bincount(local, gx, nb)

@@ -120,11 +120,11 @@ class NeighbourList:
             # one int64 key per pair, i*n + j with i < j: sorting the keys sorts by
             # (i, j), and the keys are unique, so any sort algorithm gives the
             # same order (cheaper than an argsort plus two gathers)
-            lo = np.minimum(candidates[:, 0], candidates[:, 1]).astype(np.int64)
-            key = np.maximum(candidates[:, 0], candidates[:, 1]).astype(np.int64)
+            # query_pairs gives i < j (scipy documents it)
+            key = candidates[:, 0].astype(np.int64)
+            key *= n
+            key += candidates[:, 1]
             del candidates
-            key += lo * n
-            del lo
             key.sort()
             i = key // n
             key -= i * n
