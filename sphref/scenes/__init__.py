@@ -28,5 +28,6 @@ def get(name: str) -> Scene:
 
 # the scene modules register themselves on import
 from . import lamb_oseen  # noqa: E402,F401
+from . import vortex_pair  # noqa: E402,F401
 
 __all__ = ["SCENES", "CommonParams", "Scene", "Setup", "get", "param", "register", "run_scene"]

@@ -1,0 +1,221 @@
+"""Scene 5 of SPEC §8: the co-rotating Lamb–Oseen vortex pair (the paper's §5.6).
+
+Two Lamb–Oseen vortices (``q = 0.5``, ``r0 = 1``; each ``v_theta = q r0^2
+(1 - exp(-r^2/r0^2)) / r``, circulation ``Gamma = 2 pi q r0^2 = pi``) centred
+at ``x = +-2.5`` (``b0 = 5``, ``a0/b0 = 0.2``), initial velocity their
+superposition, inside a disc of diameter ``D = 30`` built from rings (SPEC §7,
+``K = D/(2 dx) + 2`` rings, even counts per ring by default for the pair's
+point symmetry) whose outer four rings are fixed boundary particles at rest.
+
+**Viscosity: which reading.** The paper writes ``Re = Gamma/nu = 100``; with
+``Gamma = pi`` that is ``nu = pi/100 = 0.0314`` (the default, and the
+reading of the shipped spectral reference ``analytic.vortex_pair``). Its
+Lamb–Oseen convention ``Re = Gamma/(pi nu)`` would give ``nu = 0.01``
+(``--viscosity 0.01``). The paper's FEM snapshots show the merger under way
+between ``t = 35`` and ``133``; the spectral reference at ``nu = pi/100``
+merges near ``t = 53`` (SPEC §9), inside that window, while ``nu = 0.01``
+(diffusion three times slower; merging starts when the core radius
+``a^2 = r0^2 + 4 nu t`` (or so) reaches about ``0.22 b``) would push it
+beyond ``t = 100`` — so the reading ``nu = pi/100`` is the one consistent with
+the snapshots (the study cell checks this with the reference solver).
+
+**Sound speed.** The paper does not give it for the pair; ``c = 5`` as for
+its Lamb–Oseen runs (the same vortices). The pair's maximum speed is 0.401
+(where the two fields add up, between and outside the cores), so the Mach
+number is 0.08 (density variations ~``M^2`` ~ 0.6 %), inside the
+``c >= 10 v_max`` rule of WCSPH.
+
+**Start density.** ``balanced`` (default): each vortex's cyclostrophic
+pressure deficit (:func:`sphref.scenes.lamb_oseen.balanced_density`, reused)
+superposed, inverted through the EOS; this omits the interaction pressure of
+the two fields (of order ``rho u1 . u2`` ~ 0.03, a sixth of the single-core
+deficit ``rho q^2 ln 2 = 0.17``), so a small sound wave remains.
+``uniform``: ``rho_0`` everywhere (the whole deficit radiates as sound).
+
+**Compared with:** the pseudo-spectral Navier–Stokes reference
+``analytic.vortex_pair.reference()`` (to ``t = 14``): its ``max_speed`` is the
+maximum of the *continuous* spectral field (Newton-refined on the
+trigonometric interpolant), while ours is the maximum over particles, which
+under-samples a smooth maximum by ``O(dx^2)``. When the scene's parameters
+are the reference's (``nu = pi/100``, ``q``, ``r0``, ``+-2.5``), the
+``exact_max_speed`` column of ``timeseries.csv`` and the curve in
+``max_speed.png`` are that reference (``nan`` beyond ``t = 14``).
+
+Cost: ``N ~ pi (D/2dx)^2`` particles, ``14 / (0.125 * 1.33 dx / c)`` steps:
+dx = 0.3 (about 9000 particles) takes about a minute on 2 cores; the
+paper's nr = 526 (870591 particles with the plain floor counts, dx = 30/1048)
+about a day. Command: ``sphref run vortex-pair --dx 0.3 --out runs/pair``;
+Python: ``run(Params(dx=0.3), "runs/pair")``.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from analytic import lamb_oseen as exact
+
+from .. import diagnostics, eos as eos_module, layouts, particles
+from ..boundaries import Wall
+from ..solver import Limits, RunResult
+from . import register
+from ._base import CommonParams, Scene, Setup, param, run_scene
+from .lamb_oseen import balanced_density
+
+#: The paper's ring count for the pair and the spacing it implies in D = 30.
+PAPER_RINGS = 526
+PAPER_DX = 30.0 / (2 * (PAPER_RINGS - 2))
+
+
+@dataclass(frozen=True)
+class Params(CommonParams):
+    """Vortex-pair parameters (defaults: the paper's §5.6 set-up; see module docstring)."""
+
+    dx: float = param(PAPER_DX, "ring spacing dr (the paper's nr = 526 rings in D = 30: 30/1048)",
+                      units="m")
+    viscosity: float = param(math.pi / 100.0, "kinematic viscosity nu: pi/100 is Re = Gamma/nu = 100 "
+                             "(the paper's formula); 0.01 is its Lamb-Oseen convention Gamma/(pi nu)",
+                             units="m^2/s", check="non_negative")
+    end_time: float = param(14.0, "simulated end time (the reference goes to 14)", units="s")
+    domain_size: float = param(30.0, "disc diameter D", units="m")
+    boundary_rows: int = param(4, "rings of fixed boundary particles at rest (SPEC §6)", check="whole")
+    even_counts: bool = param(True, "force an even particle count on every ring (point symmetry)",
+                              check=None)
+    q: float = param(0.5, "strength q of each vortex", units="m/s", check="finite")
+    r0: float = param(1.0, "initial core radius r0 of each vortex", units="m")
+    half_separation: float = param(2.5, "vortex centres at x = +-this (b0 = 2x)", units="m")
+    initial_density: str = param(
+        "balanced", "start density: balanced (both vortices' cyclostrophic deficits superposed) or "
+        "uniform (rho_0 everywhere)", choices=("balanced", "uniform"), check=None)
+
+
+def pair_velocity(x: np.ndarray, y: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarray]:
+    """The superposed velocity of the two vortices at ``(x, y)`` (t = 0)."""
+    vx = np.zeros(np.shape(x))
+    vy = np.zeros(np.shape(x))
+    for cx in (-params.half_separation, params.half_separation):
+        rx, ry = x - cx, y
+        r = np.hypot(rx, ry)
+        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vx += np.where(r > 0, -v_theta * ry / r, 0.0)
+            vy += np.where(r > 0, v_theta * rx / r, 0.0)
+    return vx, vy
+
+
+def _density_from_pressure(state_eos, pressure: np.ndarray) -> np.ndarray:
+    """The exact inverse of the EOS (Tait: ``rho_ref (1 + gamma P/(rho_ref c^2))^(1/gamma)``)."""
+    if isinstance(state_eos, eos_module.Linear):
+        return pressure / state_eos.sound_speed**2
+    rho_ref, gamma = state_eos.reference_density, state_eos.gamma
+    return rho_ref * (1.0 + gamma * pressure / (rho_ref * state_eos.sound_speed**2)) ** (1.0 / gamma)
+
+
+def pair_density(x: np.ndarray, y: np.ndarray, params: Params, rho0: float) -> np.ndarray:
+    """Start density: ``rho_0`` (uniform) or the superposed balanced deficits (see module docstring)."""
+    if params.initial_density == "uniform":
+        return np.full(np.shape(x), rho0)
+    state_eos = eos_module.make(params.eos, params.sound_speed)
+    p0 = float(state_eos.pressure(np.asarray([rho0]))[0])
+    pressure = np.full(np.shape(x), p0)
+    for cx in (-params.half_separation, params.half_separation):
+        rho_i = balanced_density(np.hypot(x - cx, y), params, rho0)
+        pressure -= p0 - state_eos.pressure(rho_i)
+    return _density_from_pressure(state_eos, pressure)
+
+
+def matches_reference(params: Params) -> bool:
+    """True when ``params`` describe the flow of ``analytic.vortex_pair.REFERENCE_CONFIG``."""
+    from analytic.vortex_pair import REFERENCE_CONFIG as ref
+
+    return all(math.isclose(a, b, rel_tol=1e-12) for a, b in (
+        (params.viscosity, ref.nu), (params.q, ref.q), (params.r0, ref.r0),
+        (params.half_separation, ref.half_separation)))
+
+
+def load_reference() -> dict[str, np.ndarray]:
+    """``analytic.vortex_pair.reference()``; if the package data cannot be found
+    through ``importlib.resources`` (an editable install made while ``analytic``
+    was still a namespace package), the same CSV is read beside the module."""
+    from analytic import vortex_pair as spectral
+
+    try:
+        return spectral.reference()
+    except (OSError, TypeError, ValueError):
+        csv_path = Path(spectral.__file__).resolve().parent / "data" / "vortex_pair_reference.csv"
+        lines = [line for line in csv_path.read_text().splitlines() if line and not line.startswith("#")]
+        data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+        return {name: data[:, i].copy() for i, name in enumerate(lines[0].split(","))}
+
+
+def reference_max_speed():
+    """The spectral reference's max speed as a function of time (``nan`` beyond its end)."""
+    table = load_reference()
+    t_ref, v_ref = table["t"], table["max_speed"]
+
+    def curve(t):
+        return np.interp(np.asarray(t, dtype=float), t_ref, v_ref, left=np.nan, right=np.nan)
+
+    return curve
+
+
+@register
+class VortexPair(Scene):
+    name = "vortex-pair"
+    summary = "co-rotating Lamb–Oseen vortex pair in a disc D = 30 (SPEC §8 scene 5)"
+    Params = Params
+
+    def check(self, params: Params) -> None:
+        if params.boundary_rows % 2 or params.boundary_rows == 0:
+            raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
+        layouts._cells(params.domain_size, params.dx)  # D/dx an even whole number
+        fluid_radius = layouts.fluid_radius_of_circle(params.domain_size, params.dx, params.boundary_rows)
+        if params.half_separation + 2.0 * params.r0 >= fluid_radius:
+            raise ValueError(
+                f"--half-separation {params.half_separation!r} plus two core radii (2 r0 = "
+                f"{2 * params.r0!r}) must lie inside the fluid disc of radius {fluid_radius:g}")
+
+    def build(self, params: Params) -> Setup:
+        layout = layouts.circle(params.domain_size, params.dx, boundary_rows=params.boundary_rows,
+                                even=params.even_counts)
+        rho0 = self.start_density(params)
+        vx, vy = pair_velocity(layout.x, layout.y, params)
+        vx[layout.is_boundary] = 0.0  # four fixed rows at rest (SPEC §8)
+        vy[layout.is_boundary] = 0.0
+        p = particles.from_layout(layout, rho0, vx, vy)
+        fluid = ~layout.is_boundary
+        p.rho[fluid] = pair_density(layout.x[fluid], layout.y[fluid], params, rho0)
+        reach = float(np.hypot(layout.x, layout.y).max()) + params.dx
+        ke0 = 0.5 * float(np.sum(p.mass * (p.vx**2 + p.vy**2)))
+        limits = Limits(
+            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
+            domain=(-reach, reach, -reach, reach),
+            max_kinetic_energy=params.kinetic_energy_growth * (ke0 if ke0 > 0 else 1.0),
+        )
+        frame = diagnostics.Frame(centre=(0.0, 0.0))
+
+        def initial_state(x: np.ndarray, y: np.ndarray):
+            ux, uy = pair_velocity(x, y, params)
+            return ux, uy, pair_density(x, y, params, rho0)
+
+        with_reference = matches_reference(params)
+        return Setup(
+            p, [Wall(p.boundary, "fixed")], self.physics(params), limits, frame,
+            exact_max_speed=reference_max_speed() if with_reference else None,
+            initial_state=initial_state,
+            extra_config={
+                "n_rings_total": int(round(params.domain_size / (2 * params.dx))) + params.boundary_rows // 2,
+                "mach_number_initial": float(np.sqrt(np.max(vx * vx + vy * vy))) / params.sound_speed,
+                "exact_max_speed_is": "spectral reference analytic.vortex_pair.reference() (t <= 14)"
+                if with_reference else None,
+            },
+        )
+
+
+def run(params: Params = Params(), out_dir: str | os.PathLike = "runs/vortex-pair", *,
+        progress: bool = False) -> RunResult:
+    """Run the vortex-pair scene with ``params`` into ``out_dir`` (Python API)."""
+    return run_scene(VortexPair(), params, out_dir, progress=progress)
