@@ -138,7 +138,8 @@ class RunWriter:
         ax.set_xlabel("t [s]")
         ax.set_ylabel("max speed [m/s]")
         ax.set_title(self.label)
-        ax.legend()
+        if t.size:
+            ax.legend()
         fig.tight_layout()
         fig.savefig(self.out_dir / "max_speed.png", dpi=120)
         plt.close(fig)

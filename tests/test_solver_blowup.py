@@ -57,7 +57,7 @@ def test_kinetic_energy_growth_stops_the_run():
 
 def test_blown_up_scene_keeps_outputs(tmp_path):
     params = lamb_oseen.Params(domain="square", domain_size=4.8, dx=0.2, end_time=1.0,
-                               output_interval=0.05, density_band=0.002)
+                               output_interval=0.05, density_band=0.002, initial_density="uniform")
     result = lamb_oseen.run(params, tmp_path)
     assert result.blow_up is not None
     rows = (tmp_path / "timeseries.csv").read_text().splitlines()
