@@ -11,17 +11,19 @@ point symmetry) whose outer four rings are fixed boundary particles at rest.
 ``Gamma = pi`` that is ``nu = pi/100 = 0.0314`` (the default, and the
 reading of the shipped spectral reference ``analytic.vortex_pair``). Its
 Lamb–Oseen convention ``Re = Gamma/(pi nu)`` would give ``nu = 0.01``
-(``--viscosity 0.01``). The paper's FEM snapshots show the merger under way
-between ``t = 35`` and ``133``; the spectral reference at ``nu = pi/100``
-merges near ``t = 53`` (SPEC §9), inside that window, while ``nu = 0.01``
-(diffusion three times slower; merging starts when the core radius
-``a^2 = r0^2 + 4 nu t`` (or so) reaches about ``0.22 b``) would push it
-beyond ``t = 100`` — so the reading ``nu = pi/100`` is the one consistent with
-the snapshots (the study cell checks this with the reference solver).
+(``--viscosity 0.01``). The spectral reference solver puts the merger (the
+two vorticity maxima coalescing) at ``t = 53.8`` for ``nu = pi/100`` and at
+``t = 82.3`` for ``nu = 0.01`` (L = 80, N = 256; the study cell recomputes
+both). The scan describes the FEM snapshots as two deforming cores at
+``t = 35``, a diffusive stage at 70 and 105 and merging at 133, which fits
+``nu = 0.01`` better than ``pi/100`` (merged before the ``t = 70`` snapshot);
+neither fits exactly. We keep the paper's written formula ``nu = pi/100``
+as the default because the reference solution (our only quantitative
+comparison, to ``t = 14``) is computed for it; ``nu = 0.01`` is one option away.
 
 **Sound speed.** The paper does not give it for the pair; ``c = 5`` as for
 its Lamb–Oseen runs (the same vortices). The pair's maximum speed is 0.401
-(where the two fields add up, between and outside the cores), so the Mach
+(on the line of centres just outside each core, x = +-3.6, where the two fields add up), so the Mach
 number is 0.08 (density variations ~``M^2`` ~ 0.6 %), inside the
 ``c >= 10 v_max`` rule of WCSPH.
 

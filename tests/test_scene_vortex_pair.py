@@ -1,0 +1,154 @@
+"""The vortex-pair scene (SPEC §8 scene 5) end to end at a small size, its
+initial field, and the early rotation of the pair against the spectral reference.
+
+Cost: about 5 s. Command: ``python -m pytest tests/test_scene_vortex_pair.py``.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from sphref import cli
+from sphref.scenes import get
+from sphref.scenes import vortex_pair as vp
+from sphref.solver import Simulation
+
+
+def _speed(x, y, params):
+    vx, vy = vp.pair_velocity(np.atleast_1d(x), np.atleast_1d(y), params)
+    return np.hypot(vx, vy)
+
+
+def test_initial_max_speed_is_the_superposed_fields():
+    params = vp.Params(dx=0.5)
+    setup = vp.VortexPair().build(params)
+    p = setup.particles
+    f = p.fluid
+    vx, vy = vp.pair_velocity(p.x[f], p.y[f], params)
+    # particle velocities are the superposition, exactly (same arithmetic)
+    np.testing.assert_array_equal(p.vx[f], vx)
+    np.testing.assert_array_equal(p.vy[f], vy)
+    np.testing.assert_array_equal(p.vx[p.boundary], 0.0)
+    # the continuous maximum lies on the line of centres outside each core
+    # (by symmetry); it equals the spectral reference's t = 0 max_speed, which
+    # is Newton-refined on the trigonometric interpolant of the band-limited
+    # field (L = 80, N = 256). Observed: 2.2e-5 relative; the reference's
+    # image correction leaves an O((b/L)^4) = (5/80)^4 = 1.5e-5 residual of
+    # the periodic images (its docstring), so the tolerance is 1e-4.
+    best = minimize_scalar(lambda x: -_speed(x, 0.0, params)[0], bounds=(2.6, 5.0), method="bounded",
+                           options={"xatol": 1e-10})
+    v_cont, x_max = -best.fun, best.x
+    assert v_cont == pytest.approx(vp.load_reference()["max_speed"][0], rel=1e-4)
+    # the particle maximum under-samples it by at most the second-order Taylor
+    # bound 0.5 * kappa * d^2 (kappa: largest curvature of |v| at the maximum,
+    # d: distance from the maximum to the nearest particle)
+    v_part = float(np.max(np.hypot(p.vx[f], p.vy[f])))
+    e = 1e-3
+    hess = np.array([
+        [(_speed(x_max + e, 0, params) - 2 * v_cont + _speed(x_max - e, 0, params))[0] / e**2, 0.0],
+        [0.0, (_speed(x_max, e, params) - 2 * v_cont + _speed(x_max, -e, params))[0] / e**2],
+    ])
+    kappa = float(np.max(np.abs(np.linalg.eigvalsh(hess))))
+    d = float(np.min(np.hypot(p.x[f] - x_max, p.y[f])))
+    assert 0.0 <= v_cont - v_part <= 0.5 * kappa * d**2 * 1.05  # 5 %: third-order Taylor terms
+    assert setup.extra_config["mach_number_initial"] == pytest.approx(v_part / params.sound_speed)
+
+
+def _stagnation_point(p, guess, radius=0.8):
+    """Zero of a least-squares linear fit of the particle velocity near ``guess`` (Newton)."""
+    f = p.fluid
+    x, y, u, v = p.x[f], p.y[f], p.vx[f], p.vy[f]
+    guess = np.asarray(guess, dtype=float)
+    for _ in range(6):
+        sel = np.hypot(x - guess[0], y - guess[1]) < radius
+        a = np.column_stack([np.ones(sel.sum()), x[sel] - guess[0], y[sel] - guess[1]])
+        cu = np.linalg.lstsq(a, u[sel], rcond=None)[0]
+        cv = np.linalg.lstsq(a, v[sel], rcond=None)[0]
+        guess = guess - np.linalg.solve([[cu[1], cu[2]], [cv[1], cv[2]]], [cu[0], cv[0]])
+    return guess
+
+
+@pytest.mark.parametrize("term", ["morris", "monaghan"])
+def test_pair_rotates_counter_clockwise_at_the_reference_rate(term):
+    # Two positive vortices turn about each other counter-clockwise at
+    # Omega ~ Gamma/(pi b^2) = 0.04; the spectral reference's angle grows by
+    # 0.0797 rad by t = 2. The pair's two lab-frame stagnation points (one
+    # beside each core) turn with it. Tolerance 10 %: at dx = 0.5 the SPH angle
+    # is 2 % low (0.0781), at dx = 0.375 4 % high; a wrong sense, or a missing
+    # or doubled mutual induction, is off by 100 %.
+    params = vp.Params(dx=0.5, viscous_term=term)
+    setup = vp.VortexPair().build(params)
+    sim = Simulation(setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
+                     cfl=params.cfl, skin=params.skin_over_h * setup.physics.h)
+    right0 = _stagnation_point(sim.particles, (2.5, 0.0))
+    assert abs(right0[1]) < 1e-12  # symmetric start
+    result = sim.run(2.0)
+    assert result.ok
+    right = _stagnation_point(sim.particles, right0)
+    left = _stagnation_point(sim.particles, -right0)
+    np.testing.assert_allclose(left, -right, atol=1e-9)  # point symmetry kept (even ring counts)
+    angle = math.atan2(right[1] - left[1], right[0] - left[0])
+    ref = vp.load_reference()
+    k = int(np.argmin(np.abs(ref["t"] - 2.0)))
+    expected = ref["angle"][k] - ref["angle"][0]
+    assert angle > 0.0
+    assert angle == pytest.approx(expected, rel=0.10)
+
+
+def test_cli_runs_the_scene_end_to_end(tmp_path, capsys):
+    out = tmp_path / "pair"
+    status = cli.main(["run", "vortex-pair", "--dx", "0.5", "--end-time", "0.2", "--output-interval", "0.1",
+                       "--reinit-every", "5", "--no-progress", "--out", str(out)])
+    assert status == 0
+    config = json.loads((out / "config.json").read_text())
+    assert config["scene"] == "vortex-pair" and config["n_fluid"] > 0
+    assert config["exact_max_speed_is"].startswith("spectral reference")
+    lines = (out / "timeseries.csv").read_text().splitlines()
+    assert len(lines) == 4  # header + t = 0, 0.1, 0.2
+    assert (out / "max_speed.png").stat().st_size > 0
+    assert json.loads((out / "status.json").read_text())["status"] == "ok"
+
+
+def test_registered_with_help():
+    assert get("vortex-pair").Params is vp.Params
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["run", "vortex-pair", "--help"])
+    assert stop.value.code == 0
+
+
+@pytest.mark.parametrize("changes, name", [
+    ({"half_separation": 13.0}, "--half-separation"),
+    ({"dx": 0.7}, "D/dx"),
+    ({"boundary_rows": 3}, "--boundary-rows"),
+    ({"initial_density": "hydrostatic"}, "--initial-density"),
+])
+def test_bad_input(changes, name):
+    params = vp.Params(**{"dx": 0.5, **changes})
+    with pytest.raises(ValueError, match=name):
+        vp.VortexPair().validate(params)
+
+
+def test_balanced_density_superposes_the_single_vortex_deficits():
+    # Far from both cores the density tends to rho_0; at a core centre the
+    # pressure deficit is rho_0 q^2 ln 2 (own vortex, exact for Lamb-Oseen)
+    # plus the other vortex's deficit at distance 5 (q^2 r0^4/(2 r^2) tail
+    # to 1e-10), to the EOS inversion's round-off.
+    from sphref import eos
+
+    params = vp.Params(dx=0.5)
+    rho0 = 1.02
+    x = np.array([2.5, 14.0])
+    y = np.zeros(2)
+    rho = vp.pair_density(x, y, params, rho0)
+    tait = eos.make("tait", params.sound_speed)
+    p0 = tait.pressure(np.array([rho0]))[0]
+    deficit = p0 - tait.pressure(rho)
+    other = rho0 * params.q**2 / (2 * 5.0**2)
+    assert deficit[0] == pytest.approx(rho0 * params.q**2 * math.log(2) + other, rel=1e-5)
+    assert deficit[1] == pytest.approx(rho0 * params.q**2 * (1 / (2 * 11.5**2) + 1 / (2 * 16.5**2)), rel=1e-3)
+    uniform = vp.pair_density(x, y, vp.Params(dx=0.5, initial_density="uniform"), rho0)
+    np.testing.assert_array_equal(uniform, rho0)
