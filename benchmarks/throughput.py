@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -44,9 +45,10 @@ def run_case(dx: float, steps: int) -> dict:
     for key in sim.timers:  # the start-up evaluation is not a step
         sim.timers[key] = 0.0
     builds0 = sim.neighbours.n_builds
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     result = sim.run(1e9, max_steps=steps)
     wall = time.perf_counter() - start
+    cpu = time.process_time() - start_cpu
     assert result.ok and result.steps == steps
     n = sim.particles.n
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
@@ -57,6 +59,11 @@ def run_case(dx: float, steps: int) -> dict:
         "steps": steps,
         "wall_seconds": wall,
         "particle_steps_per_s": n * steps / wall,
+        # on a shared machine wall time includes waiting for a core; CPU time
+        # (one thread: NumPy here is elementwise, no BLAS) is the uncontended figure
+        "cpu_seconds": cpu,
+        "particle_steps_per_cpu_s": n * steps / cpu,
+        "load_average_1min": os.getloadavg()[0],
         "seconds_per_step": {k: v / steps for k, v in sim.timers.items()} | {"total": wall / steps},
         "neighbour_builds": sim.neighbours.n_builds - builds0,
         "peak_rss_bytes": peak,
@@ -80,7 +87,8 @@ def main(argv: list[str] | None = None) -> int:
         results.append(json.loads(child.stdout.strip().splitlines()[-1]))
         r = results[-1]
         s = r["seconds_per_step"]
-        print(f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} {r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s  "
+        print(f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} {r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
+              f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.1f})  "
               f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
               f"update {s['update']:.4f}) builds {r['neighbour_builds']}  "
               f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = {r['rss_bytes_per_particle']:.0f} B/particle",
