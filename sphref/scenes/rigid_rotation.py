@@ -34,6 +34,7 @@ Command: ``python -m sphref.scenes.rigid_rotation --table [--out DIR]``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -41,7 +42,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _checks, kernel, layouts, paper, report, viscosity
+from .. import _checks, diagnostics, kernel, layouts, paper, particles, report, viscosity
+from ..boundaries import Wall
+from ..solver import Limits
+from . import register
+from ._base import CommonParams, Scene, Setup, param, run_scene
 
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33
@@ -375,6 +380,384 @@ def _plot_initial_force_profiles(profiles: dict[tuple[int, str], tuple[np.ndarra
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+# --------------------------------------------------------------------------
+# Part 2: the time-dependent scene (Tables II-IV, Figs 2, 3, 5)
+# --------------------------------------------------------------------------
+
+#: The paper's three EOS settings, by table: (EOS key, delta_rho).
+EOS_SETTINGS: dict[str, tuple[str, float]] = {
+    "II": ("tait", 0.02),
+    "III": ("tait", 0.0),
+    "IV": ("linear", 0.0),
+}
+
+#: Default kinematic viscosity. The scan does not give nu; 0.01 makes the
+#: viscous time R^2/nu = 100 long against the run (4 pi) while the viscous
+#: terms still act (Re = Omega R^2 / nu = 100), and keeps dt sound-limited
+#: (h^2/nu >> h/c at every nr used). The report shows how max RE moves with nu.
+DEFAULT_NU = 0.01
+
+
+@dataclass(frozen=True)
+class Params(CommonParams):
+    """Rigid rotation of a disc (defaults: the paper's Table II, nr = 22, fb)."""
+
+    viscous_term: str = param("monaghan", "viscous term (SPEC §4)", choices=viscosity.MODELS, check=None)
+    dx: float = param(0.0, "ring spacing dr; 0 means radius / n_rings (the paper's choice)",
+                      units="m", check="non_negative")
+    sound_speed: float = param(10.0, "numerical sound speed c (the paper: 10 x max speed)", units="m/s")
+    viscosity: float = param(DEFAULT_NU, "kinematic viscosity nu (not in the paper: documented default)",
+                             units="m^2/s", check="non_negative")
+    end_time: float = param(4.0 * math.pi, "simulated end time (the paper: 4 pi, two turns)", units="s")
+    output_interval: float = param(math.pi / 16.0, "time between diagnostics rows", units="s")
+    snapshot_interval: float = param(math.pi, "time between particle snapshots", units="s")
+    n_rings: int = param(22, "fluid rings nr (dr = radius / nr)", check="whole")
+    radius: float = param(1.0, "disc radius R (outermost fluid ring)", units="m")
+    omega: float = param(1.0, "angular velocity Omega of the fluid and the wall", units="rad/s")
+    boundary_kind: str = param("fixed", "wall kind: fixed (fb: positions fixed) or moving (mpb: rotating)",
+                               choices=("fixed", "moving"), check=None)
+    boundary_rows: int = param(BOUNDARY_ROWS, "rows of boundary particles rotating at Omega r "
+                               "(0: a free disc, no wall)", check="whole")
+
+
+def resolved(params: Params) -> Params:
+    """``params`` with ``dx`` set to the ring spacing ``radius / n_rings``."""
+    return dataclasses.replace(params, dx=params.radius / params.n_rings)
+
+
+@register
+class RigidRotation(Scene):
+    name = "rigid-rotation"
+    summary = "rigid rotation of a disc inside a rotating wall (SPEC §8 scene 2, Tables II-IV)"
+    Params = Params
+
+    def check(self, params: Params) -> None:
+        if params.n_rings < 2:
+            raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
+        spacing = params.radius / params.n_rings
+        if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
+            raise ValueError(
+                f"--dx must be 0 or radius / n_rings = {spacing!r} (rings fix the spacing), got {params.dx!r}"
+            )
+
+    def build(self, params: Params) -> Setup:
+        params = resolved(params)
+        spacing = params.dx
+        layout = layouts.rings(params.n_rings, spacing, boundary_rows=params.boundary_rows)
+        rho0 = self.start_density(params)
+        vx = -params.omega * layout.y
+        vy = params.omega * layout.x
+        p = particles.from_layout(layout, rho0, vx, vy)
+        reach = (params.n_rings + params.boundary_rows + 1) * spacing
+        ke0 = 0.5 * float(np.sum(p.mass[p.fluid] * (p.vx[p.fluid] ** 2 + p.vy[p.fluid] ** 2)))
+        limits = Limits(
+            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
+            domain=(-reach, reach, -reach, reach),
+            max_kinetic_energy=params.kinetic_energy_growth * ke0,
+        )
+        # bins centred on the rings: edges half-way between rings
+        edges = np.concatenate(([0.0], (np.arange(params.n_rings) + 0.5) * spacing,
+                                [(params.n_rings + 0.5) * spacing]))
+        frame = diagnostics.Frame(centre=(0.0, 0.0), rotation_rate=params.omega, profile_edges=edges)
+        # boundary_rows = 0: a free disc (no wall; every force is internal)
+        walls = [Wall(p.boundary, params.boundary_kind, params.omega)] if params.boundary_rows else []
+        return Setup(p, walls, self.physics(params), limits, frame,
+                     extra_config={"ring_spacing": spacing})
+
+
+@dataclass
+class RotationResult:
+    """What a rigid-rotation (or spin-down) run produced, as plain data.
+
+    ``max_relative_error``/``..._r``: eq. 23 at the end time (``None`` if the
+    run stopped early); ``last_*``: at the last output row written.
+    Series: ``t``, ``angular_momentum``, ``kinetic_energy`` per output row;
+    ``max_re`` (and its radius ``max_re_r``) per snapshot time ``snapshot_t``;
+    ``profile_r``/``profile_v_theta``: bin-mean ``v_theta`` at the last
+    snapshot (``profile_t``). RE excludes the particle that starts at the
+    centre (see :func:`relative_error`).
+    """
+
+    scene: str
+    model: str
+    eos: str
+    delta_rho: float
+    n_rings: int
+    boundary_kind: str
+    nu: float
+    status: str
+    blow_up: str | None
+    t_end: float
+    t_reached: float
+    steps: int
+    wall_seconds: float
+    n_particles: int
+    max_relative_error: float | None
+    max_relative_error_r: float | None
+    last_max_relative_error: float | None
+    last_max_relative_error_r: float | None
+    t: list[float]
+    angular_momentum: list[float]
+    kinetic_energy: list[float]
+    snapshot_t: list[float]
+    max_re: list[float]
+    max_re_r: list[float]
+    profile_t: float | None
+    profile_r: list[float]
+    profile_v_theta: list[float]
+    out_dir: str
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def as_dict(self) -> dict:
+        """JSON-able dict (for the reproduce driver's result.json)."""
+        return dataclasses.asdict(self)
+
+
+#: Index of the particle that starts at the disc centre in a rings layout.
+CENTRE_PARTICLE = 0
+
+
+def relative_error(x: np.ndarray, y: np.ndarray, vx: np.ndarray, vy: np.ndarray, fluid: np.ndarray,
+                   *, omega: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 23 per particle, ``RE = sqrt(v_r^2 + (v_theta - Omega r)^2) / (Omega r)``,
+    and the radii; ``nan`` for boundary particles and for the particle that
+    started at the centre (index :data:`CENTRE_PARTICLE`): the paper excludes
+    the centre, and once that particle drifts a little its ``Omega r`` is
+    tiny, so any velocity error there would read as a huge RE (we saw
+    RE = 5 at r = 4e-5 after half a second). Excluding it by identity, not by
+    a radius threshold, keeps every other particle."""
+    fluid = np.asarray(fluid, dtype=bool).copy()
+    fluid[CENTRE_PARTICLE] = False
+    r = np.hypot(x, y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_r = (x * vx + y * vy) / r
+        v_theta = (x * vy - y * vx) / r
+        re = np.sqrt(v_r**2 + (v_theta - omega * r) ** 2) / np.abs(omega * r)
+    re = np.where(fluid & (r > 0), re, np.nan)
+    return re, r
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    if value is None:
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def read_run(out_dir: str | Path, scene_name: str, params, run_result, *,
+             relative_errors: bool = True) -> RotationResult:
+    """Collect a finished run's numbers from its output files (timeseries.csv,
+    snapshots.npz) and the solver's result; ``relative_errors=False`` skips
+    eq. 23 (meaningless for the spin-down)."""
+    import csv
+
+    path = Path(out_dir)
+    with open(path / "timeseries.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+
+    def column(name: str) -> list[float]:
+        return [float(row[name]) if row.get(name, "") not in ("", None) else math.nan for row in rows]
+
+    t = column("t")
+    profile_t, profile_r, profile_v = None, [], []
+    snapshot_t: list[float] = []
+    max_re: list[float] = []
+    max_re_r: list[float] = []
+    snapshots = path / "snapshots.npz"
+    if snapshots.exists():
+        with np.load(snapshots) as data:
+            if len(data["t"]):
+                snapshot_t = [float(v) for v in data["t"]]
+                fluid = ~data["is_boundary"]
+                for k in range(len(snapshot_t) if relative_errors else 0):
+                    re, r = relative_error(data["x"][k], data["y"][k], data["vx"][k], data["vy"][k],
+                                           fluid, omega=getattr(params, "omega", 1.0))
+                    where = int(np.nanargmax(re)) if np.any(np.isfinite(re)) else -1
+                    max_re.append(float(re[where]) if where >= 0 else math.nan)
+                    max_re_r.append(float(r[where]) if where >= 0 else math.nan)
+            if "profile_v_theta" in data and len(data["t"]):
+                profile_t = float(data["t"][-1])
+                profile_r = [float(v) for v in data["profile_r"]]
+                profile_v = [float(v) for v in data["profile_v_theta"][-1]]
+    reached_end = (relative_errors and run_result.blow_up is None and bool(snapshot_t)
+                   and abs(snapshot_t[-1] - params.end_time) <= 1e-9 * max(1.0, params.end_time))
+    n_particles = 0
+    config_path = path / "config.json"
+    if config_path.exists():
+        import json
+
+        n_particles = int(json.loads(config_path.read_text()).get("n_particles", 0))
+    return RotationResult(
+        scene=scene_name,
+        model=params.viscous_term,
+        eos=params.eos,
+        delta_rho=params.delta_rho,
+        n_rings=params.n_rings,
+        boundary_kind=getattr(params, "boundary_kind", "fixed"),
+        nu=params.viscosity,
+        status="ok" if run_result.blow_up is None else "blow-up",
+        blow_up=None if run_result.blow_up is None else str(run_result.blow_up),
+        t_end=params.end_time,
+        t_reached=run_result.t,
+        steps=run_result.steps,
+        wall_seconds=run_result.wall_seconds,
+        n_particles=n_particles,
+        max_relative_error=_finite_or_none(max_re[-1]) if reached_end else None,
+        max_relative_error_r=_finite_or_none(max_re_r[-1]) if reached_end else None,
+        last_max_relative_error=_finite_or_none(max_re[-1]) if max_re else None,
+        last_max_relative_error_r=_finite_or_none(max_re_r[-1]) if max_re_r else None,
+        t=t,
+        angular_momentum=column("angular_momentum"),
+        kinetic_energy=column("kinetic_energy"),
+        snapshot_t=snapshot_t,
+        max_re=max_re,
+        max_re_r=max_re_r,
+        profile_t=profile_t,
+        profile_r=profile_r,
+        profile_v_theta=profile_v,
+        out_dir=str(path),
+    )
+
+
+def run(params: Params = Params(), out_dir: str | Path = "runs/rigid-rotation", *,
+        progress: bool = False) -> RotationResult:
+    """Run the rigid-rotation scene into ``out_dir`` and return its numbers;
+    also writes ``rotation.png`` (v_theta(r) at the end, L(t), K(t)).
+    A blow-up is reported in the result (``status``, ``blow_up``), not raised."""
+    RigidRotation().validate(params)  # before resolving dx, so a bad --dx is reported
+    params = resolved(params)
+    run_result = run_scene(RigidRotation(), params, out_dir, progress=progress)
+    result = read_run(out_dir, RigidRotation.name, params, run_result)
+    plot_runs([result], Path(out_dir) / "rotation.png", omega=params.omega)
+    return result
+
+
+def plot_runs(results: Sequence[RotationResult], path: str | Path, *, omega: float = 1.0,
+              exact_profile=None, title: str = "") -> Path:
+    """Three panels: ``v_theta(r)`` at the last snapshot (with ``Omega r``, or
+    ``exact_profile(r)`` if given), angular momentum and kinetic energy
+    against time (with the continuum values for rigid rotation)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    r_max = 0.0
+    for res in results:
+        label = f"{paper.PAPER_NAMES.get(res.model, res.model)} nr={res.n_rings} {paper.BOUNDARY_NAMES.get(res.boundary_kind, res.boundary_kind)}"
+        if res.status != "ok":
+            label += " (blow-up)"
+        if res.profile_r:
+            axes[0].plot(res.profile_r, res.profile_v_theta, ".-", ms=3, label=label)
+            r_max = max(r_max, max(res.profile_r))
+        axes[1].plot(res.t, res.angular_momentum, "-", label=label)
+        axes[2].plot(res.t, res.kinetic_energy, "-", label=label)
+    rr = np.linspace(0.0, max(r_max, 1e-9), 200)
+    if exact_profile is not None:
+        axes[0].plot(rr, exact_profile(rr), "k--", label="exact")
+    else:
+        axes[0].plot(rr, omega * rr, "k--", label="Omega r")
+        axes[1].axhline(paper.RIGID_ROTATION_CONTINUUM["angular_momentum"] * omega, color="k", ls="--",
+                        label="pi rho Omega R^4 / 2")
+        axes[2].axhline(paper.RIGID_ROTATION_CONTINUUM["kinetic_energy"] * omega**2, color="k", ls="--",
+                        label="pi rho Omega^2 R^4 / 4")
+    axes[0].set(xlabel="r", ylabel="v_theta (bin mean)", title=title or "v_theta at the last snapshot")
+    axes[1].set(xlabel="t", ylabel="angular momentum L", title="angular momentum (fluid)")
+    axes[2].set(xlabel="t", ylabel="kinetic energy K", title="kinetic energy (fluid)")
+    for axis in axes:
+        axis.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def angular_momentum_drift(result: RotationResult) -> float:
+    """``max_t |L(t) - L(t0)| / |L(t0)|`` over the output rows written."""
+    values = np.asarray(result.angular_momentum, dtype=float)
+    if values.size == 0 or values[0] == 0:
+        return math.nan
+    return float(np.nanmax(np.abs(values - values[0])) / abs(values[0]))
+
+
+def paper_cells(table: str) -> list[tuple[str, int, str]]:
+    """The (model, nr, boundary) cells of the paper's ``table`` (``II``, ``III``,
+    ``IV``), in its row order; a lost boundary label reads as ``fixed`` (the
+    text's convention), duplicates dropped."""
+    _checks.choice("table", table, tuple(EOS_SETTINGS))
+    cells: list[tuple[str, int, str]] = []
+    for row in paper.RIGID_ROTATION_TABLES[table].rows:
+        cell = (row.model, row.n_rings, row.boundary or "fixed")
+        if cell not in cells:
+            cells.append(cell)
+    return cells
+
+
+def run_table(
+    table: str,
+    out_dir: str | Path,
+    *,
+    cells: Sequence[tuple[str, int, str]] | None = None,
+    progress: bool = False,
+    **overrides,
+) -> list[RotationResult]:
+    """Run the rigid-rotation cells of the paper's ``table`` (default: all its
+    cells, see :func:`paper_cells`) with that table's EOS setting, each into
+    ``out_dir/<model>-nr<nr>-<boundary>``; ``overrides`` set other
+    :class:`Params` fields (e.g. ``end_time``, ``viscosity``)."""
+    eos_key, delta_rho = EOS_SETTINGS[_checks.choice("table", table, tuple(EOS_SETTINGS))]
+    results = []
+    for model, n_rings, boundary in (cells if cells is not None else paper_cells(table)):
+        params = Params(viscous_term=model, eos=eos_key, delta_rho=delta_rho, n_rings=n_rings,
+                        boundary_kind=boundary, **overrides)
+        results.append(run(params, Path(out_dir) / f"{model}-nr{n_rings}-{boundary}", progress=progress))
+    return results
+
+
+def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
+    """Our max RE and its radius beside the paper's, one row per run, plus a
+    sentence on agreement; blow-ups are listed with their reason."""
+    _checks.choice("table", table, tuple(EOS_SETTINGS))
+    rows = []
+    pairs = []
+    for res in results:
+        printed = paper.rigid_rotation_paper_rows(table, res.model, res.n_rings, res.boundary_kind)
+        paper_re = printed[0].max_relative_error if len(printed) == 1 else None
+        paper_r = printed[0].radius_of_max if len(printed) == 1 else None
+        rows.append({
+            "model": paper.PAPER_NAMES[res.model], "nr": res.n_rings,
+            "bc": paper.BOUNDARY_NAMES[res.boundary_kind], "nu": res.nu,
+            "status": "ok" if res.ok else f"blow-up at t = {report.format_number(res.t_reached)}",
+            "re": res.max_relative_error, "re_paper": paper_re,
+            "r": res.max_relative_error_r, "r_paper": paper_r,
+            "l_drift": angular_momentum_drift(res),
+        })
+        pairs.append((res.max_relative_error, paper_re))
+    columns = [
+        report.Column("term", "model"), report.Column("nr", "nr"), report.Column("bc", "bc"),
+        report.Column("nu", "nu"), report.Column("run", "status"),
+        report.Column("max RE (ours)", "re"), report.Column("max RE (paper)", "re_paper"),
+        report.Column("r(max RE) (ours)", "r"), report.Column("r(max RE) (paper)", "r_paper"),
+        report.Column("max rel. change of L", "l_drift"),
+    ]
+    setting = EOS_SETTINGS[table]
+    text = report.markdown_table(columns, rows)
+    text += "\n" + report.ratio_range_sentence(
+        f"Table {table} analogue ({setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi)", pairs)
+    blown = [res for res in results if not res.ok]
+    if blown:
+        text += " Runs that stopped early: " + "; ".join(
+            f"{paper.PAPER_NAMES[r.model]} nr={r.n_rings} {paper.BOUNDARY_NAMES[r.boundary_kind]}: {r.blow_up}"
+            for r in blown) + "."
+    return text + "\n"
 
 
 # --------------------------------------------------------------------------
