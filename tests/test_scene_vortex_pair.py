@@ -43,18 +43,25 @@ def test_initial_max_speed_is_the_superposed_fields():
                            options={"xatol": 1e-10})
     v_cont, x_max = -best.fun, best.x
     assert v_cont == pytest.approx(vp.load_reference()["max_speed"][0], rel=1e-4)
-    # the particle maximum under-samples it by at most the second-order Taylor
-    # bound 0.5 * kappa * d^2 (kappa: largest curvature of |v| at the maximum,
-    # d: distance from the maximum to the nearest particle)
+    # the particle maximum under-samples it: the particle nearest the maximum
+    # (distance d, direction e) is no lower than the Taylor bound
+    # |g2| d^2/2 + |g3| d^3/6 of g(s) = |v|(x_max + s e), g2 and g3 its second
+    # and third derivatives by central differences (the fourth-order rest is
+    # < 1 % of the bound here)
     v_part = float(np.max(np.hypot(p.vx[f], p.vy[f])))
-    e = 1e-3
-    hess = np.array([
-        [(_speed(x_max + e, 0, params) - 2 * v_cont + _speed(x_max - e, 0, params))[0] / e**2, 0.0],
-        [0.0, (_speed(x_max, e, params) - 2 * v_cont + _speed(x_max, -e, params))[0] / e**2],
-    ])
-    kappa = float(np.max(np.abs(np.linalg.eigvalsh(hess))))
-    d = float(np.min(np.hypot(p.x[f] - x_max, p.y[f])))
-    assert 0.0 <= v_cont - v_part <= 0.5 * kappa * d**2 * 1.05  # 5 %: third-order Taylor terms
+    dist = np.hypot(p.x[f] - x_max, p.y[f])
+    k = int(np.argmin(dist))
+    d = float(dist[k])
+    ex, ey = (p.x[f][k] - x_max) / d, p.y[f][k] / d
+
+    def g(step):
+        return _speed(x_max + step * ex, step * ey, params)[0]
+
+    e = 1e-2
+    g2 = (g(e) - 2 * g(0) + g(-e)) / e**2
+    g3 = (g(2 * e) - 2 * g(e) + 2 * g(-e) - g(-2 * e)) / (2 * e**3)
+    bound = abs(g2) * d**2 / 2 + abs(g3) * d**3 / 6
+    assert 0.0 <= v_cont - v_part <= 1.01 * bound
     assert setup.extra_config["mach_number_initial"] == pytest.approx(v_part / params.sound_speed)
 
 
