@@ -210,3 +210,16 @@ def test_report_figure_paths_are_relative(tmp_path) -> None:
     assert text.startswith("![Figure 2 analogue](cells/a/fig.png)")
     path = report.write_text(tmp_path / "sub" / "R.md", "x\n")
     assert path.read_text() == "x\n"
+
+
+def test_constant_velocity_scene_runs_without_a_time_step(tmp_path) -> None:
+    import json
+
+    rows = constant_velocity.run(constant_velocity.Params(n_rings=6, n_random=40), str(tmp_path))
+    assert rows and all(r.max_abs == 0.0 for r in rows)
+    status = json.loads((tmp_path / "status.json").read_text())
+    assert status["status"] == "ok" and status["steps"] == 0
+    table = json.loads((tmp_path / "config.json").read_text())["viscous_force_table"]
+    assert len(table) == 2 * len(viscosity.MODELS)
+    with pytest.raises(ValueError, match="--end-time must be 0"):
+        constant_velocity.run(constant_velocity.Params(end_time=1.0), str(tmp_path / "x"))

@@ -12,17 +12,24 @@ scale ``mu |U| / (rho h^2)`` (the size of one pair's term had the velocity
 difference been ``|U|``).
 
 No time stepping. Cost: under 1 s on 2 cores.
-Command: ``python -m sphref.scenes.constant_velocity``.
+Command: ``python -m sphref.scenes.constant_velocity``, or ``sphref run
+constant-velocity`` (the registered scene: no wall, ``end_time = 0`` so the
+solver takes no step; the force table is written into ``config.json`` under
+``viscous_force_table`` beside the usual t = 0 diagnostics).
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import _checks, layouts, report, viscosity
+from .. import _checks, diagnostics, layouts, particles, report, viscosity
+from ..solver import Limits
+from . import register
+from ._base import CommonParams, Scene, Setup, param, run_scene
 
 #: Default uniform velocity: large against every other velocity in the study.
 DEFAULT_VELOCITY = (100.0, -60.0)
@@ -117,6 +124,52 @@ def constant_velocity_markdown(rows: Sequence[ConstantVelocityRow]) -> str:
         "in floating point. This agrees with the paper's §5.2, which gives no numbers."
     )
     return table + "\n" + sentence + "\n"
+
+
+@dataclass(frozen=True)
+class Params(CommonParams):
+    """Constant-velocity check: a ring disc without walls moving at ``U``."""
+
+    end_time: float = param(0.0, "no time stepping: the check is on the initial state", units="s",
+                            check="non_negative")
+    n_rings: int = param(22, "rings of the disc (unit radius)", check="whole")
+    velocity_x: float = param(DEFAULT_VELOCITY[0], "uniform velocity U, x component", units="m/s",
+                              check="finite")
+    velocity_y: float = param(DEFAULT_VELOCITY[1], "uniform velocity U, y component", units="m/s",
+                              check="finite")
+    n_random: int = param(600, "points of the random cloud also checked", check="whole")
+
+
+@register
+class ConstantVelocity(Scene):
+    name = "constant-velocity"
+    summary = "uniform velocity: every viscous term must vanish exactly (SPEC §8 scene 1)"
+    Params = Params
+
+    def check(self, params: Params) -> None:
+        if params.end_time != 0.0:
+            raise ValueError(f"--end-time must be 0 (this scene takes no time step), got {params.end_time!r}")
+        if params.n_rings < 1:
+            raise ValueError(f"--n-rings must be >= 1, got {params.n_rings!r}")
+
+    def build(self, params: Params) -> Setup:
+        rows = constant_velocity_forces(
+            velocity=(params.velocity_x, params.velocity_y), n_rings=params.n_rings, boundary_rows=0,
+            n_random=params.n_random, h_over_dx=params.h_over_dx, mu=max(params.viscosity, 1e-300),
+        )
+        spacing = 1.0 / params.n_rings
+        layout = layouts.rings(params.n_rings, spacing)
+        p = particles.from_layout(layout, self.start_density(params), params.velocity_x, params.velocity_y)
+        physics = self.physics(dataclasses.replace(params, dx=spacing))
+        return Setup(p, [], physics, Limits(), diagnostics.Frame(),
+                     extra_config={"viscous_force_table": [asdict(r) for r in rows], "ring_spacing": spacing})
+
+
+def run(params: Params = Params(), out_dir: str = "runs/constant-velocity") -> list[ConstantVelocityRow]:
+    """Run the registered scene (no step) into ``out_dir`` and return the force table."""
+    ConstantVelocity().validate(params)
+    run_scene(ConstantVelocity(), params, out_dir)
+    return [ConstantVelocityRow(**row) for row in ConstantVelocity().build(params).extra_config["viscous_force_table"]]
 
 
 def _main(argv: Sequence[str] | None = None) -> int:
