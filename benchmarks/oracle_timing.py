@@ -4,7 +4,7 @@ N particles uniformly at random in a square of side ``sqrt(N) dx`` (mean
 spacing ``dx``), ``h = 1.33 dx``: about ``pi (3.99)^2 ≈ 50`` neighbours each.
 Each (N, model) is run ``--repeats`` times after one warm-up call; the table
 gives the median wall-clock time (``time.perf_counter``) and, for context, the
-time of the neighbour search alone (``pairs_within``, full list, as the oracle
+time of the neighbour search alone (``pairs_within``, half list, as the oracle
 calls it). Process CPU time is printed beside wall time, and the load average
 at the end: on a shared machine the CPU time is the steadier number.
 
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
         a, _ = neighbours.pairs_within(positions[:, 0], positions[:, 1], kernel.support_radius(h), half=False)
         mean_neighbours = a.size / n
         search, _, search_cpu = median_time(
-            lambda: neighbours.pairs_within(positions[:, 0], positions[:, 1], kernel.support_radius(h), half=False),
+            lambda: neighbours.pairs_within(positions[:, 0], positions[:, 1], kernel.support_radius(h), half=True),
             args.repeats,
         )
         for model in args.models:
