@@ -1,0 +1,432 @@
+"""Study cells for the Lamb–Oseen vortex (SPEC §8 scene 4; the paper's Table V, Figures 8–12).
+
+Cells (each writes its runs and figures into its own folder and returns
+markdown with the paper's values or claims beside ours):
+
+- ``lamb-oseen-table-v``: the Table V matrix (circle D = 12.4 at dx 0.2,
+  0.1, 0.05; 24.8 at 0.2, 0.1; 49.6 at 0.2; square D = 24.8 at 0.2, 0.1,
+  0.05) for morris, monaghan and takeda to ``t = 10``: particle counts (ours
+  beside the paper's), relative max-speed error against the exact
+  ``0.63817 q r0^2 / s`` at t = 1, 5, 10 and its largest magnitude, run time,
+  status (a blow-up is a row, not a crash); a figure of max speed against time
+  with the exact curve per case; and the domain-size effect (D = 12.4 vs 24.8
+  vs 49.6 at dx = 0.2, the paper's Figures 8–10 claim).
+- ``lamb-oseen-reynolds``: MCGVT (monaghan) at Re = 2 q r0^2 / nu = 10, 100,
+  1000, 10000 (nu = 0.1 ... 0.0001) at ``t = 1``, D = 24.8 (the paper's
+  Figure 12), with the binding time-step criterion and the two limits.
+
+``--quick`` (about 5 minutes on 2 cores) runs the dx = 0.2 cases only:
+circle D = 12.4 and 24.8 with all three terms, circle 49.6 and square 24.8
+with morris only; the Reynolds cell at dx = 0.2. ``--full`` runs all nine
+cases with all three terms (about 3 hours; case 9 alone, 251001 particles,
+about 40 minutes per term) and the Reynolds cell at dx = 0.1.
+
+The module also holds the helpers both study modules use
+(:func:`run_case`, :func:`series`, :func:`value_at`, :func:`figure_markdown`).
+
+Command: ``sphref reproduce --quick --only lamb-oseen-table-v --out runs/study``.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .. import paper, report
+from ..reproduce import Cell
+
+#: CPU seconds per particle per step measured on this machine (2 cores,
+#: morris, h = 1.33 dx); used only for the printed estimates.
+SECONDS_PER_PARTICLE_STEP = 1.5e-6
+
+TERMS = ("morris", "monaghan", "takeda")
+
+#: the times at which the table reports the error
+REPORT_TIMES = (1.0, 5.0, 10.0)
+
+
+# ---------------------------------------------------------------------------
+# helpers shared with sphref.study.vortex_pair
+# ---------------------------------------------------------------------------
+
+
+def figure_markdown(path: Path, caption: str, cell_dir: Path) -> str:
+    """Markdown embedding ``path`` from REPORT.md (which sits two levels above ``cell_dir``)."""
+    return report.figure(path, caption, relative_to=cell_dir.parent.parent)
+
+
+def series(run_dir: Path) -> dict[str, np.ndarray]:
+    """A run's ``timeseries.csv`` as arrays (numeric columns as float, others as str)."""
+    with open(run_dir / "timeseries.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    out: dict[str, np.ndarray] = {}
+    if not rows:
+        return {"t": np.zeros(0), "max_speed": np.zeros(0)}
+    for key in rows[0]:
+        values = [r[key] for r in rows]
+        try:
+            out[key] = np.array([float(v) if v != "" else math.nan for v in values])
+        except ValueError:
+            out[key] = np.array(values)
+    return out
+
+
+@dataclass
+class RunOutcome:
+    """One scene run inside a study cell."""
+
+    run_dir: Path
+    status: str  # "ok", "blow-up: ..." or "error: ..."
+    seconds: float
+    steps: int
+    n_particles: int
+    n_fluid: int
+    data: dict
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def run_case(scene, params, run_dir: Path, *, progress: bool = False,
+             log: Callable[[str], None] = print) -> RunOutcome:
+    """Run ``scene`` with ``params`` into ``run_dir`` and read it back.
+
+    A finished run with the same parameters already in ``run_dir`` is reused
+    (an interrupted cell resumes). A blow-up, or any error raised by the run,
+    becomes the outcome's ``status`` (shown in the tables), never an exception.
+    """
+    from ..scenes._base import run_scene
+
+    wanted = json.loads(json.dumps(dataclasses.asdict(params)))
+    status_file, config_file = run_dir / "status.json", run_dir / "config.json"
+    if status_file.exists() and config_file.exists():
+        config = json.loads(config_file.read_text())
+        if all(config.get(k) == v for k, v in wanted.items()):
+            status = json.loads(status_file.read_text())
+            return _outcome(run_dir, status, config)
+    log(f"  run {run_dir.name}: {scene.name}, {params.viscous_term}, {params.eos}, dx = {params.dx:g}, "
+        f"to t = {params.end_time:g}")
+    started = time.perf_counter()
+    try:
+        run_scene(scene, params, run_dir, progress=progress, overwrite=True)
+    except Exception as error:  # reported in the table, never hidden
+        status = {"status": "error", "reason": f"{type(error).__name__}: {error}",
+                  "wall_seconds": time.perf_counter() - started, "steps": 0}
+        run_dir.mkdir(parents=True, exist_ok=True)
+        status_file.write_text(json.dumps(status, indent=2) + "\n")
+        config = json.loads(config_file.read_text()) if config_file.exists() else {}
+        return _outcome(run_dir, status, config)
+    return _outcome(run_dir, json.loads(status_file.read_text()), json.loads(config_file.read_text()))
+
+
+def _outcome(run_dir: Path, status: dict, config: dict) -> RunOutcome:
+    if status["status"] == "ok":
+        text = "ok"
+    else:
+        text = f"{status['status']}: {status.get('reason')}"
+    data = series(run_dir) if (run_dir / "timeseries.csv").exists() else {"t": np.zeros(0)}
+    return RunOutcome(run_dir, text, float(status.get("wall_seconds", math.nan)), int(status.get("steps", 0)),
+                      int(config.get("n_particles", 0)), int(config.get("n_fluid", 0)), data)
+
+
+def value_at(data: dict, key: str, t: float) -> float | None:
+    """``data[key]`` at output time ``t`` (``None`` if the run did not get there)."""
+    times = data.get("t", np.zeros(0))
+    if key not in data or times.size == 0:
+        return None
+    k = int(np.argmin(np.abs(times - t)))
+    if abs(times[k] - t) > 1e-6:
+        return None
+    value = float(data[key][k])
+    return value if math.isfinite(value) else None
+
+
+def short_status(outcome: RunOutcome) -> str:
+    return outcome.status if len(outcome.status) < 90 else outcome.status[:87] + "..."
+
+
+# ---------------------------------------------------------------------------
+# Table V matrix
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CaseRun:
+    """One run of the matrix: a Table V case, a term, an end time."""
+
+    case: paper.LambOseenCase
+    term: str
+    end_time: float = 10.0
+
+
+def _case(case_id: int) -> paper.LambOseenCase:
+    return next(c for c in paper.TABLE_V if c.case_id == case_id)
+
+
+def table_v_plan(mode: str) -> list[CaseRun]:
+    """The runs of the Table V cell in ``mode`` (tests replace this)."""
+    if mode == "full":
+        return [CaseRun(c, term) for c in paper.TABLE_V for term in TERMS]
+    plan = [CaseRun(_case(cid), term) for cid in (1, 4) for term in TERMS]
+    plan += [CaseRun(_case(6), "morris"), CaseRun(_case(7), "morris")]
+    return plan
+
+
+TABLE_V_REDUCED = ("only the dx = 0.2 cases of Table V ran: circle D = 12.4 and 24.8 (cases 1, 4) with all "
+                   "three terms, circle D = 49.6 (case 6) and square D = 24.8 (case 7) with morris only; "
+                   "cases 2, 3, 5, 8, 9 (dx = 0.1, 0.05) were not run")
+
+
+def _case_params(run: CaseRun):
+    from ..scenes import lamb_oseen
+
+    c = run.case
+    return lamb_oseen.Params(domain=c.domain, domain_size=c.diameter, dx=c.dx, viscous_term=run.term,
+                             end_time=run.end_time, snapshot_interval=run.end_time)
+
+
+def _run_name(run: CaseRun) -> str:
+    return f"case{run.case.case_id}-{run.case.domain}-D{run.case.diameter:g}-dx{run.case.dx:g}-{run.term}"
+
+
+def table_v_cell(cell_dir: Path, mode: str) -> dict:
+    """The Table V matrix, the max-speed figure and the domain-size effect."""
+    from ..scenes import lamb_oseen
+
+    scene = lamb_oseen.LambOseen()
+    plan = table_v_plan(mode)
+    outcomes: list[tuple[CaseRun, RunOutcome]] = []
+    for run in plan:
+        estimate = run.case.n_particles * (run.end_time / (0.125 * 1.33 * run.case.dx / 5.0)) \
+            * SECONDS_PER_PARTICLE_STEP
+        print(f"  [lamb-oseen] case {run.case.case_id} {run.term}: ~{estimate:.0f} s estimated")
+        outcomes.append((run, run_case(scene, _case_params(run), cell_dir / _run_name(run),
+                                       progress=mode == "full")))
+    rows = []
+    for run, out in outcomes:
+        row = {
+            "case": run.case.case_id, "domain": run.case.domain, "D": run.case.diameter, "dx": run.case.dx,
+            "term": f"{run.term} ({paper.PAPER_NAMES[run.term]})",
+            "n": out.n_particles, "n_paper": run.case.n_particles,
+            "seconds": round(out.seconds, 1), "status": short_status(out),
+        }
+        for t in REPORT_TIMES:
+            err = value_at(out.data, "max_speed_relative_error", t)
+            row[f"err_{t:g}"] = None if err is None else 100.0 * err
+        errs = out.data.get("max_speed_relative_error")
+        row["err_max"] = None if errs is None or errs.size == 0 else 100.0 * float(np.nanmax(np.abs(errs)))
+        row["end_t"] = float(out.data["t"][-1]) if out.data["t"].size else None
+        rows.append(row)
+    columns = [report.Column("case", "case"), report.Column("domain", "domain"), report.Column("D", "D"),
+               report.Column("dx", "dx"), report.Column("term", "term"),
+               report.Column("particles (ours)", "n"), report.Column("particles (paper)", "n_paper")]
+    columns += [report.Column(f"err % t={t:g}", f"err_{t:g}", 2) for t in REPORT_TIMES]
+    columns += [report.Column("max abs err %", "err_max", 2), report.Column("reached t", "end_t"),
+                report.Column("run s", "seconds"), report.Column("status", "status")]
+    figure = _plot_cases(outcomes, cell_dir / "lamb_oseen_max_speed.png")
+    counts_match = all(r["n"] == r["n_paper"] for r in rows)
+    finished = [r for r in rows if r["status"] == "ok" and r["err_10"] is not None]
+    large = [r for r in finished if r["D"] >= 24.8]
+    parts = [
+        "### Lamb–Oseen: Table V matrix (max-speed error against the exact solution)",
+        "",
+        f"q = 0.5, r0 = 1, nu = 0.1 (Re = 10), c = 5, Tait gamma = 7 with Delta rho = 0.02, balanced start "
+        f"density, four fixed boundary rows, h = 1.33 dx, CFL 1/8. Error = our max fluid-particle speed / "
+        f"exact max speed - 1, in per cent. The paper prints no error values for Table V (only the "
+        f"particle counts and figures); its claim: *{paper.FIGURE_CLAIMS['fig8-10']}*",
+        "",
+        report.markdown_table(columns, rows),
+        ("Particle counts: all equal the paper's." if counts_match else
+         "Particle counts: some differ from the paper's (see the two columns)."),
+    ]
+    if large:
+        worst = max(large, key=lambda r: abs(r["err_10"]))
+        spread = max(abs(r["err_10"]) for r in large)
+        parts.append(
+            f"Agreement: for D >= 24.8 every finished run is within {spread:.2f} % of the exact maximum speed "
+            f"at t = 10 (largest: case {worst['case']} {worst['term']}, {worst['err_10']:+.2f} %), "
+            + ("consistent with the paper's claim that all three terms give the same accurate curve."
+               if spread < 3.0 else "which is less accurate than the paper's claim of an accurate curve for every term."))
+    blown = [r for r in rows if r["status"] != "ok"]
+    if blown:
+        parts.append(f"{len(blown)} run(s) did not finish: " + "; ".join(
+            f"case {r['case']} {r['term']}: {r['status']}" for r in blown) + ".")
+    parts += ["", figure_markdown(figure, "Lamb–Oseen: max fluid speed against time, each case and term, with "
+                                  "the exact curve", cell_dir)]
+    parts += ["", _domain_size_section(outcomes, cell_dir)]
+    result = {"markdown": "\n".join(parts) + "\n", "rows": rows}
+    if mode == "quick":
+        result["reduced"] = TABLE_V_REDUCED
+    return result
+
+
+def _plot_cases(outcomes, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from analytic import lamb_oseen as exact
+
+    cases = sorted({run.case.case_id for run, _ in outcomes})
+    ncol = min(3, len(cases))
+    nrow = int(math.ceil(len(cases) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.2 * nrow), squeeze=False)
+    for ax, cid in zip(axes.ravel(), cases):
+        runs = [(run, out) for run, out in outcomes if run.case.case_id == cid]
+        t_end = max(run.end_time for run, _ in runs)
+        tt = np.linspace(0.0, t_end, 300)
+        ax.plot(tt, exact.max_speed(tt, q=0.5, r0=1.0, nu=0.1)[0], "k-", lw=1.2, label="exact")
+        for run, out in runs:
+            if out.data["t"].size:
+                ax.plot(out.data["t"], out.data["max_speed"], lw=1.0, label=run.term)
+        c = runs[0][0].case
+        ax.set_title(f"case {cid}: {c.domain} D = {c.diameter:g}, dx = {c.dx:g}", fontsize=9)
+        ax.set_xlabel("t")
+        ax.set_ylabel("max speed")
+        ax.legend(fontsize=7)
+    for ax in axes.ravel()[len(cases):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _domain_size_section(outcomes, cell_dir: Path) -> str:
+    """D = 12.4 vs 24.8 vs 49.6 (circles at dx = 0.2): the paper's domain-size claim."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    circles = [(run, out) for run, out in outcomes if run.case.domain == "circle" and run.case.dx == 0.2]
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for run, out in circles:
+        err = out.data.get("max_speed_relative_error")
+        if err is not None and err.size:
+            ax.plot(out.data["t"], 100 * err, label=f"D = {run.case.diameter:g}, {run.term}")
+        rows.append({"D": run.case.diameter, "term": run.term,
+                     "err_10": None if value_at(out.data, "max_speed_relative_error", 10.0) is None
+                     else 100 * value_at(out.data, "max_speed_relative_error", 10.0),
+                     "err_max": None if err is None or not err.size else 100 * float(np.nanmax(np.abs(err)))})
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("t")
+    ax.set_ylabel("max-speed error vs exact [%]")
+    ax.set_title("Lamb–Oseen domain size (circle, dx = 0.2)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = cell_dir / "lamb_oseen_domain_size.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    rows.sort(key=lambda r: (r["term"], r["D"]))
+    columns = [report.Column("D", "D"), report.Column("term", "term"),
+               report.Column("err % at t=10", "err_10", 2), report.Column("max abs err % (t<=10)", "err_max", 2)]
+    text = ["### Lamb–Oseen: domain size (circle, dx = 0.2)", "",
+            "Paper: *the results for D = 12.4 differ significantly from the other two sizes, which fully "
+            "agree; D = 12.4 is not large enough.*", "", report.markdown_table(columns, rows)]
+    by_d: dict[float, list[float]] = {}
+    for r in rows:
+        if r["err_max"] is not None and r["term"] == "morris":
+            by_d.setdefault(r["D"], []).append(r["err_max"])
+    if {12.4, 24.8} <= set(by_d):
+        small, mid = by_d[12.4][0], by_d[24.8][0]
+        sentence = (f"With morris the largest error over the run is {small:.2f} % at D = 12.4 and {mid:.2f} % "
+                    f"at D = 24.8")
+        if 49.6 in by_d:
+            sentence += f" and {by_d[49.6][0]:.2f} % at D = 49.6"
+        # "significant": more than a quarter of a percentage point and 20 % of the larger domain's error
+        if small - mid > max(0.25, 0.2 * mid):
+            sentence += ("; the smallest domain is clearly the least accurate, as the paper found")
+        else:
+            sentence += ("; we see no significant domain-size effect at this resolution and end time, "
+                         "unlike the paper's finding that D = 12.4 differs significantly")
+        if 49.6 in by_d:
+            big = by_d[49.6][0]
+            sentence += (", and D = 24.8 and 49.6 agree to within "
+                         f"{abs(mid - big):.2f} percentage points (the paper: they fully agree)")
+        text.append(sentence + ".")
+    text += ["", figure_markdown(path, "Lamb–Oseen: max-speed error against time for D = 12.4, 24.8, 49.6",
+                                 cell_dir)]
+    return "\n".join(text)
+
+
+# ---------------------------------------------------------------------------
+# Reynolds numbers (MCGVT at t = 1)
+# ---------------------------------------------------------------------------
+
+
+def reynolds_plan(mode: str) -> list[tuple[float, float, float, float]]:
+    """``(Re, domain size, dx, end time)`` runs of the Reynolds cell (tests replace this)."""
+    dx = 0.1 if mode == "full" else 0.2
+    return [(re, 24.8, dx, 1.0) for re in (10.0, 100.0, 1000.0, 10000.0)]
+
+
+def reynolds_cell(cell_dir: Path, mode: str) -> dict:
+    """MCGVT at Re = 10, 100, 1000, 10000 at t = 1 against the exact solution."""
+    from analytic import lamb_oseen as exact
+
+    from ..integrator import CFL
+    from ..scenes import lamb_oseen
+
+    scene = lamb_oseen.LambOseen()
+    rows = []
+    for re, size, dx, t_end in reynolds_plan(mode):
+        nu = 2 * 0.5 * 1.0**2 / re
+        params = lamb_oseen.Params(domain="circle", domain_size=size, dx=dx, viscous_term="monaghan",
+                                   viscosity=nu, end_time=t_end, snapshot_interval=t_end)
+        out = run_case(scene, params, cell_dir / f"re{re:g}")
+        h = params.h_over_dx * dx
+        speed = value_at(out.data, "max_speed", t_end)
+        exact_speed = float(exact.max_speed(t_end, q=0.5, r0=1.0, nu=nu)[0])
+        criteria = sorted(set(out.data.get("dt_criterion", np.array([], dtype=str)).tolist()))
+        rows.append({
+            "re": re, "nu": nu, "D": size, "dx": dx, "ours": speed, "exact": exact_speed,
+            "err": None if speed is None else 100 * (speed / exact_speed - 1),
+            "decay_ours": None if speed is None else 100 * (1 - speed / float(out.data["max_speed"][0])),
+            "decay_exact": 100 * (1 - exact_speed / float(exact.max_speed(0.0, q=0.5, r0=1.0, nu=nu)[0])),
+            "binding": ", ".join(criteria), "dt_sound": CFL * h / params.sound_speed,
+            "dt_visc": CFL * h * h / nu, "seconds": round(out.seconds, 1), "status": short_status(out),
+        })
+    columns = [report.Column("Re", "re"), report.Column("nu", "nu"), report.Column("dx", "dx"),
+               report.Column("max speed at end (ours)", "ours", 5), report.Column("exact", "exact", 5),
+               report.Column("err %", "err", 2), report.Column("decay % (ours)", "decay_ours", 3),
+               report.Column("decay % (exact)", "decay_exact", 3),
+               report.Column("binding dt criterion", "binding"), report.Column("CFL h/c", "dt_sound"),
+               report.Column("CFL h^2/nu", "dt_visc"), report.Column("run s", "seconds"),
+               report.Column("status", "status")]
+    ok = [r for r in rows if r["err"] is not None]
+    t_label = ", ".join(sorted({f"{r[3]:g}" for r in reynolds_plan(mode)}))
+    text = [f"### Lamb–Oseen: MCGVT at increasing Reynolds number (t = {t_label}, circle)", "",
+            "Re = 2 q r0^2 / nu. Paper (Figure 12, no values printed): *similar tests for Re = 100, 1000, "
+            "10000 with the MCGVT model agree with the exact and FEM solutions.*", "",
+            report.markdown_table(columns, rows)]
+    if ok:
+        worst = max(abs(r["err"]) for r in ok)
+        text.append(
+            f"All finished runs are within {worst:.2f} % of the exact maximum speed at t = {t_label}"
+            + (", in line with the paper's claim." if worst < 2.0 else ", short of the paper's claim.")
+            + " The sound-speed limit CFL h/c binds at every Re (the viscous limit CFL h^2/nu is "
+            f"{min(r['dt_visc'] for r in ok) / max(r['dt_sound'] for r in ok):.0f} times longer or more), so "
+            "the cost does not depend on Re; at high Re the exact decay by t = 1 is tiny and the error "
+            "measures the scheme's own (layout and sound-wave) noise rather than viscous diffusion.")
+    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
+    if mode == "quick":
+        result["reduced"] = "Re runs at dx = 0.2 (13038 particles) instead of dx = 0.1"
+    return result
+
+
+def cells() -> list[Cell]:
+    """The Lamb–Oseen cells of the study (see module docstring)."""
+    return [
+        Cell("lamb-oseen-table-v", "Lamb–Oseen vortex", table_v_cell, estimate_s={"quick": 270, "full": 11000}),
+        Cell("lamb-oseen-reynolds", "Lamb–Oseen vortex", reynolds_cell, estimate_s={"quick": 15, "full": 100}),
+    ]
