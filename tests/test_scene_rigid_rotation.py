@@ -60,6 +60,10 @@ def test_scene_end_to_end_with_the_rotating_wall(tmp_path) -> None:
     for r, v in zip(result.profile_r[1:], result.profile_v_theta[1:]):
         assert v == pytest.approx(r, rel=result.max_relative_error + 1e-12)
     json.dumps(result.as_dict())  # plain data
+    # a finished run can be read back from its files (a driver skips re-running it)
+    again = rr.load(tmp_path)
+    assert again.max_relative_error == result.max_relative_error
+    assert again.angular_momentum == result.angular_momentum and again.status == "ok"
 
 
 def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:

@@ -59,6 +59,8 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
         assert (tmp_path / name).exists(), name
     assert json.loads((tmp_path / "config.json").read_text())["start_time"] == pytest.approx(0.1)
     json.dumps(result.as_dict())
+    again = sd.load(tmp_path)
+    assert again.rms_error == result.rms_error and again.run.kinetic_energy == result.run.kinetic_energy
 
 
 def test_comparison_markdown_and_plot(morris_runs, tmp_path) -> None:

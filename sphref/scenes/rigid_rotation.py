@@ -624,6 +624,42 @@ def read_run(out_dir: str | Path, scene_name: str, params, run_result, *,
     )
 
 
+@dataclass(frozen=True)
+class _StoredRun:
+    """The part of a solver RunResult that read_run needs, rebuilt from status.json."""
+
+    blow_up: str | None
+    t: float
+    steps: int
+    wall_seconds: float
+
+
+def stored_params(out_dir: str | Path, params_type: type):
+    """The ``params_type`` instance recorded in ``out_dir/config.json``."""
+    import json
+
+    config = json.loads((Path(out_dir) / "config.json").read_text())
+    names = {f.name for f in dataclasses.fields(params_type)}
+    return params_type(**{k: v for k, v in config.items() if k in names})
+
+
+def stored_run(out_dir: str | Path) -> _StoredRun:
+    """How a finished run ended, from ``out_dir/status.json``."""
+    import json
+
+    status = json.loads((Path(out_dir) / "status.json").read_text())
+    return _StoredRun(None if status["status"] == "ok" else status["reason"], float(status["t"]),
+                      int(status["steps"]), float(status["wall_seconds"]))
+
+
+def load(out_dir: str | Path) -> RotationResult:
+    """The :class:`RotationResult` of a run already written to ``out_dir``
+    (so a driver can skip re-running it). Raises ``FileNotFoundError`` if the
+    run did not finish (no status.json)."""
+    params = stored_params(out_dir, Params)
+    return read_run(out_dir, RigidRotation.name, params, stored_run(out_dir))
+
+
 def run(params: Params = Params(), out_dir: str | Path = "runs/rigid-rotation", *,
         progress: bool = False) -> RotationResult:
     """Run the rigid-rotation scene into ``out_dir`` and return its numbers;

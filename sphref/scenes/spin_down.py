@@ -50,7 +50,7 @@ from ..boundaries import Wall
 from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
-from .rigid_rotation import BOUNDARY_ROWS, RotationResult, plot_runs, read_run
+from .rigid_rotation import BOUNDARY_ROWS, RotationResult, plot_runs, read_run, stored_params, stored_run
 
 #: The paper's comparison time.
 COMPARISON_TIME = 1.14
@@ -181,6 +181,15 @@ def run(params: Params = Params(), out_dir: str | Path = "runs/spin-down", *,
     SpinDown().validate(params)  # before resolving dx, so a bad --dx is reported
     params = resolved(params)
     run_result = run_scene(SpinDown(), params, out_dir, progress=progress)
+    return _collect(params, out_dir, run_result)
+
+
+def load(out_dir: str | Path) -> SpinDownResult:
+    """The :class:`SpinDownResult` of a run already written to ``out_dir``."""
+    return _collect(stored_params(out_dir, Params), out_dir, stored_run(out_dir), plot=False)
+
+
+def _collect(params: Params, out_dir: str | Path, run_result, *, plot: bool = True) -> SpinDownResult:
     record = read_run(out_dir, SpinDown.name, params, run_result, relative_errors=False)
     rms = max_err = max_r = None
     pr: list[float] = []
@@ -198,6 +207,8 @@ def run(params: Params = Params(), out_dir: str | Path = "runs/spin-down", *,
             order = np.argsort(r, kind="stable")
             pr, pv, pe = r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
     result = SpinDownResult(record, wall_radius(params), params.start_time, rms, max_err, max_r, pr, pv, pe)
+    if not plot:
+        return result
     radius = wall_radius(params)
     plot_runs([record], Path(out_dir) / "spin_down.png",
               exact_profile=lambda rr: exact.tangential_velocity(
