@@ -159,3 +159,69 @@ def test_balanced_density_superposes_the_single_vortex_deficits():
     assert deficit[1] == pytest.approx(rho0 * params.q**2 * (1 / (2 * 11.5**2) + 1 / (2 * 16.5**2)), rel=1e-3)
     uniform = vp.pair_density(x, y, vp.Params(dx=0.5, initial_density="uniform"), rho0)
     np.testing.assert_array_equal(uniform, rho0)
+
+
+# -- the study cells (sphref.study.vortex_pair) in a tiny test mode ------------------------------
+
+
+@pytest.fixture
+def tiny_pair_study(monkeypatch):
+    from dataclasses import replace
+
+    from sphref.study import vortex_pair as study
+
+    monkeypatch.setitem(study.DX, "quick", 0.5)
+    monkeypatch.setitem(study.END_TIME, "quick", 0.4)
+    original = study.reading_plan
+    monkeypatch.setattr(study, "reading_plan",
+                        lambda mode: [(label, replace(c, n=32, dt=1.0, t_end=35.0)) for label, c in original(mode)])
+    return study
+
+
+def test_pair_terms_and_variants_cells_hold_the_papers_claims(tmp_path, tiny_pair_study):
+    study = tiny_pair_study
+    cell = tmp_path / "cells" / "vortex-pair-terms"
+    cell.mkdir(parents=True)
+    result = study.terms_cell(cell, "quick")
+    text = result["markdown"]
+    assert "870591" in text  # the paper's particle count for nr = 526
+    assert "TVT departs near t = 6" in text  # the paper's claim, quoted
+    assert [r["term"] for r in result["rows"]] == ["morris (MVT)", "monaghan (MCGVT)", "takeda (TVT)"]
+    assert all(r["status"] == "ok" and r["end_t"] == pytest.approx(0.4) for r in result["rows"])
+    # t = 0 error is the sampling floor: particle max below the continuous max, by < 1 % at dx = 0.5
+    assert all(-1.0 < r["err_0"] < 0.0 for r in result["rows"])
+    assert "reduced" in result and "870591" in result["reduced"]
+    cell = tmp_path / "cells" / "vortex-pair-variants"
+    cell.mkdir(parents=True)
+    result = study.variants_cell(cell, "quick")
+    labels = [r["variant"] for r in result["rows"]]
+    assert labels[0].startswith("baseline") and any("relaxation" in v for v in labels)
+    assert result["rows"][0]["diff_base"] == 0.0
+    assert "relaxed" in next(r["note"] for r in result["rows"] if "relaxation" in r["variant"])
+    assert "negligibly" in result["markdown"]  # the paper's re-initialisation claim, quoted
+
+
+def test_pair_viscosity_reading_cell(tmp_path, tiny_pair_study):
+    result = tiny_pair_study.reading_cell(tmp_path, "quick")
+    rows = result["rows"]
+    assert [r["nu"] for r in rows] == [pytest.approx(math.pi / 100), pytest.approx(0.01)]
+    # a/b at t = 35 grows with nu (a^2 ~ r0^2 + 4 nu t at this coarse grid too)
+    assert rows[0]["ab_35"] > rows[1]["ab_35"]
+    assert "Gamma/(pi nu)" in result["markdown"]
+
+
+def test_pair_cells_listed_with_opt_in_paper_resolution():
+    from sphref.study import vortex_pair as study
+
+    cells = {c.name: c for c in study.cells()}
+    for term in ("morris", "monaghan", "takeda"):
+        cell = cells[f"vortex-pair-nr526-{term}"]
+        assert cell.opt_in and cell.estimate_s["full"] > 3600
+    assert not cells["vortex-pair-terms"].opt_in
+
+
+def test_nr526_estimate_is_extrapolated_from_a_measured_probe():
+    from sphref.study import vortex_pair as study
+
+    seconds = study.nr526_estimate_seconds("morris", probe_dx=0.5, probe_steps=2)
+    assert math.isfinite(seconds) and seconds > 600  # 870857 particles x 14700 steps

@@ -1,0 +1,442 @@
+"""Study cells for the co-rotating vortex pair (SPEC §8 scene 5; the paper's §5.6, Figures 13–20).
+
+Cells (each writes its runs and figures into its own folder and returns
+markdown with the paper's claims beside our numbers):
+
+- ``vortex-pair-viscosity-reading``: which ``nu`` the paper meant. The
+  spectral reference solver (:mod:`analytic.vortex_pair`) is run for
+  ``nu = pi/100`` (``Re = Gamma/nu = 100``, the paper's formula) and
+  ``nu = 0.01`` (its Lamb–Oseen convention ``Gamma/(pi nu)``) to beyond the
+  merger, and the merger time and the pair's state at the FEM snapshot times
+  (35, 70, 105, 133) are set beside the paper's description of them.
+- ``vortex-pair-terms``: max speed against time to ``t = 14`` for morris,
+  monaghan and takeda against the shipped spectral reference
+  (``analytic.vortex_pair.reference()``, ``nu = pi/100``): error at a few
+  times, largest error, run time; figure.
+- ``vortex-pair-variants``: with morris, the EOS variants (Tait gamma 7 —
+  the baseline —, Tait gamma 1, linear), initial relaxation and MLS density
+  re-initialisation (:mod:`sphref.techniques`): error against the
+  reference, largest difference from the baseline, error in ``t in [3, 5]``
+  (where the paper saw the linear EOS do worse); figure.
+- ``vortex-pair-nr526-<term>`` (opt-in, one per term): the paper's
+  resolution, 526 rings (dx = 30/1048; 870857 particles with even ring
+  counts, the paper's 870591 with plain counts), to ``t = 14``. Before it
+  starts it measures the throughput at dx = 0.1 and prints the extrapolated
+  run time (about 6 hours per term on this 2-core machine).
+
+Our maximum speed is the maximum over particles; the reference's is that of
+the continuous field, so ours is lower by the sampling error (its value at
+``t = 0`` is in the tables: the floor of the comparison at that resolution).
+
+Resolution: ``--quick`` runs dx = 0.3 (8661 particles, about 20 s of CPU
+per run to t = 14 on this machine; the core radius r0 = 1 is only 3.3
+spacings, h = 0.4) and the spectral viscosity-reading runs at N = 128;
+``--full`` runs dx = 0.1 (73063 particles, about 8 minutes per run) and
+N = 256.
+
+Command: ``sphref reproduce --quick --only vortex-pair-terms --out runs/study``;
+the paper's resolution: ``sphref reproduce --full --only vortex-pair-nr526-morris --out runs/study``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import paper, report
+from ..reproduce import Cell
+from .lamb_oseen import SECONDS_PER_PARTICLE_STEP, RunOutcome, figure_markdown, run_case, short_status
+
+TERMS = ("morris", "monaghan", "takeda")
+
+#: times at which the tables report the error against the reference
+REPORT_TIMES = (0.0, 2.0, 6.0, 10.0, 14.0)
+
+#: ring spacing per mode for the terms and variants cells
+DX = {"quick": 0.3, "full": 0.1}
+
+#: end time per mode (the reference goes to 14)
+END_TIME = {"quick": 14.0, "full": 14.0}
+
+#: the FEM snapshot times of the paper's Figure 13
+SNAPSHOT_TIMES = (35.0, 70.0, 105.0, 133.0)
+
+
+def _params(mode: str, **changes):
+    from ..scenes import vortex_pair
+
+    base = vortex_pair.Params(dx=DX[mode], end_time=END_TIME[mode], snapshot_interval=END_TIME[mode])
+    return replace(base, **changes)
+
+
+def _errors(out: RunOutcome, reference: dict) -> dict:
+    """Relative max-speed error against the reference at the output times (to t = 14)."""
+    t = out.data["t"]
+    if t.size == 0:
+        return {"t": t, "err": t}
+    ref = np.interp(t, reference["t"], reference["max_speed"], left=np.nan, right=np.nan)
+    return {"t": t, "err": out.data["max_speed"] / ref - 1.0}
+
+
+def _error_row(out: RunOutcome, reference: dict) -> dict:
+    e = _errors(out, reference)
+    row: dict = {}
+    for t in REPORT_TIMES:
+        k = np.flatnonzero(np.abs(e["t"] - t) < 1e-6)
+        row[f"err_{t:g}"] = 100.0 * float(e["err"][k[0]]) if k.size and math.isfinite(e["err"][k[0]]) else None
+    finite = e["err"][np.isfinite(e["err"])] if e["t"].size else np.zeros(0)
+    row["err_max"] = 100.0 * float(np.max(np.abs(finite))) if finite.size else None
+    if finite.size:
+        k = int(np.nanargmax(np.abs(e["err"])))
+        row["t_err_max"] = float(e["t"][k])
+    window = (e["t"] >= 3.0 - 1e-9) & (e["t"] <= 5.0 + 1e-9) & np.isfinite(e["err"]) if e["t"].size else None
+    row["err_3_5"] = 100.0 * float(np.max(np.abs(e["err"][window]))) if window is not None and window.any() else None
+    row["end_t"] = float(out.data["t"][-1]) if out.data["t"].size else None
+    row["n"] = out.n_particles
+    row["seconds"] = round(out.seconds, 1)
+    row["status"] = short_status(out)
+    return row
+
+
+def _plot(curves: list[tuple[str, RunOutcome]], reference: dict, path: Path, title: str) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4))
+    ax.plot(reference["t"], reference["max_speed"], "k-", lw=1.5, label="spectral reference")
+    for label, out in curves:
+        if out.data["t"].size:
+            ax.plot(out.data["t"], out.data["max_speed"], lw=1.0, label=label)
+            e = _errors(out, reference)
+            ax_err.plot(e["t"], 100 * e["err"], lw=1.0, label=label)
+    ax.set_xlabel("t")
+    ax.set_ylabel("max speed")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    ax_err.axhline(0.0, color="k", lw=0.8)
+    ax_err.set_xlabel("t")
+    ax_err.set_ylabel("error vs reference [%]")
+    ax_err.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _error_columns(first: list[report.Column]) -> list[report.Column]:
+    columns = list(first) + [report.Column("particles", "n")]
+    columns += [report.Column(f"err % t={t:g}", f"err_{t:g}", 2) for t in REPORT_TIMES]
+    columns += [report.Column("max abs err %", "err_max", 2), report.Column("at t", "t_err_max"),
+                report.Column("max abs err % t in [3,5]", "err_3_5", 2),
+                report.Column("reached t", "end_t"), report.Column("run s", "seconds"),
+                report.Column("status", "status")]
+    return columns
+
+
+def _reference() -> dict:
+    from ..scenes.vortex_pair import load_reference
+
+    return load_reference()
+
+
+# ---------------------------------------------------------------------------
+# the three viscous terms
+# ---------------------------------------------------------------------------
+
+
+def terms_plan(mode: str) -> list:
+    """``(term, params)`` runs of the terms cell (tests replace this)."""
+    return [(term, _params(mode, viscous_term=term)) for term in TERMS]
+
+
+def terms_cell(cell_dir: Path, mode: str) -> dict:
+    from ..scenes import vortex_pair
+
+    scene = vortex_pair.VortexPair()
+    reference = _reference()
+    outcomes = []
+    rows = []
+    for term, params in terms_plan(mode):
+        out = run_case(scene, params, cell_dir / term, progress=mode == "full")
+        outcomes.append((f"{term} ({paper.PAPER_NAMES[term]})", out))
+        rows.append({"term": f"{term} ({paper.PAPER_NAMES[term]})", **_error_row(out, reference)})
+    params = terms_plan(mode)[0][1]
+    figure = _plot(outcomes, reference, cell_dir / "vortex_pair_terms.png",
+                   f"vortex pair, dx = {params.dx:g}, nu = {params.viscosity:.4g}, c = {params.sound_speed:g}")
+    n = rows[0]["n"] if rows else 0
+    seconds = ", ".join(f"{r['term'].split()[0]} {r['seconds']:.0f} s" for r in rows)
+    text = [
+        "### Vortex pair: the three viscous terms against the spectral reference (max speed to t = 14)", "",
+        f"Resolution: dx = {params.dx:g} in D = {params.domain_size:g} ({n} particles, even ring counts, h = "
+        f"{params.h_over_dx * params.dx:.3g}; the paper: nr = 526, {paper.VORTEX_PAIR_PARTICLES[526]} particles); "
+        f"nu = pi/100 (Re = Gamma/nu = 100, see the viscosity-reading cell), c = {params.sound_speed:g} "
+        f"(Mach 0.08), Tait gamma 7, Delta rho = 0.02, balanced start density. Run times: {seconds}. "
+        "Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of the continuous field; ours is the "
+        "max over particles, so the t = 0 column is the sampling floor).", "",
+        f"Paper (Figures 15–17, no values printed): *{paper.FIGURE_CLAIMS['fig15-17']}*", "",
+        report.markdown_table(_error_columns([report.Column("term", "term")]), rows),
+    ]
+    done = {r["term"].split()[0]: r for r in rows if r["err_max"] is not None and r["status"] == "ok"}
+    if {"morris", "monaghan", "takeda"} <= set(done):
+        mc, mv, tv = (done[k]["err_max"] for k in ("monaghan", "morris", "takeda"))
+        sentence = (f"Largest error to t = 14: MCGVT {mc:.2f} %, MVT {mv:.2f} %, TVT {tv:.2f} % (at t = "
+                    f"{done['takeda']['t_err_max']:g}). ")
+        if tv > 1.5 * max(mc, mv):
+            sentence += "TVT departs from the reference more than the other two, as in the paper."
+        else:
+            sentence += ("At this resolution TVT does not stand out from MCGVT and MVT, unlike the paper's "
+                         "TVT departure near t = 6 (seen there at nr = 526).")
+        text.append(sentence)
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        text.append(f"{len(failed)} run(s) did not finish: " + "; ".join(f"{r['term']}: {r['status']}"
+                                                                         for r in failed) + ".")
+    text += ["", figure_markdown(figure, "Vortex pair: max speed against time (left) and error against the "
+                                 "spectral reference (right), the three terms", cell_dir)]
+    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
+    if mode == "quick":
+        result["reduced"] = (f"vortex pair at dx = {params.dx:g} ({n} particles) instead of the paper's nr = 526 "
+                             f"({paper.VORTEX_PAIR_PARTICLES[526]} particles; opt-in cells vortex-pair-nr526-*)")
+    return result
+
+
+# ---------------------------------------------------------------------------
+# EOS, relaxation, density re-initialisation
+# ---------------------------------------------------------------------------
+
+
+def variants_plan(mode: str) -> list:
+    """``(label, params)`` runs of the variants cell, the baseline first (tests replace this)."""
+    plan = [
+        ("baseline: Tait gamma 7", _params(mode)),
+        ("Tait gamma 1", _params(mode, eos="tait-gamma1")),
+        ("linear EOS (eq. 22)", _params(mode, eos="linear")),
+        ("initial relaxation (K < K0/10, tau = 1)", _params(mode, relax=True, relax_damping_time=1.0)),
+    ]
+    for every in ((10,) if mode == "quick" else (5, 20)):
+        plan.append((f"MLS density re-initialisation every {every} steps", _params(mode, reinit_every=every)))
+    return plan
+
+
+def variants_cell(cell_dir: Path, mode: str) -> dict:
+    from ..scenes import vortex_pair
+
+    scene = vortex_pair.VortexPair()
+    reference = _reference()
+    outcomes = []
+    rows = []
+    for k, (label, params) in enumerate(variants_plan(mode)):
+        out = run_case(scene, params, cell_dir / f"variant{k}", progress=mode == "full")
+        outcomes.append((label, out))
+        row = {"variant": label, **_error_row(out, reference)}
+        rows.append(row)
+    base = outcomes[0][1]
+    for row, (_, out) in zip(rows, outcomes):
+        n = min(out.data["t"].size, base.data["t"].size)
+        if n and out.ok:
+            diff = out.data["max_speed"][:n] / base.data["max_speed"][:n] - 1.0
+            row["diff_base"] = 100.0 * float(np.max(np.abs(diff)))
+        relax_info = _relax_info(out)
+        row["note"] = relax_info
+    params = variants_plan(mode)[0][1]
+    figure = _plot(outcomes, reference, cell_dir / "vortex_pair_variants.png",
+                   f"vortex pair variants (morris), dx = {params.dx:g}")
+    columns = _error_columns([report.Column("variant", "variant")])
+    columns.insert(-3, report.Column("max abs diff from baseline %", "diff_base", 3))
+    columns.insert(-1, report.Column("note", "note"))
+    text = [
+        "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)", "",
+        f"dx = {params.dx:g}, everything else as in the terms cell. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
+        f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*", "",
+        report.markdown_table(columns, rows),
+    ]
+    sentences = []
+    lin = next((r for r in rows if r["variant"].startswith("linear")), None)
+    base_row = rows[0]
+    if lin and lin.get("err_3_5") is not None and base_row.get("err_3_5") is not None:
+        worse = lin["err_3_5"] > base_row["err_3_5"]
+        sentences.append(
+            f"In t in [3, 5] the linear EOS is {lin['err_3_5']:.2f} % from the reference against "
+            f"{base_row['err_3_5']:.2f} % for Tait gamma 7: " +
+            ("slightly worse, as the paper found." if worse else "not worse, unlike the paper's Figure 20."))
+    others = [r for r in rows[1:] if r.get("diff_base") is not None]
+    if others:
+        floor = abs(base_row.get("err_0") or 0.0)
+        threshold = max(1.0, 2.0 * floor)  # a change below this is within the comparison's own floor
+        small = [r for r in others if r["diff_base"] <= threshold]
+        large = [r for r in others if r["diff_base"] > threshold]
+        if small:
+            sentences.append(
+                "Within " + f"{threshold:.2g} % of the baseline (twice the t = 0 sampling floor, at least 1 %), "
+                "as small as the paper reports: " + ", ".join(f"{r['variant']} ({r['diff_base']:.2f} %)"
+                                                            for r in small) + ".")
+        if large:
+            sentences.append(
+                "Larger changes than the paper reports: " + ", ".join(
+                    f"{r['variant']} ({r['diff_base']:.2f} %)" for r in large) + ".")
+    text += ["", " ".join(sentences)] if sentences else []
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        text.append(f"{len(failed)} run(s) did not finish: " + "; ".join(f"{r['variant']}: {r['status']}"
+                                                                         for r in failed) + ".")
+    text += ["", figure_markdown(figure, "Vortex pair variants: max speed (left) and error against the "
+                                 "spectral reference (right)", cell_dir)]
+    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
+    if mode == "quick":
+        result["reduced"] = (f"vortex-pair variants at dx = {params.dx:g} with morris only, density "
+                             "re-initialisation every 10 steps only (the paper: 5-20)")
+    return result
+
+
+def _relax_info(out: RunOutcome) -> str | None:
+    import json
+
+    config_file = out.run_dir / "config.json"
+    if not config_file.exists():
+        return None
+    config = json.loads(config_file.read_text())
+    if config.get("relax"):
+        return (f"relaxed {config.get('relax_steps')} steps (t = {config.get('relax_damped_time', 0):.2f}), "
+                f"K {config.get('relax_kinetic_energy_start', 0):.3g} -> "
+                f"{config.get('relax_kinetic_energy_end', 0):.3g}, rms shift "
+                f"{config.get('relax_rms_displacement', 0):.3g}")
+    return None
+
+
+# ---------------------------------------------------------------------------
+# which viscosity the paper meant
+# ---------------------------------------------------------------------------
+
+
+def reading_plan(mode: str):
+    """Spectral configurations ``(label, PairConfig)`` of the viscosity-reading cell."""
+    from analytic.vortex_pair import REFERENCE_CONFIG
+
+    grid = {"quick": dict(n=128, dt=0.2), "full": dict(n=256, dt=0.1)}[mode]
+    t_end = 150.0 if mode == "quick" else 200.0
+    return [
+        ("nu = pi/100 (Re = Gamma/nu = 100, the paper's formula)",
+         replace(REFERENCE_CONFIG, nu=math.pi / 100, t_end=t_end, output_interval=1.0, **grid)),
+        ("nu = 0.01 (Re = Gamma/(pi nu) = 100, the Lamb-Oseen convention)",
+         replace(REFERENCE_CONFIG, nu=0.01, t_end=t_end, output_interval=1.0, **grid)),
+    ]
+
+
+def reading_cell(cell_dir: Path, mode: str) -> dict:
+    from analytic.vortex_pair import merger_time, run_pair
+
+    rows = []
+    for label, config in reading_plan(mode):
+        started = time.perf_counter()
+        series = run_pair(config)
+        row = {"reading": label, "nu": config.nu, "merger": merger_time(series),
+               "seconds": round(time.perf_counter() - started, 1)}
+        for ts in SNAPSHOT_TIMES:
+            k = np.flatnonzero(np.abs(series["t"] - ts) < 1e-6)
+            if k.size:
+                row[f"ab_{ts:g}"] = float(series["core_radius"][k[0]] / series["separation"][k[0]])
+        rows.append(row)
+    grid = reading_plan(mode)[0][1]
+    columns = [report.Column("reading", "reading"), report.Column("nu", "nu", 4),
+               report.Column("merger t (ours, spectral)", "merger", 3)]
+    columns += [report.Column(f"a/b at t={ts:g}", f"ab_{ts:g}", 2) for ts in SNAPSHOT_TIMES]
+    columns += [report.Column("run s", "seconds")]
+    text = [
+        "### Vortex pair: which viscosity? (Re = Gamma/nu or Gamma/(pi nu))", "",
+        "The paper writes Re = Gamma/nu = 100 for the pair (nu = pi/100) but defines Re = Gamma/(pi nu) for "
+        "the Lamb–Oseen vortex (which would make nu = 0.01). Its FEM snapshots (Figure 13, the images are not "
+        "in the scan) are described as: t = 35 two elliptically deformed cores; t = 70 and 105 the diffusive "
+        "stage (separate cores growing until a/b = 0.22); t = 133 merging. Merger below: the time the two "
+        "vorticity maxima coalesce (analytic.vortex_pair.merger_time); a: second-moment core radius, b: "
+        f"centroid separation. Spectral solver: L = {grid.box:g}, N = {grid.n}, dt = {grid.dt:g}.", "",
+        report.markdown_table(columns, rows),
+    ]
+    if len(rows) == 2 and all(math.isfinite(r["merger"]) for r in rows):
+        a, b = rows[0]["merger"], rows[1]["merger"]
+        closer = rows[0] if abs(a - 133.0) < abs(b - 133.0) else rows[1]
+        text.append(
+            f"Merger at t = {a:.1f} (nu = pi/100) and t = {b:.1f} (nu = 0.01). The paper's description (separate "
+            f"cores at t = 70 and 105, merging at 133) is closer to {closer['reading'].split(' (')[0]}; with "
+            "nu = pi/100 the pair has merged before the t = 70 snapshot. Our comparison runs use nu = pi/100 "
+            "nonetheless: it is the formula the paper states for the pair and the one the shipped reference "
+            "(our only quantitative comparison, to t = 14) is computed for.")
+    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
+    if mode == "quick":
+        result["reduced"] = f"spectral viscosity-reading runs at N = {grid.n}, dt = {grid.dt:g} (full: N = 256)"
+    return result
+
+
+# ---------------------------------------------------------------------------
+# the paper's resolution (opt-in)
+# ---------------------------------------------------------------------------
+
+
+def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int = 10) -> float:
+    """Measured seconds per particle-step at ``probe_dx`` (after one warm-up
+    step), extrapolated to 526 rings and t = 14."""
+    from ..scenes import vortex_pair
+    from ..solver import Simulation
+
+    params = vortex_pair.Params(dx=probe_dx, viscous_term=term)
+    setup = vortex_pair.VortexPair().build(params)
+    sim = Simulation(setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
+                     cfl=params.cfl, skin=params.skin_over_h * setup.physics.h)
+    sim.run(1e9, max_steps=1)
+    started = time.perf_counter()
+    sim.run(1e9, max_steps=1 + probe_steps)
+    per_particle_step = (time.perf_counter() - started) / (probe_steps * setup.particles.n)
+    full = vortex_pair.Params(viscous_term=term)
+    from .. import layouts
+
+    n = layouts.ring_particle_count(vortex_pair.PAPER_RINGS, even=full.even_counts)
+    steps = full.end_time / (full.cfl * full.h_over_dx * full.dx / full.sound_speed)
+    return per_particle_step * n * steps
+
+
+def _nr526_cell(term: str):
+    def run(cell_dir: Path, mode: str) -> dict:
+        from ..scenes import vortex_pair
+
+        estimate = nr526_estimate_seconds(term)
+        print(f"  [vortex-pair nr = 526, {term}] estimated run time {estimate / 3600:.1f} h "
+              f"(measured throughput at dx = 0.1, extrapolated); starting", flush=True)
+        params = vortex_pair.Params(viscous_term=term)
+        out = run_case(vortex_pair.VortexPair(), params, cell_dir / term, progress=True)
+        row = {"term": f"{term} ({paper.PAPER_NAMES[term]})", **_error_row(out, _reference()),
+               "n_paper": paper.VORTEX_PAIR_PARTICLES[526], "estimate": round(estimate)}
+        columns = _error_columns([report.Column("term", "term")])
+        columns.insert(2, report.Column("particles (paper)", "n_paper"))
+        columns.insert(-2, report.Column("estimated s", "estimate"))
+        figure = _plot([(term, out)], _reference(), cell_dir / f"vortex_pair_nr526_{term}.png",
+                       f"vortex pair, nr = 526, {term}")
+        text = [f"### Vortex pair at the paper's resolution (nr = 526), {term}", "",
+                f"Paper: *{paper.FIGURE_CLAIMS['fig15-17']}*", "", report.markdown_table(columns, [row]),
+                f"Largest error against the reference to t = 14: "
+                + (f"{row['err_max']:.2f} %." if row["err_max"] is not None else "not available (the run did not finish)."),
+                "", figure_markdown(figure, f"Vortex pair nr = 526, {term}: max speed and error", cell_dir)]
+        return {"markdown": "\n".join(text) + "\n", "rows": [row]}
+
+    return run
+
+
+def cells() -> list[Cell]:
+    """The vortex-pair cells of the study (see module docstring)."""
+    n526 = 870857
+    steps526 = 14.0 / (0.125 * 1.33 * (30.0 / 1048) / 5.0)
+    estimate526 = n526 * steps526 * SECONDS_PER_PARTICLE_STEP
+    cells_ = [
+        Cell("vortex-pair-viscosity-reading", "Co-rotating vortex pair", reading_cell,
+             estimate_s={"quick": 25, "full": 250}),
+        Cell("vortex-pair-terms", "Co-rotating vortex pair", terms_cell, estimate_s={"quick": 65, "full": 1500}),
+        Cell("vortex-pair-variants", "Co-rotating vortex pair", variants_cell,
+             estimate_s={"quick": 110, "full": 3000}),
+    ]
+    for term in TERMS:
+        cells_.append(Cell(f"vortex-pair-nr526-{term}", "Co-rotating vortex pair", _nr526_cell(term),
+                           opt_in=True, estimate_s={"quick": estimate526, "full": estimate526}))
+    return cells_
