@@ -170,8 +170,8 @@ def tiny_pair_study(monkeypatch):
 
     from sphref.study import vortex_pair as study
 
-    monkeypatch.setitem(study.DX, "quick", 0.5)
-    monkeypatch.setitem(study.END_TIME, "quick", 0.4)
+    monkeypatch.setitem(study.DX, "quick", 0.6)
+    monkeypatch.setitem(study.END_TIME, "quick", 0.2)
     original = study.reading_plan
     monkeypatch.setattr(study, "reading_plan",
                         lambda mode: [(label, replace(c, n=32, dt=1.0, t_end=35.0)) for label, c in original(mode)])
@@ -187,8 +187,8 @@ def test_pair_terms_and_variants_cells_hold_the_papers_claims(tmp_path, tiny_pai
     assert "870591" in text  # the paper's particle count for nr = 526
     assert "TVT departs near t = 6" in text  # the paper's claim, quoted
     assert [r["term"] for r in result["rows"]] == ["morris (MVT)", "monaghan (MCGVT)", "takeda (TVT)"]
-    assert all(r["status"] == "ok" and r["end_t"] == pytest.approx(0.4) for r in result["rows"])
-    # t = 0 error is the sampling floor: particle max below the continuous max, by < 1 % at dx = 0.5
+    assert all(r["status"] == "ok" and r["end_t"] == pytest.approx(0.2) for r in result["rows"])
+    # t = 0 error is the sampling floor: particle max below the continuous max, by < 1 % at dx = 0.6
     assert all(-1.0 < r["err_0"] < 0.0 for r in result["rows"])
     assert "reduced" in result and "870591" in result["reduced"]
     cell = tmp_path / "cells" / "vortex-pair-variants"

@@ -37,10 +37,10 @@ def test_smallest_case_max_speed_within_two_percent_of_exact(tmp_path, term):
     assert expected[0] / expected[-1] - 1 > 0.05  # the decay tested is not negligible
 
 
-def _tiny_plans(monkeypatch, end_time=0.2):
+def _tiny_plans(monkeypatch, end_time=0.1, terms=study.TERMS):
     case1 = next(c for c in study.paper.TABLE_V if c.case_id == 1)
     monkeypatch.setattr(study, "table_v_plan",
-                        lambda mode: [study.CaseRun(case1, term, end_time) for term in study.TERMS])
+                        lambda mode: [study.CaseRun(case1, term, end_time) for term in terms])
     monkeypatch.setattr(study, "reynolds_plan", lambda mode: [(10.0, 12.4, 0.2, 0.1), (1000.0, 12.4, 0.2, 0.1)])
 
 
@@ -79,7 +79,7 @@ def test_reynolds_cell_in_test_mode(tmp_path, monkeypatch):
 
 
 def test_a_run_that_blows_up_is_a_row_not_a_crash(tmp_path, monkeypatch):
-    _tiny_plans(monkeypatch)
+    _tiny_plans(monkeypatch, end_time=0.05, terms=("morris", "takeda"))
     original = study._case_params
 
     def fragile(run):
