@@ -28,8 +28,27 @@ tests the readings that might explain it (the scan's ``nint`` ring rule, a
 fixed ``h`` instead of a fixed ``h/dr``, a square-lattice disc, max over all
 fluid particles); see the report text it returns.
 
-Cost: the table and its hypotheses take about 2 s on 2 cores.
-Command: ``python -m sphref.scenes.rigid_rotation --table [--out DIR]``.
+Part 2 — the scene (Tables II–IV, Figs 2, 3, 5). The disc rotates at
+``v = Omega x r`` from a uniform density ``rho_0``, inside three boundary
+rows that rotate at ``Omega r`` — ``fixed`` (fb: positions fixed, velocity
+prescribed) or ``moving`` (mpb: positions rotate rigidly) — to ``t = 4 pi``
+with ``c = 10`` and the EOS setting of each table (:data:`EOS_SETTINGS`).
+``nu`` is not in the scan: default :data:`DEFAULT_NU` = 0.01 (a parameter).
+:func:`run` returns a :class:`RotationResult` (max RE of eq. 23 and its
+radius at ``t = 4 pi``, ``L(t)``, ``K(t)``, the final ``v_theta`` profile,
+and any blow-up with its reason) and writes ``rotation.png``;
+:func:`run_table` runs the cells of a paper table and :func:`table_markdown`
+sets them beside the paper's numbers. RE excludes the particle that starts
+at the centre (see :func:`relative_error`). ``boundary_rows = 0`` gives a
+free disc (all forces internal), used by the tests for the
+angular-momentum claim.
+
+Cost: the table and its hypotheses take about 2 s on 2 cores; one scene run
+to ``4 pi`` is ~16600 steps: about 4–5 min at nr = 22 (2030 particles),
+15–20 min at nr = 44, a few hours at nr = 88 (the machine was shared when
+measured). Commands: ``python -m sphref.scenes.rigid_rotation --table [--out DIR]``;
+``sphref run rigid-rotation --n-rings 22 --viscous-term morris --out DIR``
+(once :mod:`sphref.scenes` imports this module).
 """
 from __future__ import annotations
 
@@ -805,13 +824,25 @@ def _main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sphref.scenes.rigid_rotation",
                                      description="Rigid-rotation initial-force table (Table I analogue).")
     parser.add_argument("--table", action="store_true", help="print the Table I analogue and hypotheses")
-    parser.add_argument("--out", type=Path, default=None, help="write figures here")
+    parser.add_argument("--paper-table", choices=tuple(EOS_SETTINGS), default=None,
+                        help="run this paper table's cells (Tables II-IV) and print ours beside the paper's")
+    parser.add_argument("--n-rings", type=int, nargs="+", default=None,
+                        help="with --paper-table: only the cells with these nr")
+    parser.add_argument("--viscosity", type=float, default=DEFAULT_NU, help="kinematic viscosity nu")
+    parser.add_argument("--out", type=Path, default=None, help="write figures / runs here")
     args = parser.parse_args(argv)
-    if not args.table:
+    if not args.table and args.paper_table is None:
         parser.print_help()
         return 0
-    rows = initial_force_table(out_dir=args.out)
-    print(initial_force_markdown(rows, initial_force_hypotheses()))
+    if args.table:
+        rows = initial_force_table(out_dir=args.out)
+        print(initial_force_markdown(rows, initial_force_hypotheses()))
+    if args.paper_table is not None:
+        out = args.out or Path("runs/rigid-rotation")
+        cells = [c for c in paper_cells(args.paper_table) if args.n_rings is None or c[1] in args.n_rings]
+        results = run_table(args.paper_table, out, cells=cells, viscosity=args.viscosity, progress=True)
+        plot_runs(results, out / f"table_{args.paper_table}.png")
+        print(table_markdown(args.paper_table, results))
     return 0
 
 
