@@ -361,8 +361,11 @@ def reading_cell(cell_dir: Path, mode: str) -> dict:
         closer = rows[0] if abs(a - 133.0) < abs(b - 133.0) else rows[1]
         text.append(
             f"Merger at t = {a:.1f} (nu = pi/100) and t = {b:.1f} (nu = 0.01). The paper's description (separate "
-            f"cores at t = 70 and 105, merging at 133) is closer to {closer['reading'].split(' (')[0]}; with "
-            "nu = pi/100 the pair has merged before the t = 70 snapshot. Our comparison runs use nu = pi/100 "
+            f"cores at t = 70 and 105, merging at 133) is closer to {closer['reading'].split(' (')[0]}"
+            + (f"; with nu = pi/100 the pair has merged before the t = 70 snapshot" if a < 70.0 else "")
+            + (f"; with nu = 0.01 it has merged before the t = 105 snapshot" if b < 105.0 else "")
+            + (", so neither reading fits the description exactly" if a < 70.0 and b < 105.0 else "")
+            + ". Our comparison runs use nu = pi/100 "
             "nonetheless: it is the formula the paper states for the pair and the one the shipped reference "
             "(our only quantitative comparison, to t = 14) is computed for.")
     result = {"markdown": "\n".join(text) + "\n", "rows": rows}
