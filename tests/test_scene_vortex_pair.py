@@ -146,7 +146,7 @@ def test_balanced_density_superposes_the_single_vortex_deficits():
     # to 1e-10), to the EOS inversion's round-off.
     from sphref import eos
 
-    params = vp.Params(dx=0.5)
+    params = vp.Params(dx=0.5, initial_density="balanced")
     rho0 = 1.02
     x = np.array([2.5, 14.0])
     y = np.zeros(2)
@@ -225,3 +225,41 @@ def test_nr526_estimate_is_extrapolated_from_a_measured_probe():
 
     seconds = study.nr526_estimate_seconds("morris", probe_dx=0.5, probe_steps=2)
     assert math.isfinite(seconds) and seconds > 600  # 870857 particles x 14700 steps
+
+
+def test_interaction_pressure_matches_the_point_vortex_far_field():
+    # Far from both cores (Gaussian tails below e^-12) the flow is that of two
+    # point vortices at (+-d, 0): the interaction part of the Bernoulli
+    # pressure is -rho u1 . u2, whose mean over a circle of radius r centred
+    # on the pair is exactly -rho (Gamma/2 pi)^2 / (r^2 + d^2); the unsteady
+    # term -rho dphi/dt has zero circle mean (its multipoles all carry e^{i n
+    # theta}, n >= 1). The FFT solution's additive constant is arbitrary (and
+    # dynamically irrelevant), so compare the difference of two circle means;
+    # tolerance 1 %: linear interpolation on a 0.12 grid and the images of the
+    # periodic box (a nearly uniform 1e-4) leave < 1e-3 of the difference.
+    params = vp.Params(dx=0.5)
+    rho0, d = 1.02, params.half_separation
+    gamma = 2 * math.pi * params.q * params.r0**2
+    theta = np.linspace(0.0, 2 * math.pi, 1441)[:-1]
+
+    def circle_mean(r):
+        return float(np.mean(vp.interaction_pressure(r * np.cos(theta), r * np.sin(theta), params, rho0)))
+
+    def exact(r):
+        return -rho0 * (gamma / (2 * math.pi)) ** 2 / (r * r + d * d)
+
+    assert circle_mean(6.5) - circle_mean(13.0) == pytest.approx(exact(6.5) - exact(13.0), rel=0.01)
+
+
+def test_poisson_start_density_is_the_balanced_one_plus_the_interaction():
+    from sphref import eos
+
+    rho0 = 1.02
+    x, y = np.array([2.5, 0.0, 3.6, 9.0]), np.array([0.0, 0.0, 0.5, -4.0])
+    balanced = vp.pair_density(x, y, vp.Params(dx=0.5, initial_density="balanced"), rho0)
+    poisson = vp.pair_density(x, y, vp.Params(dx=0.5), rho0)
+    tait = eos.make("tait", 5.0)
+    extra = tait.pressure(poisson) - tait.pressure(balanced)
+    np.testing.assert_allclose(extra, vp.interaction_pressure(x, y, vp.Params(dx=0.5), rho0), rtol=1e-9,
+                               atol=1e-12)
+    assert extra[0] < 0.0  # at a core the other vortex's field lowers the pressure further

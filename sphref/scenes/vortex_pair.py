@@ -27,12 +27,16 @@ its Lamb–Oseen runs (the same vortices). The pair's maximum speed is 0.401
 number is 0.08 (density variations ~``M^2`` ~ 0.6 %), inside the
 ``c >= 10 v_max`` rule of WCSPH.
 
-**Start density.** ``balanced`` (default): each vortex's cyclostrophic
-pressure deficit (:func:`sphref.scenes.lamb_oseen.balanced_density`, reused)
-superposed, inverted through the EOS; this omits the interaction pressure of
-the two fields (of order ``rho u1 . u2`` ~ 0.03, a sixth of the single-core
-deficit ``rho q^2 ln 2 = 0.17``), so a small sound wave remains.
-``uniform``: ``rho_0`` everywhere (the whole deficit radiates as sound).
+**Start density.** ``poisson`` (default): the exact incompressible pressure
+of the initial field, ``lap P = 2 rho det(grad u)``, as each vortex's own
+cyclostrophic balance (:func:`sphref.scenes.lamb_oseen.balanced_density`,
+reused) plus the interaction part (:func:`interaction_pressure`, an FFT
+Poisson solve), inverted through the EOS. ``balanced``: the two single-vortex
+balances only; the missing interaction pressure (about -0.01 at the cores)
+then radiates a sound wave that comes back from the wall (D/c = 6 s for the
+round trip to the centre) and lifts the maximum speed by several per cent
+near t = 6 and 12. ``uniform``: ``rho_0`` everywhere (the whole deficit
+``rho q^2 ln 2 = 0.17`` per core radiates).
 
 **Compared with:** the pseudo-spectral Navier–Stokes reference
 ``analytic.vortex_pair.reference()`` (to ``t = 14``): its ``max_speed`` is the
@@ -90,8 +94,9 @@ class Params(CommonParams):
     r0: float = param(1.0, "initial core radius r0 of each vortex", units="m")
     half_separation: float = param(2.5, "vortex centres at x = +-this (b0 = 2x)", units="m")
     initial_density: str = param(
-        "balanced", "start density: balanced (both vortices' cyclostrophic deficits superposed) or "
-        "uniform (rho_0 everywhere)", choices=("balanced", "uniform"), check=None)
+        "poisson", "start density: poisson (the exact incompressible pressure of the initial field), "
+        "balanced (both vortices' cyclostrophic deficits superposed, no interaction) or uniform (rho_0)",
+        choices=("poisson", "balanced", "uniform"), check=None)
 
 
 def pair_velocity(x: np.ndarray, y: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarray]:
@@ -116,8 +121,59 @@ def _density_from_pressure(state_eos, pressure: np.ndarray) -> np.ndarray:
     return rho_ref * (1.0 + gamma * pressure / (rho_ref * state_eos.sound_speed**2)) ** (1.0 / gamma)
 
 
+def _velocity_gradient(x: np.ndarray, y: np.ndarray, cx: float, params: Params):
+    """``(du/dx, du/dy, dv/dx, dv/dy)`` of one Lamb–Oseen vortex centred at ``(cx, 0)``:
+    ``u = -f(r) y'``, ``v = f(r) x'`` with ``f = q r0^2 (1 - exp(-r^2/r0^2)) / r^2``."""
+    q, r0 = params.q, params.r0
+    rx, ry = x - cx, y
+    r2 = rx * rx + ry * ry
+    z = r2 / r0**2
+    small = z < 1e-6
+    zs = np.where(small, 1.0, z)
+    f = np.where(small, q * (1.0 - z / 2.0), q * (-np.expm1(-zs)) / zs)
+    # (f'(r)/r) = 2 q [z e^-z - (1 - e^-z)] / (r0^2 z^2); series -q (1 - 2z/3) / r0^2 near 0
+    fr = np.where(small, -q * (1.0 - 2.0 * z / 3.0) / r0**2,
+                  2.0 * q * (zs * np.exp(-zs) + np.expm1(-zs)) / (r0**2 * zs * zs))
+    return -fr * rx * ry, -f - fr * ry * ry, f + fr * rx * rx, fr * rx * ry
+
+
+def interaction_pressure(x: np.ndarray, y: np.ndarray, params: Params, rho0: float, *,
+                         box_over_d: float = 4.0, n: int = 1024) -> np.ndarray:
+    """The pressure the two vortices' fields create together, beyond their own balances.
+
+    The incompressible pressure of a velocity field solves ``lap P = -rho
+    d_i u_j d_j u_i = 2 rho det(grad u)``. For ``u = u1 + u2`` the single-vortex
+    parts are the cyclostrophic balances; the rest solves ``lap P_x = 2 rho
+    [det(A1 + A2) - det A1 - det A2]`` (``A_i = grad u_i``), a source decaying
+    like ``r^-4``. Solved by FFT in a periodic square of side ``box_over_d *
+    D`` on ``n x n`` points, the constant fixed by ``P_x = 0`` at the box corner
+    (the farthest point from the pair), then linearly interpolated at
+    ``(x, y)``. Far away ``P_x -> -rho Gamma^2 / (4 pi^2 r^2)`` (the pair looks
+    like one vortex of circulation ``2 Gamma``), which the tests check.
+    """
+    from scipy.interpolate import RegularGridInterpolator
+
+    box = box_over_d * params.domain_size
+    axis = -box / 2 + (box / n) * np.arange(n)
+    gx, gy = np.meshgrid(axis, axis, indexing="ij")
+    a1 = _velocity_gradient(gx, gy, -params.half_separation, params)
+    a2 = _velocity_gradient(gx, gy, params.half_separation, params)
+    source = 2.0 * rho0 * (a1[0] * a2[3] + a2[0] * a1[3] - a1[1] * a2[2] - a2[1] * a1[2])
+    k = 2.0 * np.pi * np.fft.fftfreq(n, d=box / n)
+    k2 = k[:, None] ** 2 + k[None, :] ** 2
+    k2[0, 0] = 1.0
+    transformed = -np.fft.fft2(source) / k2
+    transformed[0, 0] = 0.0
+    pressure = np.real(np.fft.ifft2(transformed))
+    pressure -= pressure[0, 0]
+    interpolate = RegularGridInterpolator((axis, axis), pressure, bounds_error=True)
+    return interpolate(np.column_stack((np.ravel(x), np.ravel(y)))).reshape(np.shape(x))
+
+
 def pair_density(x: np.ndarray, y: np.ndarray, params: Params, rho0: float) -> np.ndarray:
-    """Start density: ``rho_0`` (uniform) or the superposed balanced deficits (see module docstring)."""
+    """Start density: ``rho_0`` (uniform), the superposed single-vortex balances
+    (balanced), or those plus the interaction pressure (poisson: the exact
+    incompressible pressure of the initial field), through the EOS."""
     if params.initial_density == "uniform":
         return np.full(np.shape(x), rho0)
     state_eos = eos_module.make(params.eos, params.sound_speed)
@@ -126,6 +182,8 @@ def pair_density(x: np.ndarray, y: np.ndarray, params: Params, rho0: float) -> n
     for cx in (-params.half_separation, params.half_separation):
         rho_i = balanced_density(np.hypot(x - cx, y), params, rho0)
         pressure -= p0 - state_eos.pressure(rho_i)
+    if params.initial_density == "poisson":
+        pressure += interaction_pressure(x, y, params, rho0)
     return _density_from_pressure(state_eos, pressure)
 
 
