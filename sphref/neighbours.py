@@ -11,7 +11,7 @@ within ``radius + skin``, rebuilt only when some particle has moved more
 than ``skin / 2`` since the last build (then no pair can have come closer
 than ``radius`` unseen). Pairs of two boundary particles can be dropped.
 Cost of a build: one k-d tree query plus one sort of the pair keys, about
-0.2 s for 64009 particles; a check costs O(N) per step.
+0.12 s CPU for 64009 particles; a check costs O(N) per step.
 """
 from __future__ import annotations
 
@@ -23,6 +23,11 @@ from . import _checks
 # the tree is asked for a slightly larger radius so that no pair the exact
 # test would keep is lost to the tree's different rounding
 _CANDIDATE_SLACK = 1.0 + 1e-9
+
+# small leaves, no median splits: the tree is built for one query_pairs and
+# thrown away; measured ~25 % faster build + query than the defaults (64009
+# particles). The pairs found do not depend on these.
+_TREE_OPTIONS = {"leafsize": 8, "balanced_tree": False, "compact_nodes": False}
 
 
 def pairs_within(
@@ -114,18 +119,20 @@ class NeighbourList:
         reach = self.radius + self.skin
         self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
         if n >= 2:
-            tree = cKDTree(np.column_stack((x, y)))
+            tree = cKDTree(np.column_stack((x, y)), **_TREE_OPTIONS)
             candidates = tree.query_pairs(reach * _CANDIDATE_SLACK, output_type="ndarray")
             del tree
             # one int64 key per pair, i*n + j with i < j: sorting the keys sorts by
             # (i, j), and the keys are unique, so any sort algorithm gives the
-            # same order (cheaper than an argsort plus two gathers)
+            # same order (cheaper than an argsort plus two gathers). Timsort
+            # ("stable") uses the runs the tree's traversal leaves in the keys:
+            # 2.4x faster than the default quicksort (1.9 M keys, measured)
             # query_pairs gives i < j (scipy documents it)
             key = candidates[:, 0].astype(np.int64)
             key *= n
             key += candidates[:, 1]
             del candidates
-            key.sort()
+            key.sort(kind="stable")
             i = key // n
             key -= i * n
             j = key
