@@ -175,7 +175,7 @@ def terms_cell(cell_dir: Path, mode: str) -> dict:
         f"Resolution: dx = {params.dx:g} in D = {params.domain_size:g} ({n} particles, even ring counts, h = "
         f"{params.h_over_dx * params.dx:.3g}; the paper: nr = 526, {paper.VORTEX_PAIR_PARTICLES[526]} particles); "
         f"nu = pi/100 (Re = Gamma/nu = 100, see the viscosity-reading cell), c = {params.sound_speed:g} "
-        f"(Mach 0.08), Tait gamma 7, Delta rho = 0.02, balanced start density. Run times: {seconds}. "
+        f"(Mach 0.08), Tait gamma 7, Delta rho = 0.02, {params.initial_density} start density. Run times: {seconds}. "
         "Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of the continuous field; ours is the "
         "max over particles, so the t = 0 column is the sampling floor).", "",
         f"Paper (Figures 15–17, no values printed): *{paper.FIGURE_CLAIMS['fig15-17']}*", "",
@@ -220,6 +220,7 @@ def variants_plan(mode: str) -> list:
     ]
     for every in ((10,) if mode == "quick" else (5, 20)):
         plan.append((f"MLS density re-initialisation every {every} steps", _params(mode, reinit_every=every)))
+    plan.append(("start density balanced (no interaction pressure)", _params(mode, initial_density="balanced")))
     return plan
 
 
@@ -251,34 +252,39 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
     columns.insert(-1, report.Column("note", "note"))
     text = [
         "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)", "",
-        f"dx = {params.dx:g}, everything else as in the terms cell. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
+        f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = 0.02, "
+        f"{params.initial_density} start density). The last row is ours, not the paper's: the start density "
+        f"without the pressure of the two fields' interaction. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
         f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*", "",
         report.markdown_table(columns, rows),
     ]
     sentences = []
-    lin = next((r for r in rows if r["variant"].startswith("linear")), None)
     base_row = rows[0]
+
+    def find(prefix):
+        return next((r for r in rows if r["variant"].startswith(prefix) and r.get("err_max") is not None), None)
+
+    lin, g1 = find("linear"), find("Tait gamma 1")
+    if g1 and g1.get("diff_base") is not None:
+        sentences.append(f"Tait gamma 1 moves the curve by at most {g1['diff_base']:.2f} % from gamma 7"
+                         + (" (alike, as the paper found)." if g1["diff_base"] <= 1.0 else
+                            " (more than 'alike', unlike the paper)."))
     if lin and lin.get("err_3_5") is not None and base_row.get("err_3_5") is not None:
-        worse = lin["err_3_5"] > base_row["err_3_5"]
+        ratio_35 = lin["err_3_5"] / base_row["err_3_5"] if base_row["err_3_5"] else math.inf
         sentences.append(
             f"In t in [3, 5] the linear EOS is {lin['err_3_5']:.2f} % from the reference against "
-            f"{base_row['err_3_5']:.2f} % for Tait gamma 7: " +
-            ("slightly worse, as the paper found." if worse else "not worse, unlike the paper's Figure 20."))
-    others = [r for r in rows[1:] if r.get("diff_base") is not None]
-    if others:
-        floor = abs(base_row.get("err_0") or 0.0)
-        threshold = max(1.0, 2.0 * floor)  # a change below this is within the comparison's own floor
-        small = [r for r in others if r["diff_base"] <= threshold]
-        large = [r for r in others if r["diff_base"] > threshold]
-        if small:
+            f"{base_row['err_3_5']:.2f} % for Tait gamma 7 (largest error to t = 14: {lin['err_max']:.1f} % at "
+            f"t = {lin['t_err_max']:g}): "
+            + ("worse, as the paper found, but by much more than its 'slightly'." if ratio_35 > 1.5 else
+               "slightly worse, as the paper found." if ratio_35 > 1.0 else "not worse, unlike the paper."))
+    for prefix in ("initial relaxation", "MLS density", "start density balanced"):
+        for r in (x for x in rows if x["variant"].startswith(prefix) and x.get("err_max") is not None):
+            change = r["err_max"] - base_row["err_max"]
             sentences.append(
-                "Within " + f"{threshold:.2g} % of the baseline (twice the t = 0 sampling floor, at least 1 %), "
-                "as small as the paper reports: " + ", ".join(f"{r['variant']} ({r['diff_base']:.2f} %)"
-                                                            for r in small) + ".")
-        if large:
-            sentences.append(
-                "Larger changes than the paper reports: " + ", ".join(
-                    f"{r['variant']} ({r['diff_base']:.2f} %)" for r in large) + ".")
+                f"{r['variant']}: largest error {r['err_max']:.2f} % against the baseline's "
+                f"{base_row['err_max']:.2f} % ("
+                + ("no improvement" if change > -0.5 else f"{-change:.1f} percentage points better")
+                + f"), the curve moved by up to {r.get('diff_base', float('nan')):.2f} %.")
     text += ["", " ".join(sentences)] if sentences else []
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
