@@ -247,14 +247,20 @@ def table_v_cell(cell_dir: Path, mode: str) -> dict:
         ("Particle counts: all equal the paper's." if counts_match else
          "Particle counts: some differ from the paper's (see the two columns)."),
     ]
-    if large:
-        worst = max(large, key=lambda r: abs(r["err_10"]))
-        spread = max(abs(r["err_10"]) for r in large)
+    for domain in ("circle", "square"):
+        group = [r for r in large if r["domain"] == domain]
+        if not group:
+            continue
+        worst = max(group, key=lambda r: abs(r["err_10"]))
+        spread = abs(worst["err_10"])
+        signs = {math.copysign(1.0, r["err_10"]) for r in group}
         parts.append(
-            f"Agreement: for D >= 24.8 every finished run is within {spread:.2f} % of the exact maximum speed "
-            f"at t = 10 (largest: case {worst['case']} {worst['term']}, {worst['err_10']:+.2f} %), "
-            + ("consistent with the paper's claim that all three terms give the same accurate curve."
-               if spread < 3.0 else "which is less accurate than the paper's claim of an accurate curve for every term."))
+            f"{domain.capitalize()}s with D >= 24.8: every finished run is within {spread:.2f} % of the exact "
+            f"maximum speed at t = 10 (largest: case {worst['case']} {worst['term']}, {worst['err_10']:+.2f} %"
+            + ("; always above it: the SPH vortex decays a little too slowly" if signs == {1.0} else "")
+            + "), "
+            + ("consistent with the paper's claim that all terms give the same accurate curve."
+               if spread < 3.0 else "less accurate than the paper's claim of an accurate curve for every term."))
     blown = [r for r in rows if r["status"] != "ok"]
     if blown:
         parts.append(f"{len(blown)} run(s) did not finish: " + "; ".join(
