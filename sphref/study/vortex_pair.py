@@ -61,6 +61,9 @@ DX = {"quick": 0.3, "full": 0.1}
 #: end time per mode (the reference goes to 14)
 END_TIME = {"quick": 14.0, "full": 14.0}
 
+#: particle snapshots every this many seconds (for the velocity-noise diagnostic)
+SNAPSHOT_INTERVAL = 2.0
+
 #: the FEM snapshot times of the paper's Figure 13
 SNAPSHOT_TIMES = (35.0, 70.0, 105.0, 133.0)
 
@@ -68,7 +71,7 @@ SNAPSHOT_TIMES = (35.0, 70.0, 105.0, 133.0)
 def _params(mode: str, **changes):
     from ..scenes import vortex_pair
 
-    base = vortex_pair.Params(dx=DX[mode], end_time=END_TIME[mode], snapshot_interval=END_TIME[mode])
+    base = vortex_pair.Params(dx=DX[mode], end_time=END_TIME[mode], snapshot_interval=SNAPSHOT_INTERVAL)
     return replace(base, **changes)
 
 
@@ -144,6 +147,38 @@ def _reference() -> dict:
     return load_reference()
 
 
+def noise_diagnostic(run_dir: Path, h: float) -> list[dict]:
+    """Per particle snapshot: the max particle speed, the max of the
+    Shepard-smoothed velocity ``<v>_a = sum_b V_b W_ab v_b / sum_b V_b W_ab``
+    (self included; it lowers a smooth peak by O(h^2/s^2), shown by its t = 0
+    value), and the particles' deviation from it (rms and max over fluid
+    particles): the velocity noise a maximum over particles picks up."""
+    from .. import kernel, neighbours
+
+    path = run_dir / "snapshots.npz"
+    if not path.exists():
+        return []
+    snap = np.load(path)
+    fluid = ~snap["is_boundary"]
+    mass = snap["mass"]
+    rows = []
+    w0 = kernel.normalisation(h)
+    for k, t in enumerate(snap["t"]):
+        x, y, vx, vy, rho = (snap[name][k] for name in ("x", "y", "vx", "vy", "rho"))
+        i, j = neighbours.pairs_within(x, y, kernel.support_radius(h), half=False)
+        w = kernel.value_from_r2((x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2, h)
+        volume = mass / rho
+        n = x.size
+        weight = np.bincount(i, weights=volume[j] * w, minlength=n) + volume * w0
+        ux = (np.bincount(i, weights=volume[j] * w * vx[j], minlength=n) + volume * w0 * vx) / weight
+        uy = (np.bincount(i, weights=volume[j] * w * vy[j], minlength=n) + volume * w0 * vy) / weight
+        deviation = np.hypot(vx - ux, vy - uy)[fluid]
+        rows.append({"t": float(t), "particle_max": float(np.max(np.hypot(vx, vy)[fluid])),
+                     "smoothed_max": float(np.max(np.hypot(ux, uy)[fluid])),
+                     "noise_rms": float(np.sqrt(np.mean(deviation**2))), "noise_max": float(deviation.max())})
+    return rows
+
+
 # ---------------------------------------------------------------------------
 # the three viscous terms
 # ---------------------------------------------------------------------------
@@ -198,7 +233,34 @@ def terms_cell(cell_dir: Path, mode: str) -> dict:
                                                                          for r in failed) + ".")
     text += ["", figure_markdown(figure, "Vortex pair: max speed against time (left) and error against the "
                                  "spectral reference (right), the three terms", cell_dir)]
-    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
+    noise_rows = []
+    for (label, out), (term, run_params) in zip(outcomes, terms_plan(mode)):
+        for entry in noise_diagnostic(out.run_dir, run_params.h_over_dx * run_params.dx):
+            ref = float(np.interp(entry["t"], reference["t"], reference["max_speed"]))
+            noise_rows.append({"term": label, **entry, "ref": ref,
+                               "particle_err": 100 * (entry["particle_max"] / ref - 1),
+                               "smoothed_err": 100 * (entry["smoothed_max"] / ref - 1)})
+    if noise_rows:
+        columns = [report.Column("term", "term"), report.Column("t", "t"),
+                   report.Column("particle max err %", "particle_err", 2),
+                   report.Column("smoothed max err %", "smoothed_err", 2),
+                   report.Column("|v - <v>| rms", "noise_rms", 2),
+                   report.Column("|v - <v>| max", "noise_max", 2)]
+        text += ["", "#### Why the particle maximum runs above the reference: velocity noise", "",
+                 "Per particle snapshot: the error of the max over particles, the error of the max of the "
+                 "Shepard-smoothed (kernel-averaged) velocity, which lowers a smooth peak by O(h^2/s^2) (its "
+                 "t = 0 value is that bias), and the particles' deviation from the smoothed field.", "",
+                 report.markdown_table(columns, noise_rows)]
+        late = [r for r in noise_rows if r["t"] >= 6.0]
+        early = [r for r in noise_rows if 0.0 < r["t"] <= 2.0]
+        if late and early:
+            text.append(
+                f"From t = 6 on, the largest particle deviation from the smoothed field reaches "
+                f"{max(r['noise_max'] for r in late):.3f} (against {max(r['noise_max'] for r in early):.3f} by "
+                f"t = 2), while the smoothed maximum stays {min(r['smoothed_err'] for r in late):+.1f} to "
+                f"{max(r['smoothed_err'] for r in late):+.1f} % from the reference: the excess of the particle "
+                "maximum is carried by a few noisy particles, not by the resolved flow.")
+    result = {"markdown": "\n".join(text) + "\n", "rows": rows, "noise": noise_rows}
     if mode == "quick":
         result["reduced"] = (f"vortex pair at dx = {params.dx:g} ({n} particles) instead of the paper's nr = 526 "
                              f"({paper.VORTEX_PAIR_PARTICLES[526]} particles; opt-in cells vortex-pair-nr526-*)")
