@@ -33,10 +33,9 @@ cyclostrophic balance (:func:`sphref.scenes.lamb_oseen.balanced_density`,
 reused) plus the interaction part (:func:`interaction_pressure`, an FFT
 Poisson solve), inverted through the EOS. ``balanced``: the two single-vortex
 balances only; the missing interaction pressure (about -0.01 at the cores)
-then radiates a sound wave that comes back from the wall (D/c = 6 s for the
-round trip to the centre) and lifts the maximum speed by several per cent
-near t = 6 and 12. ``uniform``: ``rho_0`` everywhere (the whole deficit
-``rho q^2 ln 2 = 0.17`` per core radiates).
+radiates a weak sound wave (the study's variants cell measures what it
+does to the max-speed curve). ``uniform``: ``rho_0`` everywhere (the whole
+deficit ``rho q^2 ln 2 = 0.17`` per core radiates).
 
 **Compared with:** the pseudo-spectral Navier–Stokes reference
 ``analytic.vortex_pair.reference()`` (to ``t = 14``): its ``max_speed`` is the
@@ -47,10 +46,15 @@ are the reference's (``nu = pi/100``, ``q``, ``r0``, ``+-2.5``), the
 ``exact_max_speed`` column of ``timeseries.csv`` and the curve in
 ``max_speed.png`` are that reference (``nan`` beyond ``t = 14``).
 
-Cost: ``N ~ pi (D/2dx)^2`` particles, ``14 / (0.125 * 1.33 dx / c)`` steps:
-dx = 0.3 (about 9000 particles) takes about a minute on 2 cores; the
-paper's nr = 526 (870591 particles with the plain floor counts, dx = 30/1048)
-about a day. Command: ``sphref run vortex-pair --dx 0.3 --out runs/pair``;
+Cost: ``N ~ pi (D/2dx)^2`` particles, ``14 / (0.125 * 1.33 dx / c)`` steps,
+about 1.5 microseconds of CPU per particle-step on this 2-core machine:
+dx = 0.3 (8661 particles, 1404 steps) about 20 s, dx = 0.2 about 60 s,
+dx = 0.1 (73063 particles) about 8 minutes; the paper's nr = 526 (870591
+particles with the plain floor counts, 870857 with even counts, dx = 30/1048,
+14700 steps) about 5-6 hours per run (extrapolated). The poisson start
+density adds an FFT solve on 1024^2 points (about a second).
+
+Command: ``sphref run vortex-pair --dx 0.3 --out runs/pair``;
 Python: ``run(Params(dx=0.3), "runs/pair")``.
 """
 from __future__ import annotations
