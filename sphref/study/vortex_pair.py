@@ -24,9 +24,12 @@ markdown with the paper's claims beside our numbers):
   starts it measures the throughput at dx = 0.1 and prints the extrapolated
   run time (about 6 hours per term on this 2-core machine).
 
-Our maximum speed is the maximum over particles; the reference's is that of
-the continuous field, so ours is lower by the sampling error (its value at
-``t = 0`` is in the tables: the floor of the comparison at that resolution).
+Our maximum speed is the maximum over particles (the paper's measure); the
+reference's is that of the continuous field, so ours is lower by the
+sampling error at ``t = 0`` (in the tables) and, later, higher where a few
+particles carry velocity noise: the terms cell adds a diagnostic from the
+particle snapshots (every 2 s) — the maximum of the Shepard-smoothed velocity
+and the particles' deviation from it.
 
 Resolution: ``--quick`` runs dx = 0.3 (8661 particles, about 20 s of CPU
 per run to t = 14 on this machine; the core radius r0 = 1 is only 3.3
@@ -476,7 +479,7 @@ def _nr526_cell(term: str):
         estimate = nr526_estimate_seconds(term)
         print(f"  [vortex-pair nr = 526, {term}] estimated run time {estimate / 3600:.1f} h "
               f"(measured throughput at dx = 0.1, extrapolated); starting", flush=True)
-        params = vortex_pair.Params(viscous_term=term)
+        params = vortex_pair.Params(viscous_term=term, snapshot_interval=7.0)
         out = run_case(vortex_pair.VortexPair(), params, cell_dir / term, progress=True)
         row = {"term": f"{term} ({paper.PAPER_NAMES[term]})", **_error_row(out, _reference()),
                "n_paper": paper.VORTEX_PAIR_PARTICLES[526], "estimate": round(estimate)}
