@@ -122,38 +122,75 @@ class NeighbourList:
             tree = cKDTree(np.column_stack((x, y)), **_TREE_OPTIONS)
             candidates = tree.query_pairs(reach * _CANDIDATE_SLACK, output_type="ndarray")
             del tree
-            # one int64 key per pair, i*n + j with i < j: sorting the keys sorts by
-            # (i, j), and the keys are unique, so any sort algorithm gives the
-            # same order (cheaper than an argsort plus two gathers). Timsort
-            # ("stable") uses the runs the tree's traversal leaves in the keys:
-            # 2.4x faster than the default quicksort (1.9 M keys, measured)
-            # query_pairs gives i < j (scipy documents it)
-            key = candidates[:, 0].astype(np.int64)
-            key *= n
-            key += candidates[:, 1]
+            self.i, self.j = _sorted_kept_pairs(candidates, x, y, reach, self.drop_both)
             del candidates
-            key.sort(kind="stable")
-            i = key // n
-            key -= i * n
-            j = key
-            del key
-            ddx = x[i] - x[j]
-            ddy = y[i] - y[j]
-            ddx *= ddx
-            ddy *= ddy
-            ddx += ddy
-            del ddy
-            keep = ddx <= reach * reach
-            del ddx
-            if self.drop_both is not None:
-                keep &= ~(self.drop_both[i] & self.drop_both[j])
-            if not keep.all():
-                i, j = i[keep], j[keep]
-            self.i = i.astype(np.intp, copy=False)
-            self.j = j.astype(np.intp, copy=False)
         self._x_built = x.copy()
         self._y_built = y.copy()
         self.n_builds += 1
+
+
+#: pairs per step of the in-place passes of :func:`_sorted_kept_pairs` (their
+#: temporaries are this long, not as long as the list)
+_PASS = 1 << 20
+
+
+def _sorted_kept_pairs(candidates, x, y, reach, drop_both):
+    """``(i, j)`` of the candidate pairs (``i < j``, from ``query_pairs``) that
+    are within ``reach`` and not both in ``drop_both``, sorted by ``(i, j)``.
+
+    Memory: everything happens inside the candidates' own buffer (the two
+    results are views of it) in passes of :data:`_PASS` pairs, so the peak is
+    that buffer plus the sort's scratch (measured at 251001 particles: the
+    former whole-array version peaked at ~300 MB above the base, this at
+    ~130 MB, the query itself).
+    """
+    m = candidates.shape[0]
+    # (i0, j0, i1, j1, ...); query_pairs gives i < j (scipy documents it)
+    buf = np.ascontiguousarray(candidates, dtype=np.int64).reshape(-1)
+    n = x.size
+    # one int64 key per pair, i*n + j: sorting the keys sorts by (i, j), and
+    # the keys are unique, so any sort algorithm gives the same order (cheaper
+    # than an argsort plus two gathers). Packed into buf[:m]: the pass over
+    # [s, e) reads buf[2s:2e] before writing buf[s:e], and no later pass reads
+    # below 2e.
+    for s in range(0, m, _PASS):
+        e = min(s + _PASS, m)
+        key = buf[2 * s:2 * e:2] * n
+        key += buf[2 * s + 1:2 * e:2]
+        buf[s:e] = key
+        del key
+    keys = buf[:m]
+    # timsort ("stable") uses the runs the tree's traversal leaves in the keys:
+    # 2.4x faster than the default quicksort (1.9 M keys, measured)
+    keys.sort(kind="stable")
+    j, i = keys, buf[m:]  # i into the free second half, j in place of the keys
+    reach2 = reach * reach
+    kept = 0
+    for s in range(0, m, _PASS):
+        e = min(s + _PASS, m)
+        np.floor_divide(keys[s:e], n, out=i[s:e])
+        keys[s:e] -= i[s:e] * n
+        ic, jc = i[s:e], j[s:e]
+        ddx = x[ic] - x[jc]
+        ddy = y[ic] - y[jc]
+        ddx *= ddx
+        ddy *= ddy
+        ddx += ddy
+        keep = ddx <= reach2
+        if drop_both is not None:
+            keep &= ~(drop_both[ic] & drop_both[jc])
+        if keep.all():
+            if kept != s:
+                i[kept:kept + e - s] = ic
+                j[kept:kept + e - s] = jc
+            kept += e - s
+        else:
+            # compacted forward: kept <= s, and ic[keep] is a copy
+            ik, jk = ic[keep], jc[keep]
+            i[kept:kept + ik.size] = ik
+            j[kept:kept + jk.size] = jk
+            kept += ik.size
+    return i[:kept].astype(np.intp, copy=False), j[:kept].astype(np.intp, copy=False)
 
 
 def sort_pairs(i: np.ndarray, j: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
