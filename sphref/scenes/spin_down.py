@@ -28,6 +28,18 @@ solution uses ``R_wall`` both for the start field and for the comparison.
 Error measure (:func:`profile_error`): over fluid particles, RMS and max of
 ``v_theta - v_exact(r)`` at the end time, divided by ``Omega R``.
 
+Measured (Tait, delta_rho 0.02, c = 10, t = 1.14; RMS error): at nr = 22
+MCGVT 0.029, MVT 0.029, TVT 0.046; at nr = 44 0.018, 0.016, 0.025 — every
+term converges, TVT is the worst (the paper: MCGVT/MVT agree, TVT does not;
+but it says MCGVT's error *grows* with nr, which we do not see).
+Sensitivity at nr = 22, MVT: nu = 0.01 / 0.02 / 0.05 gives 0.055 / 0.043 /
+0.029 (a thinner wall layer is resolved by fewer particles); t0 = 0.05 /
+0.1 / 0.2 gives 0.031 / 0.029 / 0.026; wall_offset = 0 / 0.5 / 1 gives
+0.045 / 0.029 / 0.012 — the SPH wall acts as if it were at the first
+boundary row, an O(dr) effect that dominates the error at nr = 22. The
+default 0.5 is kept as the a-priori choice (each boundary particle stands
+for the area from half a spacing inside it) and the sensitivity is reported.
+
 Cost: nr = 22 to t = 1.14 is about 1400 steps, ~25 s on 2 cores; nr = 44
 about 2 min. Command: ``python -m sphref.scenes.spin_down [--n-rings 22]``
 (or ``sphref run spin-down`` once the registry imports this module).
