@@ -9,24 +9,41 @@ pass over the pair list in chunks of :data:`PAIR_CHUNK` pairs; for each chunk
 it gathers the pair data once, calls the three term functions and adds
 their sums onto both particles of each pair: segment sums (``np.add.reduceat``)
 over the sorted ``a`` side, ``np.bincount`` over the ``b`` side (fixed order:
-same inputs, same bits).
+same inputs, same bits). The ``a``-side values are repeats of per-particle
+values over the runs of equal ``a`` (``np.repeat``, ~3x cheaper than a
+gather), the ``b``-side ones gathers with ``mode="clip"`` (``"raise"``
+buffers the output, 1.5x slower). Two worker threads each take one of two
+fixed blocks of chunks (see :class:`RightHandSide`).
 
 With the Gaussian kernel (SPEC §2) ``grad_a W_ab = F_ab r_ab`` with
 ``F_ab = -(2/h^2) W_ab``, which every term below uses.
 
-Cost: about 25 pairs per particle with ``h = 1.33 dx`` (half list, plus the
-neighbour skin); roughly 30 ns per pair per step on one core.
+Cost: about 28 pairs per particle with ``h = 1.33 dx`` (half list, plus the
+neighbour skin); roughly 27 ns per pair per step on one core (Morris, Tait),
+less than half of that in wall time with two threads on two idle cores.
 """
 from __future__ import annotations
+
+import inspect
+import os
+import weakref
+from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numpy as np
 
 from . import kernel
 from .viscosity import PairData, ViscousTerm
 
-#: Pairs per block: the block's pair arrays stay in cache (measured 1.6x
-#: faster than whole-array expressions).
-PAIR_CHUNK = 200_000
+#: Pairs per chunk: the chunk's ~20 pair buffers (400 kB each) stay in the
+#: L2/L3 caches (200 000 was measured 1.6x faster than whole-array
+#: expressions; 50 000 is as fast or a little faster, and keeps the two
+#: threads' buffers at 8 MB each).
+PAIR_CHUNK = 50_000
+
+#: Blocks a pair list of more than one chunk is cut into, each summed into its
+#: own arrays; fixed, so that the result does not depend on the number of threads.
+N_BLOCKS = 2
 
 # stands in for r^2 = 0 in terms that divide by r^2: there v_ab . r_ab = 0
 # too, so the pair contributes exactly zero instead of 0/0
@@ -72,20 +89,42 @@ def viscous_pair(term: ViscousTerm, pair: PairData) -> tuple[np.ndarray, np.ndar
 class _Workspace:
     """Preallocated per-chunk buffers: every hot-loop operation writes into
     one of these (``out=``), so no chunk-sized array is allocated per step
-    (fresh 1.6 MB arrays cost page faults, measured 2x on the whole RHS)."""
+    (fresh chunk-sized arrays cost page faults, measured 2x on the whole RHS).
+    One per worker thread."""
 
-    FLOAT_NAMES = ("x_a", "dx", "dy", "dvx", "dvy", "r2", "w", "grad", "rho_a", "rho_b",
-                   "p_a", "p_b", "rate", "tmp", "gx", "gy")
+    FLOAT_NAMES = ("scratch", "dx", "dy", "dvx", "dvy", "r2", "w", "grad", "rho_b",
+                   "p_b", "rate", "tmp", "gx", "gy", "vgx", "vgy")
 
     def __init__(self, size: int) -> None:
+        self.size = size
         for name in self.FLOAT_NAMES:
             setattr(self, name, np.empty(size))
         self.inside = np.empty(size, dtype=bool)
         self.local = np.empty(size, dtype=np.intp)
+        self._views: dict[int, dict[str, np.ndarray]] = {}
 
     def view(self, n: int) -> dict[str, np.ndarray]:
-        names = self.FLOAT_NAMES + ("inside", "local")
-        return {name: getattr(self, name)[:n] for name in names}
+        """The buffers cut to ``n`` (cached: a block has at most two chunk sizes)."""
+        views = self._views.get(n)
+        if views is None:
+            names = self.FLOAT_NAMES + ("inside", "local")
+            views = self._views[n] = {name: getattr(self, name)[:n] for name in names}
+        return views
+
+
+class _Chunk(NamedTuple):
+    start: int
+    stop: int
+    a_particles: np.ndarray  # the distinct a of the chunk (ascending)
+    run_starts: np.ndarray  # where each a-run starts, chunk-relative (reduceat)
+    run_lengths: np.ndarray  # pairs per a-run (np.repeat of a-side values)
+    b_lo: int
+    b_hi: int
+
+
+def default_threads() -> int:
+    """Worker threads of :class:`RightHandSide` by default: ``min(2, cpu count)``."""
+    return max(1, min(2, os.cpu_count() or 1))
 
 
 class RightHandSide:
@@ -95,35 +134,61 @@ class RightHandSide:
     Pairs of the list farther apart than ``3h`` (the neighbour skin) get
     ``W = 0`` and contribute nothing. Rates of boundary particles are computed
     like any other; the solver discards them (SPEC §6).
+
+    Threads: a pair list longer than one chunk is cut into :data:`N_BLOCKS`
+    contiguous blocks of equal size (always that many, whatever ``threads`` is); each block is summed into its
+    own private arrays and the blocks are added in block order after the join.
+    ``threads`` (default :func:`default_threads`) only decides how many blocks
+    run at once, so 1 and 2 threads give the same bits. NumPy releases the GIL
+    in the gathers, ufuncs, ``reduceat`` and ``bincount`` of the loop.
     """
 
-    def __init__(self, h: float, eos, viscous: ViscousTerm | None, *, chunk: int = PAIR_CHUNK):
+    def __init__(self, h: float, eos, viscous: ViscousTerm | None, *, chunk: int = PAIR_CHUNK,
+                 threads: int | None = None):
         self.h = float(h)
         self.eos = eos
         self.viscous = viscous
         self.chunk = int(chunk)
+        self.threads = default_threads() if threads is None else int(threads)
+        if self.threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
+        self._viscous_out = viscous is not None and "out" in inspect.signature(viscous.pair_term).parameters
         self._bounds_key: tuple | None = None
-        self._bounds: list[tuple] = []
-        self._work: _Workspace | None = None
+        self._blocks: list[list[_Chunk]] = []
+        self._work: list[_Workspace | None] = [None] * N_BLOCKS
+        self._executor: ThreadPoolExecutor | None = None
 
-    def _chunk_bounds(self, i: np.ndarray, j: np.ndarray, n: int):
-        # (start, stop, a particles, their run starts, b_lo, b_hi) per chunk: depends only on the
-        # pair list, so it is computed once per neighbour build
-        key = (id(i), id(j), i.size, n)
-        if key != self._bounds_key:
-            bounds = []
-            for start in range(0, i.size, self.chunk):
-                stop = min(start + self.chunk, i.size)
-                a = i[start:stop]
-                b = j[start:stop]
-                # a is sorted: its runs are contiguous, so the a-side sums are
-                # segment sums (np.add.reduceat, ~3x faster than a bincount over
-                # runs of equal indices, whose adds wait on each other)
-                run_starts = np.flatnonzero(np.diff(a, prepend=-1))
-                bounds.append((start, stop, a[run_starts].copy(), run_starts,
-                               int(b.min()), int(b.max()) + 1))
-            self._bounds, self._bounds_key = bounds, key
-        return self._bounds
+    def _chunk_bounds(self, i: np.ndarray, j: np.ndarray, n: int) -> list[list[_Chunk]]:
+        # the chunks of each block: depend only on the pair list (and chunk
+        # size), so they are computed once per neighbour build. The list is
+        # recognised by weak references (an id() can be reused by a new list)
+        key = self._bounds_key
+        if (key is None or key[0]() is not i or key[1]() is not j
+                or key[2:] != (i.size, n, self.chunk)):
+            blocks = []
+            # a list of one chunk stays one block (cutting it would only change
+            # its summation order); the cut is a function of the list alone
+            n_blocks = N_BLOCKS if i.size > self.chunk else 1
+            edges = [i.size * k // n_blocks for k in range(n_blocks + 1)]
+            for lo, hi in zip(edges[:-1], edges[1:]):
+                chunks = []
+                for start in range(lo, hi, self.chunk):
+                    stop = min(start + self.chunk, hi)
+                    a = i[start:stop]
+                    b = j[start:stop]
+                    # a is sorted: its runs are contiguous, so the a-side sums are
+                    # segment sums (np.add.reduceat, ~3x faster than a bincount over
+                    # runs of equal indices, whose adds wait on each other) and the
+                    # a-side values a repeat of per-particle values (~3x faster than
+                    # a gather)
+                    run_starts = np.flatnonzero(np.diff(a, prepend=-1))
+                    run_lengths = np.diff(run_starts, append=a.size)
+                    chunks.append(_Chunk(start, stop, a[run_starts].copy(), run_starts, run_lengths,
+                                         int(b.min()), int(b.max()) + 1))
+                blocks.append(chunks)
+            self._blocks = blocks
+            self._bounds_key = (weakref.ref(i), weakref.ref(j), i.size, n, self.chunk)
+        return self._blocks
 
     def evaluate(self, x, y, vx, vy, rho, mass, i: np.ndarray, j: np.ndarray,
                  *, uniform_mass: float | None = None):
@@ -134,32 +199,64 @@ class RightHandSide:
         after the sums instead of per pair).
         """
         n = x.size
+        fields = (np.ascontiguousarray(x, dtype=np.float64), np.ascontiguousarray(y, dtype=np.float64),
+                  np.ascontiguousarray(vx, dtype=np.float64), np.ascontiguousarray(vy, dtype=np.float64),
+                  np.ascontiguousarray(rho, dtype=np.float64))
+        p_over_rho2 = self.eos.pressure(rho) / (rho * rho)
+        mass = None if uniform_mass is not None else np.ascontiguousarray(mass, dtype=np.float64)
+        blocks = self._chunk_bounds(i, j, n)
+        jobs = [(k, chunks, fields, p_over_rho2, mass, i, j, n) for k, chunks in enumerate(blocks)]
+        if self.threads > 1 and sum(bool(c) for c in blocks) > 1:
+            # the calling thread takes the first block, the workers the others
+            if self._executor is None:
+                self._executor = ThreadPoolExecutor(max_workers=min(self.threads, N_BLOCKS) - 1,
+                                                    thread_name_prefix="sphref-rhs")
+            futures = [self._executor.submit(self._block_sums, *job) for job in jobs[1:]]
+            sums = [self._block_sums(*jobs[0])] + [f.result() for f in futures]
+        else:
+            sums = [self._block_sums(*job) for job in jobs]
+        # blocks added in block order: the same bits for any number of threads
+        drho, ax, ay = sums[0]
+        for block_drho, block_ax, block_ay in sums[1:]:
+            drho += block_drho
+            ax += block_ax
+            ay += block_ay
+        if uniform_mass is not None:
+            drho *= uniform_mass
+            ax *= uniform_mass
+            ay *= uniform_mass
+        return drho, ax, ay
+
+    def _block_sums(self, k, chunks, fields, p_over_rho2, mass, i, j, n):
+        """The rates from the pairs of one block, into arrays of its own."""
+        drho = np.zeros(n)
+        ax = np.zeros(n)
+        ay = np.zeros(n)
+        if not chunks:
+            return drho, ax, ay
+        x, y, vx, vy, rho = fields
         h2 = self.h * self.h
         norm = kernel.normalisation(self.h)
         support2 = kernel.support_radius(self.h) ** 2
         minus_inv_h2 = -1.0 / h2
         grad_scale = -2.0 / h2
-        p_over_rho2 = self.eos.pressure(rho) / (rho * rho)
         viscous = self.viscous
         safe_r2 = viscous is not None and viscous.divides_by_r2
-        if self._work is None or self._work.x_a.size < min(self.chunk, i.size):
-            self._work = _Workspace(max(1, min(self.chunk, i.size)))
-        take, sub, mul = np.take, np.subtract, np.multiply
-
-        drho = np.zeros(n)
-        ax = np.zeros(n)
-        ay = np.zeros(n)
-        reduceat = np.add.reduceat
-        for start, stop, a_particles, run_starts, b_lo, b_hi in self._chunk_bounds(i, j, n):
+        size = max(c.stop - c.start for c in chunks)
+        if self._work[k] is None or self._work[k].size < size:
+            self._work[k] = _Workspace(size)
+        workspace = self._work[k]
+        take, sub, mul, repeat, reduceat = np.take, np.subtract, np.multiply, np.repeat, np.add.reduceat
+        for start, stop, a_particles, run_starts, run_lengths, b_lo, b_hi in chunks:
             a = i[start:stop]
             b = j[start:stop]
-            v = self._work.view(stop - start)
-            x_a, tmp = v["x_a"], v["tmp"]
+            v = workspace.view(stop - start)
+            tmp = v["tmp"]
             dx, dy, dvx, dvy = v["dx"], v["dy"], v["dvx"], v["dvy"]
+            # mode="clip": the indices are valid, and "raise" buffers the output (1.5x slower)
             for field_values, diff in ((x, dx), (y, dy), (vx, dvx), (vy, dvy)):
-                take(field_values, a, out=x_a)
-                take(field_values, b, out=diff)
-                sub(x_a, diff, out=diff)
+                take(field_values, b, out=diff, mode="clip")
+                sub(repeat(field_values[a_particles], run_lengths), diff, out=diff)
             r2, w = v["r2"], v["w"]
             mul(dx, dx, out=r2)
             mul(dy, dy, out=tmp)
@@ -169,7 +266,8 @@ class RightHandSide:
             w *= norm
             np.less_equal(r2, support2, out=v["inside"])
             w *= v["inside"]  # the skin's extra pairs: outside the support, W = 0
-            rho_a, rho_b = take(rho, a, out=v["rho_a"]), take(rho, b, out=v["rho_b"])
+            rho_a = repeat(rho[a_particles], run_lengths)
+            rho_b = take(rho, b, out=v["rho_b"], mode="clip")
             if safe_r2:
                 r2_for_terms = np.maximum(r2, _TINY_R2, out=tmp)
             else:
@@ -177,21 +275,24 @@ class RightHandSide:
             pair = PairData(dx, dy, dvx, dvy, r2_for_terms, w, rho_a, rho_b)
             grad_factor = mul(w, grad_scale, out=v["grad"])
 
-            rate = continuity_pair(pair, grad_factor, out=v["rate"], scratch=x_a)
-            gx, gy = pressure_pair(pair, grad_factor, take(p_over_rho2, a, out=v["p_a"]),
-                                   take(p_over_rho2, b, out=v["p_b"]), out=(v["gx"], v["gy"]))
+            rate = continuity_pair(pair, grad_factor, out=v["rate"], scratch=v["scratch"])
+            gx, gy = pressure_pair(pair, grad_factor, repeat(p_over_rho2[a_particles], run_lengths),
+                                   take(p_over_rho2, b, out=v["p_b"], mode="clip"), out=(v["gx"], v["gy"]))
             if viscous is not None:
-                vgx, vgy = viscous_pair(viscous, pair)
+                if self._viscous_out:
+                    vgx, vgy = viscous.pair_term(pair, out=(v["vgx"], v["vgy"]))
+                else:
+                    vgx, vgy = viscous_pair(viscous, pair)
                 gx += vgx
                 gy += vgy
 
             local = v["local"]
             nb = b_hi - b_lo
-            if uniform_mass is None:
-                m_b = take(mass, b, out=tmp)
+            if mass is not None:
+                m_b = take(mass, b, out=tmp, mode="clip")
                 sums_a = (reduceat(rate * m_b, run_starts), reduceat(gx * m_b, run_starts),
                           reduceat(gy * m_b, run_starts))
-                m_a = take(mass, a, out=tmp)
+                m_a = repeat(mass[a_particles], run_lengths)
                 rate *= m_a
                 gx *= m_a
                 gy *= m_a
@@ -206,8 +307,4 @@ class RightHandSide:
             drho[b_lo:b_hi] += np.bincount(local, rate, nb)
             ax[b_lo:b_hi] -= np.bincount(local, gx, nb)
             ay[b_lo:b_hi] -= np.bincount(local, gy, nb)
-        if uniform_mass is not None:
-            drho *= uniform_mass
-            ax *= uniform_mass
-            ay *= uniform_mass
         return drho, ax, ay

@@ -100,6 +100,8 @@ class Simulation:
     (SPEC §6; empty when the scene has no boundary). ``fixed_dt``: use this
     step instead of the SPEC §5 criteria (refinement tests). ``skin``: the
     neighbour skin (length); ``always_rebuild``: rebuild the list every step.
+    ``threads``: worker threads of the right-hand side (default
+    ``min(2, cpu count)``; the results do not depend on it, to the bit).
     """
 
     def __init__(
@@ -114,6 +116,7 @@ class Simulation:
         skin: float | None = None,
         always_rebuild: bool = False,
         start_time: float = 0.0,
+        threads: int | None = None,
     ) -> None:
         self.particles = particles
         self.physics = physics
@@ -134,7 +137,7 @@ class Simulation:
             drop_both=particles.is_boundary if self._any_boundary else None,
             always_rebuild=always_rebuild,
         )
-        self.rhs = RightHandSide(physics.h, physics.eos, physics.viscous)
+        self.rhs = RightHandSide(physics.h, physics.eos, physics.viscous, threads=threads)
         mass = particles.mass
         self._uniform_mass = float(mass[0]) if mass.size and np.all(mass == mass[0]) else None
         self.dt = math.nan

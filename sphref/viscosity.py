@@ -72,7 +72,11 @@ class ViscousTerm(Protocol):
     divides_by_r2: bool
 
     def pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
-        """x and y parts of ``G_ab``, with ``Pi_a = sum_b m_b G_ab``."""
+        """x and y parts of ``G_ab``, with ``Pi_a = sum_b m_b G_ab``.
+
+        The terms of this module also take ``out=(gx, gy)``: two preallocated
+        arrays of the pairs' shape to write into (the solver's hot loop; same
+        bits as without ``out``)."""
         ...
 
 
@@ -96,10 +100,13 @@ class Monaghan:
     key: str = "monaghan"
     divides_by_r2: bool = True
 
-    def pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
+    def pair_term(self, pair: PairData, *, out: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
         h = self.smoothing_length
         # 16 nu / h^2 / rho_ab = 32 nu / (h^2 (rho_a + rho_b))
         coefficient = -32.0 * self.kinematic_viscosity / (h * h)
+        if out is not None:  # the same operations in the same order, into out
+            return _central_into(out, pair, coefficient, np.add(pair.rho_a, pair.rho_b, out=out[1]))
         v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy
         scalar = coefficient * v_dot_r * pair.w / (pair.r2 * (pair.rho_a + pair.rho_b))
         return scalar * pair.dx, scalar * pair.dy
@@ -126,9 +133,12 @@ class Cleary:
     key: str = "cleary"
     divides_by_r2: bool = True
 
-    def pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
+    def pair_term(self, pair: PairData, *, out: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
         h = self.smoothing_length
         coefficient = -4.0 * self.xi * self.dynamic_viscosity / (h * h)
+        if out is not None:  # the same operations in the same order, into out
+            return _central_into(out, pair, coefficient, np.multiply(pair.rho_a, pair.rho_b, out=out[1]))
         v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy
         # rho_a * rho_b first: the product is then symmetric in (a, b) to the
         # bit, so G_ba = -G_ab exactly (r2 * rho_a * rho_b is not)
@@ -154,10 +164,21 @@ class Morris:
     key: str = "morris"
     divides_by_r2: bool = False
 
-    def pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
+    def pair_term(self, pair: PairData, *, out: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
         h = self.smoothing_length
-        scalar = (-4.0 * self.dynamic_viscosity / (h * h)) * pair.w / (pair.rho_a * pair.rho_b)
-        return scalar * pair.dvx, scalar * pair.dvy
+        coefficient = -4.0 * self.dynamic_viscosity / (h * h)
+        if out is None:
+            scalar = coefficient * pair.w / (pair.rho_a * pair.rho_b)
+            return scalar * pair.dvx, scalar * pair.dvy
+        # the same operations in the same order, into out
+        out_x, out_y = out
+        rho_ab = np.multiply(pair.rho_a, pair.rho_b, out=out_y)
+        scalar = np.multiply(pair.w, coefficient, out=out_x)
+        scalar /= rho_ab
+        np.multiply(scalar, pair.dvy, out=out_y)
+        scalar *= pair.dvx
+        return out_x, out_y
 
 
 @dataclass(frozen=True)
@@ -186,7 +207,16 @@ class Takeda:
     key: str = "takeda"
     divides_by_r2: bool = False
 
-    def pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
+    def pair_term(self, pair: PairData, *, out: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+        gx, gy = self._pair_term(pair)
+        if out is None:
+            return gx, gy
+        np.copyto(out[0], gx)
+        np.copyto(out[1], gy)
+        return out
+
+    def _pair_term(self, pair: PairData) -> tuple[np.ndarray, np.ndarray]:
         h = self.smoothing_length
         inv_h2 = 1.0 / (h * h)
         prefactor = -self.dynamic_viscosity * pair.w / (pair.rho_a * pair.rho_b)
@@ -200,6 +230,22 @@ class Takeda:
             pair.dvx * pair.dx + pair.dvy * pair.dy
         )
         return along_v * pair.dvx + along_r * pair.dx, along_v * pair.dvy + along_r * pair.dy
+
+
+def _central_into(out, pair: PairData, coefficient: float, denominator_rho: np.ndarray):
+    """``out = coefficient (v_ab . r_ab) W / (r^2 rho_term) r_ab`` for MCGVT and CVT, with
+    ``denominator_rho`` (in ``out[1]``) their density factor: the operations of
+    the allocating expression, in its order (same bits)."""
+    out_x, out_y = out
+    denominator_rho *= pair.r2  # r2 * rho_term
+    v_dot_r = np.multiply(pair.dvx, pair.dx, out=out_x)
+    v_dot_r += pair.dvy * pair.dy  # one temporary: both buffers are in use here
+    v_dot_r *= coefficient  # coefficient * v_dot_r (commutative: same bits)
+    v_dot_r *= pair.w
+    v_dot_r /= denominator_rho
+    np.multiply(v_dot_r, pair.dy, out=out_y)
+    v_dot_r *= pair.dx
+    return out_x, out_y
 
 
 #: The keys of the five terms, as accepted by :func:`make` and :func:`acceleration`.
