@@ -286,7 +286,13 @@ def variants_plan(mode: str) -> list:
     for every in ((10,) if mode == "quick" else (5, 20)):
         plan.append((f"MLS density re-initialisation every {every} steps", _params(mode, reinit_every=every)))
     plan.append(("start density balanced (no interaction pressure)", _params(mode, initial_density="balanced")))
+    plan.append((TWIN, _params(mode, cfl=0.12499)))
     return plan
+
+
+#: the variant that changes nothing physical (dt by 1e-4 relative): its
+#: distance from the baseline is the noise floor of the max-over-particles curve
+TWIN = "noise twin: CFL 0.12499 instead of 0.125"
 
 
 def variants_cell(cell_dir: Path, mode: str) -> dict:
@@ -318,8 +324,10 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
     text = [
         "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)", "",
         f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = 0.02, "
-        f"{params.initial_density} start density). The last row is ours, not the paper's: the start density "
-        f"without the pressure of the two fields' interaction. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
+        f"{params.initial_density} start density). The last two rows are ours, not the paper's: the start "
+        "density without the pressure of the two fields' interaction, and a noise twin (the time step "
+        "changed by 1e-4, nothing physical) whose distance from the baseline shows how sensitive the "
+        f"max-over-particles curve is to a tiny perturbation. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
         f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*", "",
         report.markdown_table(columns, rows),
     ]
@@ -342,6 +350,11 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
             f"t = {lin['t_err_max']:g}): "
             + ("worse, as the paper found, but by much more than its 'slightly'." if ratio_35 > 1.5 else
                "slightly worse, as the paper found." if ratio_35 > 1.0 else "not worse, unlike the paper."))
+    twin = find("noise twin")
+    if twin and twin.get("diff_base") is not None:
+        sentences.append(
+            f"The noise twin already moves the curve by up to {twin['diff_base']:.2f} % (largest error "
+            f"{twin['err_max']:.2f} %): differences below that are particle noise, not the variant.")
     for prefix in ("initial relaxation", "MLS density", "start density balanced"):
         for r in (x for x in rows if x["variant"].startswith(prefix) and x.get("err_max") is not None):
             change = r["err_max"] - base_row["err_max"]
