@@ -232,14 +232,17 @@ def table_v_cell(cell_dir: Path, mode: str) -> dict:
     columns += [report.Column("max abs err %", "err_max", 2), report.Column("reached t", "end_t"),
                 report.Column("run s", "seconds"), report.Column("status", "status")]
     figure = _plot_cases(outcomes, cell_dir / "lamb_oseen_max_speed.png")
+    first = _case_params(plan[0]) if plan else lamb_oseen.Params()
     counts_match = all(r["n"] == r["n_paper"] for r in rows)
     finished = [r for r in rows if r["status"] == "ok" and r["err_10"] is not None]
     large = [r for r in finished if r["D"] >= 24.8]
     parts = [
         "### Lamb–Oseen: Table V matrix (max-speed error against the exact solution)",
         "",
-        f"q = 0.5, r0 = 1, nu = 0.1 (Re = 10), c = 5, Tait gamma = 7 with Delta rho = 0.02, balanced start "
-        f"density, four fixed boundary rows, h = 1.33 dx, CFL 1/8. Error = our max fluid-particle speed / "
+        f"q = {first.q:g}, r0 = {first.r0:g}, nu = {first.viscosity:g} (Re = 10), c = {first.sound_speed:g}, "
+        f"EOS {first.eos} with Delta rho = {first.delta_rho:g}, {first.initial_density} start density, "
+        f"{first.boundary_rows} fixed boundary rows, h = {first.h_over_dx:g} dx, CFL {first.cfl:g} (the scene's "
+        f"defaults). Error = our max fluid-particle speed / "
         f"exact max speed - 1, in per cent. The paper prints no error values for Table V (only the "
         f"particle counts and figures); its claim: *{paper.FIGURE_CLAIMS['fig8-10']}*",
         "",
