@@ -80,6 +80,10 @@ def write_report(out: Path, cells: Sequence[Cell], mode: str, results: dict[str,
             section = cell.section
             lines += [f"## {section}", ""]
         result = results.get(cell.name)
+        if result is None and cell.opt_in:
+            lines += [f"*Cell `{cell.name}` is opt-in and has not run: `sphref reproduce --{mode} "
+                      f"--only {cell.name} --out {out}`.*", ""]
+            continue
         if result is None:
             lines += [f"*Cell `{cell.name}` has not run (not selected, or interrupted).*", ""]
             continue
