@@ -27,6 +27,9 @@ def get(name: str) -> Scene:
 
 
 # the scene modules register themselves on import
+from . import constant_velocity  # noqa: E402,F401
+from . import rigid_rotation  # noqa: E402,F401
+from . import spin_down  # noqa: E402,F401
 from . import lamb_oseen  # noqa: E402,F401
 from . import vortex_pair  # noqa: E402,F401
 
