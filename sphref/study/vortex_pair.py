@@ -286,6 +286,7 @@ def variants_plan(mode: str) -> list:
     for every in ((10,) if mode == "quick" else (5, 20)):
         plan.append((f"MLS density re-initialisation every {every} steps", _params(mode, reinit_every=every)))
     plan.append(("start density balanced (no interaction pressure)", _params(mode, initial_density="balanced")))
+    plan.append(("Delta rho = 0 (no background pressure; negative in the cores)", _params(mode, delta_rho=0.0)))
     plan.append((TWIN, _params(mode, cfl=0.12499)))
     return plan
 
@@ -324,8 +325,9 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
     text = [
         "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)", "",
         f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = 0.02, "
-        f"{params.initial_density} start density). The last two rows are ours, not the paper's: the start "
-        "density without the pressure of the two fields' interaction, and a noise twin (the time step "
+        f"{params.initial_density} start density). The last three rows are ours, not the paper's: the start "
+        "density without the pressure of the two fields' interaction, no background pressure, and a noise "
+        "twin (the time step "
         "changed by 1e-4, nothing physical) whose distance from the baseline shows how sensitive the "
         f"max-over-particles curve is to a tiny perturbation. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
         f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*", "",
@@ -355,7 +357,7 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
         sentences.append(
             f"The noise twin already moves the curve by up to {twin['diff_base']:.2f} % (largest error "
             f"{twin['err_max']:.2f} %): differences below that are particle noise, not the variant.")
-    for prefix in ("initial relaxation", "MLS density", "start density balanced"):
+    for prefix in ("initial relaxation", "MLS density", "start density balanced", "Delta rho = 0"):
         for r in (x for x in rows if x["variant"].startswith(prefix) and x.get("err_max") is not None):
             change = r["err_max"] - base_row["err_max"]
             sentences.append(
