@@ -161,6 +161,7 @@ class SpinDownResult:
 
     run: RotationResult
     wall_radius: float
+    wall_offset: float
     start_time: float
     rms_error: float | None
     max_error: float | None
@@ -218,7 +219,8 @@ def _collect(params: Params, out_dir: str | Path, run_result, *, plot: bool = Tr
             rms, max_err, max_r, exact_v = profile_error(r, v_theta, t_last, params)
             order = np.argsort(r, kind="stable")
             pr, pv, pe = r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
-    result = SpinDownResult(record, wall_radius(params), params.start_time, rms, max_err, max_r, pr, pv, pe)
+    result = SpinDownResult(record, wall_radius(params), params.wall_offset, params.start_time,
+                            rms, max_err, max_r, pr, pv, pe)
     if not plot:
         return result
     radius = wall_radius(params)
@@ -298,27 +300,32 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
     for res in results:
         rows.append({
             "model": paper.PAPER_NAMES[res.run.model], "nr": res.run.n_rings, "nu": res.run.nu,
-            "t0": res.start_time,
+            "t0": res.start_time, "offset": res.wall_offset,
             "status": "ok" if res.run.ok else f"blow-up at t = {report.format_number(res.run.t_reached)}",
             "rms": res.rms_error, "max": res.max_error, "r": res.max_error_r,
         })
     columns = [
         report.Column("term", "model"), report.Column("nr", "nr"), report.Column("nu", "nu"),
-        report.Column("t0", "t0"), report.Column("run", "status"),
+        report.Column("t0", "t0"), report.Column("wall offset / dr", "offset"), report.Column("run", "status"),
         report.Column("RMS |v - v_exact| / (Omega R)", "rms"), report.Column("max", "max"),
         report.Column("r of max", "r"),
     ]
     text = report.markdown_table(columns, rows)
     sentences = [f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"]
-    for model in sorted({res.run.model for res in results}):
-        series = sorted((res.run.n_rings, res.rms_error) for res in results
-                        if res.run.model == model and res.rms_error is not None)
-        if len(series) >= 2:
+    # trends in nr, only between runs that differ in nr alone
+    groups: dict[tuple, list[tuple[int, float]]] = {}
+    for res in results:
+        if res.rms_error is not None:
+            key = (res.run.model, res.run.nu, res.start_time, res.wall_offset)
+            groups.setdefault(key, []).append((res.run.n_rings, res.rms_error))
+    for (model, nu, t0, offset), series in sorted(groups.items()):
+        series.sort()
+        if len(series) >= 2 and series[0][0] != series[-1][0]:
             trend = "falls" if series[-1][1] < series[0][1] else "grows"
             sentences.append(
-                f"Ours, {paper.PAPER_NAMES[model]}: the RMS error {trend} from "
-                f"{report.format_number(series[0][1])} (nr = {series[0][0]}) to "
-                f"{report.format_number(series[-1][1])} (nr = {series[-1][0]}).")
+                f"Ours, {paper.PAPER_NAMES[model]} (nu = {nu:g}, t0 = {t0:g}, wall offset {offset:g} dr): "
+                f"the RMS error {trend} from {report.format_number(series[0][1])} (nr = {series[0][0]}) "
+                f"to {report.format_number(series[-1][1])} (nr = {series[-1][0]}).")
     return text + "\n" + " ".join(sentences) + "\n"
 
 
