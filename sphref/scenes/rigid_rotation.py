@@ -695,8 +695,10 @@ def run(params: Params = Params(), out_dir: str | Path = "runs/rigid-rotation", 
 def plot_runs(results: Sequence[RotationResult], path: str | Path, *, omega: float = 1.0,
               exact_profile=None, title: str = "") -> Path:
     """Three panels: ``v_theta(r)`` at the last snapshot (with ``Omega r``, or
-    ``exact_profile(r)`` if given), angular momentum and kinetic energy
-    against time (with the continuum values for rigid rotation)."""
+    ``exact_profile(r)`` if given), and the relative change of the fluid's
+    angular momentum and kinetic energy against time (start values in the
+    legend, rigid rotation's continuum values in the titles: the discrete
+    disc's L(0) is ``(1 + 1/nr)^2``-like above the continuum's)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -713,20 +715,26 @@ def plot_runs(results: Sequence[RotationResult], path: str | Path, *, omega: flo
         if res.profile_r:
             axes[0].plot(res.profile_r, res.profile_v_theta, ".-", ms=3, label=label)
             r_max = max(r_max, max(res.profile_r))
-        axes[1].plot(res.t, res.angular_momentum, "-", label=label)
-        axes[2].plot(res.t, res.kinetic_energy, "-", label=label)
+        if res.angular_momentum and res.angular_momentum[0] != 0:
+            l0 = res.angular_momentum[0]
+            axes[1].plot(res.t, np.asarray(res.angular_momentum) / l0 - 1.0, "-",
+                         label=f"{label}, L(0) = {l0:.4g}")
+        if res.kinetic_energy and res.kinetic_energy[0] != 0:
+            k0 = res.kinetic_energy[0]
+            axes[2].plot(res.t, np.asarray(res.kinetic_energy) / k0 - 1.0, "-",
+                         label=f"{label}, K(0) = {k0:.4g}")
     rr = np.linspace(0.0, max(r_max, 1e-9), 200)
     if exact_profile is not None:
         axes[0].plot(rr, exact_profile(rr), "k--", label="exact")
     else:
         axes[0].plot(rr, omega * rr, "k--", label="Omega r")
-        axes[1].axhline(paper.RIGID_ROTATION_CONTINUUM["angular_momentum"] * omega, color="k", ls="--",
-                        label="pi rho Omega R^4 / 2")
-        axes[2].axhline(paper.RIGID_ROTATION_CONTINUUM["kinetic_energy"] * omega**2, color="k", ls="--",
-                        label="pi rho Omega^2 R^4 / 4")
+    continuum = (f" (continuum, rho = 1: {paper.RIGID_ROTATION_CONTINUUM['angular_momentum'] * omega:.4g})"
+                 if exact_profile is None else "")
+    continuum_k = (f" (continuum, rho = 1: {paper.RIGID_ROTATION_CONTINUUM['kinetic_energy'] * omega**2:.4g})"
+                   if exact_profile is None else "")
     axes[0].set(xlabel="r", ylabel="v_theta (bin mean)", title=title or "v_theta at the last snapshot")
-    axes[1].set(xlabel="t", ylabel="angular momentum L", title="angular momentum (fluid)")
-    axes[2].set(xlabel="t", ylabel="kinetic energy K", title="kinetic energy (fluid)")
+    axes[1].set(xlabel="t", ylabel="L(t) / L(0) - 1", title="angular momentum of the fluid" + continuum)
+    axes[2].set(xlabel="t", ylabel="K(t) / K(0) - 1", title="kinetic energy of the fluid" + continuum_k)
     for axis in axes:
         axis.legend(fontsize=7)
     fig.tight_layout()
