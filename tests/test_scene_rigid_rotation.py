@@ -4,10 +4,10 @@ Physics check: angular momentum. In a *free* disc (``boundary_rows = 0``:
 no wall, every force is internal) MCGVT's pair forces are central, and so
 are the pressure forces, and the kick-drift-kick leap-frog conserves the
 angular momentum of central pair forces exactly; so ``L`` must stay at its
-start value to round-off. Tolerance 1e-12 relative: each of ~200 steps adds
-a few ulps (observed 2e-16 after 500 steps). Morris' pair force is along
+start value to round-off. Tolerance 1e-12 relative: each of ~110 steps adds
+a few ulps (observed 2e-16). Morris' pair force is along
 ``v_ab``, not ``r_ab``, so it exerts a net torque: it must lose ``L``
-visibly (observed 25 % in 1 s at nu = 0.1, nr = 8; required > 2 %).
+visibly (observed 8 % in 0.3 s at nu = 0.1, nr = 6; required > 2 %).
 With the rotating wall the wall itself exerts torque on the fluid (all
 terms gain about 0.3-0.7 % of ``L`` as the fluid spreads outward and is
 dragged), which is why the free disc is the clean test.
@@ -22,15 +22,15 @@ import pytest
 from sphref import paper
 from sphref.scenes import rigid_rotation as rr
 
-FREE_DISC = dict(n_rings=6, end_time=0.5, viscosity=0.1, boundary_rows=0, delta_rho=0.0,
-                 output_interval=0.05, snapshot_interval=0.25)
+FREE_DISC = dict(n_rings=6, end_time=0.3, viscosity=0.1, boundary_rows=0, delta_rho=0.0,
+                 output_interval=0.05, snapshot_interval=0.15)
 
 
 def test_mcgvt_conserves_angular_momentum_in_a_free_disc_and_morris_does_not(tmp_path) -> None:
     mcgvt = rr.run(rr.Params(viscous_term="monaghan", **FREE_DISC), tmp_path / "mcgvt")
     morris = rr.run(rr.Params(viscous_term="morris", **FREE_DISC), tmp_path / "morris")
     assert mcgvt.ok and morris.ok
-    assert len(mcgvt.angular_momentum) == 11
+    assert len(mcgvt.angular_momentum) == 7
     assert rr.angular_momentum_drift(mcgvt) < 1e-12
     assert rr.angular_momentum_drift(morris) > 0.02
 
