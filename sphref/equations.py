@@ -136,11 +136,15 @@ class RightHandSide:
     like any other; the solver discards them (SPEC §6).
 
     Threads: a pair list longer than one chunk is cut into :data:`N_BLOCKS`
-    contiguous blocks of equal size (always that many, whatever ``threads`` is); each block is summed into its
-    own private arrays and the blocks are added in block order after the join.
-    ``threads`` (default :func:`default_threads`) only decides how many blocks
-    run at once, so 1 and 2 threads give the same bits. NumPy releases the GIL
-    in the gathers, ufuncs, ``reduceat`` and ``bincount`` of the loop.
+    contiguous blocks of equal size (always that many, whatever ``threads``
+    is); each block is summed into its own private arrays and the blocks are
+    added in block order after the join. ``threads`` (default
+    :func:`default_threads`) only decides how many blocks run at once, so 1
+    and 2 threads give the same bits. NumPy releases the GIL in the gathers,
+    ufuncs, ``reduceat``, ``bincount`` and fancy ``+=`` of the loop (measured
+    from the threads' states: both runnable in ~90 % of samples); ``np.repeat``
+    holds it, but is short. One evaluation at a time per object (the
+    workspaces are reused).
     """
 
     def __init__(self, h: float, eos, viscous: ViscousTerm | None, *, chunk: int = PAIR_CHUNK,
