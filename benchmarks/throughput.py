@@ -15,6 +15,10 @@ Targets (2-core machine, one process): >= 1.0 M particle-steps/s at 64009
 particles, time per step linear in N within 20 % from 16641 to 251001,
 peak RSS <= 2 KB per particle at 251001.
 
+``--threads`` sets the right-hand side's worker threads (default min(2,
+CPUs); results are bitwise the same for any count), ``--skin-over-h`` the
+neighbour skin (default the scene's 0.2).
+
 Cost: about 1.5 minutes. Command::
 
     python benchmarks/throughput.py --json benchmarks/throughput.json
@@ -32,7 +36,7 @@ import time
 CASES = (0.2, 0.1, 0.05)
 
 
-def run_case(dx: float, steps: int) -> dict:
+def run_case(dx: float, steps: int, threads: int | None = None, skin_over_h: float | None = None) -> dict:
     from sphref.scenes import lamb_oseen
     from sphref.solver import Simulation
 
@@ -40,10 +44,26 @@ def run_case(dx: float, steps: int) -> dict:
     scene = lamb_oseen.LambOseen()
     scene.validate(params)
     setup = scene.build(params)
+    skin_over_h = params.skin_over_h if skin_over_h is None else skin_over_h
     sim = Simulation(setup.particles, setup.physics, walls=setup.walls, limits=setup.limits,
-                     skin=params.skin_over_h * setup.physics.h)
+                     skin=skin_over_h * setup.physics.h, threads=threads)
     for key in sim.timers:  # the start-up evaluation is not a step
         sim.timers[key] = 0.0
+    # CPU seconds (all threads of the process) of the two big phases, beside the
+    # solver's wall-clock timers: on a shared machine these are the stable figures
+    cpu_timers = {"neighbours": 0.0, "rhs": 0.0}
+
+    def cpu_timed(name, method):
+        def wrapper(*args, **kwargs):
+            t0 = time.process_time()
+            try:
+                return method(*args, **kwargs)
+            finally:
+                cpu_timers[name] += time.process_time() - t0
+        return wrapper
+
+    sim.neighbours.update = cpu_timed("neighbours", sim.neighbours.update)
+    sim.rhs.evaluate = cpu_timed("rhs", sim.rhs.evaluate)
     builds0 = sim.neighbours.n_builds
     start, start_cpu = time.perf_counter(), time.process_time()
     result = sim.run(1e9, max_steps=steps)
@@ -57,14 +77,19 @@ def run_case(dx: float, steps: int) -> dict:
         "n_particles": n,
         "n_pairs": sim.neighbours.n_pairs,
         "steps": steps,
+        "threads": sim.rhs.threads,
+        "skin_over_h": skin_over_h,
         "wall_seconds": wall,
         "particle_steps_per_s": n * steps / wall,
         # on a shared machine wall time includes waiting for a core; CPU time
-        # (one thread: NumPy here is elementwise, no BLAS) is the uncontended figure
+        # (summed over the RHS threads) bounds the uncontended figure: with
+        # two threads on two idle cores the wall time is below it
         "cpu_seconds": cpu,
         "particle_steps_per_cpu_s": n * steps / cpu,
         "load_average_1min": os.getloadavg()[0],
         "seconds_per_step": {k: v / steps for k, v in sim.timers.items()} | {"total": wall / steps},
+        "cpu_seconds_per_step": {k: v / steps for k, v in cpu_timers.items()}
+        | {"other": (cpu - sum(cpu_timers.values())) / steps, "total": cpu / steps},
         "neighbour_builds": sim.neighbours.n_builds - builds0,
         "peak_rss_bytes": peak,
         "rss_bytes_per_particle": peak / n,
@@ -75,36 +100,52 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON here")
     parser.add_argument("--steps", type=int, default=60, help="steps per case (default: 60)")
+    parser.add_argument("--threads", type=int, help="right-hand-side threads (default: min(2, CPUs))")
+    parser.add_argument("--skin-over-h", type=float,
+                        help="neighbour skin over h (default: the scene's, 0.2)")
     parser.add_argument("--case", type=float, help=argparse.SUPPRESS)  # child process
     args = parser.parse_args(argv)
     if args.case is not None:
-        print(json.dumps(run_case(args.case, args.steps)))
+        print(json.dumps(run_case(args.case, args.steps, args.threads, args.skin_over_h)))
         return 0
     results = []
+    extra = []
+    if args.threads is not None:
+        extra += ["--threads", str(args.threads)]
+    if args.skin_over_h is not None:
+        extra += ["--skin-over-h", str(args.skin_over_h)]
     for dx in CASES:
-        child = subprocess.run([sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)],
+        child = subprocess.run([sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)] + extra,
                                capture_output=True, text=True, check=True)
         results.append(json.loads(child.stdout.strip().splitlines()[-1]))
         r = results[-1]
         s = r["seconds_per_step"]
-        print(f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} {r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
+        print(f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} threads={r['threads']} "
+              f"{r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
               f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.1f})  "
               f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
-              f"update {s['update']:.4f}) builds {r['neighbour_builds']}  "
+              f"update {s['update']:.4f}); CPU-s/step {r['cpu_seconds_per_step']['total']:.4f} "
+              f"(neighbours {r['cpu_seconds_per_step']['neighbours']:.4f}, rhs {r['cpu_seconds_per_step']['rhs']:.4f}) "
+              f"builds {r['neighbour_builds']}  "
               f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = {r['rss_bytes_per_particle']:.0f} B/particle",
               flush=True)
     per_particle = [r["seconds_per_step"]["total"] / r["n_particles"] for r in results]
     linearity = per_particle[-1] / per_particle[0]
+    cpu_per_particle = [r["cpu_seconds_per_step"]["total"] / r["n_particles"] for r in results]
+    cpu_linearity = cpu_per_particle[-1] / cpu_per_particle[0]
     summary = {
         "cases": results,
         "time_per_step_per_particle_ratio_largest_to_smallest": linearity,
+        # the same ratio in CPU seconds: insensitive to the load changing between cases
+        "cpu_time_per_step_per_particle_ratio_largest_to_smallest": cpu_linearity,
         "targets": {
             "particle_steps_per_s_at_64009_ge_1e6": results[1]["particle_steps_per_s"] >= 1e6,
             "linear_within_20_percent": abs(linearity - 1.0) <= 0.2,
             "peak_rss_le_2KB_per_particle_at_251001": results[2]["rss_bytes_per_particle"] <= 2048,
         },
     }
-    print(f"time per step per particle, largest/smallest: {linearity:.3f}; targets: {summary['targets']}")
+    print(f"time per step per particle, largest/smallest: {linearity:.3f} wall, {cpu_linearity:.3f} CPU; "
+          f"targets: {summary['targets']}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(summary, f, indent=2)
