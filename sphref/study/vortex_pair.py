@@ -354,9 +354,15 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
                "slightly worse, as the paper found." if ratio_35 > 1.0 else "not worse, unlike the paper."))
     twin = find("noise twin")
     if twin and twin.get("diff_base") is not None:
-        sentences.append(
-            f"The noise twin already moves the curve by up to {twin['diff_base']:.2f} % (largest error "
-            f"{twin['err_max']:.2f} %): differences below that are particle noise, not the variant.")
+        if twin["diff_base"] < 0.1:
+            sentences.append(
+                f"The noise twin moves the curve by only {twin['diff_base']:.2g} %: the max-over-particles curve "
+                "is not sensitive to tiny perturbations at this resolution, so the changes below are the "
+                "variants' own.")
+        else:
+            sentences.append(
+                f"The noise twin already moves the curve by up to {twin['diff_base']:.2f} % (largest error "
+                f"{twin['err_max']:.2f} %): differences below that are particle noise, not the variant.")
     for prefix in ("initial relaxation", "MLS density", "start density balanced", "Delta rho = 0"):
         for r in (x for x in rows if x["variant"].startswith(prefix) and x.get("err_max") is not None):
             change = r["err_max"] - base_row["err_max"]
