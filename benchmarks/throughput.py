@@ -1,7 +1,7 @@
 """Throughput benchmark of the WCSPH solver (issue 4, deliverable 8).
 
 The Lamb–Oseen square of side D = 24.8 at dx = 0.2, 0.1, 0.05 (16641, 64009,
-251001 particles), Morris term, Tait with delta_rho = 0.02, c = 5, for a
+251001 particles), Morris term, Tait with the scene's delta_rho, c = 5, for a
 fixed number of steps (neighbour rebuilds happen as they would in a run, so
 their cost is amortised as in production). Each case runs in its own
 subprocess so that its peak RSS is its own.
@@ -26,6 +26,7 @@ Cost: about 1.5 minutes. Command::
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import resource
@@ -36,11 +37,14 @@ import time
 CASES = (0.2, 0.1, 0.05)
 
 
-def run_case(dx: float, steps: int, threads: int | None = None, skin_over_h: float | None = None) -> dict:
+def run_case(dx: float, steps: int, threads: int | None = None, skin_over_h: float | None = None,
+             delta_rho: float | None = None) -> dict:
     from sphref.scenes import lamb_oseen
     from sphref.solver import Simulation
 
     params = lamb_oseen.Params(domain="square", domain_size=24.8, dx=dx, viscous_term="morris")
+    if delta_rho is not None:
+        params = dataclasses.replace(params, delta_rho=delta_rho)
     scene = lamb_oseen.LambOseen()
     scene.validate(params)
     setup = scene.build(params)
@@ -79,6 +83,7 @@ def run_case(dx: float, steps: int, threads: int | None = None, skin_over_h: flo
         "steps": steps,
         "threads": sim.rhs.threads,
         "skin_over_h": skin_over_h,
+        "delta_rho": params.delta_rho,
         "wall_seconds": wall,
         "particle_steps_per_s": n * steps / wall,
         # on a shared machine wall time includes waiting for a core; CPU time
@@ -103,10 +108,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threads", type=int, help="right-hand-side threads (default: min(2, CPUs))")
     parser.add_argument("--skin-over-h", type=float,
                         help="neighbour skin over h (default: the scene's, 0.2)")
+    parser.add_argument("--delta-rho", type=float,
+                        help="start density offset (default: the scene's; the cost does not depend on it)")
     parser.add_argument("--case", type=float, help=argparse.SUPPRESS)  # child process
     args = parser.parse_args(argv)
     if args.case is not None:
-        print(json.dumps(run_case(args.case, args.steps, args.threads, args.skin_over_h)))
+        print(json.dumps(run_case(args.case, args.steps, args.threads, args.skin_over_h, args.delta_rho)))
         return 0
     results = []
     extra = []
@@ -114,6 +121,8 @@ def main(argv: list[str] | None = None) -> int:
         extra += ["--threads", str(args.threads)]
     if args.skin_over_h is not None:
         extra += ["--skin-over-h", str(args.skin_over_h)]
+    if args.delta_rho is not None:
+        extra += ["--delta-rho", str(args.delta_rho)]
     for dx in CASES:
         child = subprocess.run([sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)] + extra,
                                capture_output=True, text=True, check=True)
