@@ -44,8 +44,10 @@ def _table_cell(table: str):
         rigid_rotation.plot_runs(results, figure, title=f"Table {table} setting")
         markdown = (f"### Table {table} analogue\n\n" + rigid_rotation.table_markdown(table, results)
                     + f"\n![v_theta, L and K, Table {table}](cells/{cell_dir.name}/{figure.name})\n"
-                    "Continuum values: L = pi/2 = 1.5708, K = pi/4 = 0.7854 (Figs 3 and 5: only "
-                    "MCGVT keeps both).\n")
+                    "Continuum values: L = pi/2 = 1.5708, K = pi/4 = 0.7854. Paper (Figs 3 and 5): "
+                    "only MCGVT keeps both constant; ours: the last column gives each run's largest "
+                    "relative change of L (the rotating wall exerts torques on every term, so even "
+                    "MCGVT's L is not exactly constant here).\n")
         return {"markdown": markdown, "reduced": reduced,
                 "runs": [result.as_dict() for result in results]}
 
