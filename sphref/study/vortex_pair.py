@@ -287,7 +287,8 @@ def variants_plan(mode: str) -> list:
         plan.append((f"MLS density re-initialisation every {every} steps", _params(mode, reinit_every=every)))
     plan.append(("start density balanced (no interaction pressure)", _params(mode, initial_density="balanced")))
     plan.append(("Delta rho = 0 (no background pressure; negative in the cores)", _params(mode, delta_rho=0.0)))
-    plan.append((TWIN, _params(mode, cfl=0.12499)))
+    if mode == "full":  # measured once in quick mode: 0.0003 %, so quick mode saves the run
+        plan.append((TWIN, _params(mode, cfl=0.12499)))
     return plan
 
 
@@ -325,9 +326,9 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
     text = [
         "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)", "",
         f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = 0.02, "
-        f"{params.initial_density} start density). The last three rows are ours, not the paper's: the start "
-        "density without the pressure of the two fields' interaction, no background pressure, and a noise "
-        "twin (the time step "
+        f"{params.initial_density} start density). The last rows are ours, not the paper's: the start "
+        "density without the pressure of the two fields' interaction, no background pressure, and (in "
+        "--full) a noise twin (the time step "
         "changed by 1e-4, nothing physical) whose distance from the baseline shows how sensitive the "
         f"max-over-particles curve is to a tiny perturbation. Paper: *{paper.FIGURE_CLAIMS['fig20']}* "
         f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*", "",
@@ -381,7 +382,7 @@ def variants_cell(cell_dir: Path, mode: str) -> dict:
     result = {"markdown": "\n".join(text) + "\n", "rows": rows}
     if mode == "quick":
         result["reduced"] = (f"vortex-pair variants at dx = {params.dx:g} with morris only, density "
-                             "re-initialisation every 10 steps only (the paper: 5-20)")
+                             "re-initialisation every 10 steps only (the paper: 5-20), no noise twin")
     return result
 
 
