@@ -81,7 +81,7 @@ def write_report(out: Path, cells: Sequence[Cell], mode: str, results: dict[str,
             lines += [f"## {section}", ""]
         result = results.get(cell.name)
         if result is None and cell.opt_in:
-            lines += [f"*Cell `{cell.name}` is opt-in and has not run: `sphref reproduce --{mode} "
+            lines += [f"*Cell `{cell.name}` is opt-in and has not run: `sphref reproduce --full "
                       f"--only {cell.name} --out {out}`.*", ""]
             continue
         if result is None:
