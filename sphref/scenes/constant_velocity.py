@@ -31,6 +31,12 @@ from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 
+
+def _registered(cls):
+    """Register the scene, except when this file runs as ``python -m``: then
+    the package import has already registered the module's own copy."""
+    return cls if __name__ == "__main__" else register(cls)
+
 #: Default uniform velocity: large against every other velocity in the study.
 DEFAULT_VELOCITY = (100.0, -60.0)
 
@@ -140,7 +146,7 @@ class Params(CommonParams):
     n_random: int = param(600, "points of the random cloud also checked", check="whole")
 
 
-@register
+@_registered
 class ConstantVelocity(Scene):
     name = "constant-velocity"
     summary = "uniform velocity: every viscous term must vanish exactly (SPEC §8 scene 1)"

@@ -67,6 +67,12 @@ from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 
+
+def _registered(cls):
+    """Register the scene, except when this file runs as ``python -m``: then
+    the package import has already registered the module's own copy."""
+    return cls if __name__ == "__main__" else register(cls)
+
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33
 #: Boundary rows of the rotating wall (SPEC §6).
@@ -446,7 +452,7 @@ def resolved(params: Params) -> Params:
     return dataclasses.replace(params, dx=params.radius / params.n_rings)
 
 
-@register
+@_registered
 class RigidRotation(Scene):
     name = "rigid-rotation"
     summary = "rigid rotation of a disc inside a rotating wall (SPEC §8 scene 2, Tables II-IV)"

@@ -62,6 +62,12 @@ from ..boundaries import Wall
 from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
+
+
+def _registered(cls):
+    """Register the scene, except when this file runs as ``python -m``: then
+    the package import has already registered the module's own copy."""
+    return cls if __name__ == "__main__" else register(cls)
 from .rigid_rotation import BOUNDARY_ROWS, RotationResult, plot_runs, read_run, stored_params, stored_run
 
 #: The paper's comparison time.
@@ -103,7 +109,7 @@ def wall_radius(params: Params) -> float:
     return params.radius * (1.0 + params.wall_offset / params.n_rings)
 
 
-@register
+@_registered
 class SpinDown(Scene):
     name = "spin-down"
     summary = "spin-down of a disc after its wall stops, against Batchelor (SPEC §8 scene 3, Figs 6-7)"
