@@ -16,11 +16,5 @@ def cells() -> list:
     """All cells of the study, in report order."""
     gathered = []
     for name in MODULES:
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as error:
-            if error.name != f"{__name__}.{name}":
-                raise  # a real import error inside an existing module
-            continue  # that section of the study is not built yet
-        gathered.extend(module.cells())
+        gathered.extend(importlib.import_module(f"{__name__}.{name}").cells())
     return gathered
