@@ -44,9 +44,10 @@ free disc (all forces internal), used by the tests for the
 angular-momentum claim.
 
 Cost: the table and its hypotheses take about 2 s on 2 cores; one scene run
-to ``4 pi`` is ~16600 steps: about 4–5 min at nr = 22 (2030 particles),
-15–20 min at nr = 44, a few hours at nr = 88 (the machine was shared when
-measured). Commands: ``python -m sphref.scenes.rigid_rotation --table [--out DIR]``;
+to ``4 pi`` is ~16600 steps at nr = 22 (2030 particles) and ~33000 at
+nr = 44 (7065): measured 2.5–5 min at nr = 22 and 6–20 min at nr = 44 on
+2 cores (the low ends on a quiet machine, the high ends shared); nr = 88
+(~27000 particles, ~66000 steps) is estimated at 1–3 hours. Commands: ``python -m sphref.scenes.rigid_rotation --table [--out DIR]``;
 ``sphref run rigid-rotation --n-rings 22 --viscous-term morris --out DIR``
 (once :mod:`sphref.scenes` imports this module).
 """
@@ -63,7 +64,6 @@ import numpy as np
 
 from .. import _checks, diagnostics, kernel, layouts, paper, particles, report, viscosity
 from ..boundaries import Wall
-from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 
@@ -476,15 +476,9 @@ class RigidRotation(Scene):
         vy = params.omega * layout.x
         p = particles.from_layout(layout, rho0, vx, vy)
         reach = (params.n_rings + params.boundary_rows + 1) * spacing
-        ke0 = 0.5 * float(np.sum(p.mass[p.fluid] * (p.vx[p.fluid] ** 2 + p.vy[p.fluid] ** 2)))
-        limits = Limits(
-            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
-            domain=(-reach, reach, -reach, reach),
-            max_kinetic_energy=params.kinetic_energy_growth * ke0,
-        )
+        limits = self.limits(params, p, rho0, reach)
         # bins centred on the rings: edges half-way between rings
-        edges = np.concatenate(([0.0], (np.arange(params.n_rings) + 0.5) * spacing,
-                                [(params.n_rings + 0.5) * spacing]))
+        edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
         frame = diagnostics.Frame(centre=(0.0, 0.0), rotation_rate=params.omega, profile_edges=edges)
         # boundary_rows = 0: a free disc (no wall; every force is internal)
         walls = [Wall(p.boundary, params.boundary_kind, params.omega)] if params.boundary_rows else []
