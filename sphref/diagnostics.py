@@ -104,3 +104,9 @@ def radial_profile(p: Particles, frame: Frame, fluid: np.ndarray | None = None):
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
     return 0.5 * (edges[1:] + edges[:-1]), mean, count
+
+
+def ring_bin_edges(n_rings: int, spacing: float) -> np.ndarray:
+    """Radial profile bins centred on the rings ``k * spacing`` of a rings
+    layout (edges half-way between rings), for :class:`Frame`."""
+    return np.concatenate(([0.0], (np.arange(n_rings) + 0.5) * spacing, [(n_rings + 0.5) * spacing]))

@@ -252,7 +252,6 @@ class RightHandSide:
         workspace = self._work[k]
         take, sub, mul, repeat, reduceat = np.take, np.subtract, np.multiply, np.repeat, np.add.reduceat
         for start, stop, a_particles, run_starts, run_lengths, b_lo, b_hi in chunks:
-            a = i[start:stop]
             b = j[start:stop]
             v = workspace.view(stop - start)
             tmp = v["tmp"]

@@ -145,6 +145,20 @@ class Scene:
         )
 
     @staticmethod
+    def limits(params, p: Particles, rho0: float, reach: float) -> Limits:
+        """The blow-up limits every scene uses: fluid density within
+        ``rho_0 (1 +- density_band)``, every particle inside the square
+        ``[-reach, reach]^2``, fluid kinetic energy below ``kinetic_energy_growth``
+        times its start value (times 1 if the fluid starts at rest)."""
+        fluid = p.fluid
+        ke0 = 0.5 * float(np.sum(p.mass[fluid] * (p.vx[fluid] ** 2 + p.vy[fluid] ** 2)))
+        return Limits(
+            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
+            domain=(-reach, reach, -reach, reach),
+            max_kinetic_energy=params.kinetic_energy_growth * (ke0 if ke0 > 0 else 1.0),
+        )
+
+    @staticmethod
     def start_density(params) -> float:
         return eos.initial_density(1.0, params.delta_rho)
 

@@ -38,7 +38,7 @@ from analytic import lamb_oseen as exact
 
 from .. import diagnostics, layouts, particles
 from ..boundaries import Wall
-from ..solver import Limits, RunResult
+from ..solver import RunResult
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 
@@ -95,12 +95,7 @@ class LambOseen(Scene):
             p.rho[fluid] = balanced_density(r[fluid], params, rho0)
         # a particle beyond the outermost boundary row (plus one spacing) has escaped
         reach = float(max(np.abs(layout.x).max(), np.abs(layout.y).max())) + params.dx
-        ke0 = 0.5 * float(np.sum(p.mass * (p.vx**2 + p.vy**2)))
-        limits = Limits(
-            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
-            domain=(-reach, reach, -reach, reach),
-            max_kinetic_energy=params.kinetic_energy_growth * (ke0 if ke0 > 0 else 1.0),
-        )
+        limits = self.limits(params, p, rho0, reach)
         fluid_radius = params.domain_size / 2 - (params.boundary_rows // 2) * params.dx
         frame = diagnostics.Frame(centre=(0.0, 0.0),
                                   profile_edges=np.arange(0.0, fluid_radius + 1e-9, 2 * params.dx))

@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,7 +58,6 @@ from analytic import spin_down as exact
 
 from .. import diagnostics, layouts, paper, particles, report, viscosity
 from ..boundaries import Wall
-from ..solver import Limits
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 
@@ -146,14 +144,8 @@ class SpinDown(Scene):
             vy = np.where(r > 0, v_theta * layout.x / r, 0.0)
         p = particles.from_layout(layout, rho0, vx, vy)
         reach = (params.n_rings + params.boundary_rows + 1) * spacing
-        ke0 = 0.5 * float(np.sum(p.mass[p.fluid] * (p.vx[p.fluid] ** 2 + p.vy[p.fluid] ** 2)))
-        limits = Limits(
-            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
-            domain=(-reach, reach, -reach, reach),
-            max_kinetic_energy=params.kinetic_energy_growth * ke0,
-        )
-        edges = np.concatenate(([0.0], (np.arange(params.n_rings) + 0.5) * spacing,
-                                [(params.n_rings + 0.5) * spacing]))
+        limits = self.limits(params, p, rho0, reach)
+        edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
         frame = diagnostics.Frame(centre=(0.0, 0.0), profile_edges=edges)
         return Setup(p, [Wall(p.boundary, "fixed")], self.physics(params), limits, frame,
                      start_time=params.start_time,

@@ -70,7 +70,7 @@ from analytic import lamb_oseen as exact
 
 from .. import diagnostics, eos as eos_module, layouts, particles
 from ..boundaries import Wall
-from ..solver import Limits, RunResult
+from ..solver import RunResult
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
 from .lamb_oseen import balanced_density
@@ -253,12 +253,7 @@ class VortexPair(Scene):
         fluid = ~layout.is_boundary
         p.rho[fluid] = pair_density(layout.x[fluid], layout.y[fluid], params, rho0)
         reach = float(np.hypot(layout.x, layout.y).max()) + params.dx
-        ke0 = 0.5 * float(np.sum(p.mass * (p.vx**2 + p.vy**2)))
-        limits = Limits(
-            density_band=(rho0 * (1 - params.density_band), rho0 * (1 + params.density_band)),
-            domain=(-reach, reach, -reach, reach),
-            max_kinetic_energy=params.kinetic_energy_growth * (ke0 if ke0 > 0 else 1.0),
-        )
+        limits = self.limits(params, p, rho0, reach)
         frame = diagnostics.Frame(centre=(0.0, 0.0))
 
         def initial_state(x: np.ndarray, y: np.ndarray):

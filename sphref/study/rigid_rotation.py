@@ -87,7 +87,7 @@ def viscosity_sensitivity_cell(cell_dir: Path, mode: str) -> dict:
         "spurious viscous force (zero for MCGVT, whose error is then the pressure and layout error "
         "alone). Measured: " + " ".join(sentences) + "\n"
     )
-    reduced = (f"viscosity sensitivity runs stop at t = pi instead of 4 pi" if mode == "quick" else None)
+    reduced = ("viscosity sensitivity runs stop at t = pi instead of 4 pi" if mode == "quick" else None)
     return {"markdown": markdown, "reduced": reduced, "rows": rows}
 
 

@@ -32,7 +32,7 @@ def initial_force_cell(cell_dir: Path, mode: str) -> dict:
     rows = rigid_rotation.initial_force_table(out_dir=cell_dir)
     hypotheses = rigid_rotation.initial_force_hypotheses()
     markdown = rigid_rotation.initial_force_markdown(rows, hypotheses)
-    markdown += f"\n![initial force profile](cells/initial-force/initial_force_profile.png)\n"
+    markdown += "\n![initial force profile](cells/initial-force/initial_force_profile.png)\n"
     return {"markdown": markdown, "rows": [row.__dict__ for row in rows]}
 
 

@@ -455,8 +455,8 @@ def reading_cell(cell_dir: Path, mode: str) -> dict:
         text.append(
             f"Merger at t = {a:.1f} (nu = pi/100) and t = {b:.1f} (nu = 0.01). The paper's description (separate "
             f"cores at t = 70 and 105, merging at 133) is closer to {closer['reading'].split(' (')[0]}"
-            + (f"; with nu = pi/100 the pair has merged before the t = 70 snapshot" if a < 70.0 else "")
-            + (f"; with nu = 0.01 it has merged before the t = 105 snapshot" if b < 105.0 else "")
+            + ("; with nu = pi/100 the pair has merged before the t = 70 snapshot" if a < 70.0 else "")
+            + ("; with nu = 0.01 it has merged before the t = 105 snapshot" if b < 105.0 else "")
             + (", so neither reading fits the description exactly" if a < 70.0 and b < 105.0 else "")
             + ". Our comparison runs use nu = pi/100 "
             "nonetheless: it is the formula the paper states for the pair and the one the shipped reference "
@@ -512,7 +512,7 @@ def _nr526_cell(term: str):
                        f"vortex pair, nr = 526, {term}")
         text = [f"### Vortex pair at the paper's resolution (nr = 526), {term}", "",
                 f"Paper: *{paper.FIGURE_CLAIMS['fig15-17']}*", "", report.markdown_table(columns, [row]),
-                f"Largest error against the reference to t = 14: "
+                "Largest error against the reference to t = 14: "
                 + (f"{row['err_max']:.2f} %." if row["err_max"] is not None else "not available (the run did not finish)."),
                 "", figure_markdown(figure, f"Vortex pair nr = 526, {term}: max speed and error", cell_dir)]
         return {"markdown": "\n".join(text) + "\n", "rows": [row]}
