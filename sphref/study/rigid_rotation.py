@@ -1,11 +1,12 @@
 """Rigid-rotation cells: the Tables II–IV analogues, Figs 2, 3 and 5, and
 the sensitivity to the viscosity, which the scan does not give.
 
-Each table cell runs the paper's (term, nr, wall) combinations with that
-table's equation of state (:data:`sphref.scenes.rigid_rotation.EOS_SETTINGS`)
-to ``t = 4 pi`` and sets max RE (eq. 23) and its radius beside the paper's.
-``--quick`` keeps nr = 22 with the fixed wall (fb) for the three terms of
-each table; ``--full`` runs every cell the paper prints (nr up to 88: hours).
+Each table cell runs (term, nr, wall) combinations with that table's
+equation of state (:data:`sphref.scenes.rigid_rotation.EOS_SETTINGS`) to
+``t = 4 pi`` and sets max RE (eq. 23) and its radius beside the paper's
+where it printed one. ``--quick`` keeps nr = 22 with the fixed wall (fb)
+for the three terms; ``--full`` runs every term x nr 22/44/88 x fixed and
+moving wall (18 runs per table; nr = 88 takes hours per run).
 
 Cost (2 cores): one nr = 22 run to 4 pi is ~16600 steps, about 40-60 s;
 quick: 9 such runs plus three short ones, about 8 minutes.
@@ -14,6 +15,7 @@ Command: ``sphref reproduce --only rigid-rotation-table-II --out DIR``.
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 from .. import report
@@ -23,6 +25,8 @@ from ..scenes import rigid_rotation
 SECTION = "Rigid rotation (Tables II–IV, Figs 2, 3, 5)"
 QUICK_TERMS = ("monaghan", "morris", "takeda")
 QUICK_RINGS = 22
+FULL_RINGS = (22, 44, 88)
+WALLS = ("fixed", "moving")
 #: viscosities for the sensitivity cell (the default, 0.01, in the middle)
 SENSITIVITY_NUS = (0.005, 0.01, 0.02)
 #: the sensitivity runs stop after half a turn in --quick
@@ -38,8 +42,10 @@ def _table_cell(table: str):
             reduced = (f"Table {table}: nr = {QUICK_RINGS}, fixed wall only (the paper also has "
                        "nr = 44, 88 and moving walls; `--full` runs them)")
         else:
-            cells, reduced = rigid_rotation.paper_cells(table), None
-        results = rigid_rotation.run_table(table, cell_dir, cells=cells, **OVERRIDES)
+            cells = [(term, rings, wall) for term in QUICK_TERMS for rings in FULL_RINGS for wall in WALLS]
+            reduced = None
+        results = rigid_rotation.run_table(table, cell_dir, cells=cells, progress=sys.stderr.isatty(),
+                                           **OVERRIDES)
         figure = cell_dir / f"rotation_table_{table}.png"
         rigid_rotation.plot_runs(results, figure, title=f"Table {table} setting")
         markdown = (f"### Table {table} analogue\n\n" + rigid_rotation.table_markdown(table, results)
@@ -61,7 +67,7 @@ def viscosity_sensitivity_cell(cell_dir: Path, mode: str) -> dict:
         for term in ("monaghan", "morris"):
             params = rigid_rotation.Params(**{"viscous_term": term, "n_rings": QUICK_RINGS,
                                               "viscosity": nu, "end_time": end, **OVERRIDES})
-            result = rigid_rotation.run(params, cell_dir / f"{term}-nu{nu:g}")
+            result = rigid_rotation.run(params, cell_dir / f"{term}-nu{nu:g}", progress=sys.stderr.isatty())
             rows.append({"term": term, "nu": nu, "status": result.status,
                          "re": result.max_relative_error, "r": result.max_relative_error_r,
                          "l_drift": rigid_rotation.angular_momentum_drift(result)})

@@ -3,12 +3,14 @@ for each term (Figs 6–7) and its change with nr, and the sensitivity to the
 two parameters the scan does not give (nu and the start time t0).
 
 Cost (2 cores): nr = 22 to t = 1.14 is about 1400 steps, ~25 s per run;
-quick: three profile runs and four sensitivity runs (Morris), about 3
-minutes; full adds nr = 44 and 88 and every term in the sensitivity.
+quick: profiles at nr = 22 and 44 for three terms and five sensitivity
+runs (Morris), about 3 minutes; full adds nr = 88 and every term in the
+sensitivity.
 Command: ``sphref reproduce --only spin-down-profiles --out DIR``.
 """
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from .. import report
@@ -18,7 +20,7 @@ from ..scenes import spin_down
 SECTION = "Vortex spin-down (Figs 6–7)"
 TERMS = ("monaghan", "morris", "takeda")
 #: rings of the profile comparison per mode, and of the sensitivity runs
-RINGS = {"quick": (22,), "full": (22, 44, 88)}
+RINGS = {"quick": (22, 44), "full": (22, 44, 88)}
 UNKNOWNS_RINGS = 22
 #: extra Params overrides for every run of these cells (the tests shrink runs with it)
 OVERRIDES: dict = {}
@@ -26,10 +28,11 @@ OVERRIDES: dict = {}
 
 def profiles_cell(cell_dir: Path, mode: str) -> dict:
     rings = RINGS[mode]
-    results = spin_down.run_comparison(cell_dir, models=TERMS, n_rings=rings, **OVERRIDES)
+    results = spin_down.run_comparison(cell_dir, models=TERMS, n_rings=rings, progress=sys.stderr.isatty(),
+                                       **OVERRIDES)
     markdown = (spin_down.comparison_markdown(results)
                 + f"\n![spin-down profiles](cells/{cell_dir.name}/spin_down_profiles.png)\n")
-    reduced = "spin-down profiles at nr = 22 only (full: 22, 44, 88)" if mode == "quick" else None
+    reduced = "spin-down profiles at nr = 22 and 44 (full adds 88)" if mode == "quick" else None
     return {"markdown": markdown, "reduced": reduced,
             "runs": [result.as_dict() for result in results]}
 
@@ -46,7 +49,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict:
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
             params = spin_down.Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS,
                                          **overrides, **OVERRIDES})
-            result = spin_down.run(params, cell_dir / f"{term}-{name}")
+            result = spin_down.run(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
             rows.append({"term": term, "varied": label, "nu": params.viscosity,
                          "t0": params.start_time, "status": result.run.status,
                          "rms": result.rms_error, "max": result.max_error})
