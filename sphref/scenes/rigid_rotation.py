@@ -793,6 +793,9 @@ def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
     pairs = []
     for res in results:
         printed = paper.rigid_rotation_paper_rows(table, res.model, res.n_rings, res.boundary_kind)
+        exact_label = tuple(row for row in printed if row.boundary == res.boundary_kind)
+        if len(printed) > 1 and len(exact_label) == 1:
+            printed = exact_label  # a row printed with this label beats one whose label was lost
         paper_re = printed[0].max_relative_error if len(printed) == 1 else None
         paper_r = printed[0].radius_of_max if len(printed) == 1 else None
         rows.append({
