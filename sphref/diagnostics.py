@@ -32,6 +32,10 @@ class Frame:
     centre: tuple[float, float] = (0.0, 0.0)
     rotation_rate: float | None = None
     profile_edges: np.ndarray | None = None
+    #: particles left out of eq. 23 by identity: the one that starts at the
+    #: centre of a rings layout (Omega r ~ 0 makes its RE meaningless even
+    #: after it has drifted off the exact centre)
+    rotation_error_excludes: tuple[int, ...] = ()
 
 
 def _polar(p: Particles, fluid: np.ndarray, frame: Frame):
@@ -77,12 +81,15 @@ def summary(p: Particles, frame: Frame = Frame(), fluid: np.ndarray | None = Non
 
 def rotation_error(p: Particles, frame: Frame, fluid: np.ndarray | None = None):
     """Eq. 23 per fluid particle, ``RE = sqrt(v_r^2 + (v_theta - Omega r)^2) / (Omega r)``;
-    returns ``(RE, index of its maximum)``; the centre particle gets ``nan`` (excluded)."""
+    returns ``(RE, index of its maximum)``; a particle at the centre, and the
+    particles ``frame.rotation_error_excludes`` names, get ``nan`` (excluded)."""
     fluid = p.fluid if fluid is None else fluid
     omega = float(frame.rotation_rate)
     _, _, r, v_r, v_theta = _polar(p, fluid, frame)
     scale = np.max(r) if r.size else 1.0
     excluded = r <= _CENTRE_EXCLUSION * scale
+    if frame.rotation_error_excludes:
+        excluded |= np.isin(fluid, frame.rotation_error_excludes)
     with np.errstate(invalid="ignore", divide="ignore"):
         re = np.sqrt(v_r**2 + (v_theta - omega * r) ** 2) / np.abs(omega * r)
     re[excluded] = np.nan

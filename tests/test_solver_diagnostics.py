@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from sphref import diagnostics, layouts, particles
 
@@ -49,3 +50,25 @@ def test_radial_profile_of_rigid_rotation():
     ring_radius = np.arange(1, 10) * 0.1
     assert np.allclose(v_theta, omega * ring_radius, rtol=1e-13)
     assert np.array_equal(count, layouts.ring_counts(9))
+
+
+def test_rotation_error_excludes_named_particles_after_they_drift() -> None:
+    # a rigid rotation on three particles; particle 0 (the rings layout's centre
+    # particle) has drifted to r = 4e-5 with a velocity error of 2e-4, so its
+    # RE would be 5 and dominate; named in the frame it is left out by identity
+    from sphref.particles import Particles
+
+    x = np.array([4e-5, 0.5, 0.0])
+    y = np.array([0.0, 0.0, 1.0])
+    vx, vy = -y.copy(), x.copy()
+    vy[0] += 2e-4
+    vx[2] -= 0.01  # particle 2: RE = 0.01 exactly
+    p = Particles(x=x, y=y, vx=vx, vy=vy, rho=np.ones(3), mass=np.ones(3),
+                  is_boundary=np.zeros(3, dtype=bool))
+    plain = diagnostics.Frame(rotation_rate=1.0)
+    named = diagnostics.Frame(rotation_rate=1.0, rotation_error_excludes=(0,))
+    re_plain, where_plain = diagnostics.rotation_error(p, plain)
+    assert where_plain == 0 and re_plain[0] == pytest.approx(5.0, rel=1e-9)
+    re_named, where_named = diagnostics.rotation_error(p, named)
+    assert np.isnan(re_named[0]) and where_named == 2
+    assert re_named[2] == pytest.approx(0.01, rel=1e-12)

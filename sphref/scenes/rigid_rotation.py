@@ -479,7 +479,8 @@ class RigidRotation(Scene):
         limits = self.limits(params, p, rho0, reach)
         # bins centred on the rings: edges half-way between rings
         edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
-        frame = diagnostics.Frame(centre=(0.0, 0.0), rotation_rate=params.omega, profile_edges=edges)
+        frame = diagnostics.Frame(centre=(0.0, 0.0), rotation_rate=params.omega, profile_edges=edges,
+                                  rotation_error_excludes=(CENTRE_PARTICLE,))
         # boundary_rows = 0: a free disc (no wall; every force is internal)
         walls = [Wall(p.boundary, params.boundary_kind, params.omega)] if params.boundary_rows else []
         return Setup(p, walls, self.physics(params), limits, frame,
