@@ -23,7 +23,7 @@ With ``delta_rho = 0`` the core pressure is negative (the deficit is
 ``rho q^2 ln 2 = 0.17``), yet no tensile instability appeared in any of
 these runs (circle and square, all three terms, to t = 10).
 
-Cost: about 1500 steps of ~0.07 s at the defaults (a few minutes).
+Cost: 3100 steps at the defaults, 105 s on 2 cores (max-speed error 0.3 % at t = 10, Morris).
 Command: ``sphref run lamb-oseen --out runs/lamb-oseen``; Python:
 ``run(Params(domain="square", dx=0.2), "runs/lo")``.
 """
