@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
         load = ""
     print()
     print(f"median of {args.repeats} runs, wall-clock / process CPU seconds{load}")
-    print(f"| N | " + " | ".join(args.models) + " | pair search alone |")
+    print("| N | " + " | ".join(args.models) + " | pair search alone |")
     print("|---:|" + "---:|" * (len(args.models) + 1))
     for n in args.sizes:
         cells = [f"{r['median_s']:.3f} / {r['cpu_median_s']:.3f}" for r in rows if r["n"] == n]

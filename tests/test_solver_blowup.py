@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 
-from sphref import boundaries, eos, layouts, particles, solver, viscosity
+from sphref import layouts, particles, solver
 from sphref.scenes import lamb_oseen
 
 from _solver_helpers import physics, small_vortex_simulation

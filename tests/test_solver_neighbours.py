@@ -8,7 +8,7 @@ steps of a smooth flow, where round-off grows slowly (measured ~1e-15).
 """
 import numpy as np
 
-from sphref import kernel, neighbours
+from sphref import neighbours
 
 from _solver_helpers import jittered_cloud, small_vortex_simulation
 

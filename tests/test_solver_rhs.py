@@ -16,7 +16,6 @@ from _solver_helpers import jittered_cloud
 
 def _reference(x, y, vx, vy, rho, mass, h, state_eos, model, nu):
     """Direct sums over b != a within 3h (SPEC §3 eqs. 5, 6; viscosity oracle)."""
-    n = x.size
     dx = x[:, None] - x[None, :]
     dy = y[:, None] - y[None, :]
     gx, gy = kernel.gradient(dx, dy, h)
