@@ -209,7 +209,7 @@ class RightHandSide:
         p_over_rho2 = self.eos.pressure(rho) / (rho * rho)
         mass = None if uniform_mass is not None else np.ascontiguousarray(mass, dtype=np.float64)
         blocks = self._chunk_bounds(i, j, n)
-        jobs = [(k, chunks, fields, p_over_rho2, mass, i, j, n) for k, chunks in enumerate(blocks)]
+        jobs = [(k, chunks, fields, p_over_rho2, mass, j, n) for k, chunks in enumerate(blocks)]
         if self.threads > 1 and sum(bool(c) for c in blocks) > 1:
             # the calling thread takes the first block, the workers the others
             if self._executor is None:
@@ -231,7 +231,7 @@ class RightHandSide:
             ay *= uniform_mass
         return drho, ax, ay
 
-    def _block_sums(self, k, chunks, fields, p_over_rho2, mass, i, j, n):
+    def _block_sums(self, k, chunks, fields, p_over_rho2, mass, j, n):
         """The rates from the pairs of one block, into arrays of its own."""
         drho = np.zeros(n)
         ax = np.zeros(n)
