@@ -152,10 +152,12 @@ class RightHandSide:
         self.h = float(h)
         self.eos = eos
         self.viscous = viscous
+        for name, value in (("chunk", chunk), ("threads", threads)):
+            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer))
+                                      or value < 1):
+                raise ValueError(f"{name} must be a whole number >= 1, got {value!r}")
         self.chunk = int(chunk)
         self.threads = default_threads() if threads is None else int(threads)
-        if self.threads < 1:
-            raise ValueError(f"threads must be >= 1, got {threads}")
         self._viscous_out = viscous is not None and "out" in inspect.signature(viscous.pair_term).parameters
         self._bounds_key: tuple | None = None
         self._blocks: list[list[_Chunk]] = []
