@@ -61,7 +61,9 @@ class BoundaryMotion:
     def bind(cls, wall: Wall, particles: Particles) -> "BoundaryMotion":
         index = np.asarray(wall.indices, dtype=np.intp)
         if index.size and not particles.is_boundary[index].all():
-            raise ValueError("a wall may only hold particles flagged as boundary")
+            bad = index[~particles.is_boundary[index]]
+            raise ValueError(f"a wall may only hold particles flagged as boundary, got {bad.size} fluid "
+                             f"particle(s), e.g. index {int(bad[0])}")
         return cls(Wall(index, wall.kind, wall.omega, wall.centre),
                    particles.x[index].copy(), particles.y[index].copy())
 
@@ -103,5 +105,8 @@ def bind_all(walls: list[Wall] | tuple[Wall, ...], particles: Particles) -> list
     for m in motions:
         np.add.at(covered, m.wall.indices, 1)
     if np.any(covered[particles.is_boundary] != 1) or np.any(covered[~particles.is_boundary]):
-        raise ValueError("walls must cover every boundary particle exactly once")
+        wrong = int(np.count_nonzero(covered[particles.is_boundary] != 1))
+        raise ValueError(f"walls must cover every boundary particle exactly once, got {wrong} boundary "
+                         f"particle(s) covered 0 or 2+ times and "
+                         f"{int(np.count_nonzero(covered[~particles.is_boundary]))} fluid particle(s) covered")
     return motions

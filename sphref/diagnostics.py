@@ -53,7 +53,7 @@ def summary(p: Particles, frame: Frame = Frame(), fluid: np.ndarray | None = Non
     """Scalar diagnostics of the fluid particles (see module docstring)."""
     fluid = p.fluid if fluid is None else fluid
     if fluid.size == 0:
-        raise ValueError("no fluid particles")
+        raise ValueError("fluid must hold at least one particle index, got none")
     m = p.mass[fluid]
     vx, vy = p.vx[fluid], p.vy[fluid]
     speed2 = vx * vx + vy * vy
