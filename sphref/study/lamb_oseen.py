@@ -21,8 +21,9 @@ with morris only; the Reynolds cell at dx = 0.2. ``--full`` runs all nine
 cases with all three terms (about 3 hours; case 9 alone, 251001 particles,
 about 40 minutes per term) and the Reynolds cell at dx = 0.1.
 
-The module also holds the helpers both study modules use
-(:func:`run_case`, :func:`series`, :func:`value_at`, :func:`figure_markdown`).
+The module also holds the run helpers :mod:`sphref.study.vortex_pair` uses
+too (:func:`run_case`, :class:`RunOutcome`, :func:`short_status`,
+:func:`figure_markdown`, :data:`SECONDS_PER_PARTICLE_STEP`).
 
 Command: ``sphref reproduce --quick --only lamb-oseen-table-v --out runs/study``.
 """
