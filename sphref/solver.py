@@ -267,8 +267,7 @@ class Simulation:
         ``after_step``: callbacks ``f(self)`` run after every step, before the
         blow-up check (e.g. :mod:`sphref.techniques` density re-initialisation)."""
         start_wall = time.perf_counter()
-        outputs = sorted(float(t) for t in output_times if self.t - 1e-12 <= t <= t_end + 1e-12)
-        pending = list(outputs)
+        pending = sorted(float(t) for t in output_times if self.t - 1e-12 <= t <= t_end + 1e-12)
         bar = None
         if progress:
             from tqdm import tqdm
