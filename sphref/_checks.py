@@ -32,6 +32,15 @@ def finite(name: str, value: Any) -> float:
     return _finite_scalar(name, value)
 
 
+def is_whole(value: Any, minimum: int) -> bool:
+    """True when ``value`` is a whole number >= ``minimum`` (a bool is not);
+    never raises (``int()`` of a string, nan or inf would)."""
+    try:
+        return not isinstance(value, bool) and int(value) == value and value >= minimum
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
 def _finite_scalar(name: str, value: Any) -> float:
     if isinstance(value, bool):
         raise ValueError(f"{name} must be a number, got {value!r}")

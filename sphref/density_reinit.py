@@ -163,8 +163,8 @@ def mls_density(
 def is_reinitialisation_step(step: int, every: int) -> bool:
     """True when step ``step`` (counted from 1) should re-initialise density
     with period ``every`` (the paper used 5–20; ``0`` means never)."""
-    if isinstance(every, bool) or int(every) != every or every < 0:
+    if not _checks.is_whole(every, 0):
         raise ValueError(f"every must be a whole number >= 0 (0 = never), got {every!r}")
-    if isinstance(step, bool) or int(step) != step or step < 0:
+    if not _checks.is_whole(step, 0):
         raise ValueError(f"step must be a whole number >= 0, got {step!r}")
     return every > 0 and step > 0 and step % every == 0

@@ -49,7 +49,7 @@ class Layout:
 
 def ring_counts(n_rings: int, *, even: bool = False) -> np.ndarray:
     """Particles on rings ``k = 1..n_rings``: ``floor(2 pi k)`` (rounded up to even if asked)."""
-    if isinstance(n_rings, bool) or int(n_rings) != n_rings or n_rings < 0:
+    if not _checks.is_whole(n_rings, 0):
         raise ValueError(f"n_rings must be a whole number >= 0, got {n_rings!r}")
     counts = np.floor(2.0 * np.pi * np.arange(1, int(n_rings) + 1)).astype(np.int64)
     if even:
@@ -77,7 +77,9 @@ def rings(
     angle 0. Returns a :class:`Layout` with ``area = spacing^2`` each.
     """
     spacing = _checks.positive("spacing", spacing)
-    if isinstance(boundary_rows, bool) or int(boundary_rows) != boundary_rows or boundary_rows < 0:
+    if not _checks.is_whole(n_rings, 0):
+        raise ValueError(f"n_rings must be a whole number >= 0, got {n_rings!r}")
+    if not _checks.is_whole(boundary_rows, 0):
         raise ValueError(f"boundary_rows must be a whole number >= 0, got {boundary_rows!r}")
     cx = _checks.finite("centre x", centre[0])
     cy = _checks.finite("centre y", centre[1])
@@ -97,7 +99,7 @@ def rings(
 
 
 def _rows_per_side(boundary_rows: int) -> int:
-    if isinstance(boundary_rows, bool) or int(boundary_rows) != boundary_rows or boundary_rows < 0:
+    if not _checks.is_whole(boundary_rows, 0):
         raise ValueError(f"boundary_rows must be a whole number >= 0, got {boundary_rows!r}")
     if boundary_rows % 2:
         raise ValueError(f"boundary_rows must be even (half on each side of D/2), got {boundary_rows!r}")

@@ -22,6 +22,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import _checks
+
 #: What an empty cell shows (value not available, e.g. not recoverable from the scan).
 MISSING = "—"
 
@@ -34,7 +36,7 @@ def format_number(value: object, digits: int = 3) -> str:
     exactly; floats to ``digits`` significant digits (``%g``-style, so
     ``0.0570`` -> ``0.057`` and ``3.28e-03`` -> ``0.00328``; below 1e-4 or from
     1e6 in exponent form)."""
-    if isinstance(digits, bool) or int(digits) != digits or digits < 1:
+    if not _checks.is_whole(digits, 1):
         raise ValueError(f"digits must be a whole number >= 1, got {digits!r}")
     if value is None:
         return MISSING

@@ -138,7 +138,7 @@ def relax(
     fraction = _checks.positive("fraction", fraction)
     if fraction >= 1.0:
         raise ValueError(f"fraction must be in (0, 1), got {fraction!r}")
-    if isinstance(max_steps, bool) or int(max_steps) != max_steps or max_steps < 1:
+    if not _checks.is_whole(max_steps, 1):
         raise ValueError(f"max_steps must be a whole number >= 1, got {max_steps!r}")
     p = sim.particles
     f = p.fluid
@@ -176,7 +176,7 @@ class DensityReinitialisation:
     stay. Counts the re-initialisations and the Shepard fallbacks."""
 
     def __init__(self, every: int) -> None:
-        if isinstance(every, bool) or int(every) != every or every < 1:
+        if not _checks.is_whole(every, 1):
             raise ValueError(f"every must be a whole number >= 1, got {every!r}")
         self.every = int(every)
         self.count = 0

@@ -116,7 +116,7 @@ class Scene:
             elif check == "finite":
                 _checks.finite(option, value)
             elif check == "whole":
-                if isinstance(value, bool) or int(value) != value or value < 0:
+                if not _checks.is_whole(value, 0):
                     raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
         if params.density_band >= 1.0:
             raise ValueError(f"--density-band must be < 1, got {params.density_band!r}")

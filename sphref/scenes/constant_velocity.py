@@ -85,9 +85,9 @@ def constant_velocity_forces(
     u = np.array([_checks.finite("velocity x", velocity[0]), _checks.finite("velocity y", velocity[1])])
     if not np.any(u != 0):
         raise ValueError(f"velocity must be nonzero (the test is for a large uniform velocity), got {velocity!r}")
-    if isinstance(n_random, bool) or int(n_random) != n_random or n_random < 2:
+    if not _checks.is_whole(n_random, 2):
         raise ValueError(f"n_random must be a whole number >= 2, got {n_random!r}")
-    if isinstance(n_rings, bool) or int(n_rings) != n_rings or n_rings < 1:
+    if not _checks.is_whole(n_rings, 1):
         raise ValueError(f"n_rings must be a whole number >= 1, got {n_rings!r}")
     h_over_dx = _checks.positive("h_over_dx", h_over_dx)
     mu = _checks.positive("mu", mu)

@@ -129,13 +129,13 @@ def disc_layout(n_rings: int, *, radius: float = 1.0, boundary_rows: int = BOUND
     """The disc of ``n_rings`` fluid rings of radius ``radius`` plus boundary rows.
     ``layout``: ``rings`` (floor(2 pi k), the project's), ``rings-nint``, ``lattice``."""
     _checks.choice("layout", layout, LAYOUTS)
-    if isinstance(n_rings, bool) or int(n_rings) != n_rings or n_rings < 1:
+    if not _checks.is_whole(n_rings, 1):
         raise ValueError(f"n_rings must be a whole number >= 1, got {n_rings!r}")
     radius = _checks.positive("radius", radius)
     spacing = radius / int(n_rings)
     if layout == "rings":
         return layouts.rings(int(n_rings), spacing, boundary_rows=boundary_rows)
-    if isinstance(boundary_rows, bool) or int(boundary_rows) != boundary_rows or boundary_rows < 0:
+    if not _checks.is_whole(boundary_rows, 0):
         raise ValueError(f"boundary_rows must be a whole number >= 0, got {boundary_rows!r}")
     if layout == "rings-nint":
         return _nint_rings(int(n_rings), spacing, int(boundary_rows))
