@@ -295,8 +295,10 @@ class RightHandSide:
             nb = b_hi - b_lo
             if mass is not None:
                 m_b = take(mass, b, out=tmp, mode="clip")
-                sums_a = (reduceat(rate * m_b, run_starts), reduceat(gx * m_b, run_starts),
-                          reduceat(gy * m_b, run_starts))
+                # scratch, vgx and vgy are free here (their terms are summed in)
+                sums_a = (reduceat(mul(rate, m_b, out=v["scratch"]), run_starts),
+                          reduceat(mul(gx, m_b, out=v["vgx"]), run_starts),
+                          reduceat(mul(gy, m_b, out=v["vgy"]), run_starts))
                 m_a = repeat(mass[a_particles], run_lengths)
                 rate *= m_a
                 gx *= m_a
