@@ -58,7 +58,8 @@ def _grid_spacing(name: str, coords: NDArray[np.float64]) -> float:
     steps = np.diff(coords)
     h = float(steps.mean())
     if not h > 0.0 or np.max(np.abs(steps - h)) > 1e-9 * abs(h) * coords.size:
-        raise ValueError(f"{name} must be uniformly spaced and increasing")
+        raise ValueError(f"{name} must be uniformly spaced and increasing, got steps from "
+                         f"{float(steps.min())!r} to {float(steps.max())!r}")
     return h
 
 
