@@ -19,8 +19,8 @@ With the Gaussian kernel (SPEC §2) ``grad_a W_ab = F_ab r_ab`` with
 ``F_ab = -(2/h^2) W_ab``, which every term below uses.
 
 Cost: about 28 pairs per particle with ``h = 1.33 dx`` (half list, plus the
-neighbour skin); roughly 27 ns per pair per step on one core (Morris, Tait),
-less than half of that in wall time with two threads on two idle cores.
+neighbour skin); roughly 20 ns per pair per step on one thread (Morris, Tait,
+measured at load ~1) and about 15 ns in wall time with two threads.
 """
 from __future__ import annotations
 

@@ -11,7 +11,8 @@ within ``radius + skin``, rebuilt only when some particle has moved more
 than ``skin / 2`` since the last build (then no pair can have come closer
 than ``radius`` unseen). Pairs of two boundary particles can be dropped.
 Cost of a build: one k-d tree query plus one sort of the pair keys, about
-0.12 s CPU for 64009 particles; a check costs O(N) per step.
+0.17-0.21 s CPU for 64009 particles (measured at load ~1); a check costs
+O(N) per step.
 """
 from __future__ import annotations
 
