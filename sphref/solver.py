@@ -226,9 +226,18 @@ class Simulation:
 
         for name in ("x", "y", "vx", "vy", "rho"):
             values = getattr(p, name)
-            if not math.isfinite(float(np.sum(values))):
-                k = int(np.flatnonzero(~np.isfinite(values))[0])
-                return stop(f"non-finite {name} ({values[k]}) at particle {k}")
+            # one sum is the cheap test; it is also non-finite when huge finite
+            # values overflow, so the culprit is looked up before it is named
+            with np.errstate(over="ignore", invalid="ignore"):
+                total = float(np.sum(values))
+            if not math.isfinite(total):
+                bad = np.flatnonzero(~np.isfinite(values))
+                if bad.size:
+                    k = int(bad[0])
+                    return stop(f"non-finite {name} ({values[k]}) at particle {k}")
+                k = int(np.argmax(np.abs(values)))
+                return stop(f"{name} overflows float64 when summed (|{name}| up to {values[k]:.3g} "
+                            f"at particle {k})")
         rho = p.rho[self._fluid]
         lo, hi = lim.density_band
         if rho.size and (rho.min() < lo or rho.max() > hi):

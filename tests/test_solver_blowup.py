@@ -26,6 +26,16 @@ def test_non_finite_value_stops_the_run():
     assert "non-finite" in _one_line(result.blow_up)
 
 
+def test_huge_finite_values_are_named_not_crashed_on():
+    # two finite speeds of 1e308 overflow the cheap sum test; the check must still
+    # give a one-line reason (it once looked for a non-finite entry that was not there)
+    sim = small_vortex_simulation()
+    sim.particles.vx[3] = sim.particles.vx[4] = 1e308
+    blow_up = sim.check()
+    assert blow_up is not None
+    assert "vx overflows float64" in _one_line(blow_up) and "particle 3" in str(blow_up)
+
+
 def test_density_outside_band_stops_the_run():
     # a swirl in a box starts at uniform density; the density settles by ~(v/c)^2 ~ 1e-3 and leaves a 1e-4 band
     sim = small_vortex_simulation(limits=solver.Limits(density_band=(1.02 - 1e-4, 1.02 + 1e-4)))
