@@ -63,6 +63,14 @@ class Params(CommonParams):
         choices=("balanced", "uniform"), check=None)
 
 
+def check_domain(params) -> None:
+    """Checks shared by the walled vortex scenes (this one and the pair): an
+    even, positive number of boundary rows and ``D/dx`` an even whole number."""
+    if params.boundary_rows % 2 or params.boundary_rows == 0:
+        raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
+    layouts._cells(params.domain_size, params.dx)
+
+
 @register
 class LambOseen(Scene):
     name = "lamb-oseen"
@@ -70,9 +78,7 @@ class LambOseen(Scene):
     Params = Params
 
     def check(self, params: Params) -> None:
-        if params.boundary_rows % 2 or params.boundary_rows == 0:
-            raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
-        layouts._cells(params.domain_size, params.dx)  # D/dx an even whole number
+        check_domain(params)
 
     def layout(self, params: Params) -> layouts.Layout:
         if params.domain == "square":

@@ -452,6 +452,18 @@ def resolved(params: Params) -> Params:
     return dataclasses.replace(params, dx=params.radius / params.n_rings)
 
 
+def check_ring_disc(params) -> None:
+    """Checks shared by the ring-disc scenes (this one and the spin-down):
+    at least two rings, and ``--dx`` either 0 or the spacing the rings fix."""
+    if params.n_rings < 2:
+        raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
+    spacing = params.radius / params.n_rings
+    if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
+        raise ValueError(
+            f"--dx must be 0 or radius / n_rings = {spacing!r} (rings fix the spacing), got {params.dx!r}"
+        )
+
+
 @_registered
 class RigidRotation(Scene):
     name = "rigid-rotation"
@@ -459,13 +471,7 @@ class RigidRotation(Scene):
     Params = Params
 
     def check(self, params: Params) -> None:
-        if params.n_rings < 2:
-            raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
-        spacing = params.radius / params.n_rings
-        if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
-            raise ValueError(
-                f"--dx must be 0 or radius / n_rings = {spacing!r} (rings fix the spacing), got {params.dx!r}"
-            )
+        check_ring_disc(params)
 
     def build(self, params: Params) -> Setup:
         params = resolved(params)

@@ -66,7 +66,7 @@ def _registered(cls):
     """Register the scene, except when this file runs as ``python -m``: then
     the package import has already registered the module's own copy."""
     return cls if __name__ == "__main__" else register(cls)
-from .rigid_rotation import BOUNDARY_ROWS, RotationResult, plot_runs, read_run, stored_params, stored_run
+from .rigid_rotation import BOUNDARY_ROWS, RotationResult, check_ring_disc, plot_runs, read_run, stored_params, stored_run
 
 #: The paper's comparison time.
 COMPARISON_TIME = 1.14
@@ -114,8 +114,7 @@ class SpinDown(Scene):
     Params = Params
 
     def check(self, params: Params) -> None:
-        if params.n_rings < 2:
-            raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
+        check_ring_disc(params)
         if params.boundary_rows < 1:
             raise ValueError(f"--boundary-rows must be >= 1, got {params.boundary_rows!r}")
         if params.viscosity <= 0:
@@ -125,9 +124,6 @@ class SpinDown(Scene):
         if params.wall_offset > params.boundary_rows:
             raise ValueError(f"--wall-offset must be <= --boundary-rows ({params.boundary_rows}), "
                              f"got {params.wall_offset!r}")
-        spacing = params.radius / params.n_rings
-        if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
-            raise ValueError(f"--dx must be 0 or radius / n_rings = {spacing!r}, got {params.dx!r}")
 
     def build(self, params: Params) -> Setup:
         params = resolved(params)

@@ -73,7 +73,7 @@ from ..boundaries import Wall
 from ..solver import RunResult
 from . import register
 from ._base import CommonParams, Scene, Setup, param, run_scene
-from .lamb_oseen import balanced_density
+from .lamb_oseen import balanced_density, check_domain
 
 #: The paper's ring count for the pair and the spacing it implies in D = 30.
 PAPER_RINGS = 526
@@ -233,9 +233,7 @@ class VortexPair(Scene):
     Params = Params
 
     def check(self, params: Params) -> None:
-        if params.boundary_rows % 2 or params.boundary_rows == 0:
-            raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
-        layouts._cells(params.domain_size, params.dx)  # D/dx an even whole number
+        check_domain(params)
         fluid_radius = layouts.fluid_radius_of_circle(params.domain_size, params.dx, params.boundary_rows)
         if params.half_separation + 2.0 * params.r0 >= fluid_radius:
             raise ValueError(
