@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="reduced resolutions, about 20 minutes on 2 cores (default)")
     group.add_argument("--full", action="store_const", const="full", dest="mode",
                        help="the paper's resolutions (hours)")
-    parser.add_argument("--out", required=True, type=Path, help="output directory (created)")
+    parser.add_argument("--out", type=Path, help="output directory (created); required unless --list")
     parser.add_argument("--only", nargs="+", metavar="CELL",
                         help="run only these cells (opt-in cells run only when named)")
     parser.add_argument("--list", action="store_true", help="list the cells and exit")
@@ -182,6 +182,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             flag = " (opt-in)" if cell.opt_in else ""
             print(f"{cell.name:<32}{cell.section}{flag}")
         return 0
+    if args.out is None:
+        parser.error("the following arguments are required: --out")
     if args.out.exists() and not args.out.is_dir():
         print(f"sphref reproduce: error: --out must be a directory, got the file {args.out}", file=sys.stderr)
         return 2

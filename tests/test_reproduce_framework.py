@@ -62,3 +62,16 @@ def test_unknown_cell_and_mode_are_rejected() -> None:
         reproduce.select(cells, "quick", ["nope"])
     with pytest.raises(ValueError, match="mode must be one of"):
         reproduce.select(cells, "medium", None)
+
+
+def test_list_needs_no_output_directory(capsys) -> None:
+    assert reproduce.main(["--list"]) == 0
+    listed = capsys.readouterr().out
+    assert "rigid-rotation-table-II" in listed and "(opt-in)" in listed
+
+
+def test_run_without_out_is_a_usage_error(capsys) -> None:
+    with pytest.raises(SystemExit) as stop:
+        reproduce.main(["--quick"])
+    assert stop.value.code == 2
+    assert "--out" in capsys.readouterr().err
