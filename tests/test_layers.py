@@ -2,7 +2,7 @@
 
 physics (kernel, eos, viscosity, pairs, neighbours, layouts, particles,
 boundaries) -> core (the right-hand side, backends, integrator, solver,
-diagnostics, output, techniques) -> scenes -> study -> reproduce / cli; and
+diagnostics, output, techniques) -> scenes -> study -> reproduce / oracle / cli; and
 ``analytic`` (the reference solutions) never imports
 ``sphref``. Each module's imports (also those inside functions) are read with
 ``ast``, relative imports resolved, and checked against the layer table.
@@ -44,11 +44,14 @@ PHYSICS = (
     "sphref.boundaries",
 )
 
+#: the entry points: the reproduction, the oracle kit (cases, checker) and the CLI
+_TOP = ("sphref.reproduce", "sphref.oracle", "sphref.cli")
+
 FORBIDDEN = {
-    "physics": _ABOVE_PHYSICS + ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.cli"),
-    "core": ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.cli"),
-    "scenes": ("sphref.study", "sphref.reproduce", "sphref.cli"),
-    "study": ("sphref.reproduce", "sphref.cli"),
+    "physics": _ABOVE_PHYSICS + ("sphref.scenes", "sphref.study") + _TOP,
+    "core": ("sphref.scenes", "sphref.study") + _TOP,
+    "scenes": ("sphref.study",) + _TOP,
+    "study": _TOP,
     "top": (),
 }
 
@@ -64,7 +67,7 @@ def _layer(module: str) -> str:
     parts = module.split(".")
     if len(parts) >= 2 and parts[1] in ("scenes", "study"):
         return parts[1]
-    if module in ("sphref.reproduce", "sphref.cli"):
+    if any(module == top or module.startswith(top + ".") for top in _TOP):
         return "top"
     return "physics" if module in PHYSICS else "core"
 

@@ -1,0 +1,11 @@
+"""The oracle kit: golden cases, their export, a tolerance model and a
+checker, for authors of faster SPH codes (docs/oracle.md).
+
+- :mod:`sphref.oracle.cases`: the cases (layouts, states, the cut margin);
+- :mod:`sphref.oracle.reference`: their reference answers and tolerance scales;
+- :mod:`sphref.oracle.tolerance`: the error measure and its bounds;
+- :mod:`sphref.oracle.export`: ``sphref oracle export DIR``;
+- :mod:`sphref.oracle.check`: ``sphref oracle check``;
+- :mod:`sphref.oracle.targets`: the project's backends as check targets;
+- :mod:`sphref.oracle.cli`: the command line.
+"""

@@ -1,0 +1,372 @@
+"""The golden cases: particle states on which a faster SPH code is compared
+with the reference sums (docs/oracle.md).
+
+Two kinds of case:
+
+- ``viscous``: the viscous acceleration ``Pi_a = sum_b m_b G_ab`` of one
+  term (:data:`sphref.viscosity.MODELS`), the answer of
+  :func:`sphref.viscosity.acceleration`;
+- ``rhs``: the full right-hand side, ``d rho_a/dt = sum_b m_b v_ab . grad_a
+  W_ab`` (eq. 5) and ``d v_a/dt`` with the pressure term and a viscous term
+  or none (eq. 6), for one equation of state (:data:`sphref.eos.KEYS`), the
+  answer of :func:`sphref.equations.rates` over every pair with ``r <= 3h``.
+
+Every sum runs over all particles (boundary particles included, as ordinary
+neighbours and as receivers); ``checked`` marks the particles whose answers
+are compared (the fluid ones: a solver discards the rates of its boundary
+particles). Layouts: a square lattice, concentric rings, a disordered cloud,
+a lattice with boundary rows and a rotating wall, pairs just inside and just
+outside the support radius, pairs near ``r = 0``, and a cloud of about
+``10^5`` particles; masses and densities differ from particle to particle
+(a dropped ``rho_b`` or a swapped mass shows).
+
+The cut: the truncated Gaussian jumps by ``W(3h)`` at ``r = 3h``, so a pair
+whose distance is within round-off of ``3h`` would be in or out depending on
+how ``r`` is computed. In every case but ``cut`` no pair has ``| r / 3h - 1
+| < CUT_MARGIN`` (:func:`keep_off_the_cut` moves particles until that holds;
+:func:`closest_to_cut` measures it). The ``cut`` case puts pairs at exactly
+``r = 3h`` in any arithmetic (integer coordinates, ``h = 1``) and states the
+rule: ``r = 3h`` is inside (``r <= 3h``).
+
+Everything is generated from fixed seeds with NumPy operations whose results
+do not depend on the machine's thread count, so :func:`all_cases` gives the
+same bits every time. Cost: building every case and its answers takes a few
+seconds (the large case dominates).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import kernel, layouts, neighbours
+from .._types import BoolArray, FloatArray
+from ..eos import KEYS as EOS_KEYS
+from ..viscosity import MODELS
+
+#: Version of the case set: bumped whenever a case, an input or an answer changes.
+CASE_SET_VERSION = 1
+
+#: No pair of any case except ``cut`` lies within this relative distance of the
+#: support radius: ``|r / 3h - 1| >= CUT_MARGIN``. Large enough for a float32
+#: code (whose ``r`` is off by ~1e-6 relative on these coordinates) to put
+#: every pair on the same side as the reference does.
+CUT_MARGIN = 1e-4
+
+#: The kinds of case.
+KINDS = ("viscous", "rhs")
+
+#: Smoothing length over spacing of the lattice-like cases (the paper's value).
+H_OVER_DX = 1.33
+#: Spacing of the lattice-like cases [m].
+DX = 0.1
+#: Dynamic viscosity of every case [kg/s in 2D]; with rho_ref = 1, nu = mu.
+MU = 0.1
+#: Sound speed of the rhs cases [m/s].
+SOUND_SPEED = 5.0
+#: Reference density [kg/m^2].
+RHO_REF = 1.0
+
+
+@dataclass(frozen=True)
+class Case:
+    """One golden case: the inputs and what is computed from them.
+
+    ``model``: viscous key (``None``: inviscid, rhs cases only); ``eos``: EOS
+    key (rhs cases only). ``checked``: particles whose answers are compared.
+    """
+
+    name: str
+    kind: str
+    layout: str
+    description: str
+    positions: FloatArray
+    velocities: FloatArray
+    masses: FloatArray
+    densities: FloatArray
+    checked: BoolArray
+    h: float
+    mu: float
+    model: str | None
+    eos: str | None = None
+    xi: float = 4.0
+    rho_ref: float = RHO_REF
+    sound_speed: float = SOUND_SPEED
+    respects_cut_margin: bool = True
+    extra: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def n_particles(self) -> int:
+        return int(self.positions.shape[0])
+
+
+# -- the states --------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _State:
+    x: FloatArray
+    y: FloatArray
+    vx: FloatArray
+    vy: FloatArray
+    mass: FloatArray
+    rho: FloatArray
+    is_boundary: BoolArray
+    h: float
+
+
+def _rng(seed: int) -> np.random.Generator:
+    return np.random.Generator(np.random.PCG64(seed))
+
+
+def _unequal(rng: np.random.Generator, n: int, area: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Densities within 3 % of 1.02 and masses within 30 % of ``rho area``."""
+    rho = 1.02 + 0.03 * rng.uniform(-1.0, 1.0, n)
+    mass = rho * area * rng.uniform(0.7, 1.3, n)
+    return mass, rho
+
+
+def _random_velocity(rng: np.random.Generator, n: int) -> tuple[FloatArray, FloatArray]:
+    """A smooth swirl plus random parts: no symmetry to hide a sign."""
+    return rng.normal(size=n), rng.normal(size=n)
+
+
+def _lattice(seed: int) -> _State:
+    rng = _rng(seed)
+    layout = layouts.square(2.0, DX, boundary_rows=0)
+    n = layout.n_particles
+    vx, vy = _random_velocity(rng, n)
+    vx += -layout.y
+    vy += layout.x
+    mass, rho = _unequal(rng, n, layout.area)
+    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+
+
+def _rings(seed: int) -> _State:
+    rng = _rng(seed)
+    layout = layouts.rings(12, DX)
+    n = layout.n_particles
+    vx, vy = _random_velocity(rng, n)
+    mass, rho = _unequal(rng, n, layout.area)
+    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+
+
+def _cloud(seed: int, side: float = 2.0) -> _State:
+    """Uniform random points (no lattice at all) at the lattice's mean density."""
+    rng = _rng(seed)
+    n = int(round((side / DX) ** 2))
+    x = rng.uniform(-side / 2, side / 2, n)
+    y = rng.uniform(-side / 2, side / 2, n)
+    vx, vy = _random_velocity(rng, n)
+    mass, rho = _unequal(rng, n, np.full(n, DX * DX))
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), H_OVER_DX * DX)
+
+
+def _walls(seed: int) -> _State:
+    """A jittered lattice inside four boundary rows; the wall rotates
+    (velocity ``Omega x r``), the fluid moves at random."""
+    rng = _rng(seed)
+    layout = layouts.square(1.6, DX, boundary_rows=4)
+    n = layout.n_particles
+    fluid = ~layout.is_boundary
+    x = layout.x + np.where(fluid, 0.25 * DX * rng.uniform(-1.0, 1.0, n), 0.0)
+    y = layout.y + np.where(fluid, 0.25 * DX * rng.uniform(-1.0, 1.0, n), 0.0)
+    vx, vy = _random_velocity(rng, n)
+    omega = 0.7
+    vx = np.where(fluid, vx, -omega * y)
+    vy = np.where(fluid, vy, omega * x)
+    mass, rho = _unequal(rng, n, layout.area)
+    return _State(x, y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+
+
+def _near_cut(seed: int) -> _State:
+    """Pairs at ``r = 3h (1 -+ 2 CUT_MARGIN)`` (just inside, just outside),
+    among a few random particles."""
+    rng = _rng(seed)
+    h = H_OVER_DX * DX
+    support = kernel.support_radius(h)
+    xs, ys = [], []
+    for k, factor in enumerate((1.0 - 2.0 * CUT_MARGIN, 1.0 + 2.0 * CUT_MARGIN) * 6):
+        angle = rng.uniform(0.0, 2.0 * np.pi)
+        cx, cy = 2.0 * support * (k % 4), 2.0 * support * (k // 4)  # pairs far from each other
+        xs += [cx, cx + factor * support * np.cos(angle)]
+        ys += [cy, cy + factor * support * np.sin(angle)]
+    x, y = np.array(xs), np.array(ys)
+    n = x.size
+    vx, vy = _random_velocity(rng, n)
+    mass, rho = _unequal(rng, n, np.full(n, DX * DX))
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), h)
+
+
+def _near_zero(seed: int) -> _State:
+    """A jittered lattice with close pairs, ``r = 1e-2 h`` and ``1e-4 h``
+    (the terms that divide by ``r^2`` are largest there)."""
+    rng = _rng(seed)
+    layout = layouts.square(1.2, DX, boundary_rows=0)
+    n = layout.n_particles
+    h = H_OVER_DX * DX
+    x = layout.x + 0.2 * DX * rng.uniform(-1.0, 1.0, n)
+    y = layout.y + 0.2 * DX * rng.uniform(-1.0, 1.0, n)
+    for k, distance in enumerate((1e-2 * h, 1e-4 * h, 3e-3 * h)):
+        a, b = 2 * k * 7 + 3, 2 * k * 7 + 4
+        angle = rng.uniform(0.0, 2.0 * np.pi)
+        x[b] = x[a] + distance * np.cos(angle)
+        y[b] = y[a] + distance * np.sin(angle)
+    vx, vy = _random_velocity(rng, n)
+    mass, rho = _unequal(rng, n, layout.area)
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), h)
+
+
+def _large(seed: int) -> _State:
+    """A jittered lattice of 317^2 = 100489 particles."""
+    rng = _rng(seed)
+    layout = layouts.square(31.6, DX, boundary_rows=0)
+    n = layout.n_particles
+    x = layout.x + 0.25 * DX * rng.uniform(-1.0, 1.0, n)
+    y = layout.y + 0.25 * DX * rng.uniform(-1.0, 1.0, n)
+    vx, vy = _random_velocity(rng, n)
+    mass, rho = _unequal(rng, n, layout.area)
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), H_OVER_DX * DX)
+
+
+def _cut() -> _State:
+    """Integer coordinates, ``h = 1``: pairs at exactly ``r = 3`` (in), at
+    ``r = 3.5`` and ``r = 4`` (out), and at ``r = 1, 2`` (in)."""
+    x = np.array([0.0, 3.0, 0.0, 10.0, 13.5, 20.0, 20.0, 24.0, 30.0, 31.0, 32.0])
+    y = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    y[6] = 10.0  # far from everything
+    n = x.size
+    rng = _rng(9)
+    vx, vy = _random_velocity(rng, n)
+    rho = np.array([1.0, 1.25, 0.75, 1.0, 1.5, 1.0, 1.0, 1.25, 1.0, 0.5, 1.5])
+    mass = np.array([1.0, 0.5, 2.0, 1.0, 1.0, 1.0, 1.0, 1.5, 1.0, 1.0, 0.75])
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), 1.0)
+
+
+# -- the cut margin -----------------------------------------------------------------
+
+
+def closest_to_cut(x: FloatArray, y: FloatArray, h: float) -> float:
+    """``min |r / 3h - 1|`` over the pairs with ``r <= 3h (1 + 10 CUT_MARGIN)``
+    (``inf`` when there are none)."""
+    support = kernel.support_radius(h)
+    i, j = neighbours.pairs_within(x, y, support * (1.0 + 10.0 * CUT_MARGIN))
+    if i.size == 0:
+        return float("inf")
+    r = np.hypot(x[i] - x[j], y[i] - y[j])
+    return float(np.min(np.abs(r / support - 1.0)))
+
+
+def keep_off_the_cut(x: FloatArray, y: FloatArray, h: float, seed: int) -> tuple[FloatArray, FloatArray]:
+    """``(x, y)`` with every pair at least :data:`CUT_MARGIN` (relative) from
+    ``3h``: the second particle of each offending pair is moved by a random
+    ``10 CUT_MARGIN 3h`` until none is left (a few rounds)."""
+    rng = _rng(seed)
+    x, y = x.copy(), y.copy()
+    support = kernel.support_radius(h)
+    for _ in range(100):
+        i, j = neighbours.pairs_within(x, y, support * (1.0 + CUT_MARGIN))
+        r = np.hypot(x[i] - x[j], y[i] - y[j])
+        near = np.abs(r / support - 1.0) < CUT_MARGIN
+        if not near.any():
+            return x, y
+        movers = np.unique(j[near])
+        angle = rng.uniform(0.0, 2.0 * np.pi, movers.size)
+        x[movers] += 10.0 * CUT_MARGIN * support * np.cos(angle)
+        y[movers] += 10.0 * CUT_MARGIN * support * np.sin(angle)
+    raise RuntimeError("keep_off_the_cut: pairs still within the margin after 100 rounds")
+
+
+# -- the case list -------------------------------------------------------------------
+
+_LAYOUTS = {
+    "lattice": ("square lattice, 21 x 21, dx = 0.1, h = 1.33 dx, swirl plus random velocities", _lattice, 11),
+    "rings": ("concentric rings (12 rings, spacing 0.1), random velocities", _rings, 12),
+    "cloud": ("uniform random cloud of 400 points in a 2 x 2 square (no lattice)", _cloud, 13),
+    "walls": ("jittered lattice inside 4 boundary rows; the wall rotates (Omega = 0.7)", _walls, 14),
+    "near-cut": ("pairs at r = 3h (1 -+ 2e-4): just inside and just outside the support", _near_cut, 15),
+    "near-zero": ("jittered lattice with pairs at r = 1e-2 h, 3e-3 h, 1e-4 h", _near_zero, 16),
+    "large": ("jittered lattice of 317^2 = 100489 particles", _large, 17),
+}
+
+
+def _case(
+    name: str,
+    kind: str,
+    layout_key: str,
+    state: _State,
+    model: str | None,
+    eos: str | None,
+    *,
+    respects_margin: bool = True,
+) -> Case:
+    description, _, _ = _LAYOUTS.get(layout_key, ("", None, 0))
+    if layout_key == "cut":
+        description = "integer coordinates, h = 1: pairs at r = 3h exactly (in), 3.5, 4 (out), 1, 2 (in)"
+    return Case(
+        name=name,
+        kind=kind,
+        layout=layout_key,
+        description=description,
+        positions=np.column_stack((state.x, state.y)),
+        velocities=np.column_stack((state.vx, state.vy)),
+        masses=state.mass.copy(),
+        densities=state.rho.copy(),
+        checked=~state.is_boundary,
+        h=float(state.h),
+        mu=MU,
+        model=model,
+        eos=eos,
+        respects_cut_margin=respects_margin,
+    )
+
+
+def _states() -> dict[str, _State]:
+    states = {}
+    for key, (_, build, seed) in _LAYOUTS.items():
+        state = build(seed)
+        if key != "near-cut":  # built off the cut by construction
+            x, y = keep_off_the_cut(state.x, state.y, state.h, seed + 1000)
+            state = _State(x, y, state.vx, state.vy, state.mass, state.rho, state.is_boundary, state.h)
+        states[key] = state
+    return states
+
+
+def all_cases(*, include_large: bool = True) -> list[Case]:
+    """Every golden case, in a fixed order.
+
+    Viscous cases: each of the five terms on the lattice, rings, cloud,
+    walls, near-cut and near-zero layouts, two terms on the large one, and
+    each term on the cut. Rhs cases: each term and none with each EOS on the
+    cloud; each term with Tait on the walls and near-zero layouts; Tait with
+    Morris on the large one; Tait with Takeda on the cut.
+    """
+    states = _states()
+    small = ("lattice", "rings", "cloud", "walls", "near-cut", "near-zero")
+    cases = []
+    for layout_key in small:
+        for model in MODELS:
+            cases.append(
+                _case(f"viscous-{layout_key}-{model}", "viscous", layout_key, states[layout_key], model, None)
+            )
+    if include_large:
+        for model in ("morris", "monaghan"):
+            cases.append(_case(f"viscous-large-{model}", "viscous", "large", states["large"], model, None))
+    cut = _cut()
+    for model in MODELS:
+        cases.append(_case(f"viscous-cut-{model}", "viscous", "cut", cut, model, None, respects_margin=False))
+    for eos_key in EOS_KEYS:
+        for maybe_model in (*MODELS, None):
+            label = maybe_model or "inviscid"
+            cases.append(
+                _case(f"rhs-cloud-{eos_key}-{label}", "rhs", "cloud", states["cloud"], maybe_model, eos_key)
+            )
+    for layout_key in ("walls", "near-zero", "lattice"):
+        for model in MODELS:
+            name = f"rhs-{layout_key}-tait-{model}"
+            cases.append(_case(name, "rhs", layout_key, states[layout_key], model, "tait"))
+    if include_large:
+        cases.append(_case("rhs-large-tait-morris", "rhs", "large", states["large"], "morris", "tait"))
+    cases.append(_case("rhs-cut-tait-takeda", "rhs", "cut", cut, "takeda", "tait", respects_margin=False))
+    return cases

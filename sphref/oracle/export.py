@@ -1,0 +1,149 @@
+"""``sphref oracle export DIR``: the golden cases as files (docs/oracle.md).
+
+``DIR/manifest.json`` describes the set (format, case-set version, package
+version, the cut margin and rule, the tolerance classes, every input's and
+answer's meaning and units) and lists each case with its file name and
+SHA-256; ``DIR/<case>.npz`` holds the case's inputs and reference answers.
+
+The files are written bit-for-bit the same by every export: the NPZ
+archives are assembled here with a fixed timestamp (``numpy.savez`` stamps
+the current time), arrays in a fixed order, and the manifest's JSON with
+sorted keys. Cost: a few seconds (the reference answers), ~20 MB on disk.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from .cases import CASE_SET_VERSION, CUT_MARGIN, Case, all_cases
+from .reference import answers
+from .tolerance import CLASSES
+
+#: ``format`` of the manifest.
+FORMAT = "sphref-oracle-cases"
+MANIFEST = "manifest.json"
+
+#: the zip timestamp of every member (the earliest a zip can store)
+_FIXED_TIME = (1980, 1, 1, 0, 0, 0)
+
+#: name -> (meaning, units) of every array of a case file
+FIELDS = {
+    "positions": ("particle positions (x, y), shape (N, 2)", "m"),
+    "velocities": ("particle velocities (vx, vy), shape (N, 2)", "m/s"),
+    "masses": ("particle masses, shape (N,) (2D: per unit depth)", "kg/m"),
+    "densities": ("particle densities, shape (N,) (2D: per unit area)", "kg/m^2"),
+    "checked": ("particles whose answers are compared (the fluid ones), bool (N,)", "-"),
+    "h": ("smoothing length; the kernel is zero beyond 3h", "m"),
+    "mu": ("constant dynamic viscosity (nu = mu / rho_ref)", "kg/s"),
+    "xi": ("Cleary's constant (the cleary term only)", "-"),
+    "rho_ref": ("reference density of the EOS and of nu", "kg/m^2"),
+    "sound_speed": ("sound speed c of the EOS (rhs cases)", "m/s"),
+    "kind": ("'viscous' (Pi_a of one term) or 'rhs' (d rho/dt and d v/dt)", "-"),
+    "model": ("viscous term key ('' for none: inviscid)", "-"),
+    "eos": ("EOS key: tait (gamma 7), tait-gamma1, linear ('' for viscous cases)", "-"),
+    "acceleration": ("answer: Pi_a (viscous) or d v_a/dt (rhs), shape (N, 2)", "m/s^2"),
+    "drho_dt": ("answer: d rho_a/dt (rhs cases), shape (N,)", "kg/(m^2 s)"),
+    "scale_acceleration": ("tolerance scale S_a = sum_b m_b |G_ab| of the acceleration, (N,)", "m/s^2"),
+    "scale_drho_dt": ("tolerance scale S_a = sum_b m_b |v_ab . grad_a W_ab|, (N,)", "kg/(m^2 s)"),
+}
+
+
+def case_arrays(case: Case) -> dict[str, np.ndarray]:
+    """The arrays of ``case``'s file: inputs, then answers and scales."""
+    arrays: dict[str, np.ndarray] = {
+        "positions": case.positions,
+        "velocities": case.velocities,
+        "masses": case.masses,
+        "densities": case.densities,
+        "checked": case.checked,
+        "h": np.float64(case.h),
+        "mu": np.float64(case.mu),
+        "xi": np.float64(case.xi),
+        "rho_ref": np.float64(case.rho_ref),
+        "sound_speed": np.float64(case.sound_speed),
+        "kind": np.str_(case.kind),
+        "model": np.str_(case.model or ""),
+        "eos": np.str_(case.eos or ""),
+    }
+    arrays.update(answers(case))
+    return {name: np.asarray(value) for name, value in arrays.items()}
+
+
+def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    """An NPZ archive of ``arrays`` (readable by ``numpy.load``), the same
+    bytes for the same arrays."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_STORED) as archive:
+        for name, value in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.array(value, order="C"), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=_FIXED_TIME)
+            info.external_attr = 0o644 << 16
+            archive.writestr(info, member.getvalue())
+    return buffer.getvalue()
+
+
+def check_out_dir(out: Path) -> None:
+    """Raise ``ValueError`` unless ``out`` is new, empty, or a previous export."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"DIR must be a directory, got the file {out}")
+    if out.is_dir() and any(out.iterdir()) and not (out / MANIFEST).is_file():
+        raise ValueError(f"DIR {out} is not empty and holds no {MANIFEST} (not a previous export)")
+
+
+def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
+    """Write every case and the manifest into ``out``; returns the manifest.
+
+    ``include_large=False`` leaves out the ~10^5-particle cases (tests)."""
+    check_out_dir(out)
+    out.mkdir(parents=True, exist_ok=True)
+    entries = []
+    for case in all_cases(include_large=include_large):
+        data = npz_bytes(case_arrays(case))
+        file_name = f"{case.name}.npz"
+        (out / file_name).write_bytes(data)
+        entries.append(
+            {
+                "name": case.name,
+                "file": file_name,
+                "sha256": hashlib.sha256(data).hexdigest(),
+                "kind": case.kind,
+                "layout": case.layout,
+                "description": case.description,
+                "model": case.model,
+                "eos": case.eos,
+                "n_particles": case.n_particles,
+                "n_checked": int(np.count_nonzero(case.checked)),
+                "respects_cut_margin": case.respects_cut_margin,
+            }
+        )
+    manifest = {
+        "format": FORMAT,
+        "case_set_version": CASE_SET_VERSION,
+        "sphref_version": __version__,
+        "cut": {
+            "rule": "a pair is inside the support when r <= 3h (r = 3h is inside)",
+            "margin": CUT_MARGIN,
+            "margin_meaning": "in every case with respects_cut_margin, every pair has |r/(3h) - 1| >= margin",
+        },
+        "sums": "over every pair 0 < r <= 3h of all particles (boundary particles included); "
+        "answers are compared on the checked particles",
+        "tolerance": {
+            "error": "max over checked a of max_component |got_a - reference_a| / scale_a",
+            "classes": CLASSES,
+        },
+        "fields": {name: {"meaning": meaning, "units": units} for name, (meaning, units) in FIELDS.items()},
+        "results_file": "an NPZ with one array '<case>/<quantity>' per answer (quantity: acceleration, "
+        "drho_dt), shapes as in the case files",
+        "cases": entries,
+    }
+    (out / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    return manifest

@@ -1,0 +1,102 @@
+"""The reference answers of the golden cases and their tolerance scales
+(docs/oracle.md#tolerance-model).
+
+Answers come from the plain reference code only: the viscous cases from
+:func:`sphref.viscosity.acceleration`, the rhs cases from
+:func:`sphref.equations.rates` over the half list of every pair with ``0 < r
+<= 3h`` (:func:`sphref.neighbours.pairs_within`).
+
+The scale of particle ``a`` is the sum of the sizes of what is added up for
+it, ``S_a = sum_b m_b |g_ab|``: ``g`` is the viscous ``G_ab`` for a viscous
+case; for an rhs case the continuity value ``v_ab . grad_a W_ab`` for ``d
+rho/dt`` and ``|pressure G_ab| + |viscous G_ab|`` for ``d v/dt``. A sum of
+``n`` terms computed in another order (or with each term off by a few
+rounding errors) differs by a small multiple of ``n eps S_a`` however much
+the terms cancel, which is why errors are measured against ``S_a`` and not
+against the answer itself. Cost: that of one reference evaluation, twice.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import eos as eos_module
+from .. import equations, kernel, neighbours, pairs, viscosity
+from .._types import FloatArray, IndexArray
+from .cases import Case
+
+#: quantities of each kind of case: name -> (shape per particle, scale name)
+QUANTITIES = {
+    "viscous": {"acceleration": "scale_acceleration"},
+    "rhs": {"drho_dt": "scale_drho_dt", "acceleration": "scale_acceleration"},
+}
+
+
+def half_list(case: Case) -> tuple[IndexArray, IndexArray]:
+    """The sorted half list of the case's pairs with ``0 < r <= 3h``."""
+    x, y = case.positions[:, 0].copy(), case.positions[:, 1].copy()
+    i, j = neighbours.pairs_within(x, y, kernel.support_radius(case.h), half=True)
+    apart = (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2 > 0.0
+    return i[apart], j[apart]
+
+
+def case_eos(case: Case) -> eos_module.EquationOfState:
+    """The case's equation of state (rhs cases)."""
+    if case.eos is None:
+        raise ValueError(f"case {case.name!r} has no equation of state")
+    return eos_module.make(case.eos, case.sound_speed, reference_density=case.rho_ref)
+
+
+def case_viscous(case: Case) -> viscosity.ViscousTerm | None:
+    """The case's viscous term (``None``: inviscid)."""
+    if case.model is None:
+        return None
+    return viscosity.make(case.model, case.mu, xi=case.xi, rho_ref=case.rho_ref)
+
+
+def _both_sides(values: FloatArray, i: IndexArray, j: IndexArray, mass: FloatArray, n: int) -> FloatArray:
+    # NumPy's stub types bincount intp even with float weights
+    result: FloatArray = np.bincount(i, mass[j] * values, n) + np.bincount(j, mass[i] * values, n)  # type: ignore[assignment]
+    return result
+
+
+def answers(case: Case) -> dict[str, FloatArray]:
+    """The reference answers and scales of ``case``: ``acceleration`` ``(N, 2)``,
+    ``scale_acceleration`` ``(N,)`` and, for rhs cases, ``drho_dt`` and
+    ``scale_drho_dt`` ``(N,)``."""
+    x, y = case.positions[:, 0].copy(), case.positions[:, 1].copy()
+    vx, vy = case.velocities[:, 0].copy(), case.velocities[:, 1].copy()
+    rho, mass = case.densities, case.masses
+    n = case.n_particles
+    i, j = half_list(case)
+    pair = pairs.gather(x, y, vx, vy, rho, i, j, case.h)
+    term = case_viscous(case)
+    if case.kind == "viscous":
+        if case.model is None or term is None:
+            raise ValueError(f"viscous case {case.name!r} needs a model")
+        accel = viscosity.acceleration(
+            case.model,
+            case.positions,
+            case.velocities,
+            mass,
+            rho,
+            case.mu,
+            case.h,
+            xi=case.xi,
+            rho_ref=case.rho_ref,
+        )
+        size = np.hypot(*equations.viscous_pair(term, pair))
+        return {"acceleration": accel, "scale_acceleration": _both_sides(size, i, j, mass, n)}
+    state_eos = case_eos(case)
+    drho, ax, ay = equations.rates(x, y, vx, vy, rho, mass, i, j, case.h, state_eos, term)
+    p_over_rho2 = state_eos.pressure(rho) / (rho * rho)
+    size = np.hypot(*equations.pressure_pair(pair, p_over_rho2[i], p_over_rho2[j]))
+    if term is not None:
+        size = size + np.hypot(*equations.viscous_pair(term, pair))
+    rate = np.abs(equations.continuity_pair(pair))
+    return {
+        "drho_dt": drho,
+        "scale_drho_dt": _both_sides(rate, i, j, mass, n),
+        "acceleration": np.column_stack((ax, ay)),
+        "scale_acceleration": _both_sides(size, i, j, mass, n),
+    }

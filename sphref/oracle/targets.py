@@ -1,0 +1,71 @@
+"""The project's own backends as right-hand-side targets of the oracle
+check (signature: :data:`sphref.oracle.check.RhsCallable`)::
+
+    sphref oracle check --rhs sphref.oracle.targets:numpy_rates
+
+Each builds the half list of pairs within ``3h`` the way its solver does
+(the NumPy backends: :func:`sphref.neighbours.pairs_within`; a backend with
+its own neighbour search, such as ``numba``: that search) and evaluates the
+backend once. Cost: one neighbour build and one evaluation per call.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+
+from .. import backends, kernel, neighbours, viscosity
+from .. import eos as eos_module
+from .._types import ArrayLike, FloatArray
+
+
+def backend_rates(
+    backend: str,
+    positions: ArrayLike,
+    velocities: ArrayLike,
+    masses: ArrayLike,
+    densities: ArrayLike,
+    *,
+    h: float,
+    eos: str,
+    sound_speed: float,
+    rho_ref: float,
+    model: str | None,
+    mu: float,
+    xi: float,
+    threads: int | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """``(d rho/dt, d v/dt)`` of backend ``backend`` (:data:`sphref.backends.BACKENDS`)."""
+    state_eos = eos_module.make(eos, sound_speed, reference_density=rho_ref)
+    term = None if model is None else viscosity.make(model, mu, xi=xi, rho_ref=rho_ref)
+    rhs = backends.right_hand_side(backend, h, state_eos, term, threads=threads)
+    pos = np.asarray(positions, dtype=np.float64)
+    vel = np.asarray(velocities, dtype=np.float64)
+    x, y = np.ascontiguousarray(pos[:, 0]), np.ascontiguousarray(pos[:, 1])
+    vx, vy = np.ascontiguousarray(vel[:, 0]), np.ascontiguousarray(vel[:, 1])
+    mass = np.ascontiguousarray(masses, dtype=np.float64)
+    rho = np.ascontiguousarray(densities, dtype=np.float64)
+    make_list = getattr(rhs, "neighbour_list", None)
+    if make_list is not None:
+        pair_list = make_list(kernel.support_radius(h), 0.0)
+        pair_list.build(x, y)
+        i, j = pair_list.i, pair_list.j
+    else:
+        i, j = neighbours.pairs_within(x, y, kernel.support_radius(h), half=True)
+    drho, ax, ay = rhs.evaluate(x, y, vx, vy, rho, mass, i, j)
+    return drho, np.column_stack((ax, ay))
+
+
+def _bound(backend: str) -> Callable[..., tuple[FloatArray, FloatArray]]:
+    def rates(*args: Any, **kwargs: Any) -> tuple[FloatArray, FloatArray]:
+        return backend_rates(backend, *args, **kwargs)
+
+    rates.__name__ = f"{backend}_rates"
+    rates.__doc__ = f"``(d rho/dt, d v/dt)`` of the {backend!r} backend (see :func:`backend_rates`)."
+    return rates
+
+
+reference_rates = _bound("reference")
+numpy_rates = _bound("numpy")
+numba_rates = _bound("numba")

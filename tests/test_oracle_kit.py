@@ -1,0 +1,327 @@
+"""The oracle kit (sphref.oracle): the golden cases, their export, the
+tolerance model and the checker.
+
+What is tested: the export is bit-for-bit repeatable and its manifest's
+hashes are those of its files; every case but ``cut`` keeps its pairs
+``CUT_MARGIN`` away from ``3h``, and the cut case puts pairs at exactly ``3h``
+that count as inside; the project's own backends and an independent
+transcription of the equations (another order of operations, ``r`` through a
+square root) pass the float64 class; the same transcription in float32
+passes the float32 class and fails the float64 one; implementations with
+one deliberate error (a flipped sign, a 1 % coefficient, a dropped
+``rho_b``, ``r < 3h`` instead of ``r <= 3h``) fail every case the error
+touches; the command line's three target forms and its errors.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sphref import cli, neighbours
+from sphref.oracle import cases, check, export, reference, tolerance
+from sphref.oracle import targets as oracle_targets
+from sphref.viscosity import MODELS
+
+FLOAT64 = tolerance.CLASSES["float64"]
+FLOAT32 = tolerance.CLASSES["float32"]
+
+
+@pytest.fixture(scope="module")
+def small_cases():
+    """Every case but the ~10^5-particle ones, with answers (as an export holds them)."""
+    return list(check.built_cases(include_large=False))
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cases")
+    export.export(out, include_large=False)
+    return out
+
+
+# -- an independent transcription, with switchable mistakes --------------------
+
+
+def independent_viscous(
+    model,
+    positions,
+    velocities,
+    masses,
+    densities,
+    mu,
+    h,
+    *,
+    xi=4.0,
+    rho_ref=1.0,
+    dtype=np.float64,
+    mistake=None,
+):
+    """``Pi_a`` written from the closed Gaussian forms (docs/equations.md), over
+    the full pair list, ``r`` by a square root, summed with ``np.add.at``; in
+    ``dtype``. ``mistake``: None, "sign", "coefficient" (1 %), "rho_b"
+    (dropped), "cut" (``r < 3h``)."""
+    f = np.dtype(dtype).type
+    pos = np.asarray(positions, dtype=dtype)
+    vel = np.asarray(velocities, dtype=dtype)
+    m = np.asarray(masses, dtype=dtype)
+    rho = np.asarray(densities, dtype=dtype)
+    x64, y64 = np.asarray(positions, dtype=np.float64).T.copy()
+    i, j = neighbours.pairs_within(x64, y64, 3.0 * h * 1.001, half=False)
+    dx, dy = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1]
+    r = np.sqrt(dx * dx + dy * dy)
+    support = f(3.0) * f(h)
+    inside = (r < support) if mistake == "cut" else (r <= support)
+    keep = inside & (r > 0)
+    i, j, dx, dy, r = i[keep], j[keep], dx[keep], dy[keep], r[keep]
+    dvx, dvy = vel[i, 0] - vel[j, 0], vel[i, 1] - vel[j, 1]
+    hh = f(h) * f(h)
+    w = np.exp(-((r / f(h)) ** 2)) / f(math.pi * h * h * (1.0 - math.exp(-9.0)))
+    grad = f(-2.0) / hh * w
+    hess = f(4.0) / (hh * hh) * w
+    rho_a, rho_b = rho[i], rho[j]
+    if mistake == "rho_b":
+        rho_b = np.ones_like(rho_b)
+    mu, nu = f(mu), f(mu / rho_ref)
+    vr = dvx * dx + dvy * dy
+    if model == "monaghan":
+        s = f(8.0) * nu / ((rho_a + rho_b) / f(2.0)) * vr / (r * r) * grad
+        gx, gy = s * dx, s * dy
+    elif model == "cleary":
+        s = f(xi) * f(2.0) * mu / (rho_a * rho_b) * vr / (r * r) * grad
+        gx, gy = s * dx, s * dy
+    elif model == "morris":
+        s = f(2.0) * mu / (rho_a * rho_b) * grad
+        gx, gy = s * dvx, s * dvy
+    else:
+        lap = hess * r * r + f(2.0) * grad
+        if model == "takeda-shear":
+            gx, gy = -mu / (rho_a * rho_b) * lap * dvx, -mu / (rho_a * rho_b) * lap * dvy
+        else:
+            along_v = lap + grad / f(3.0)  # (H r^2 + 2F) + F/3
+            along_r = hess / f(3.0) * vr
+            gx = -mu / (rho_a * rho_b) * (along_v * dvx + along_r * dx)
+            gy = -mu / (rho_a * rho_b) * (along_v * dvy + along_r * dy)
+    if mistake == "sign":
+        gx, gy = -gx, -gy
+    if mistake == "coefficient":
+        gx, gy = f(1.01) * gx, f(1.01) * gy
+    out = np.zeros((pos.shape[0], 2), dtype=dtype)
+    np.add.at(out[:, 0], i, m[j] * gx)
+    np.add.at(out[:, 1], i, m[j] * gy)
+    return out
+
+
+# -- the cases and the export -------------------------------------------------
+
+
+def test_export_is_bit_for_bit_repeatable_and_hashed(exported, tmp_path):
+    again = tmp_path / "again"
+    export.export(again, include_large=False)
+    manifest = json.loads((exported / export.MANIFEST).read_text())
+    assert (again / export.MANIFEST).read_bytes() == (exported / export.MANIFEST).read_bytes()
+    assert manifest["case_set_version"] == cases.CASE_SET_VERSION
+    assert len(manifest["cases"]) > 50
+    for entry in manifest["cases"]:
+        data = (exported / entry["file"]).read_bytes()
+        assert data == (again / entry["file"]).read_bytes()
+        assert hashlib.sha256(data).hexdigest() == entry["sha256"]
+    kinds = {(e["kind"], e["model"], e["eos"]) for e in manifest["cases"]}
+    for model in MODELS:
+        assert ("viscous", model, None) in kinds
+        for eos_key in ("tait", "tait-gamma1", "linear"):
+            assert ("rhs", model, eos_key) in kinds
+    layouts = {e["layout"] for e in manifest["cases"]}
+    assert layouts == {"lattice", "rings", "cloud", "walls", "near-cut", "near-zero", "cut"}
+
+
+def test_the_large_cases_exist():
+    names = {c.name for c in cases.all_cases()}
+    assert {"viscous-large-morris", "rhs-large-tait-morris"} <= names
+    large = next(c for c in cases.all_cases() if c.layout == "large")
+    assert large.n_particles >= 100_000
+
+
+def test_pairs_keep_the_margin_from_the_cut(small_cases):
+    seen_near_cut = False
+    for case in cases.all_cases(include_large=False):
+        x, y = case.positions[:, 0].copy(), case.positions[:, 1].copy()
+        closest = cases.closest_to_cut(x, y, case.h)
+        if case.respects_cut_margin:
+            assert closest >= cases.CUT_MARGIN, case.name
+        else:
+            assert closest == 0.0  # the cut case: pairs at exactly 3h
+        if case.layout == "near-cut":
+            seen_near_cut = True
+            assert closest < 3 * cases.CUT_MARGIN  # and they are near it
+    assert seen_near_cut
+
+
+def test_the_cut_case_counts_r_equal_3h_as_inside(small_cases):
+    """Particle 0 of the cut case has exactly two neighbours, at r = 3h along
+    each axis: its answer is their two terms, non-zero."""
+    case = next(c for c in cases.all_cases(include_large=False) if c.name == "viscous-cut-morris")
+    i, j = reference.half_list(case)
+    neighbours_of_0 = sorted(set(j[i == 0]) | set(i[j == 0]))
+    assert neighbours_of_0 == [1, 2]
+    assert np.all(np.hypot(*(case.positions[[1, 2]] - case.positions[0]).T) == 3.0 * case.h)
+    answer = reference.answers(case)["acceleration"]
+    assert np.all(answer[0] != 0.0)
+
+
+# -- who passes ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("backend", ["numpy", "reference"])
+def test_the_project_backends_pass(backend, small_cases):
+    rows = check.check_rhs(getattr(oracle_targets, f"{backend}_rates"), small_cases, FLOAT64)
+    assert len(rows) == 2 * sum(str(a["kind"]) == "rhs" for _, a in small_cases)
+    assert all(r.passed for r in rows), check.table([r for r in rows if not r.passed])
+
+
+def test_the_oracle_itself_and_an_independent_transcription_pass(small_cases):
+    from sphref import viscosity
+
+    rows = check.check_viscous(viscosity.acceleration, small_cases, FLOAT64)
+    assert rows and all(r.error == 0.0 for r in rows)
+    rows = check.check_viscous(independent_viscous, small_cases, FLOAT64)
+    assert all(r.passed for r in rows), check.table([r for r in rows if not r.passed])
+    assert max(r.error for r in rows) > 0.0  # a different order really was taken
+
+
+def test_a_float32_transcription_passes_the_float32_class_only(small_cases):
+    def in_float32(*args, **kwargs):
+        return independent_viscous(*args, dtype=np.float32, **kwargs)
+
+    rows = check.check_viscous(in_float32, small_cases, FLOAT32)
+    assert all(r.passed for r in rows), check.table([r for r in rows if not r.passed])
+    worst = max(r.error for r in rows)
+    assert worst > FLOAT64  # float32 is not float64
+    assert worst < FLOAT32 / 5  # the bound has room over the measured worst case
+
+
+@pytest.mark.parametrize("mistake", ["sign", "coefficient", "rho_b"])
+@pytest.mark.parametrize("model", MODELS)
+def test_one_deliberate_error_fails_every_case_of_the_term(mistake, model, small_cases):
+    def broken(*args, **kwargs):
+        return independent_viscous(*args, mistake=mistake, **kwargs)
+
+    relevant = [(n, a) for n, a in small_cases if str(a["kind"]) == "viscous" and str(a["model"]) == model]
+    rows = check.check_viscous(broken, relevant, FLOAT64)
+    assert len(rows) == 7  # six layouts and the cut
+    failed = [r for r in rows if not r.passed]
+    assert failed == rows, check.table(rows)
+    # and with the looser float32 bound too
+    assert all(r.error > FLOAT32 for r in rows)
+
+
+def test_r_below_3h_instead_of_at_most_3h_fails_only_the_cut(small_cases):
+    def strict_cut(*args, **kwargs):
+        return independent_viscous(*args, mistake="cut", **kwargs)
+
+    rows = check.check_viscous(strict_cut, small_cases, FLOAT64)
+    failed = {r.case for r in rows if not r.passed}
+    assert failed == {f"viscous-cut-{model}" for model in MODELS}
+
+
+def test_rhs_mistakes_fail(small_cases):
+    """A dropped ``rho_b`` in the pressure term (``P_b / rho_b`` for ``P_b / rho_b^2``)."""
+
+    def broken(positions, velocities, masses, densities, **kw):
+        drho, accel = oracle_targets.reference_rates(positions, velocities, masses, densities, **kw)
+        x, y = positions[:, 0].copy(), positions[:, 1].copy()
+        i, j = neighbours.pairs_within(x, y, 3.0 * kw["h"])
+        from sphref import eos as eos_module
+        from sphref import kernel
+
+        p = eos_module.make(kw["eos"], kw["sound_speed"]).pressure(densities)
+        r2 = (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2
+        f = kernel.gradient_factor_from_r2(r2, kw["h"])
+        # the error: -(P_b/rho_b - P_b/rho_b^2) F r_ab added to a (and b's mirror)
+        s = -(p[j] / densities[j] - p[j] / densities[j] ** 2) * f
+        t = -(p[i] / densities[i] - p[i] / densities[i] ** 2) * f
+        for axis, d in ((0, x[i] - x[j]), (1, y[i] - y[j])):
+            np.add.at(accel[:, axis], i, masses[j] * s * d)
+            np.add.at(accel[:, axis], j, -masses[i] * t * d)
+        return drho, accel
+
+    rhs_cases = [(n, a) for n, a in small_cases if str(a["kind"]) == "rhs"]
+    rows = check.check_rhs(broken, rhs_cases, FLOAT64)
+    accel_rows = [r for r in rows if r.quantity == "acceleration"]
+    assert accel_rows and not any(r.passed for r in accel_rows)
+    assert all(r.passed for r in rows if r.quantity == "drho_dt")
+
+
+def test_tolerance_edge_rules():
+    scale = np.array([1.0, 0.0, 0.0, 2.0])
+    want = np.array([1.0, 0.0, 0.0, 1.0])
+    errors = tolerance.scaled_errors(np.array([1.5, 0.0, 1e-300, np.nan]), want, scale)
+    assert errors[0] == 0.5 and errors[1] == 0.0 and errors[2] == np.inf and errors[3] == np.inf
+
+
+# -- the command line ---------------------------------------------------------------
+
+
+def test_cli_callable_and_backend_targets(exported, capsys):
+    assert cli.main(["oracle", "check", "sphref.viscosity:acceleration", "--cases", str(exported)]) == 0
+    out = capsys.readouterr().out
+    assert "viscous-cut-takeda" in out and "0 failed" in out
+    assert cli.main(["oracle", "check", "--backend", "numpy", "--cases", str(exported)]) == 0
+    assert "rhs-cloud-linear-inviscid" in capsys.readouterr().out
+    target = "sphref.oracle.targets:reference_rates"
+    assert cli.main(["oracle", "check", "--rhs", target, "--cases", str(exported)]) == 0
+
+
+def test_cli_results_file(exported, small_cases, tmp_path, capsys):
+    answers = {}
+    for name, a in small_cases:
+        if str(a["kind"]) == "rhs":
+            answers[f"{name}/drho_dt"] = a["drho_dt"]
+            answers[f"{name}/acceleration"] = a["acceleration"] * (1.0 + 1e-14)
+    path = tmp_path / "answers.npz"
+    np.savez(path, **answers)
+    assert cli.main(["oracle", "check", "--results", str(path), "--cases", str(exported)]) == 0
+    assert "0 failed" in capsys.readouterr().out
+    assert (
+        cli.main(["oracle", "check", "--results", str(path), "--cases", str(exported), "--require-all"]) == 1
+    )
+    answers["rhs-cloud-tait-morris/acceleration"] = -answers["rhs-cloud-tait-morris/acceleration"]
+    np.savez(path, **answers)
+    assert cli.main(["oracle", "check", "--results", str(path), "--cases", str(exported)]) == 1
+    out = capsys.readouterr().out
+    assert "rhs-cloud-tait-morris" in out and "FAIL" in out
+
+
+def test_cli_errors_are_one_line(exported, tmp_path, capsys):
+    def one_line_error(argv):
+        status = cli.main(argv)
+        err = capsys.readouterr().err
+        assert status == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+        return err
+
+    assert "MODULE:CALLABLE" in one_line_error(["oracle", "check", "nonexistent.module"])
+    assert "cannot be loaded" in one_line_error(["oracle", "check", "nonexistent_mod:f"])
+    assert "exactly one" in one_line_error(["oracle", "check"])
+    assert "no manifest.json" in one_line_error(
+        ["oracle", "check", "sphref.viscosity:acceleration", "--cases", str(tmp_path)]
+    )
+    # a changed case file is refused by its hash
+    tampered = tmp_path / "tampered"
+    tampered.mkdir()
+    for f in exported.iterdir():
+        (tampered / f.name).write_bytes(f.read_bytes())
+    victim = next(tampered.glob("viscous-*.npz"))
+    data = bytearray(victim.read_bytes())
+    data[len(data) // 2] ^= 0x01  # one bit of one number
+    victim.write_bytes(bytes(data))
+    assert "SHA-256" in one_line_error(
+        ["oracle", "check", "sphref.viscosity:acceleration", "--cases", str(tampered)]
+    )
+    (tmp_path / "stuff").mkdir()
+    (tmp_path / "stuff" / "x.txt").write_text("x")
+    assert "not empty" in one_line_error(["oracle", "export", str(tmp_path / "stuff")])
+    assert "--class" in one_line_error(["oracle", "check", "--backend", "numpy", "--class", "float16"])
