@@ -114,7 +114,8 @@ class Simulation:
     (docs/equations.md#time-step; refinement tests). ``skin``: the neighbour
     skin (length); ``always_rebuild``: rebuild the list every step.
     ``backend``: the right-hand side, one of :data:`sphref.backends.BACKENDS`
-    (``"numpy"``, the tuned default, or ``"reference"``, the plain one).
+    (``"numpy"``, the tuned default, ``"reference"``, the plain one, or
+    ``"numba"``, compiled, with its own cell-list neighbour search).
     ``threads``: worker threads of the right-hand side (default
     ``min(2, cpu count)``; the results do not depend on it, to the bit).
     """
@@ -147,14 +148,16 @@ class Simulation:
         self._any_boundary = self._boundary.size > 0
         self._fluid = particles.fluid
         skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
-        self.neighbours = NeighbourList(
+        self.backend = backend
+        self.rhs = backends.right_hand_side(backend, physics.h, physics.eos, physics.viscous, threads=threads)
+        # the backend's own neighbour search where it has one (same pairs)
+        self.neighbours: NeighbourList = backends.neighbour_list(
+            self.rhs,
             kernel.support_radius(physics.h),
             skin,
             drop_both=particles.is_boundary if self._any_boundary else None,
             always_rebuild=always_rebuild,
         )
-        self.backend = backend
-        self.rhs = backends.right_hand_side(backend, physics.h, physics.eos, physics.viscous, threads=threads)
         mass = particles.mass
         self._uniform_mass = float(mass[0]) if mass.size and np.all(mass == mass[0]) else None
         self.dt = math.nan

@@ -10,7 +10,11 @@ docs/equations.md#wcsph-equations), chosen by name::
   one the others are checked against (``tests/test_backends.py``);
 - ``"numpy"`` (default): :class:`sphref.backends.numpy_tuned.TunedRightHandSide`,
   the same arithmetic in cache-sized chunks with preallocated buffers and
-  two worker threads, a few times faster.
+  two worker threads, a few times faster;
+- ``"numba"`` (optional, ``pip install 'sphref[fast]'``):
+  :class:`sphref.backends.numba_backend.NumbaRightHandSide`, the same
+  equations compiled with Numba, with its own cell-list neighbour search
+  (:func:`neighbour_list`).
 
 A backend is registered in :data:`_FACTORIES` by name with a function
 ``make(h, eos, viscous, threads) -> object with evaluate(...)``; an optional
@@ -23,8 +27,9 @@ from __future__ import annotations
 from typing import Callable, Protocol
 
 from .. import _checks
-from .._types import FloatArray, IndexArray
+from .._types import ArrayLike, FloatArray, IndexArray
 from ..eos import EquationOfState
+from ..neighbours import NeighbourList
 from ..viscosity import ViscousTerm
 
 #: The default backend.
@@ -76,8 +81,18 @@ def _reference(
     return RightHandSide(h, eos, viscous)  # single-threaded: threads does not apply
 
 
+def _numba(
+    h: float, eos: EquationOfState, viscous: ViscousTerm | None, threads: int | None
+) -> RightHandSideBackend:
+    try:
+        from .numba_backend import NumbaRightHandSide
+    except ImportError as error:
+        raise ImportError(f"{error} (install it with: pip install 'sphref[fast]')") from None
+    return NumbaRightHandSide(h, eos, viscous, threads=threads)
+
+
 #: name -> factory; add a backend here (and to :data:`BACKENDS`).
-_FACTORIES: dict[str, _Factory] = {"numpy": _numpy, "reference": _reference}
+_FACTORIES: dict[str, _Factory] = {"numpy": _numpy, "reference": _reference, "numba": _numba}
 
 #: The names :func:`right_hand_side` accepts.
 BACKENDS = tuple(_FACTORIES)
@@ -99,3 +114,22 @@ def right_hand_side(
         return _FACTORIES[backend](h, eos, viscous, threads)
     except ImportError as error:
         raise ImportError(f"backend {backend!r} is not available: {error}") from None
+
+
+def neighbour_list(
+    rhs: RightHandSideBackend,
+    radius: float,
+    skin: float,
+    *,
+    drop_both: ArrayLike | None = None,
+    always_rebuild: bool = False,
+) -> NeighbourList:
+    """The solver's skinned half list for backend ``rhs``: the backend's own
+    (a ``neighbour_list`` method, e.g. the Numba cell list) or else
+    :class:`sphref.neighbours.NeighbourList` (the k-d tree). Both keep the
+    same pairs, sorted the same way."""
+    make = getattr(rhs, "neighbour_list", None)
+    if make is not None:
+        made: NeighbourList = make(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)
+        return made
+    return NeighbourList(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)

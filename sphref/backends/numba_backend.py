@@ -1,0 +1,216 @@
+"""The Numba backend (``backend="numba"``, ``pip install 'sphref[fast]'``):
+the same equations as :mod:`sphref.equations` (the paper's eqs. 5-6 plus a
+viscous term, docs/equations.md#wcsph-equations) compiled, with its own
+cell-list neighbour search. Checked against the reference by
+``tests/test_numba_backend.py`` and by the oracle cases (docs/oracle.md).
+
+What it does:
+
+- :class:`CellListNeighbours`: the solver's skinned half list
+  (:class:`sphref.neighbours.NeighbourList`'s contract: pairs ``i < j``
+  within ``radius + skin``, sorted by ``(i, j)``, boundary-boundary pairs
+  dropped, the same rebuild rule) built by binning the particles into cells
+  of side ``radius + skin`` and testing the 3 x 3 cells around each
+  particle, in parallel (:func:`sphref.backends.numba_kernels.half_list`);
+- :class:`NumbaRightHandSide`: one pass over the half list; per particle
+  ``a``, the kernel values of its pairs in a SIMD loop (a polynomial
+  ``exp``, :mod:`sphref.backends.numba_kernels`), then the continuity,
+  pressure and viscous pair terms, ``a``'s sums in registers and ``b``'s
+  added pair by pair. The EOS's pressure is evaluated per particle by
+  :mod:`sphref.eos` (so both families, and any other, work unchanged). The
+  kernel is the Gaussian of :mod:`sphref.kernel` (``F = -(2/h^2) W``, ``H =
+  (4/h^4) W``), written into the loop.
+
+Determinism, for any thread count: the particles are cut into
+:data:`N_BLOCKS` contiguous blocks, a function of the pair list only. Block
+``k`` writes only to particles of blocks ``k`` and ``k+1`` (checked: every
+partner ``b`` of the block lies below the start of block ``k+2``; where it
+does not, e.g. an unordered cloud, the blocks are merged until it holds,
+down to one), so the even blocks run in parallel, then the odd ones: no two
+threads ever write the same number, and each rate is summed in the same
+order whatever the number of threads. No atomics.
+
+Cost: a few ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
+memory: the half list (16 bytes per pair) and a few arrays per particle.
+The first call in a fresh install compiles the loops (seconds, cached on
+disk for later processes).
+"""
+
+from __future__ import annotations
+
+import os
+import weakref
+from typing import Any
+
+import numba
+import numpy as np
+
+from .. import kernel
+from .._types import ArrayLike, BoolArray, FloatArray, IndexArray
+from ..eos import EquationOfState
+from ..neighbours import NeighbourList
+from ..viscosity import Cleary, Monaghan, Morris, Takeda, ViscousTerm
+from . import numba_kernels
+
+#: Blocks of particles the pair loop is cut into (fixed: the result does not
+#: depend on the thread count); merged pairwise when partners reach too far.
+N_BLOCKS = 16
+
+
+def default_threads() -> int:
+    """Threads by default: ``min(2, cpu count)``."""
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+class CellListNeighbours(NeighbourList):
+    """:class:`sphref.neighbours.NeighbourList` with the compiled cell-list
+    build; also keeps each particle's run start (``offsets``)."""
+
+    def __init__(self, *args: Any, threads: int = 1, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.threads = threads
+        self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
+
+    def build(self, x: ArrayLike, y: ArrayLike) -> None:
+        """Find every pair within ``radius + skin`` now (sorted by ``i``, ``j``)."""
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        y = np.ascontiguousarray(y, dtype=np.float64)
+        n = x.size
+        self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
+        if n >= 2:
+            drop: BoolArray = np.zeros(n, dtype=bool) if self.drop_both is None else self.drop_both
+            numba.set_num_threads(self.threads)
+            self.i, self.j, self.offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop)
+        else:
+            self.offsets = np.zeros(n + 1, dtype=np.int64)
+        self._x_built = x.copy()
+        self._y_built = y.copy()
+        self.n_builds += 1
+
+
+def _viscous_code(term: ViscousTerm | None) -> tuple[int, float]:
+    """The compiled loop's code of ``term`` and its coefficient."""
+    if term is None:
+        return 0, 0.0
+    if type(term) is Monaghan:
+        return 1, 16.0 * term.kinematic_viscosity
+    if type(term) is Cleary:
+        return 2, 2.0 * term.xi * term.dynamic_viscosity
+    if type(term) is Morris:
+        return 3, 2.0 * term.dynamic_viscosity
+    if type(term) is Takeda:
+        return (5 if term.shear_only else 4), term.dynamic_viscosity
+    raise ValueError(f"the numba backend has no compiled form of the viscous term {term!r}")
+
+
+class NumbaRightHandSide:
+    """Rates ``d rho/dt`` (eq. 5) and ``d v/dt`` (eq. 6 plus ``Pi_a``) of every
+    particle from a sorted half pair list (see the module docstring).
+
+    Pairs farther apart than ``3h`` (the skin) contribute nothing; boundary
+    particles get rates like any other (the solver discards them).
+    ``threads``: worker threads (default :func:`default_threads`); the
+    result is the same to the bit for any number.
+    """
+
+    def __init__(
+        self, h: float, eos: EquationOfState, viscous: ViscousTerm | None, *, threads: int | None = None
+    ) -> None:
+        self.h = float(h)
+        self.eos = eos
+        self.viscous = viscous
+        self.threads = default_threads() if threads is None else int(threads)
+        self._model, self._coefficient = _viscous_code(viscous)
+        self._layout_key: tuple[Any, ...] | None = None
+        self._layout: tuple[IndexArray, IndexArray, int] | None = None
+
+    def neighbour_list(
+        self,
+        radius: float,
+        skin: float,
+        *,
+        drop_both: ArrayLike | None = None,
+        always_rebuild: bool = False,
+    ) -> CellListNeighbours:
+        """The solver's neighbour list for this backend: the cell-list build."""
+        return CellListNeighbours(
+            radius, skin, drop_both=drop_both, always_rebuild=always_rebuild, threads=self.threads
+        )
+
+    def _blocks(self, i: IndexArray, j: IndexArray, n: int) -> tuple[IndexArray, IndexArray, int]:
+        """``(offsets, block_starts, max_run)`` of a half list, computed once
+        per list (recognised by weak references, like the tuned backend)."""
+        key = self._layout_key
+        if (
+            key is not None
+            and self._layout is not None
+            and key[0]() is i
+            and key[1]() is j
+            and key[2:] == (i.size, n)
+        ):
+            return self._layout
+        offsets = numba_kernels.offsets_of(i, n)
+        runs = np.diff(offsets)
+        max_run = int(runs.max()) if n else 0
+        # furthest partner of each block of particles; blocks merge pairwise until
+        # every block's partners stay below the start of the block after next
+        last_partner = np.full(n, -1, dtype=np.int64)
+        has = runs > 0
+        last_partner[has] = j[offsets[1:][has] - 1]  # j ascends within a run
+        n_blocks = N_BLOCKS if n >= 64 * N_BLOCKS else 1
+        while True:
+            starts = np.array([n * k // n_blocks for k in range(n_blocks + 1)], dtype=np.int64)
+            ok = True
+            for k in range(n_blocks - 2):
+                lo, hi = starts[k], starts[k + 1]
+                if hi > lo and last_partner[lo:hi].max() >= starts[k + 2]:
+                    ok = False
+                    break
+            if ok or n_blocks == 1:
+                break
+            n_blocks //= 2
+        self._layout_key = (weakref.ref(i), weakref.ref(j), i.size, n)
+        self._layout = (offsets, starts, max_run)
+        return self._layout
+
+    def evaluate(
+        self,
+        x: ArrayLike,
+        y: ArrayLike,
+        vx: ArrayLike,
+        vy: ArrayLike,
+        rho: ArrayLike,
+        mass: ArrayLike,
+        i: IndexArray,
+        j: IndexArray,
+        *,
+        uniform_mass: float | None = None,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Return ``(drho_dt, ax, ay)`` for all particles. ``i, j``: sorted half
+        pair list. ``uniform_mass`` is accepted for the shared interface (this
+        backend always uses ``mass``)."""
+        xs, ys, vxs, vys, rhos, masses = (
+            np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass)
+        )
+        n = xs.size
+        if n == 0:
+            return np.zeros(0), np.zeros(0), np.zeros(0)
+        offsets, starts, max_run = self._blocks(i, j, n)
+        numba.set_num_threads(self.threads)
+        p_over_rho2 = np.ascontiguousarray(self.eos.pressure(rhos) / (rhos * rhos))
+        state = numba_kernels.pack_state(xs, ys, vxs, vys, rhos, masses, p_over_rho2)
+        h = self.h
+        out = numba_kernels.rates(
+            starts,
+            offsets,
+            np.ascontiguousarray(j),
+            state,
+            h,
+            kernel.normalisation(h),
+            kernel.support_radius(h) ** 2,
+            self._model,
+            self._coefficient,
+            max(max_run, 1),
+        )
+        drho, ax, ay = numba_kernels.unpack_rates(out)
+        return drho, ax, ay

@@ -1,0 +1,412 @@
+"""The compiled loops of the Numba backend (:mod:`sphref.backends.numba_backend`):
+the cell-list neighbour search and the right-hand side over a half pair list.
+
+Imported only when the ``numba`` backend is chosen (``pip install
+'sphref[fast]'``). Every function is compiled on first use and cached on
+disk (``cache=True``): the first call of a fresh install compiles (seconds),
+later processes load the cached machine code.
+
+The kernel's exponential. A scalar ``math.exp`` in a compiled loop costs
+about four times NumPy's SIMD ``exp`` per value (no vector maths library),
+and it dominated a plain pair loop. Here the Gaussian's
+``exp(-r^2/h^2)`` is computed for a particle's whole block of pairs in one
+loop of plain multiplies and adds, which the compiler turns into SIMD code:
+``exp(x) = (exp(x/16))^16`` with ``exp(x/16)`` from its Taylor series of
+degree :data:`EXP_DEGREE` about ``x/16 = EXP_CENTRE`` (for the ``x`` in
+``[-9, 0]`` the kernel uses, ``|x/16 - EXP_CENTRE| <= 0.29``: truncation
+below ``1e-18``), then four squarings. Relative error: a few units in the
+last place of the series, times 16 from the squarings, about ``1e-14`` at
+worst (measured by ``tests/test_numba_backend.py`` against ``np.exp``); the
+oracle's float64 bound is ``1e-12`` of the per-particle scale
+(docs/oracle.md#tolerance-model).
+
+Thread safety and determinism: see :mod:`sphref.backends.numba_backend`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+#: centre of the series of exp(x/16), the middle of [-9/16, 0]
+EXP_CENTRE = -9.0 / 32.0
+#: degree of the series
+EXP_DEGREE = 13
+#: the series' coefficients exp(c) / k!, highest degree first (for Horner)
+_EXP_COEFFICIENTS = np.array([math.exp(EXP_CENTRE) / math.factorial(k) for k in range(EXP_DEGREE, -1, -1)])
+
+#: viscous term codes of the compiled loop (``None``: inviscid)
+MODEL_CODES = {None: 0, "monaghan": 1, "cleary": 2, "morris": 3, "takeda": 4, "takeda-shear": 5}
+
+
+# the coefficients as plain module constants (compiled in as literals, so
+# that the loop around the polynomial is vectorised)
+_C0 = 1.2122002258110448e-10
+_C1 = 1.5758602935543583e-09
+_C2 = 1.89103235226523e-08
+_C3 = 2.080135587491753e-07
+_C4 = 2.0801355874917533e-06
+_C5 = 1.8721220287425778e-05
+_C6 = 0.00014976976229940622
+_C7 = 0.0010483883360958436
+_C8 = 0.006290330016575061
+_C9 = 0.03145165008287531
+_C10 = 0.12580660033150123
+_C11 = 0.3774198009945037
+_C12 = 0.7548396019890073
+_C13 = 0.7548396019890073
+
+
+@numba.njit(cache=True, nogil=True, inline="always", fastmath={"contract"})
+def _gaussian_exp(x: float) -> float:  # pragma: no cover - compiled
+    """``exp(x)`` for ``x`` in about ``[-10, 0]`` (see the module docstring)."""
+    t = x * (1.0 / 16.0) - EXP_CENTRE
+    p = _C0
+    p = p * t + _C1
+    p = p * t + _C2
+    p = p * t + _C3
+    p = p * t + _C4
+    p = p * t + _C5
+    p = p * t + _C6
+    p = p * t + _C7
+    p = p * t + _C8
+    p = p * t + _C9
+    p = p * t + _C10
+    p = p * t + _C11
+    p = p * t + _C12
+    p = p * t + _C13
+    p = p * p
+    p = p * p
+    p = p * p
+    return p * p
+
+
+@numba.njit(cache=True, nogil=True)
+def exp_block(x: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - compiled
+    """``out[k] = exp(x[k])`` by :func:`_gaussian_exp` (for the accuracy test)."""
+    for k in range(x.shape[0]):
+        out[k] = _gaussian_exp(x[k])
+
+
+# -- the cell-list neighbour search ---------------------------------------------------
+
+
+@numba.njit(cache=True, nogil=True)
+def _cells(
+    x: np.ndarray, y: np.ndarray, reach: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, float, float]:  # pragma: no cover - compiled
+    """Bin the particles into square cells of side ``reach``: per particle its
+    cell, the particles sorted by cell (ascending index within a cell: a
+    counting sort), and each cell's start in that order."""
+    n = x.shape[0]
+    x0, y0 = x.min(), y.min()
+    nx = int((x.max() - x0) / reach) + 1
+    ny = int((y.max() - y0) / reach) + 1
+    cell = np.empty(n, dtype=np.int64)
+    for p in range(n):
+        cx = min(int((x[p] - x0) / reach), nx - 1)
+        cy = min(int((y[p] - y0) / reach), ny - 1)
+        cell[p] = cy * nx + cx
+    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    for p in range(n):
+        start[cell[p] + 1] += 1
+    for c in range(nx * ny):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for p in range(n):
+        order[fill[cell[p]]] = p
+        fill[cell[p]] += 1
+    return cell, order, start, nx, ny, x0, y0
+
+
+@numba.njit(cache=True, nogil=True)
+def _partners(
+    a: int,
+    x: np.ndarray,
+    y: np.ndarray,
+    reach2: float,
+    drop_both: np.ndarray,
+    cell: np.ndarray,
+    order: np.ndarray,
+    start: np.ndarray,
+    nx: int,
+    ny: int,
+    out: np.ndarray,
+    write: bool,
+) -> int:  # pragma: no cover - compiled
+    """Partners ``b > a`` of ``a`` within ``reach`` in the 3 x 3 cells around
+    it (not both in ``drop_both``); written ascending into ``out`` when
+    ``write``. Returns their number. The test is the one of
+    :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <= reach^2``."""
+    cx = cell[a] % nx
+    cy = cell[a] // nx
+    count = 0
+    for qy in range(max(cy - 1, 0), min(cy + 2, ny)):
+        for qx in range(max(cx - 1, 0), min(cx + 2, nx)):
+            q = qy * nx + qx
+            for s in range(start[q], start[q + 1]):
+                b = order[s]
+                if b <= a or (drop_both[a] and drop_both[b]):
+                    continue
+                ddx = x[a] - x[b]
+                ddy = y[a] - y[b]
+                if ddx * ddx + ddy * ddy <= reach2:
+                    if write:
+                        # insertion into the ascending run written so far
+                        k = count
+                        while k > 0 and out[k - 1] > b:
+                            out[k] = out[k - 1]
+                            k -= 1
+                        out[k] = b
+                    count += 1
+    return count
+
+
+@numba.njit(cache=True, parallel=True)
+def half_list(
+    x: np.ndarray, y: np.ndarray, reach: float, drop_both: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """``(i, j, offsets)``: every pair ``i < j`` within ``reach``, sorted by
+    ``(i, j)``, and the start of each ``i``'s run (``offsets[n]`` = pairs).
+
+    Two passes over the particles (count, then fill), each particle writing
+    only its own run: no two threads write the same place, and the result
+    does not depend on the thread count."""
+    n = x.shape[0]
+    cell, order, start, nx, ny, _, _ = _cells(x, y, reach)
+    reach2 = reach * reach
+    counts = np.zeros(n + 1, dtype=np.int64)
+    scratch = np.empty(0, dtype=np.int64)
+    for a in numba.prange(n):
+        counts[a + 1] = _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, scratch, False)
+    for a in range(n):
+        counts[a + 1] += counts[a]
+    offsets = counts
+    i = np.empty(offsets[n], dtype=np.intp)
+    j = np.empty(offsets[n], dtype=np.intp)
+    for a in numba.prange(n):
+        lo = offsets[a]
+        _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, j[lo : offsets[a + 1]], True)
+        i[lo : offsets[a + 1]] = a
+    return i, j, offsets
+
+
+@numba.njit(cache=True, nogil=True)
+def offsets_of(i: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - compiled
+    """Start of each particle's run in a half list sorted by ``i``."""
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    for k in range(i.shape[0]):
+        offsets[i[k] + 1] += 1
+    for a in range(n):
+        offsets[a + 1] += offsets[a]
+    return offsets
+
+
+# -- the right-hand side ---------------------------------------------------------------
+
+#: columns of the per-particle state array the pair loop gathers from (one
+#: 64-byte row per particle: a partner costs one cache line)
+STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
+
+#: particles whose pairs' kernel values are computed in one SIMD loop
+PARTICLES_PER_CHUNK = 64
+
+
+@numba.njit(cache=True, parallel=True)
+def pack_state(
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    mass: np.ndarray,
+    p_over_rho2: np.ndarray,
+) -> np.ndarray:  # pragma: no cover - compiled
+    """The ``(N, 8)`` state array of :data:`STATE_COLUMNS`."""
+    n = x.shape[0]
+    state = np.empty((n, 8))
+    for a in numba.prange(n):
+        state[a, 0] = x[a]
+        state[a, 1] = y[a]
+        state[a, 2] = vx[a]
+        state[a, 3] = vy[a]
+        state[a, 4] = rho[a]
+        state[a, 5] = mass[a]
+        state[a, 6] = p_over_rho2[a]
+        state[a, 7] = 0.0
+    return state
+
+
+@numba.njit(cache=True, parallel=True)
+def unpack_rates(out: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+    """The columns ``d rho/dt, ax, ay`` of ``out`` as three arrays."""
+    n = out.shape[0]
+    drho = np.empty(n)
+    ax = np.empty(n)
+    ay = np.empty(n)
+    for a in numba.prange(n):
+        drho[a] = out[a, 0]
+        ax[a] = out[a, 1]
+        ay[a] = out[a, 2]
+    return drho, ax, ay
+
+
+#: floating-point liberties of the pair loop: fused multiply-adds only (no
+#: reassociation: every sum keeps its order, so the bits do not depend on
+#: the thread count)
+_PAIR_LOOP_MATH = {"contract"}
+
+
+@numba.njit(cache=True, nogil=True, fastmath=_PAIR_LOOP_MATH)
+def _particle_block(
+    lo: int,
+    hi: int,
+    offsets: np.ndarray,
+    j: np.ndarray,
+    state: np.ndarray,
+    h: float,
+    normalisation: float,
+    support2: float,
+    model: int,
+    viscous_coefficient: float,
+    out: np.ndarray,
+    max_run: int,
+) -> None:  # pragma: no cover - compiled
+    """Add the pairs of particles ``lo <= a < hi`` to ``out`` (columns ``d
+    rho/dt, ax, ay``): ``a``'s side summed in registers and added once,
+    ``b``'s side added pair by pair.
+
+    Chunk by chunk of :data:`PARTICLES_PER_CHUNK` particles: first the
+    separations of all the chunk's pairs (a gather), then their kernel values
+    in one loop without branches over contiguous buffers (SIMD), then the
+    pair terms and the sums. The pair terms are those of
+    :mod:`sphref.equations` and :mod:`sphref.viscosity`, with the Gaussian's
+    ``F = -(2/h^2) W`` and ``H = (4/h^4) W``."""
+    inv_h2 = 1.0 / (h * h)
+    grad_scale = -2.0 * inv_h2
+    hess_scale = 4.0 * inv_h2 * inv_h2
+    size = PARTICLES_PER_CHUNK * max_run
+    dxs = np.empty(size)
+    dys = np.empty(size)
+    r2s = np.empty(size)
+    ws = np.empty(size)
+    for c0 in range(lo, hi, PARTICLES_PER_CHUNK):
+        c1 = min(c0 + PARTICLES_PER_CHUNK, hi)
+        first = offsets[c0]
+        n_pairs = offsets[c1] - first
+        for a in range(c0, c1):
+            xa, ya = state[a, 0], state[a, 1]
+            for k in range(offsets[a] - first, offsets[a + 1] - first):
+                b = j[first + k]
+                ddx = xa - state[b, 0]
+                ddy = ya - state[b, 1]
+                dxs[k] = ddx
+                dys[k] = ddy
+                r2s[k] = ddx * ddx + ddy * ddy
+        for k in range(n_pairs):
+            r2 = r2s[k]
+            inside = 1.0 if r2 <= support2 else 0.0
+            # beyond 3h the value is multiplied by 0; the clamp keeps it finite
+            exponent = max(-r2 * inv_h2, -16.0)
+            ws[k] = _gaussian_exp(exponent) * normalisation * inside
+        for a in range(c0, c1):
+            vxa, vya, rhoa, ma, pa = state[a, 2], state[a, 3], state[a, 4], state[a, 5], state[a, 6]
+            sum_rho = 0.0
+            sum_x = 0.0
+            sum_y = 0.0
+            for k in range(offsets[a] - first, offsets[a + 1] - first):
+                w = ws[k]
+                if w == 0.0:
+                    continue  # in the skin, beyond 3h: W = F = H = 0
+                b = j[first + k]
+                ddx, ddy, r2 = dxs[k], dys[k], r2s[k]
+                dvx = vxa - state[b, 2]
+                dvy = vya - state[b, 3]
+                grad = w * grad_scale
+                v_dot_r = dvx * ddx + dvy * ddy
+                rate = v_dot_r * grad  # continuity, symmetric (eq. 5)
+                scalar = -((pa + state[b, 6]) * grad)  # pressure, eq. 6
+                gx = scalar * ddx
+                gy = scalar * ddy
+                if model != 0:
+                    rhob = state[b, 4]
+                    if model == 1 or model == 2:  # monaghan (rho_a + rho_b), cleary (rho_a rho_b)
+                        density = rhoa + rhob if model == 1 else rhoa * rhob
+                        r2_safe = r2 if r2 > 0.0 else 1e-300
+                        s = viscous_coefficient * v_dot_r * grad / (r2_safe * density)
+                        gx += s * ddx
+                        gy += s * ddy
+                    elif model == 3:  # morris
+                        s = viscous_coefficient * grad / (rhoa * rhob)
+                        gx += s * dvx
+                        gy += s * dvy
+                    else:  # takeda (4) and its shear part (5)
+                        prefactor = -viscous_coefficient / (rhoa * rhob)
+                        hess = w * hess_scale
+                        if model == 5:
+                            s = prefactor * (hess * r2 + 2.0 * grad)
+                            gx += s * dvx
+                            gy += s * dvy
+                        else:
+                            along_v = prefactor * (hess * r2 + (7.0 / 3.0) * grad)
+                            along_r = prefactor * (hess / 3.0) * v_dot_r
+                            gx += along_v * dvx + along_r * ddx
+                            gy += along_v * dvy + along_r * ddy
+                mb = state[b, 5]
+                sum_rho += mb * rate
+                sum_x += mb * gx
+                sum_y += mb * gy
+                out[b, 0] += ma * rate
+                out[b, 1] -= ma * gx
+                out[b, 2] -= ma * gy
+            out[a, 0] += sum_rho
+            out[a, 1] += sum_x
+            out[a, 2] += sum_y
+
+
+@numba.njit(cache=True, parallel=True)
+def rates(
+    block_starts: np.ndarray,
+    offsets: np.ndarray,
+    j: np.ndarray,
+    state: np.ndarray,
+    h: float,
+    normalisation: float,
+    support2: float,
+    model: int,
+    viscous_coefficient: float,
+    max_run: int,
+) -> np.ndarray:  # pragma: no cover - compiled
+    """``(N, 4)`` array of ``d rho/dt, ax, ay`` (and a zero column) over the
+    half list, in two colours of blocks; ``state``: ``(N, 8)``, the columns
+    :data:`STATE_COLUMNS`.
+
+    Block ``k`` holds the particles ``block_starts[k] <= a <
+    block_starts[k+1]`` and writes only to particles below
+    ``block_starts[k+2]`` (the caller checks it), so the even blocks cannot
+    touch each other and run in parallel, then the odd ones."""
+    n = state.shape[0]
+    out = np.zeros((n, 4))
+    n_blocks = block_starts.shape[0] - 1
+    for colour in range(2):
+        n_this = (n_blocks - colour + 1) // 2
+        for m in numba.prange(n_this):
+            k = 2 * m + colour
+            _particle_block(
+                block_starts[k],
+                block_starts[k + 1],
+                offsets,
+                j,
+                state,
+                h,
+                normalisation,
+                support2,
+                model,
+                viscous_coefficient,
+                out,
+                max_run,
+            )
+    return out
