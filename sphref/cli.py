@@ -102,9 +102,10 @@ def build_parser() -> argparse.ArgumentParser:
             "--backend",
             choices=backends.BACKENDS,
             default=backends.DEFAULT,
-            help="implementation of the right-hand side: numpy (tuned, the default) or "
-            "reference (the plain transcription of the equations, slower); they agree "
-            f"to round-off (default: {backends.DEFAULT})",
+            help="implementation of the right-hand side: numpy (tuned, the default), "
+            "reference (the plain transcription of the equations, slower) or numba (compiled, "
+            "pip install 'sphref[fast]'); they agree to round-off "
+            f"(default: {backends.DEFAULT})",
         )
     # `sphref reproduce ...` is handed to sphref.reproduce.main(argv) before parsing;
     # it is listed here so that `sphref --help` shows it
@@ -130,8 +131,9 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     try:
         params = scene.Params(**{n: getattr(args, n) for n in names})
         setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
+        backends.require(args.backend)  # an optional backend's missing dependency, likewise
         prepare_out_dir(args.out, overwrite=args.force)
-    except ValueError as error:
+    except (ValueError, ImportError) as error:
         print(f"sphref run {args.scene}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     result = scenes.run_scene(

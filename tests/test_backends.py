@@ -165,12 +165,12 @@ def test_simulation_with_the_reference_backend_runs():
 def test_default_backend_is_the_tuned_one():
     sim = small_vortex_simulation()
     assert backends.DEFAULT == "numpy" and isinstance(sim.rhs, TunedRightHandSide)
-    assert backends.BACKENDS == ("numpy", "reference")
+    assert backends.BACKENDS == ("numpy", "reference", "numba")
 
 
 def test_unknown_backend_names_the_argument_and_the_choices():
-    with pytest.raises(ValueError, match=r"backend must be one of 'numpy', 'reference'; got 'numba'"):
-        backends.right_hand_side("numba", H, eos.make("tait", 5.0), None)
+    with pytest.raises(ValueError, match=r"backend must be one of 'numpy', 'reference', 'numba'; got 'cuda'"):
+        backends.right_hand_side("cuda", H, eos.make("tait", 5.0), None)
     with pytest.raises(ValueError, match="backend"):
         small_vortex_simulation(backend="fortran")
 

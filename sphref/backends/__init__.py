@@ -116,6 +116,15 @@ def right_hand_side(
         raise ImportError(f"backend {backend!r} is not available: {error}") from None
 
 
+def require(backend: str) -> None:
+    """Raise ``ImportError`` (one line) if backend ``backend`` cannot be loaded
+    here (an optional dependency is missing); check it before anything is
+    built or written."""
+    from ..eos import Linear
+
+    right_hand_side(backend, 1.0, Linear(1.0), None)
+
+
 def neighbour_list(
     rhs: RightHandSideBackend,
     radius: float,

@@ -118,7 +118,7 @@ def _check(args: argparse.Namespace) -> int:
             with np.load(args.results, allow_pickle=False) as npz:
                 results = {key: npz[key] for key in npz.files}
         if args.backend is not None:
-            backends.right_hand_side(args.backend, 1.0, _any_eos(), None)  # a missing dependency: one line
+            backends.require(args.backend)  # a missing dependency: one line
             name = args.backend
 
             def rhs(*a: Any, **k: Any) -> Any:
@@ -143,12 +143,6 @@ def _check(args: argparse.Namespace) -> int:
         return EXIT_FAILED
     print(check.table(rows))
     return EXIT_OK if all(r.passed for r in rows) else EXIT_FAILED
-
-
-def _any_eos() -> Any:
-    from .. import eos
-
-    return eos.make("tait", 1.0)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

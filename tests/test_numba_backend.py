@@ -1,0 +1,218 @@
+"""The Numba backend (``backend="numba"``, the ``fast`` extra) against the
+reference, its neighbour search against the k-d tree's, its determinism for
+1 and 2 threads, its kernel exponential, the oracle cases, whole runs
+beside the NumPy backend, and the one-line error without Numba.
+
+Tolerance of a single evaluation, per particle ``a`` and rate: the backend
+computes the pair values in another way (its exponential is within
+:data:`EXP_ULPS` units in the last place of ``np.exp``; fused multiply-adds)
+and sums in another order, so ``|numba - reference| <= (2 n_a + 4 + 2
+EXP_ULPS) eps S_a`` with ``S_a = sum_b |m_b G_ab|`` (``tests/test_backends.py``'s
+bound with the exponential's error added per term).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+from _solver_helpers import SMALL_LAMB_OSEEN_ARGS, jittered_cloud, small_vortex_simulation
+from test_backends import _scales
+from test_backends import _state as backend_state
+
+from sphref import backends, boundaries, cli, eos, kernel, neighbours, solver, viscosity
+from sphref.viscosity import MODELS
+
+numba_backend = pytest.importorskip("sphref.backends.numba_backend")
+numba_kernels = pytest.importorskip("sphref.backends.numba_kernels")
+
+EPS = np.finfo(np.float64).eps
+H = 0.133
+#: measured worst case of the polynomial exponential on [-10.24, 0] is 14 ulp
+EXP_ULPS = 32
+
+
+def test_the_exponential_is_within_a_few_ulp_of_numpys():
+    x = np.linspace(-(3.2**2), 0.0, 200_001)
+    out = np.empty_like(x)
+    numba_kernels.exp_block(x, out)
+    assert np.max(np.abs(out / np.exp(x) - 1.0)) <= EXP_ULPS * EPS
+
+
+@pytest.mark.parametrize("model", MODELS + (None,))
+@pytest.mark.parametrize("eos_key", ["tait", "tait-gamma1", "linear"])
+def test_numba_equals_reference_to_round_off(model, eos_key):
+    x, y, vx, vy, rho, mass, i, j = backend_state()
+    state_eos = eos.make(eos_key, 5.0)
+    term = None if model is None else viscosity.make(model, 0.1)
+    got = backends.right_hand_side("numba", H, state_eos, term).evaluate(x, y, vx, vy, rho, mass, i, j)
+    want = backends.right_hand_side("reference", H, state_eos, term).evaluate(x, y, vx, vy, rho, mass, i, j)
+    s_rho, s_acc, count = _scales(x, y, vx, vy, rho, mass, i, j, state_eos, term)
+    for g, w, s in zip(got, want, (s_rho, s_acc, s_acc), strict=True):
+        assert np.all(np.isfinite(g))
+        assert np.all(np.abs(g - w) <= (2 * count + 4 + 2 * EXP_ULPS) * EPS * s)
+
+
+@pytest.mark.parametrize("skin_over_h", [0.0, 0.2, 0.5])
+@pytest.mark.parametrize("drop", [False, True])
+def test_cell_list_finds_the_pairs_of_the_kd_tree_in_the_same_order(skin_over_h, drop):
+    layout, x, y, rng = jittered_cloud(n_side=20, seed=7)
+    drop_both = layout.is_boundary if drop else None
+    tree = neighbours.NeighbourList(kernel.support_radius(H), skin_over_h * H, drop_both=drop_both)
+    cells = numba_backend.CellListNeighbours(kernel.support_radius(H), skin_over_h * H, drop_both=drop_both)
+    tree.build(x, y)
+    cells.build(x, y)
+    assert tree.n_pairs > 0
+    assert np.array_equal(cells.i, tree.i) and np.array_equal(cells.j, tree.j)
+    assert np.array_equal(cells.offsets, np.searchsorted(cells.i, np.arange(x.size + 1)))
+
+
+def test_cell_list_of_pairs_exactly_at_the_reach_and_of_coincident_points():
+    """Integer coordinates: a pair at exactly the reach is in (``<=``), as in
+    :mod:`sphref.neighbours`; coincident points are a pair."""
+    x = np.array([0.0, 3.0, 0.0, 7.0, 7.0, 10.0])
+    y = np.array([0.0, 0.0, 3.0, 7.0, 7.0, 10.0 + 3.0 * (1 + 1e-15)])
+    cells = numba_backend.CellListNeighbours(2.5, 0.5)
+    cells.build(x, y)
+    tree = neighbours.NeighbourList(2.5, 0.5)
+    tree.build(x, y)
+    assert list(zip(cells.i, cells.j, strict=True)) == [(0, 1), (0, 2), (3, 4)]
+    assert np.array_equal(cells.i, tree.i) and np.array_equal(cells.j, tree.j)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_one_and_two_threads_give_identical_bits(model):
+    layout, x, y, rng = jittered_cloud(n_side=40, seed=3)
+    n = x.size
+    vx, vy = rng.normal(size=n), rng.normal(size=n)
+    rho = 1.02 + 0.01 * rng.uniform(-1, 1, n)
+    mass = 0.0102 * rng.uniform(0.8, 1.2, n)
+    results = []
+    for threads in (1, 2, 2, 1):
+        nl = numba_backend.CellListNeighbours(3 * H, 0.2 * H, drop_both=layout.is_boundary, threads=threads)
+        nl.build(x, y)
+        term = viscosity.make(model, 0.1)
+        rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term, threads=threads)
+        _, starts, _ = rhs._blocks(nl.i, nl.j, n)
+        assert starts.size - 1 > 2  # several blocks, both colours in use
+        results.append((nl.i, nl.j, *rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)))
+    for other in results[1:]:
+        for got, want in zip(other, results[0], strict=True):
+            assert np.array_equal(got, want)
+
+
+def test_unordered_particles_merge_the_blocks_and_stay_right():
+    """A random permutation: partners reach across the whole index range, so
+    the blocks merge down to two (one of each colour: nothing runs side by
+    side); the rates are still those of the reference."""
+    layout, x, y, rng = jittered_cloud(n_side=40, seed=5)
+    order = rng.permutation(x.size)
+    x, y = x[order], y[order]
+    n = x.size
+    vx, vy, rho, mass = rng.normal(size=n), rng.normal(size=n), np.full(n, 1.02), np.full(n, 0.0102)
+    nl = neighbours.NeighbourList(3 * H, 0.0)
+    nl.build(x, y)
+    term = viscosity.make("morris", 0.1)
+    rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term)
+    _, starts, _ = rhs._blocks(nl.i, nl.j, n)
+    assert starts.size - 1 <= 2
+    got = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
+    want = backends.right_hand_side("reference", H, eos.make("tait", 5.0), term).evaluate(
+        x, y, vx, vy, rho, mass, nl.i, nl.j
+    )
+    for g, w in zip(got, want, strict=True):
+        assert np.max(np.abs(g - w)) <= 1e-12 * np.max(np.abs(w))
+
+
+def test_numba_passes_the_oracle_cases():
+    from sphref.oracle import check, targets
+
+    cases = list(check.built_cases(include_large=False))
+    rows = check.check_rhs(targets.numba_rates, cases, check.bound_of("float64"))
+    assert rows and all(r.passed for r in rows), check.table([r for r in rows if not r.passed])
+
+
+def test_simulation_uses_the_cell_list_and_runs():
+    sim = small_vortex_simulation(backend="numba")
+    assert isinstance(sim.rhs, numba_backend.NumbaRightHandSide)
+    assert isinstance(sim.neighbours, numba_backend.CellListNeighbours)
+    assert sim.run(0.02).ok and sim.step_count > 0
+
+
+def test_moving_walls_agree_with_the_numpy_backend():
+    """A spinning wall (moving boundary particles) around the swirl, 30
+    steps; bound as in tests/test_backends.py's short runs, 1e-12 of each
+    field's scale (measured ~1e-15)."""
+    from _solver_helpers import physics, vortex_state
+
+    from sphref import layouts
+
+    runs = {}
+    for backend in ("numpy", "numba"):
+        layout = layouts.square(3.2, 0.2)
+        p = vortex_state(layout)
+        wall = boundaries.Wall(p.boundary, kind="moving", omega=0.8)
+        sim = solver.Simulation(p, physics(0.2, model="takeda"), walls=[wall], backend=backend)
+        assert sim.run(1e9, max_steps=30).ok
+        p = sim.particles
+        runs[backend] = (p.x, p.y, p.vx, p.vy, p.rho)
+    for a, b in zip(runs["numpy"], runs["numba"], strict=True):
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))
+
+
+def test_200_steps_of_lamb_oseen_on_both_backends_stay_together():
+    """The 841-particle Lamb-Oseen square, 200 steps with each backend.
+
+    Each step's rates differ by round-off (the bound of the single evaluation
+    above, ~1e-15 of the rates' scale); the leap-frog adds these up, and over
+    200 steps of a smooth, stable flow (to t = 1.33 here, well inside the
+    vortex's turnover time, ~20 s, and its diffusion time r0^2/nu = 10 s)
+    nothing amplifies them much: a linear growth gives ~200 * 1e-15 = 2e-13
+    of each field's scale. Bound: 1e-11 of each field's scale (max |field|),
+    fifty times that. Measured: 9.3e-15 (vy), the same as the NumPy backend
+    against the plain reference over the same 200 steps (9.8e-15)."""
+    from sphref import scenes
+    from sphref.scenes import simulation
+
+    scene = scenes.get("lamb-oseen")
+    params = scene.Params(domain="square", domain_size=4.8, dx=0.2, end_time=100.0)
+    setup = scenes.prepare(scene, params)
+    runs = {}
+    for backend in ("numpy", "numba"):
+        setup = scenes.prepare(scene, params)
+        sim = simulation(setup, params, backend=backend)
+        result = sim.run(1e9, max_steps=200)
+        assert result.ok and sim.step_count == 200
+        p = sim.particles
+        runs[backend] = (p.x.copy(), p.y.copy(), p.vx.copy(), p.vy.copy(), p.rho.copy())
+    differences = []
+    for a, b in zip(runs["numpy"], runs["numba"], strict=True):
+        differences.append(np.max(np.abs(a - b)) / np.max(np.abs(a)))
+    assert max(differences) <= 1e-11, differences
+    assert max(differences) > 0.0  # two different computations really ran
+
+
+def test_cli_run_with_the_numba_backend(tmp_path):
+    out = tmp_path / "run"
+    argv = ["run", "lamb-oseen", *SMALL_LAMB_OSEEN_ARGS, "--backend", "numba", "--out", str(out)]
+    assert cli.main(argv) == 0
+    assert (out / "timeseries.csv").is_file()
+
+
+def test_without_numba_the_choice_is_one_line(monkeypatch, tmp_path, capsys):
+    for name in list(sys.modules):
+        if name == "numba" or name.startswith("numba.") or name.startswith("sphref.backends.numba"):
+            monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba now fails
+    with pytest.raises(ImportError) as error:
+        small_vortex_simulation(backend="numba")
+    message = str(error.value)
+    assert "\n" not in message and "'numba'" in message and "sphref[fast]" in message
+    out = tmp_path / "run"
+    status = cli.main(["run", "lamb-oseen", *SMALL_LAMB_OSEEN_ARGS, "--backend", "numba", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and "sphref[fast]" in err
+    assert not out.exists()  # nothing written
+    # and everything else still works
+    assert small_vortex_simulation(backend="numpy").run(0.01).ok
