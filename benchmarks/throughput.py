@@ -11,18 +11,23 @@ Prints a table and, with ``--json PATH``, writes for each case:
 ``seconds_per_step`` split into ``neighbours`` / ``rhs`` / ``update``,
 ``neighbour_builds``, ``peak_rss_bytes``, ``rss_bytes_per_particle``.
 
-Targets (2-core machine, one process): >= 1.0 M particle-steps/s at 64009
-particles, time per step linear in N within 20 % from 16641 to 251001,
-peak RSS <= 2 KB per particle at 251001.
+Targets (2-core machine, one process): numpy >= 1.0 M particle-steps/s at
+64009 particles, peak RSS <= 2 KB per particle at 251001; numba >= 4 M
+particle-steps/s and >= 4x numpy (same run) at 64009, <= 1 KB per particle at
+251001; each: time per step linear in N within 20 % from 16641 to 251001.
 
-``--backend`` chooses the right-hand side (``numpy``, the default, or
-``reference``, the plain one), ``--threads`` its worker threads (default min(2,
-CPUs); results are bitwise the same for any count), ``--skin-over-h`` the
-neighbour skin (default the scene's 0.2).
+``--backend`` chooses the right-hand side(s) (``numpy``, the default,
+``reference``, the plain one, ``numba``, the compiled one with its cell-list
+neighbour search); with several, e.g. ``--backend numpy numba``, each case
+runs with each backend in turn (back to back, so their ratio is measured
+under the same load) and the JSON gets ``ratios``. ``--threads`` sets the
+worker threads (default min(2, CPUs); results are bitwise the same for any
+count), ``--skin-over-h`` the neighbour skin (default the scene's 0.2). Each
+case reports the 1-minute load average at its end.
 
-Cost: about 1.5 minutes. Command::
+Cost: about 1.5 minutes per backend. Command::
 
-    python benchmarks/throughput.py --json benchmarks/throughput.json
+    python benchmarks/throughput.py --backend numpy numba --json benchmarks/throughput.json
 """
 
 from __future__ import annotations
@@ -129,18 +134,22 @@ def main(argv: list[str] | None = None) -> int:
         type=float,
         help="start density offset (default: the scene's; the cost does not depend on it)",
     )
-    parser.add_argument("--backend", default="numpy", help="right-hand-side backend (default: numpy)")
+    parser.add_argument(
+        "--backend", nargs="+", default=["numpy"], help="right-hand-side backend(s) (default: numpy)"
+    )
     parser.add_argument("--case", type=float, help=argparse.SUPPRESS)  # child process
     args = parser.parse_args(argv)
     if args.case is not None:
         print(
             json.dumps(
-                run_case(args.case, args.steps, args.threads, args.skin_over_h, args.delta_rho, args.backend)
+                run_case(
+                    args.case, args.steps, args.threads, args.skin_over_h, args.delta_rho, args.backend[0]
+                )
             )
         )
         return 0
-    results = []
-    extra = ["--backend", args.backend]
+    results: dict[str, list[dict]] = {backend: [] for backend in args.backend}
+    extra = []
     if args.threads is not None:
         extra += ["--threads", str(args.threads)]
     if args.skin_over_h is not None:
@@ -148,46 +157,75 @@ def main(argv: list[str] | None = None) -> int:
     if args.delta_rho is not None:
         extra += ["--delta-rho", str(args.delta_rho)]
     for dx in CASES:
-        child = subprocess.run(
-            [sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)] + extra,
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        results.append(json.loads(child.stdout.strip().splitlines()[-1]))
-        r = results[-1]
-        s = r["seconds_per_step"]
+        for backend in args.backend:
+            child = subprocess.run(
+                [sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)]
+                + ["--backend", backend]
+                + extra,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            results[backend].append(json.loads(child.stdout.strip().splitlines()[-1]))
+            r = results[backend][-1]
+            s = r["seconds_per_step"]
+            print(
+                f"{backend:>9} N={r['n_particles']:7d} pairs={r['n_pairs']:8d} threads={r['threads']} "
+                f"{r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
+                f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.2f})  "
+                f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
+                f"update {s['update']:.4f}); CPU-s/step {r['cpu_seconds_per_step']['total']:.4f} "
+                f"(neighbours {r['cpu_seconds_per_step']['neighbours']:.4f}, "
+                f"rhs {r['cpu_seconds_per_step']['rhs']:.4f}) "
+                f"builds {r['neighbour_builds']}  "
+                f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = "
+                f"{r['rss_bytes_per_particle']:.0f} B/particle",
+                flush=True,
+            )
+    summary: dict = {"cases": [r for backend in args.backend for r in results[backend]], "backends": {}}
+    for backend, rows in results.items():
+        per_particle = [r["seconds_per_step"]["total"] / r["n_particles"] for r in rows]
+        linearity = max(per_particle) / min(per_particle)
+        cpu_per_particle = [r["cpu_seconds_per_step"]["total"] / r["n_particles"] for r in rows]
+        cpu_linearity = max(cpu_per_particle) / min(cpu_per_particle)
+        memory_bound = 1024 if backend == "numba" else 2048
+        rate_bound = 4e6 if backend == "numba" else 1e6
+        entry = {
+            # largest over smallest time per step per particle among the three sizes
+            "time_per_step_per_particle_max_over_min": linearity,
+            # the same in CPU seconds: insensitive to the load changing between cases
+            "cpu_time_per_step_per_particle_max_over_min": cpu_linearity,
+            "targets": {
+                f"particle_steps_per_s_at_64009_ge_{rate_bound:.0e}": rows[1]["particle_steps_per_s"]
+                >= rate_bound,
+                "flat_within_20_percent": linearity <= 1.2,
+                f"peak_rss_le_{memory_bound}_B_per_particle_at_251001": rows[2]["rss_bytes_per_particle"]
+                <= memory_bound,
+            },
+        }
+        summary["backends"][backend] = entry
         print(
-            f"N={r['n_particles']:7d} pairs={r['n_pairs']:8d} threads={r['threads']} "
-            f"{r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
-            f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.1f})  "
-            f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
-            f"update {s['update']:.4f}); CPU-s/step {r['cpu_seconds_per_step']['total']:.4f} "
-            f"(neighbours {r['cpu_seconds_per_step']['neighbours']:.4f}, "
-            f"rhs {r['cpu_seconds_per_step']['rhs']:.4f}) "
-            f"builds {r['neighbour_builds']}  "
-            f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = {r['rss_bytes_per_particle']:.0f} B/particle",
-            flush=True,
+            f"{backend}: time per step per particle, max/min over N: {linearity:.3f} wall, "
+            f"{cpu_linearity:.3f} CPU; targets: {entry['targets']}"
         )
-    per_particle = [r["seconds_per_step"]["total"] / r["n_particles"] for r in results]
-    linearity = per_particle[-1] / per_particle[0]
-    cpu_per_particle = [r["cpu_seconds_per_step"]["total"] / r["n_particles"] for r in results]
-    cpu_linearity = cpu_per_particle[-1] / cpu_per_particle[0]
-    summary = {
-        "cases": results,
-        "time_per_step_per_particle_ratio_largest_to_smallest": linearity,
-        # the same ratio in CPU seconds: insensitive to the load changing between cases
-        "cpu_time_per_step_per_particle_ratio_largest_to_smallest": cpu_linearity,
-        "targets": {
-            "particle_steps_per_s_at_64009_ge_1e6": results[1]["particle_steps_per_s"] >= 1e6,
-            "linear_within_20_percent": abs(linearity - 1.0) <= 0.2,
-            "peak_rss_le_2KB_per_particle_at_251001": results[2]["rss_bytes_per_particle"] <= 2048,
-        },
-    }
-    print(
-        f"time per step per particle, largest/smallest: {linearity:.3f} wall, {cpu_linearity:.3f} CPU; "
-        f"targets: {summary['targets']}"
-    )
+    if len(args.backend) > 1:
+        base = args.backend[0]
+        summary["ratios"] = {
+            f"{other}_over_{base}": [
+                {
+                    "n_particles": b["n_particles"],
+                    "wall": o["particle_steps_per_s"] / b["particle_steps_per_s"],
+                    "cpu": o["particle_steps_per_cpu_s"] / b["particle_steps_per_cpu_s"],
+                }
+                for b, o in zip(results[base], results[other], strict=True)
+            ]
+            for other in args.backend[1:]
+        }
+        for name, rows in summary["ratios"].items():
+            text = ", ".join(
+                f"N={r['n_particles']}: {r['wall']:.2f}x wall, {r['cpu']:.2f}x CPU" for r in rows
+            )
+            print(f"{name}: {text}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(summary, f, indent=2)

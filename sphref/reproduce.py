@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from . import backends
 from .study.cell import Cell
 
 MODES = ("quick", "full")
@@ -113,12 +114,19 @@ def reproduce(
     only: Sequence[str] | None = None,
     cells: Sequence[Cell] | None = None,
     log: Callable[[str], None] = print,
+    backend: str | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Run every selected cell not yet done in ``out`` and write the report.
 
     ``only`` selects cells by name (opt-in cells run only when named here).
-    Returns the results of all finished cells, keyed by name.
+    ``backend``: the right-hand side of the cells' runs (default: the
+    default backend). Returns the results of all finished cells, keyed by name.
     """
+    if backend is not None:
+        from .study import runs
+
+        with runs.backend_for_runs(backend):
+            return reproduce(out, mode, only=only, cells=cells, log=log)
     cells = list(default_cells() if cells is None else cells)
     selected = select(cells, mode, only)
     out.mkdir(parents=True, exist_ok=True)
@@ -168,6 +176,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--only", nargs="+", metavar="CELL", help="run only these cells (opt-in cells run only when named)"
     )
     parser.add_argument("--list", action="store_true", help="list the cells and exit")
+    parser.add_argument(
+        "--backend",
+        choices=backends.BACKENDS,
+        default=backends.DEFAULT,
+        help="right-hand side of the runs: numpy (default), reference or numba (compiled, "
+        "pip install 'sphref[fast]'); they agree to round-off",
+    )
     parser.set_defaults(mode="quick")
     return parser
 
@@ -188,10 +203,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         select(cells, args.mode, args.only)
-    except ValueError as error:
+        backends.require(args.backend)
+    except (ValueError, ImportError) as error:
         print(f"sphref reproduce: error: {error}", file=sys.stderr)
         return 2
-    reproduce(args.out, args.mode, only=args.only, cells=cells)
+    reproduce(args.out, args.mode, only=args.only, cells=cells, backend=args.backend)
     print(f"wrote {args.out / 'REPORT.md'}")
     return 0
 

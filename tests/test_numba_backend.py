@@ -216,3 +216,22 @@ def test_without_numba_the_choice_is_one_line(monkeypatch, tmp_path, capsys):
     assert not out.exists()  # nothing written
     # and everything else still works
     assert small_vortex_simulation(backend="numpy").run(0.01).ok
+
+
+def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
+    import json
+
+    from sphref import reproduce, scenes
+    from sphref.study import runs
+
+    scene = scenes.get("lamb-oseen")
+    params = scene.Params(domain="square", domain_size=4.8, dx=0.2, end_time=0.05, output_interval=0.05)
+    with runs.backend_for_runs("numba"):
+        record = runs.run_case(scene, params, tmp_path / "run", log=lambda _: None)
+    assert record.ok
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["backend"] == "numba"
+    assert runs._runs_backend == "numpy"  # restored after the block
+    with pytest.raises(SystemExit) as stop:  # argparse's choices: one line, status 2
+        reproduce.main(["--quick", "--backend", "fortran", "--out", str(tmp_path / "r")])
+    assert stop.value.code == 2 and "--backend" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()

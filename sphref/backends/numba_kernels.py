@@ -215,7 +215,7 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
 PARTICLES_PER_CHUNK = 64
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def pack_state(
     x: np.ndarray,
     y: np.ndarray,
@@ -228,7 +228,7 @@ def pack_state(
     """The ``(N, 8)`` state array of :data:`STATE_COLUMNS`."""
     n = x.shape[0]
     state = np.empty((n, 8))
-    for a in numba.prange(n):
+    for a in range(n):  # O(N), not worth a parallel region
         state[a, 0] = x[a]
         state[a, 1] = y[a]
         state[a, 2] = vx[a]
@@ -240,14 +240,14 @@ def pack_state(
     return state
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def unpack_rates(out: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
     """The columns ``d rho/dt, ax, ay`` of ``out`` as three arrays."""
     n = out.shape[0]
     drho = np.empty(n)
     ax = np.empty(n)
     ay = np.empty(n)
-    for a in numba.prange(n):
+    for a in range(n):
         drho[a] = out[a, 0]
         ax[a] = out[a, 1]
         ay[a] = out[a, 2]

@@ -13,13 +13,15 @@ Cost: that of the runs.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
+from .. import backends
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, Scene, run_scene
 from ..scenes._base import ParamsT
@@ -29,6 +31,25 @@ from . import tables
 #: threads); used only for printed estimates. Measured values:
 #: benchmarks/STUDY_RESULTS.md.
 SECONDS_PER_PARTICLE_STEP = 1.5e-6
+
+
+#: the right-hand side the study's runs use (``sphref reproduce --backend``;
+#: the backends agree to round-off), set with :func:`backend_for_runs`
+_runs_backend = backends.DEFAULT
+
+
+@contextlib.contextmanager
+def backend_for_runs(backend: str) -> Iterator[None]:
+    """Within the block, :func:`run_case` runs with ``backend``
+    (:data:`sphref.backends.BACKENDS`)."""
+    global _runs_backend
+    if backend not in backends.BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(backends.BACKENDS)}, got {backend!r}")
+    before, _runs_backend = _runs_backend, backend
+    try:
+        yield
+    finally:
+        _runs_backend = before
 
 
 def estimated_steps(params: CommonParams) -> float:
@@ -81,7 +102,7 @@ def run_case(
     )
     started = time.perf_counter()
     try:
-        run_scene(scene, params, run_dir, progress=progress, overwrite=True)
+        run_scene(scene, params, run_dir, progress=progress, overwrite=True, backend=_runs_backend)
     except Exception as error:  # reported in the table, never hidden
         status = {
             "status": "error",
