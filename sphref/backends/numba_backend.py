@@ -123,6 +123,7 @@ class NumbaRightHandSide:
         self._model, self._coefficient = _viscous_code(viscous)
         self._layout_key: tuple[Any, ...] | None = None
         self._layout: tuple[IndexArray, IndexArray, int] | None = None
+        self._work: tuple[FloatArray, FloatArray] | None = None
 
     def neighbour_list(
         self,
@@ -198,19 +199,27 @@ class NumbaRightHandSide:
         offsets, starts, max_run = self._blocks(i, j, n)
         numba.set_num_threads(self.threads)
         p_over_rho2 = np.ascontiguousarray(self.eos.pressure(rhos) / (rhos * rhos))
-        state = numba_kernels.pack_state(xs, ys, vxs, vys, rhos, masses, p_over_rho2)
+        if self._work is None or self._work[0].shape[0] != n:
+            # work arrays, kept between calls (fresh ones cost page faults)
+            self._work = (np.empty((n, len(numba_kernels.STATE_COLUMNS))), np.empty((n, 4)))
         h = self.h
-        out = numba_kernels.rates(
+        drho, ax, ay = numba_kernels.rates(
             starts,
             offsets,
             np.ascontiguousarray(j),
-            state,
+            xs,
+            ys,
+            vxs,
+            vys,
+            rhos,
+            masses,
+            p_over_rho2,
             h,
             kernel.normalisation(h),
             kernel.support_radius(h) ** 2,
             self._model,
             self._coefficient,
             max(max_run, 1),
+            *self._work,
         )
-        drho, ax, ay = numba_kernels.unpack_rates(out)
         return drho, ax, ay

@@ -215,45 +215,6 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
 PARTICLES_PER_CHUNK = 64
 
 
-@numba.njit(cache=True, nogil=True)
-def pack_state(
-    x: np.ndarray,
-    y: np.ndarray,
-    vx: np.ndarray,
-    vy: np.ndarray,
-    rho: np.ndarray,
-    mass: np.ndarray,
-    p_over_rho2: np.ndarray,
-) -> np.ndarray:  # pragma: no cover - compiled
-    """The ``(N, 8)`` state array of :data:`STATE_COLUMNS`."""
-    n = x.shape[0]
-    state = np.empty((n, 8))
-    for a in range(n):  # O(N), not worth a parallel region
-        state[a, 0] = x[a]
-        state[a, 1] = y[a]
-        state[a, 2] = vx[a]
-        state[a, 3] = vy[a]
-        state[a, 4] = rho[a]
-        state[a, 5] = mass[a]
-        state[a, 6] = p_over_rho2[a]
-        state[a, 7] = 0.0
-    return state
-
-
-@numba.njit(cache=True, nogil=True)
-def unpack_rates(out: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
-    """The columns ``d rho/dt, ax, ay`` of ``out`` as three arrays."""
-    n = out.shape[0]
-    drho = np.empty(n)
-    ax = np.empty(n)
-    ay = np.empty(n)
-    for a in range(n):
-        drho[a] = out[a, 0]
-        ax[a] = out[a, 1]
-        ay[a] = out[a, 2]
-    return drho, ax, ay
-
-
 #: floating-point liberties of the pair loop: fused multiply-adds only (no
 #: reassociation: every sum keeps its order, so the bits do not depend on
 #: the thread count)
@@ -372,24 +333,44 @@ def rates(
     block_starts: np.ndarray,
     offsets: np.ndarray,
     j: np.ndarray,
-    state: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    mass: np.ndarray,
+    p_over_rho2: np.ndarray,
     h: float,
     normalisation: float,
     support2: float,
     model: int,
     viscous_coefficient: float,
     max_run: int,
-) -> np.ndarray:  # pragma: no cover - compiled
-    """``(N, 4)`` array of ``d rho/dt, ax, ay`` (and a zero column) over the
-    half list, in two colours of blocks; ``state``: ``(N, 8)``, the columns
-    :data:`STATE_COLUMNS`.
+    state: np.ndarray,
+    out: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """``(d rho/dt, ax, ay)`` over the half list, in two colours of blocks.
 
-    Block ``k`` holds the particles ``block_starts[k] <= a <
+    ``state`` (``(N, 8)``) and ``out`` (``(N, 4)``) are work arrays: first
+    filled with the per-particle inputs (columns :data:`STATE_COLUMNS`) and
+    zeros. Block ``k`` holds the particles ``block_starts[k] <= a <
     block_starts[k+1]`` and writes only to particles below
     ``block_starts[k+2]`` (the caller checks it), so the even blocks cannot
     touch each other and run in parallel, then the odd ones."""
-    n = state.shape[0]
-    out = np.zeros((n, 4))
+    n = x.shape[0]
+    for a in numba.prange(n):
+        state[a, 0] = x[a]
+        state[a, 1] = y[a]
+        state[a, 2] = vx[a]
+        state[a, 3] = vy[a]
+        state[a, 4] = rho[a]
+        state[a, 5] = mass[a]
+        state[a, 6] = p_over_rho2[a]
+        state[a, 7] = 0.0
+        out[a, 0] = 0.0
+        out[a, 1] = 0.0
+        out[a, 2] = 0.0
+        out[a, 3] = 0.0
     n_blocks = block_starts.shape[0] - 1
     for colour in range(2):
         n_this = (n_blocks - colour + 1) // 2
@@ -409,4 +390,11 @@ def rates(
                 out,
                 max_run,
             )
-    return out
+    drho = np.empty(n)
+    ax = np.empty(n)
+    ay = np.empty(n)
+    for a in numba.prange(n):
+        drho[a] = out[a, 0]
+        ax[a] = out[a, 1]
+        ay[a] = out[a, 2]
+    return drho, ax, ay

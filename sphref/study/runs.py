@@ -52,6 +52,11 @@ def backend_for_runs(backend: str) -> Iterator[None]:
         _runs_backend = before
 
 
+def runs_backend() -> str:
+    """The backend :func:`run_case` uses now (:func:`backend_for_runs`)."""
+    return _runs_backend
+
+
 def estimated_steps(params: CommonParams) -> float:
     """Steps of a run of ``params`` if the sound-speed limit ``cfl h / c`` binds
     (it does in every scene of the study): ``(end - start) / (cfl h/dx dx / c)``."""

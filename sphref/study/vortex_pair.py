@@ -586,10 +586,11 @@ def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int
     """Measured seconds per particle-step at ``probe_dx`` (after one warm-up
     step), extrapolated to 526 rings and t = 14."""
     from ..scenes import simulation, vortex_pair
+    from .runs import runs_backend
 
     params = vortex_pair.Params(dx=probe_dx, viscous_term=term)
     setup = vortex_pair.VortexPair().build(params)
-    sim = simulation(setup, params)
+    sim = simulation(setup, params, backend=runs_backend())  # the runs' backend
     sim.run(1e9, max_steps=1)
     started = time.perf_counter()
     sim.run(1e9, max_steps=1 + probe_steps)
