@@ -134,34 +134,40 @@ def _partners(
     start: np.ndarray,
     nx: int,
     ny: int,
+    sorted_x: np.ndarray,
+    sorted_y: np.ndarray,
     out: np.ndarray,
     write: bool,
 ) -> int:  # pragma: no cover - compiled
     """Partners ``b > a`` of ``a`` within ``reach`` in the 3 x 3 cells around
     it (not both in ``drop_both``); written ascending into ``out`` when
     ``write``. Returns their number. The test is the one of
-    :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <= reach^2``."""
+    :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <= reach^2``.
+
+    The three cells of a row are consecutive in the cell order, so each row
+    is one contiguous range of the cell-sorted coordinates."""
     cx = cell[a] % nx
     cy = cell[a] // nx
+    xa, ya = x[a], y[a]
+    drop_a = drop_both[a]
     count = 0
     for qy in range(max(cy - 1, 0), min(cy + 2, ny)):
-        for qx in range(max(cx - 1, 0), min(cx + 2, nx)):
-            q = qy * nx + qx
-            for s in range(start[q], start[q + 1]):
+        row = qy * nx
+        for s in range(start[row + max(cx - 1, 0)], start[row + min(cx + 1, nx - 1) + 1]):
+            ddx = xa - sorted_x[s]
+            ddy = ya - sorted_y[s]
+            if ddx * ddx + ddy * ddy <= reach2:
                 b = order[s]
-                if b <= a or (drop_both[a] and drop_both[b]):
+                if b <= a or (drop_a and drop_both[b]):
                     continue
-                ddx = x[a] - x[b]
-                ddy = y[a] - y[b]
-                if ddx * ddx + ddy * ddy <= reach2:
-                    if write:
-                        # insertion into the ascending run written so far
-                        k = count
-                        while k > 0 and out[k - 1] > b:
-                            out[k] = out[k - 1]
-                            k -= 1
-                        out[k] = b
-                    count += 1
+                if write:
+                    # insertion into the ascending run written so far
+                    k = count
+                    while k > 0 and out[k - 1] > b:
+                        out[k] = out[k - 1]
+                        k -= 1
+                    out[k] = b
+                count += 1
     return count
 
 
@@ -177,11 +183,15 @@ def half_list(
     does not depend on the thread count."""
     n = x.shape[0]
     cell, order, start, nx, ny, _, _ = _cells(x, y, reach)
+    sorted_x = x[order]
+    sorted_y = y[order]
     reach2 = reach * reach
     counts = np.zeros(n + 1, dtype=np.int64)
     scratch = np.empty(0, dtype=np.int64)
     for a in numba.prange(n):
-        counts[a + 1] = _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, scratch, False)
+        counts[a + 1] = _partners(
+            a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, scratch, False
+        )
     for a in range(n):
         counts[a + 1] += counts[a]
     offsets = counts
@@ -189,7 +199,8 @@ def half_list(
     j = np.empty(offsets[n], dtype=np.intp)
     for a in numba.prange(n):
         lo = offsets[a]
-        _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, j[lo : offsets[a + 1]], True)
+        run = j[lo : offsets[a + 1]]
+        _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, run, True)
         i[lo : offsets[a + 1]] = a
     return i, j, offsets
 
