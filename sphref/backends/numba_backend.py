@@ -62,6 +62,12 @@ def default_threads() -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
+def _use_threads(threads: int) -> None:
+    """Numba's thread count for the next parallel call: ``threads``, at most
+    the pool's size (the results do not depend on it)."""
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+
+
 class CellListNeighbours(NeighbourList):
     """:class:`sphref.neighbours.NeighbourList` with the compiled cell-list
     build; also keeps each particle's run start (``offsets``)."""
@@ -79,7 +85,7 @@ class CellListNeighbours(NeighbourList):
         self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
         if n >= 2:
             drop: BoolArray = np.zeros(n, dtype=bool) if self.drop_both is None else self.drop_both
-            numba.set_num_threads(self.threads)
+            _use_threads(self.threads)
             self.i, self.j, self.offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop)
         else:
             self.offsets = np.zeros(n + 1, dtype=np.int64)
@@ -197,7 +203,7 @@ class NumbaRightHandSide:
         if n == 0:
             return np.zeros(0), np.zeros(0), np.zeros(0)
         offsets, starts, max_run = self._blocks(i, j, n)
-        numba.set_num_threads(self.threads)
+        _use_threads(self.threads)
         p_over_rho2 = np.ascontiguousarray(self.eos.pressure(rhos) / (rhos * rhos))
         if self._work is None or self._work[0].shape[0] != n:
             # work arrays, kept between calls (fresh ones cost page faults)
