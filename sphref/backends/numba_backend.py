@@ -30,8 +30,9 @@ down to one), so the even blocks run in parallel, then the odd ones: no two
 threads ever write the same number, and each rate is summed in the same
 order whatever the number of threads. No atomics.
 
-Cost: a few ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
-memory: the half list (16 bytes per pair) and a few arrays per particle.
+Cost: about 10 ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
+memory: the half list (8 bytes per pair: 32-bit indices) and a few arrays
+per particle.
 The first call in a fresh install compiles the loops (seconds, cached on
 disk for later processes).
 """
@@ -65,12 +66,19 @@ def default_threads() -> int:
 def _use_threads(threads: int) -> None:
     """Numba's thread count for the next parallel call: ``threads``, at most
     the pool's size (the results do not depend on it)."""
-    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    pool: int = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import, not declared
+    numba.set_num_threads(max(1, min(threads, pool)))
+
+
+#: the cell list's indices are 32-bit (16 -> 8 bytes per pair)
+_MAX_PARTICLES = 2**31 - 1
 
 
 class CellListNeighbours(NeighbourList):
     """:class:`sphref.neighbours.NeighbourList` with the compiled cell-list
-    build; also keeps each particle's run start (``offsets``)."""
+    build; also keeps each particle's run start (``offsets``). Its ``i`` and
+    ``j`` are 32-bit (half the memory of the list; any NumPy indexing takes
+    them)."""
 
     def __init__(self, *args: Any, threads: int = 1, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -82,6 +90,8 @@ class CellListNeighbours(NeighbourList):
         x = np.ascontiguousarray(x, dtype=np.float64)
         y = np.ascontiguousarray(y, dtype=np.float64)
         n = x.size
+        if n >= _MAX_PARTICLES:
+            raise ValueError(f"the numba neighbour list holds fewer than {_MAX_PARTICLES} particles, got {n}")
         self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
         if n >= 2:
             drop: BoolArray = np.zeros(n, dtype=bool) if self.drop_both is None else self.drop_both

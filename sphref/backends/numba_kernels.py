@@ -176,7 +176,8 @@ def half_list(
     x: np.ndarray, y: np.ndarray, reach: float, drop_both: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
     """``(i, j, offsets)``: every pair ``i < j`` within ``reach``, sorted by
-    ``(i, j)``, and the start of each ``i``'s run (``offsets[n]`` = pairs).
+    ``(i, j)`` (int32), and the start of each ``i``'s run (``offsets[n]`` =
+    pairs).
 
     Two passes over the particles (count, then fill), each particle writing
     only its own run: no two threads write the same place, and the result
@@ -187,7 +188,7 @@ def half_list(
     sorted_y = y[order]
     reach2 = reach * reach
     counts = np.zeros(n + 1, dtype=np.int64)
-    scratch = np.empty(0, dtype=np.int64)
+    scratch = np.empty(0, dtype=np.int32)
     for a in numba.prange(n):
         counts[a + 1] = _partners(
             a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, scratch, False
@@ -195,8 +196,9 @@ def half_list(
     for a in range(n):
         counts[a + 1] += counts[a]
     offsets = counts
-    i = np.empty(offsets[n], dtype=np.intp)
-    j = np.empty(offsets[n], dtype=np.intp)
+    # 32-bit indices (the caller checks n < 2^31): half the memory of the list
+    i = np.empty(offsets[n], dtype=np.int32)
+    j = np.empty(offsets[n], dtype=np.int32)
     for a in numba.prange(n):
         lo = offsets[a]
         run = j[lo : offsets[a + 1]]
