@@ -228,6 +228,21 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
 PARTICLES_PER_CHUNK = 64
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"contract"})
+def _kernel_values(
+    r2s: np.ndarray, ws: np.ndarray, n_pairs: int, inv_h2: float, normalisation: float, support2: float
+) -> None:  # pragma: no cover - compiled
+    """``ws[k] = W(r2s[k])`` for the first ``n_pairs`` pairs, zero beyond
+    ``3h``: no branch, so the loop compiles to SIMD code (a function of its
+    own: inside the pair loop the compiler kept it scalar)."""
+    for k in range(n_pairs):
+        r2 = r2s[k]
+        inside = 1.0 if r2 <= support2 else 0.0
+        # beyond 3h the value is multiplied by 0; the clamp keeps it finite
+        exponent = max(-r2 * inv_h2, -16.0)
+        ws[k] = _gaussian_exp(exponent) * normalisation * inside
+
+
 #: floating-point liberties of the pair loop: fused multiply-adds only (no
 #: reassociation: every sum keeps its order, so the bits do not depend on
 #: the thread count)
@@ -280,12 +295,7 @@ def _particle_block(
                 dxs[k] = ddx
                 dys[k] = ddy
                 r2s[k] = ddx * ddx + ddy * ddy
-        for k in range(n_pairs):
-            r2 = r2s[k]
-            inside = 1.0 if r2 <= support2 else 0.0
-            # beyond 3h the value is multiplied by 0; the clamp keeps it finite
-            exponent = max(-r2 * inv_h2, -16.0)
-            ws[k] = _gaussian_exp(exponent) * normalisation * inside
+        _kernel_values(r2s, ws, n_pairs, inv_h2, normalisation, support2)
         for a in range(c0, c1):
             vxa, vya, rhoa, ma, pa = state[a, 2], state[a, 3], state[a, 4], state[a, 5], state[a, 6]
             sum_rho = 0.0
