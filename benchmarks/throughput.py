@@ -191,6 +191,10 @@ def main(argv: list[str] | None = None) -> int:
         memory_bound = 1024 if backend == "numba" else 2048
         rate_bound = 4e6 if backend == "numba" else 1e6
         entry = {
+            # as before: the largest case's time per step per particle over the smallest's
+            "time_per_step_per_particle_ratio_largest_to_smallest": per_particle[-1] / per_particle[0],
+            "cpu_time_per_step_per_particle_ratio_largest_to_smallest": cpu_per_particle[-1]
+            / cpu_per_particle[0],
             # largest over smallest time per step per particle among the three sizes
             "time_per_step_per_particle_max_over_min": linearity,
             # the same in CPU seconds: insensitive to the load changing between cases
@@ -208,6 +212,10 @@ def main(argv: list[str] | None = None) -> int:
             f"{backend}: time per step per particle, max/min over N: {linearity:.3f} wall, "
             f"{cpu_linearity:.3f} CPU; targets: {entry['targets']}"
         )
+    # the keys of a one-backend run as before, for the first backend
+    summary |= {
+        k: v for k, v in summary["backends"][args.backend[0]].items() if "largest" in k or k == "targets"
+    }
     if len(args.backend) > 1:
         base = args.backend[0]
         summary["ratios"] = {
