@@ -63,6 +63,17 @@ def default_threads() -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
+def _prefer_sleeping_workers() -> None:
+    """Ask OpenMP (Numba's usual thread pool) to let idle workers sleep
+    rather than spin, unless the user chose otherwise (``OMP_WAIT_POLICY``).
+    On a shared machine a spinning worker takes the core from the thread
+    doing the work: measured at load 4, one evaluation at 16641 particles took
+    59 ms with spinning workers, 14 ms with sleeping ones (12 ms on one
+    thread). Read when the pool starts (the first parallel call), so it is
+    set before that; it changes no result."""
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+
 def _use_threads(threads: int) -> None:
     """Numba's thread count for the next parallel call: ``threads``, at most
     the pool's size (the results do not depend on it)."""
@@ -82,6 +93,7 @@ class CellListNeighbours(NeighbourList):
 
     def __init__(self, *args: Any, threads: int = 1, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
+        _prefer_sleeping_workers()
         self.threads = threads
         self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
 
@@ -132,6 +144,7 @@ class NumbaRightHandSide:
     def __init__(
         self, h: float, eos: EquationOfState, viscous: ViscousTerm | None, *, threads: int | None = None
     ) -> None:
+        _prefer_sleeping_workers()
         self.h = float(h)
         self.eos = eos
         self.viscous = viscous
