@@ -22,13 +22,15 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
-from typing import NoReturn, Sequence
+import warnings
+from typing import Any, NoReturn, Sequence
 
 from . import __version__, backends
 
-#: Exit statuses.
-EXIT_OK, EXIT_BLOW_UP, EXIT_USAGE = 0, 1, 2
+#: Exit statuses (130: stopped by Ctrl-C, as a shell reports SIGINT).
+EXIT_OK, EXIT_BLOW_UP, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -92,10 +94,29 @@ def build_parser() -> argparse.ArgumentParser:
             "--force", action="store_true", help="write into --out even if it is not empty (default: refuse)"
         )
         sp.add_argument(
+            "--checkpoint-every",
+            type=float,
+            metavar="SECONDS",
+            help="write the full state to DIR/checkpoint.npz every SECONDS of wall time "
+            "(default: only when interrupted)",
+        )
+        sp.add_argument(
+            "--resume",
+            metavar="DIR",
+            help="continue the interrupted run in DIR from its checkpoint (its options are read from "
+            "DIR/config.json; the outputs end bit-for-bit as those of a run never stopped)",
+        )
+        sp.add_argument(
+            "--paraview",
+            action="store_true",
+            help="also write the snapshots as a VTK time series in DIR/paraview (needs meshio: "
+            "pip install 'sphref[paraview]')",
+        )
+        sp.add_argument(
             "--no-progress",
             dest="progress",
             action="store_false",
-            help="no progress bar (default: show it on stderr)",
+            help="no progress (default: a bar on stderr if it is a terminal, else a line every 5 %%)",
         )
         sp.add_argument(
             "--backend",
@@ -117,28 +138,86 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from . import scenes
+    from .interrupt import RunInterrupted
     from .scenes._base import prepare_out_dir
 
     scene = scenes.get(args.scene)
     names = [f.name for f in dataclasses.fields(scene.Params)]
+    prog = f"sphref run {args.scene}"
+    out = args.out if args.resume is None else args.resume
     try:
-        params = scene.Params(**{n: getattr(args, n) for n in names})
-        setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
-        prepare_out_dir(args.out, overwrite=args.force)
-    except ValueError as error:
-        print(f"sphref run {args.scene}: error: {error}", file=sys.stderr)
+        values = {n: getattr(args, n) for n in names}
+        if args.resume is not None:
+            values = _resumed_values(args.resume, scene.Params, values)
+        params = scene.Params(**values)
+        if args.checkpoint_every is not None and not (
+            math.isfinite(args.checkpoint_every) and args.checkpoint_every > 0
+        ):
+            raise ValueError(f"--checkpoint-every must be > 0 seconds, got {args.checkpoint_every!r}")
+        with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
+            warnings.simplefilter("ignore", RuntimeWarning)
+            setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
+        prepare_out_dir(out, overwrite=args.force or args.resume is not None)
+        if args.paraview:
+            from . import paraview
+
+            paraview.require_meshio()
+        result = scenes.run_scene(
+            scene,
+            params,
+            out,
+            setup=setup,
+            progress=args.progress,
+            overwrite=True,
+            backend=args.backend,
+            checkpoint_every=args.checkpoint_every,
+            resume=args.resume is not None,
+            paraview=args.paraview,
+        )
+    except RunInterrupted as stopped:
+        print(f"{prog}: {stopped}; checkpoint in {out} (resume: {prog} --resume {out})", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except ValueError as error:  # bad options, refused before anything is written
+        print(f"{prog}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
-    result = scenes.run_scene(
-        scene, params, args.out, setup=setup, progress=args.progress, overwrite=True, backend=args.backend
-    )
+    except (OSError, MemoryError) as error:  # during the run: status.json says error
+        print(f"{prog}: error: {type(error).__name__}: {error} (outputs so far in {out})", file=sys.stderr)
+        return EXIT_BLOW_UP
     if result.blow_up is not None:
-        print(f"sphref run {args.scene}: {result.blow_up} (outputs so far in {args.out})", file=sys.stderr)
+        print(f"{prog}: {result.blow_up} (outputs so far in {out})", file=sys.stderr)
         return EXIT_BLOW_UP
     print(
-        f"sphref run {args.scene}: done, t={result.t:g} in {result.steps} steps, "
-        f"{result.wall_seconds:.1f} s; outputs in {args.out}"
+        f"{prog}: done, t={result.t:g} in {result.steps} steps, {result.wall_seconds:.1f} s; outputs in {out}"
     )
     return EXIT_OK
+
+
+def _resumed_values(run_dir: str, params_type: type, given: dict[str, Any]) -> dict[str, Any]:
+    """The parameters of the run in ``run_dir`` (its config.json); an option given
+    on the command line (not at its default) must agree with them."""
+    import json
+    from pathlib import Path
+
+    config_file = Path(run_dir) / "config.json"
+    if not config_file.is_file():
+        raise ValueError(f"--resume {run_dir!r} holds no run (no config.json)")
+    config = json.loads(config_file.read_text())
+    defaults = params_type()
+    values = dict(given)
+    for name, value in given.items():
+        if name not in config:
+            continue
+        if value != getattr(defaults, name) and value != config[name]:
+            option = "--" + name.replace("_", "-")
+            raise ValueError(
+                f"{option} {value!r} differs from the run being resumed ({config[name]!r}); "
+                "allowed: the interrupted run's value (or leave it out)"
+            )
+        values[name] = config[name]
+    return values
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -22,6 +22,7 @@ Cost: O(N) per output time; the snapshot file is rewritten whole each time
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import os
@@ -64,8 +65,61 @@ TIMESERIES_COLUMNS = (
 )
 
 
+#: Every file and folder a run writes into its directory (a new run removes
+#: these first, so no file of an earlier run stays beside the new ones).
+RUN_FILES = (
+    "status.json",
+    "config.json",
+    "timeseries.csv",
+    "snapshots.npz",
+    "snapshots.tmp.npz",
+    "max_speed.png",
+    "checkpoint.npz",
+    "checkpoint.tmp.npz",
+    "status.json.partial",
+    "paraview",
+)
+
+#: ``status.json``'s ``status`` values: while the run goes, and how it ended.
+STATUSES = ("running", "ok", "blew-up", "interrupted", "error")
+
+#: the statuses of a whole result (a blow-up is a result: the same inputs blow up again)
+WHOLE_STATUSES = ("ok", "blew-up")
+
+
+def remove_run_files(out_dir: str | os.PathLike[str]) -> None:
+    """Remove the files of :data:`RUN_FILES` from ``out_dir`` (other files stay)."""
+    import shutil
+
+    path = Path(out_dir)
+    for name in RUN_FILES:
+        target = path / name
+        if target.is_dir() and not target.is_symlink():
+            shutil.rmtree(target)
+        elif target.exists() or target.is_symlink():
+            target.unlink()
+
+
+def write_status(out_dir: str | os.PathLike[str], status: dict[str, Any]) -> None:
+    """Write ``status.json`` atomically (write, then rename)."""
+    path = Path(out_dir)
+    partial = path / "status.json.partial"
+    with open(partial, "w") as f:
+        json.dump(status, f, indent=2, default=_jsonable)
+        f.write("\n")
+    os.replace(partial, path / "status.json")
+
+
 class RunWriter:
-    """Writes one run's outputs into ``out_dir`` (created if missing)."""
+    """Writes one run's outputs into ``out_dir`` (created if missing).
+
+    A new run first removes the files of an earlier run (:data:`RUN_FILES`)
+    and writes ``status.json`` saying ``running``; :meth:`finish` rewrites it
+    with how the run ended. ``resume``: the writer state of a checkpoint
+    (:meth:`state`); the directory's files are then continued, not removed.
+    ``row_times``: the output times that get a timeseries row (default every
+    output time; the run also stops at the snapshot times).
+    """
 
     def __init__(
         self,
@@ -76,6 +130,8 @@ class RunWriter:
         snapshot_times: Sequence[float] | FloatArray = (),
         exact_max_speed: Callable[[FloatArray], FloatArray] | None = None,
         label: str = "",
+        row_times: Sequence[float] | FloatArray | None = None,
+        resume: dict[str, Any] | None = None,
     ) -> None:
         self.out_dir = Path(out_dir)
         self.out_dir.mkdir(parents=True, exist_ok=True)
@@ -83,19 +139,55 @@ class RunWriter:
         self.exact_max_speed = exact_max_speed
         self.label = label
         self.snapshot_times = sorted(float(t) for t in snapshot_times)
+        self.row_times = None if row_times is None else sorted(float(t) for t in row_times)
         self.rows: list[dict[str, Any]] = []
         self._snapshots: dict[str, list[Any]] = {}
+        self._columns: list[str] | None = None
         config = dict(config)
         config.setdefault("package_version", __version__)
-        with open(self.out_dir / "config.json", "w") as f:
-            json.dump(config, f, indent=2, sort_keys=True, default=_jsonable)
-            f.write("\n")
-        self._columns: list[str] | None = None
-        self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
+        self.config = json.loads(json.dumps(config, default=_jsonable))
+        if resume is None:
+            remove_run_files(self.out_dir)
+            write_status(self.out_dir, {"status": "running"})
+            with open(self.out_dir / "config.json", "w") as f:
+                json.dump(config, f, indent=2, sort_keys=True, default=_jsonable)
+                f.write("\n")
+            self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
+        else:
+            write_status(self.out_dir, {"status": "running", "resumed_at_t": resume["t"]})
+            self.rows = list(resume["rows"])
+            self._columns = resume["columns"]
+            self._snapshots = {k: list(v) for k, v in resume["snapshots"].items()}
+            self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
+            self._csv_file.write(resume["csv_text"])
+            self._csv_file.flush()
         self._csv = csv.writer(self._csv_file)
+        self._csv_text: list[str] = [] if resume is None else [resume["csv_text"]]
+
+    def state(self, t: float) -> dict[str, Any]:
+        """What a checkpoint at time ``t`` keeps of this writer (rows, the
+        time series' text, the snapshots so far)."""
+        return {
+            "t": t,
+            "rows": list(self.rows),
+            "columns": self._columns,
+            "snapshots": {k: list(v) for k, v in self._snapshots.items()},
+            "csv_text": "".join(self._csv_text),
+        }
+
+    def _is_row_time(self, t: float) -> bool:
+        if self.row_times is None:
+            return True
+        return any(abs(t - tr) <= 1e-9 * max(1.0, abs(tr)) for tr in self.row_times)
 
     def on_output(self, sim: Simulation) -> None:
         """Record diagnostics (and a snapshot when due) for the state of ``sim``."""
+        if self._is_row_time(sim.t):
+            self._row(sim)
+        if any(abs(sim.t - ts) <= 1e-9 * max(1.0, abs(ts)) for ts in self.snapshot_times):
+            self._snapshot(sim)
+
+    def _row(self, sim: Simulation) -> None:
         p = sim.particles
         row: dict[str, Any] = diagnostics.summary(p, self.frame)
         dt, criterion = sim.next_dt()
@@ -107,17 +199,28 @@ class RunWriter:
             neighbour_builds=sim.neighbours.n_builds,
         )
         if self.exact_max_speed is not None:
-            row["exact_max_speed"] = float(self.exact_max_speed(np.asarray(sim.t)))
-            row["max_speed_relative_error"] = row["max_speed"] / row["exact_max_speed"] - 1.0
+            exact = float(self.exact_max_speed(np.asarray(sim.t)))
+            row["exact_max_speed"] = exact
+            # undefined (nan) where the exact speed is 0 or not finite
+            row["max_speed_relative_error"] = (
+                row["max_speed"] / exact - 1.0 if exact != 0 and math.isfinite(exact) else math.nan
+            )
         if self._columns is None:
             rest = sorted(k for k in row if k not in TIMESERIES_COLUMNS)
             self._columns = list(TIMESERIES_COLUMNS) + rest
-            self._csv.writerow(self._columns)
-        self._csv.writerow([_format(row.get(c, "")) for c in self._columns])
+            self._write_csv_row(self._columns)
+        self._write_csv_row([_format(row.get(c, "")) for c in self._columns])
+        self.rows.append(
+            {k: _jsonable(v) if not isinstance(v, (int, float, str)) else v for k, v in row.items()}
+        )
+
+    def _write_csv_row(self, cells: list[str]) -> None:
+        buffer = io.StringIO()
+        csv.writer(buffer).writerow(cells)
+        text = buffer.getvalue()
+        self._csv_text.append(text)
+        self._csv_file.write(text)
         self._csv_file.flush()
-        self.rows.append(row)
-        if any(abs(sim.t - ts) <= 1e-9 * max(1.0, abs(ts)) for ts in self.snapshot_times):
-            self._snapshot(sim)
 
     def _snapshot(self, sim: Simulation) -> None:
         p = sim.particles
@@ -134,26 +237,34 @@ class RunWriter:
         arrays["profile_r"] = arrays.get("profile_r", np.zeros((1, 0)))[0]
         arrays["is_boundary"] = p.is_boundary
         arrays["mass"] = p.mass
-        tmp = self.out_dir / "snapshots.tmp.npz"
-        np.savez(tmp, **arrays)  # type: ignore[arg-type]  # the keys are field names, never allow_pickle
-        os.replace(tmp, self.out_dir / "snapshots.npz")
+        save_npz_atomically(self.out_dir / "snapshots.npz", arrays)
 
-    def finish(self, result: RunResult) -> None:
-        """Close the time series, write status.json and max_speed.png."""
+    def finish(self, result: RunResult, *, status: str | None = None, reason: str | None = None) -> None:
+        """Close the time series, write max_speed.png, then status.json
+        (last, so that a ``status`` other than ``running`` means every file is
+        written): ``ok`` or ``blew-up`` from ``result`` unless ``status``
+        (``interrupted``, ``error``) is given, with its ``reason``."""
         self._csv_file.close()
-        status = {
-            "status": "ok" if result.blow_up is None else "blow-up",
-            "reason": None if result.blow_up is None else str(result.blow_up),
-            "t": result.t,
-            "steps": result.steps,
-            "wall_seconds": result.wall_seconds,
-            "timers_seconds": result.timers,
-            "neighbour_builds": result.neighbour_builds,
-        }
-        with open(self.out_dir / "status.json", "w") as f:
-            json.dump(status, f, indent=2, default=_jsonable)
-            f.write("\n")
+        if status is None:
+            status = "ok" if result.blow_up is None else "blew-up"
+            reason = None if result.blow_up is None else str(result.blow_up)
         self.plot_max_speed()
+        write_status(
+            self.out_dir,
+            {
+                "status": status,
+                "reason": reason,
+                "t": result.t,
+                "steps": result.steps,
+                "wall_seconds": result.wall_seconds,
+                "timers_seconds": result.timers,
+                "neighbour_builds": result.neighbour_builds,
+            },
+        )
+
+    def close(self) -> None:
+        """Close the time series file (after an error, before :meth:`finish`)."""
+        self._csv_file.close()
 
     def plot_max_speed(self) -> None:
         """``max_speed.png``: SPH maximum fluid speed and the exact curve."""
@@ -177,6 +288,27 @@ class RunWriter:
         fig.tight_layout()
         fig.savefig(self.out_dir / "max_speed.png", dpi=120)
         plt.close(fig)
+
+
+def save_npz_atomically(path: str | os.PathLike[str], arrays: dict[str, NDArray[Any]]) -> None:
+    """Write ``arrays`` as an ``.npz`` (readable by ``numpy.load``) whose bytes
+    depend only on the arrays: every member has the same fixed time stamp
+    (``numpy.savez`` stamps the current time), keys in sorted order; written
+    to a temporary file, then renamed over ``path``."""
+    import zipfile
+
+    target = Path(path)
+    partial = target.with_name(target.stem + ".tmp.npz")
+    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for name in sorted(arrays):
+            info = zipfile.ZipInfo(name + ".npy", date_time=_NPZ_TIME_STAMP)
+            with archive.open(info, "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(arrays[name]), allow_pickle=False)
+    os.replace(partial, target)
+
+
+#: the time stamp of every member of the npz files written here (the earliest a zip allows)
+_NPZ_TIME_STAMP = (1980, 1, 1, 0, 0, 0)
 
 
 class RunNotFinished(FileNotFoundError):
@@ -212,8 +344,8 @@ class Snapshots:
 class RunRecord:
     """A finished run read back from its directory (see the module docstring).
 
-    ``status`` is ``ok``, ``blow-up`` or ``error`` (a study driver records an
-    exception so); ``reason`` says why a run stopped early; ``series`` holds
+    ``status`` is ``ok``, ``blew-up`` or ``error`` (a study driver records an
+    exception so; a run still ``running`` or ``interrupted`` is not loaded); ``reason`` says why a run stopped early; ``series`` holds
     the ``timeseries.csv`` columns (numbers as float arrays, ``nan`` where
     empty; text columns such as ``dt_criterion`` as string arrays).
     """
@@ -240,6 +372,13 @@ class RunRecord:
                 f"{str(path)!r} holds no finished run (no status.json): missing, still running or interrupted"
             )
         status = json.loads(status_file.read_text())
+        if status.get("status") in ("running", "interrupted"):
+            raise RunNotFinished(
+                f"{str(path)!r} holds no finished run (status.json: {status['status']!r}; "
+                "resume an interrupted one with --resume)"
+            )
+        if status.get("status") == "blow-up":  # the name used before 'blew-up'
+            status["status"] = "blew-up"
         config_file = path / "config.json"
         config = json.loads(config_file.read_text()) if config_file.is_file() else {}
         return cls(
@@ -256,6 +395,11 @@ class RunRecord:
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    @property
+    def whole(self) -> bool:
+        """Whether the run ended as a result (``ok`` or ``blew-up``), not by an error."""
+        return self.status in WHOLE_STATUSES
 
     @property
     def outcome(self) -> str:

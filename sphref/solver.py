@@ -99,10 +99,12 @@ class RunResult:
     wall_seconds: float
     timers: dict[str, float] = field(default_factory=dict)
     neighbour_builds: int = 0
+    #: stopped at a step boundary because ``stop()`` asked it to (Ctrl-C)
+    interrupted: bool = False
 
     @property
     def ok(self) -> bool:
-        return self.blow_up is None
+        return self.blow_up is None and not self.interrupted
 
 
 class Simulation:
@@ -299,25 +301,29 @@ class Simulation:
         progress: bool = False,
         max_steps: int | None = None,
         after_step: Sequence[Callable[["Simulation"], None]] = (),
+        step_end: Callable[["Simulation"], None] | None = None,
+        stop: Callable[[], bool] | None = None,
     ) -> RunResult:
         """Step to ``t_end``, landing exactly on each of ``output_times`` (and
         calling ``on_output(self)`` there; an output time equal to the start
         time is written before the first step). Stops at the first blow-up.
         ``after_step``: callbacks ``f(self)`` run after every step, before the
-        blow-up check (e.g. :mod:`sphref.techniques` density re-initialisation)."""
+        blow-up check (e.g. :mod:`sphref.techniques` density re-initialisation).
+        ``step_end(self)``: called at the end of every step, after its output
+        (a checkpoint sees the whole step). ``stop()``: asked at the end of
+        every step; ``True`` ends the run there (``result.interrupted``).
+        A time step that is not positive and finite, does not advance ``t``,
+        or would need more than :data:`sphref.guards.MAX_STEPS` steps in all
+        stops the run like a blow-up (:func:`sphref.guards.check_time_step`).
+        ``progress``: a bar on a terminal, else a line every few per cent
+        (:mod:`sphref.progress`)."""
+        from . import guards
+        from .progress import Progress
+
         start_wall = time.perf_counter()
         pending = sorted(float(t) for t in output_times if self.t - 1e-12 <= t <= t_end + 1e-12)
-        bar = None
-        if progress:
-            from tqdm import tqdm
-
-            bar = tqdm(
-                total=float(t_end),
-                initial=self.t,
-                unit="t",
-                unit_scale=False,
-                bar_format="{l_bar}{bar}| t={n:.3f}/{total:.3f} [{elapsed}<{remaining}]{postfix}",
-            )
+        bar = Progress(self.t, float(t_end)) if progress else None
+        interrupted = False
         blow_up = self.check()
         try:
             if blow_up is None and pending and abs(pending[0] - self.t) <= 1e-12:
@@ -329,13 +335,16 @@ class Simulation:
                 if max_steps is not None and self.step_count >= max_steps:
                     break
                 dt, criterion = self.next_dt()
+                trouble = guards.check_time_step(dt, criterion, self.t, t_end, self.step_count)
+                if trouble is not None:
+                    blow_up = BlowUp(self.t, self.step_count, trouble)
+                    break
                 target = min(pending[0], t_end) if pending else t_end
                 clipped = False
                 if self.t + dt * (1.0 + 1e-6) >= target:
                     # land exactly on the output time (a slightly shorter step)
                     dt, clipped = target - self.t, True
                 self.dt, self.dt_criterion = dt, criterion
-                before = self.t
                 self.step(dt)
                 if clipped:
                     self.t = target
@@ -343,11 +352,16 @@ class Simulation:
                     callback(self)
                 blow_up = self.check()
                 if bar is not None:
-                    bar.update(self.t - before)
+                    bar.update(self.t)
                 if blow_up is None and pending and self.t >= pending[0] - 1e-12:
                     pending.pop(0)
                     if on_output:
                         on_output(self)
+                if step_end is not None:
+                    step_end(self)
+                if stop is not None and blow_up is None and self.t < t_end - 1e-12 and stop():
+                    interrupted = True
+                    break
         finally:
             if bar is not None:
                 bar.close()
@@ -358,4 +372,5 @@ class Simulation:
             wall_seconds=time.perf_counter() - start_wall,
             timers=dict(self.timers),
             neighbour_builds=self.neighbours.n_builds,
+            interrupted=interrupted,
         )

@@ -21,14 +21,18 @@ Cost: that of the run; building a layout is O(N).
 from __future__ import annotations
 
 import dataclasses
+import json
+import math
 import os
+import sys
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, ClassVar, Generic, TypeVar, cast
 
 import numpy as np
 
-from .. import __version__, _checks, backends, diagnostics, eos, viscosity
+from .. import __version__, _checks, backends, diagnostics, eos, guards, kernel, viscosity
 from .._types import FloatArray
 from ..boundaries import Wall
 from ..output import RunWriter
@@ -53,6 +57,20 @@ def param(
     >= 0) or ``None`` (choices / booleans).
     """
     return field(default=default, metadata={"help": help, "units": units, "choices": choices, "check": check})
+
+
+#: Largest start density offset: rho_0 at most 2 rho_ref (the Tait pressure
+#: there is already 127 B; beyond, the background pressure's forces bind the
+#: time step and the run crawls).
+MAX_DELTA_RHO = 1.0
+
+#: Smallest h/dx: the kernel support 3h then reaches 1.5 dx, the eight nearest
+#: lattice neighbours; below, particles see (almost) no neighbour.
+MIN_H_OVER_DX = 0.5
+
+#: Largest Courant factor: the criteria of docs/equations.md#time-step scale
+#: each limit by it; above 1 the step exceeds every one of them.
+MAX_CFL = 1.0
 
 
 @dataclass(frozen=True)
@@ -150,10 +168,117 @@ class Scene(Generic[ParamsT]):
                     raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
         if params.density_band >= 1.0:
             raise ValueError(f"--density-band must be < 1, got {params.density_band!r}")
+        if not -1.0 < params.delta_rho <= MAX_DELTA_RHO:
+            raise ValueError(
+                f"--delta-rho must be > -1 (a positive start density) and <= {MAX_DELTA_RHO:g} "
+                f"(rho_0 at most twice rho_ref), got {params.delta_rho!r}"
+            )
+        if params.h_over_dx < MIN_H_OVER_DX:
+            raise ValueError(
+                f"--h-over-dx must be >= {MIN_H_OVER_DX:g} (the kernel support 3h must reach the "
+                f"nearest neighbours), got {params.h_over_dx!r}"
+            )
+        if params.cfl > MAX_CFL:
+            raise ValueError(
+                f"--cfl must be <= {MAX_CFL:g} (the time step criteria's factor), got {params.cfl!r}"
+            )
+        self.refuse_if_too_big(params)
         self.check(params)
 
     def check(self, params: ParamsT) -> None:
         """Scene-specific checks (override)."""
+
+    # -- cost guards (sphref.guards) -------------------------------------------
+
+    #: the parameters that set the particle count (named in a refusal)
+    size_parameters: ClassVar[tuple[str, ...]] = ("dx",)
+
+    def estimated_particles(self, params: ParamsT) -> float | None:
+        """Closed-form particle count of ``params`` without building anything
+        (a float: ``inf`` when the parameters make it overflow); ``None``: no
+        estimate (override)."""
+        return None
+
+    def spacing(self, params: ParamsT) -> float:
+        """Initial particle spacing of ``params`` (override when ``dx`` is derived)."""
+        return float(params.dx)
+
+    def estimate(self, params: ParamsT) -> guards.Estimate | None:
+        """The run's cost estimate (:func:`sphref.guards.estimate`), or ``None``
+        if the scene gives no particle estimate."""
+        particles = self.estimated_particles(params)
+        if particles is None:
+            return None
+        dx = self.spacing(params)
+        h = params.h_over_dx * dx
+        return guards.estimate(
+            particles=particles,
+            h=h,
+            dx=dx,
+            skin=params.skin_over_h * h,
+            sound_speed=params.sound_speed,
+            nu=params.viscosity,
+            cfl=params.cfl,
+            duration=max(0.0, params.end_time - float(getattr(params, "start_time", 0.0))),
+            output_interval=params.output_interval,
+            snapshot_interval=params.snapshot_interval,
+        )
+
+    def refuse_if_too_big(self, params: ParamsT) -> None:
+        """Raise :class:`sphref.guards.Refused` if the run would not fit in memory,
+        or need too many steps, rows or snapshots (before anything is built)."""
+        est = self.estimate(params)
+        if est is None:
+            return
+        size = (*self.size_parameters, "h_over_dx", "skin_over_h")
+        duration = ("end_time", "start_time") if hasattr(params, "start_time") else ("end_time",)
+        guards.refuse_if_too_big(
+            est,
+            size_options=options_text(params, size),
+            step_options={
+                "sound": options_text(
+                    params, (*duration, "cfl", "sound_speed", *self.size_parameters, "h_over_dx")
+                ),
+                "viscous": options_text(
+                    params, (*duration, "cfl", "viscosity", *self.size_parameters, "h_over_dx")
+                ),
+            },
+        )
+
+    def check_start(self, params: ParamsT, setup: Setup) -> None:
+        """Refuse (``ValueError``) a built start state that cannot work: fewer
+        fluid particles than one kernel support holds, a start speed whose
+        Mach number squared (the relative density change it causes) reaches
+        the density band, or non-finite start values."""
+        p = setup.particles
+        support = math.pi * (kernel.SUPPORT_RADIUS_IN_H * params.h_over_dx) ** 2
+        if p.n_fluid < support:
+            raise ValueError(
+                f"{options_text(params, self.size_parameters)}: gives {p.n_fluid} fluid particle(s), fewer "
+                f"than one kernel support holds (pi (3 h/dx)^2 = {support:.0f}); allowed: a finer spacing "
+                "or a larger domain"
+            )
+        speeds = np.sqrt(p.vx * p.vx + p.vy * p.vy)
+        finite_speeds = np.where(np.isfinite(speeds), speeds, 0.0)
+        k = int(np.argmax(finite_speeds)) if p.n else 0
+        speed = float(finite_speeds[k]) if p.n else 0.0
+        moves = params.end_time > float(getattr(params, "start_time", 0.0))
+        if moves and (speed / params.sound_speed) ** 2 >= params.density_band:
+            kind = "boundary" if p.is_boundary[k] else "fluid"
+            raise ValueError(
+                f"--sound-speed {params.sound_speed!r}: the start speed {speed:.3g} m/s (a {kind} particle) "
+                f"gives a Mach number {speed / params.sound_speed:.3g} whose square reaches "
+                f"--density-band {params.density_band!r}; allowed: --sound-speed > "
+                f"{speed / math.sqrt(params.density_band):.3g}"
+            )
+        physical = tuple(f.name for f in dataclasses.fields(params) if f.metadata.get("check") is not None)
+        for name in ("x", "y", "vx", "vy", "rho"):
+            bad = int(np.count_nonzero(~np.isfinite(getattr(p, name))))
+            if bad:
+                raise ValueError(
+                    f"{options_text(params, physical)}: the start state has {bad} non-finite {name} "
+                    "value(s); allowed: parameters whose start state is finite"
+                )
 
     def build(self, params: ParamsT) -> Setup:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -226,20 +351,47 @@ def resolved_config(scene: Scene[Any], params: CommonParams, setup: Setup) -> di
     return config
 
 
+def options_text(params: CommonParams, names: tuple[str, ...]) -> str:
+    """``--dx 0.1, --h-over-dx 1.33``: the named parameters as CLI options with their values."""
+    return ", ".join(f"--{n.replace('_', '-')} {getattr(params, n)!r}" for n in names if hasattr(params, n))
+
+
 def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
-    """Check (without creating anything) that ``out_dir`` may be written."""
+    """Check (without creating anything) that ``out_dir`` may be written:
+    a non-empty name, not a file, empty unless ``overwrite``, and its nearest
+    existing ancestor a writable directory."""
+    if not str(out_dir).strip():
+        raise ValueError(f"--out must name a directory, got {str(out_dir)!r}")
     path = Path(out_dir)
     if path.exists() and not path.is_dir():
         raise ValueError(f"--out {str(path)!r} exists and is not a directory")
     if path.is_dir() and any(path.iterdir()) and not overwrite:
         raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
+    ancestor = path.absolute()
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise ValueError(f"--out {str(path)!r}: {str(ancestor)!r} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK) or _is_virtual_filesystem(ancestor):
+        raise ValueError(
+            f"--out {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
+        )
     return path
+
+
+def _is_virtual_filesystem(path: Path) -> bool:
+    """Whether ``path`` lies on a kernel's virtual file system (``/proc``,
+    ``/sys``), where no ordinary file can be created even when access() says so."""
+    resolved = path.resolve()
+    return any(resolved == Path(root) or Path(root) in resolved.parents for root in ("/proc", "/sys"))
 
 
 def prepare(scene: Scene[ParamsT], params: ParamsT) -> Setup:
     """Validate ``params`` (``ValueError`` naming the first bad one) and build the scene."""
     scene.validate(params)
-    return scene.build(params)
+    setup = scene.build(params)
+    scene.check_start(params, setup)
+    return setup
 
 
 def simulation(setup: Setup, params: CommonParams, *, backend: str = backends.DEFAULT) -> Simulation:
@@ -258,6 +410,80 @@ def simulation(setup: Setup, params: CommonParams, *, backend: str = backends.DE
     )
 
 
+def run_times(params: CommonParams, start: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(stops, rows, snapshots)``: the output times (timeseries rows), the
+    snapshot times, and their union, the times the run lands on exactly (two
+    times within 1e-9 relative are one stop, e.g. 3 x 0.1 and 2 x 0.15)."""
+    rows = output_times(start, params.end_time, params.output_interval)
+    snapshots = output_times(start, params.end_time, params.snapshot_interval)
+    merged: list[float] = []
+    for t in np.sort(np.concatenate((rows, snapshots))):
+        if not merged or t - merged[-1] > 1e-9 * max(1.0, abs(float(t))):
+            merged.append(float(t))
+    return np.asarray(merged, dtype=np.float64), rows, snapshots
+
+
+def _refuse_bad_start_step(scene: Scene[Any], sim: Simulation, params: CommonParams) -> None:
+    """:class:`sphref.guards.Refused` if the start state's time step cannot
+    finish the run (not positive and finite, or too many steps)."""
+    dt, criterion = sim.next_dt()
+    trouble = guards.check_time_step(dt, criterion, sim.t, params.end_time, 0)
+    if trouble is None:
+        return
+    by_criterion = {
+        "sound": ("sound_speed", "h_over_dx", "cfl", "end_time"),
+        "viscous": ("viscosity", "h_over_dx", "cfl", "end_time"),
+        "force": ("delta_rho", "sound_speed", "viscosity", "cfl", "end_time"),
+        "velocity": ("cfl", "end_time"),
+    }
+    names = (*by_criterion.get(criterion, ("cfl",)), *scene.size_parameters)
+    raise guards.Refused(
+        f"{options_text(params, names)}: the start state's {trouble}; allowed: a start state that advances"
+    )
+
+
+def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
+    """The checkpoint of ``path`` if it continues a run of ``config``, else ``ValueError``."""
+    from .. import checkpoint
+
+    status_file = path / "status.json"
+    if status_file.is_file():
+        status = json.loads(status_file.read_text()).get("status")
+        if status not in ("running", "interrupted"):
+            raise ValueError(f"--resume {str(path)!r}: the run there ended ({status!r}); nothing to resume")
+    try:
+        saved = checkpoint.load(path)
+    except FileNotFoundError:
+        raise ValueError(
+            f"--resume {str(path)!r} holds no checkpoint ({checkpoint.FILE}) to resume"
+        ) from None
+    stored = saved["meta"]["config"]
+    wanted = json.loads(json.dumps(config, default=str))
+    differ = sorted(k for k in set(wanted) | set(stored) if wanted.get(k) != stored.get(k))
+    if differ:
+        k = differ[0]
+        raise ValueError(
+            f"--resume {str(path)!r}: the run there has {k} = {stored.get(k)!r}, this one {wanted.get(k)!r} "
+            f"({len(differ)} setting(s) differ); allowed: the same options as the interrupted run"
+        )
+    return saved
+
+
+def resumable(out_dir: str | os.PathLike[str]) -> bool:
+    """Whether ``out_dir`` holds an unfinished run with a checkpoint (``running``
+    after a kill, or ``interrupted``)."""
+    from .. import checkpoint
+
+    path = Path(out_dir)
+    status_file = path / "status.json"
+    if not (status_file.is_file() and (path / checkpoint.FILE).is_file()):
+        return False
+    try:
+        return json.loads(status_file.read_text()).get("status") in ("running", "interrupted")
+    except ValueError:
+        return False
+
+
 def run_scene(
     scene: Scene[ParamsT],
     params: ParamsT,
@@ -267,6 +493,10 @@ def run_scene(
     progress: bool = False,
     overwrite: bool = True,
     backend: str = backends.DEFAULT,
+    checkpoint_every: float | None = None,
+    resume: bool = False,
+    paraview: bool = False,
+    log: Callable[[str], None] | None = None,
 ) -> RunResult:
     """Run one scene and write its outputs (the Python API behind ``sphref run``).
 
@@ -274,30 +504,101 @@ def run_scene(
     (so a caller that checked it builds it once); ``None`` prepares it here.
     ``backend``: the right-hand side's implementation
     (:data:`sphref.backends.BACKENDS`; the results agree to round-off).
-    Raises ``ValueError`` before writing anything if a parameter or the
-    output directory is bad; a blow-up is reported in the result, not raised."""
+    ``checkpoint_every``: wall-clock seconds between checkpoints
+    (:mod:`sphref.checkpoint`; ``None``: only the final one of an interrupted
+    run). ``resume``: continue the interrupted run in ``out_dir`` from its
+    checkpoint (same parameters; the outputs end bit-for-bit as those of a run
+    never stopped). ``paraview``: also write the snapshots as a VTK time
+    series (:mod:`sphref.paraview`). ``log``: where the estimated run time of a
+    run longer than a minute is said (default: stderr).
+
+    Raises ``ValueError`` (:class:`sphref.guards.Refused` for a run too big or
+    a start state that cannot advance) before writing anything if a parameter
+    or the output directory is bad; a blow-up is reported in the result, not
+    raised. Ctrl-C stops the run at the next step boundary, writes a final
+    checkpoint and ``status.json`` saying ``interrupted``, and raises
+    :class:`sphref.interrupt.RunInterrupted` (a ``KeyboardInterrupt``). Any
+    other exception during the run leaves ``status.json`` saying ``error``."""
+    from .. import checkpoint, interrupt, techniques
+
+    if checkpoint_every is not None:
+        _checks.positive("--checkpoint-every", checkpoint_every)
     if setup is None:
         setup = prepare(scene, params)
-    path = prepare_out_dir(out_dir, overwrite=overwrite)
+    path = prepare_out_dir(out_dir, overwrite=overwrite or resume)
     sim = simulation(setup, params, backend=backend)
-    from .. import techniques  # relaxation / density re-initialisation (CommonParams options)
-
-    after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
-    setup.extra_config.update(technique_info)
+    _refuse_bad_start_step(scene, sim, params)
+    wanted = {**dataclasses.asdict(params), "scene": scene.name, "backend": backend}
+    saved = _resumable_checkpoint(path, {k: v for k, v in wanted.items()}) if resume else None
+    if saved is None:
+        after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
+        setup.extra_config.update(technique_info)
+        config = {**resolved_config(scene, params, setup), "backend": backend}
+    else:  # the relaxation, if any, is in the checkpoint's state already
+        after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
+        config = json.loads((path / "config.json").read_text())
+    stops, rows, snapshots = run_times(params, setup.start_time)
+    est = scene.estimate(params)
+    line = None if est is None or saved is not None else guards.announcement(est)
+    if line is not None:
+        (log or (lambda text: print(text, file=sys.stderr, flush=True)))(f"{scene.name}: {line}")
     writer = RunWriter(
         path,
-        {**resolved_config(scene, params, setup), "backend": backend},
+        config,
         setup.frame,
-        snapshot_times=output_times(setup.start_time, params.end_time, params.snapshot_interval),
+        snapshot_times=snapshots,
+        row_times=rows,
         exact_max_speed=setup.exact_max_speed,
         label=f"{scene.name}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
+        resume=None if saved is None else checkpoint.writer_state(saved),
     )
-    result = sim.run(
-        params.end_time,
-        output_times(setup.start_time, params.end_time, params.output_interval),
-        writer.on_output,
-        progress=progress,
-        after_step=after_step,
-    )
+    checkpoint_config = {k: v for k, v in wanted.items()}
+    if saved is not None:
+        checkpoint.restore(sim, saved)
+        stops = stops[stops > sim.t + 1e-12]
+    last_checkpoint = time.monotonic()
+
+    def save_checkpoint(s: Simulation) -> None:
+        checkpoint.save(path, s, writer.state(s.t), checkpoint_config)
+
+    def maybe_checkpoint(s: Simulation) -> None:
+        nonlocal last_checkpoint
+        if checkpoint_every is not None and time.monotonic() - last_checkpoint >= checkpoint_every:
+            save_checkpoint(s)
+            last_checkpoint = time.monotonic()
+
+    started = time.perf_counter()
+    try:
+        with interrupt.stop_at_step_boundary() as stop:
+            result = sim.run(
+                params.end_time,
+                stops,
+                writer.on_output,
+                progress=progress,
+                after_step=after_step,
+                step_end=maybe_checkpoint,
+                stop=stop,
+            )
+    except BaseException as error:  # an error, or a second Ctrl-C mid-step: say so in status.json
+        so_far = RunResult(sim.t, sim.step_count, None, time.perf_counter() - started, dict(sim.timers))
+        kind = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
+        try:
+            writer.finish(so_far, status=kind, reason=f"{type(error).__name__}: {error}".rstrip(": "))
+        except Exception:  # the original error is the one to report
+            writer.close()
+        raise
+    if result.interrupted:
+        save_checkpoint(sim)
+        writer.finish(
+            result,
+            status="interrupted",
+            reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
+        )
+        raise interrupt.RunInterrupted(result, str(path))
     writer.finish(result)
+    (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
+    if paraview:
+        from .. import paraview as paraview_output
+
+        paraview_output.write_run(path)
     return result

@@ -25,6 +25,7 @@ Command: ``sphref run constant-velocity --out DIR``.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import TypeAlias
@@ -137,6 +138,17 @@ class ConstantVelocity(Scene[Params]):
     name = "constant-velocity"
     summary = "uniform velocity: every viscous term must vanish exactly (the paper's §5.2)"
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
+
+    size_parameters = ("n_rings", "n_random")
+
+    def estimated_particles(self, params: Params) -> float | None:
+        if params.n_rings < 1:
+            return None
+        rings = float(params.n_rings)
+        return math.pi * rings * (rings + 1.0) + 1.0 + float(params.n_random)
+
+    def spacing(self, params: Params) -> float:
+        return 1.0 / params.n_rings
 
     def check(self, params: Params) -> None:
         if params.end_time != 0.0:

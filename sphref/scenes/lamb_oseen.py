@@ -28,6 +28,7 @@ Command: ``sphref run lamb-oseen --out runs/lamb-oseen``; Python:
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from typing import Protocol, TypeAlias
@@ -109,7 +110,34 @@ def check_domain(params: WalledVortexParams) -> None:
     even, positive number of boundary rows and ``D/dx`` an even whole number."""
     if params.boundary_rows % 2 or params.boundary_rows == 0:
         raise ValueError(f"--boundary-rows must be even and > 0, got {params.boundary_rows!r}")
-    layouts._cells(params.domain_size, params.dx)
+    cells = params.domain_size / params.dx
+    if not math.isfinite(cells) or abs(cells - round(cells)) > 1e-9 * max(1.0, cells) or round(cells) % 2:
+        raise ValueError(
+            f"--domain-size {params.domain_size!r} / --dx {params.dx!r} = {cells:.6g} must be an even whole number"
+        )
+    if round(cells) // 2 <= params.boundary_rows // 2:
+        raise ValueError(
+            f"--dx {params.dx!r} is too coarse for --domain-size {params.domain_size!r}: D/(2 dx) = "
+            f"{round(cells) // 2} must exceed --boundary-rows {params.boundary_rows!r} / 2 (no fluid left); "
+            f"allowed: --dx < {params.domain_size / params.boundary_rows:g}"
+        )
+    if params.q == 0:
+        raise ValueError("--q must be non-zero (a vortex of strength 0 has no flow), got 0")
+    if params.r0 < params.dx:
+        raise ValueError(
+            f"--r0 must be >= --dx {params.dx!r} (the core must span at least one spacing), got {params.r0!r}"
+        )
+
+
+def estimated_circle_or_square(params: WalledVortexParams, square: bool) -> float:
+    """Particles of :func:`sphref.layouts.square` or :func:`~sphref.layouts.circle`
+    (rings ``k = 1..K`` hold ``floor(2 pi k)``: about ``pi K (K + 1)``) from
+    ``D``, ``dx`` and the boundary rows, as a float (``inf`` on overflow)."""
+    cells = params.domain_size / params.dx
+    if square:
+        return (cells + 1.0 + params.boundary_rows) ** 2
+    rings = cells / 2.0 + params.boundary_rows / 2.0
+    return math.pi * rings * (rings + 1.0) + 1.0
 
 
 @register
@@ -118,8 +146,13 @@ class LambOseen(Scene[Params]):
     summary = "diffusing Lamb–Oseen vortex in a circle or square (Table V)"
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
 
+    size_parameters = ("dx", "domain_size", "boundary_rows")
+
     def check(self, params: Params) -> None:
         check_domain(params)
+
+    def estimated_particles(self, params: Params) -> float:
+        return estimated_circle_or_square(params, params.domain == "square")
 
     def layout(self, params: Params) -> layouts.Layout:
         if params.domain == "square":

@@ -111,6 +111,16 @@ def resolved(params: _RingDisc) -> _RingDisc:
     return dataclasses.replace(params, dx=params.radius / params.n_rings)
 
 
+def estimated_ring_disc(params: RingDiscParams) -> float | None:
+    """Particles of ``n_rings`` fluid rings plus the boundary rows (rings
+    ``k = 1..K`` hold ``floor(2 pi k)``: about ``pi K (K + 1)``), as a float;
+    ``None`` below two rings (:func:`check_ring_disc` refuses those)."""
+    if params.n_rings < 2:
+        return None
+    rings = float(params.n_rings) + float(getattr(params, "boundary_rows", 0))
+    return math.pi * rings * (rings + 1.0) + 1.0
+
+
 def check_ring_disc(params: RingDiscParams) -> None:
     """Checks shared by the ring-disc scenes (this one and the spin-down):
     at least two rings, and ``--dx`` either 0 or the spacing the rings fix."""
@@ -129,8 +139,16 @@ class RigidRotation(Scene[Params]):
     summary = "rigid rotation of a disc inside a rotating wall (Tables II-IV)"
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
 
+    size_parameters = ("n_rings", "boundary_rows")
+
     def check(self, params: Params) -> None:
         check_ring_disc(params)
+
+    def estimated_particles(self, params: Params) -> float | None:
+        return estimated_ring_disc(params)
+
+    def spacing(self, params: Params) -> float:
+        return params.radius / params.n_rings
 
     def build(self, params: Params) -> Setup:
         params = resolved(params)

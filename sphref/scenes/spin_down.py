@@ -47,7 +47,7 @@ from .._types import FloatArray
 from ..boundaries import Wall
 from . import register
 from ._base import CommonParams, Scene, Setup, param
-from .rigid_rotation import BOUNDARY_ROWS, check_ring_disc, resolved
+from .rigid_rotation import BOUNDARY_ROWS, check_ring_disc, estimated_ring_disc, resolved
 
 #: The paper's comparison time.
 COMPARISON_TIME = 1.14
@@ -101,6 +101,14 @@ class SpinDown(Scene[Params]):
     name = "spin-down"
     summary = "spin-down of a disc after its wall stops, against Batchelor (Figs 6-7)"
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
+
+    size_parameters = ("n_rings", "boundary_rows")
+
+    def estimated_particles(self, params: Params) -> float | None:
+        return estimated_ring_disc(params)
+
+    def spacing(self, params: Params) -> float:
+        return params.radius / params.n_rings
 
     def check(self, params: Params) -> None:
         check_ring_disc(params)

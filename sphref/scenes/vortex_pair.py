@@ -74,7 +74,7 @@ from .._types import ArrayLike, FloatArray
 from ..boundaries import Wall
 from . import register
 from ._base import CommonParams, Scene, Setup, param
-from .lamb_oseen import balanced_density, check_domain
+from .lamb_oseen import balanced_density, check_domain, estimated_circle_or_square
 
 #: The paper's ring count for the pair and the spacing it implies in D = 30.
 PAPER_RINGS = 526
@@ -253,6 +253,11 @@ class VortexPair(Scene[Params]):
     name = "vortex-pair"
     summary = "co-rotating Lamb–Oseen vortex pair in a disc D = 30 (the paper's §5.6)"
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
+
+    size_parameters = ("dx", "domain_size", "boundary_rows")
+
+    def estimated_particles(self, params: Params) -> float:
+        return estimated_circle_or_square(params, square=False)
 
     def check(self, params: Params) -> None:
         check_domain(params)

@@ -1,0 +1,230 @@
+"""Guards before the machine runs out: what a run will cost, estimated from its
+parameters before anything is built, and the limits a run must stay within.
+
+:func:`estimate` turns the particle count of a scene (its own closed-form
+estimate) and the physics parameters into
+
+- pairs: ``N/2`` times the particles within the neighbour reach
+  ``3h + skin`` of one particle, ``pi (3h + skin)^2 / dx^2`` (a lattice of
+  spacing ``dx`` holds ``1/dx^2`` particles per unit area);
+- memory: :data:`BYTES_PER_PAIR` per pair (the neighbour list, the
+  right-hand side's per-pair temporaries and the search's candidates) plus the
+  snapshots kept in memory, :data:`SNAPSHOT_BYTES_PER_PARTICLE` per particle
+  and snapshot;
+- time steps: ``duration / (cfl min(h/c, h^2/nu))``, the sound and viscous
+  limits of :func:`sphref.integrator.time_step` (the force and velocity
+  limits depend on the flow; :func:`check_time_step` checks them as the run
+  goes);
+- run time: particles times steps times :data:`SECONDS_PER_PARTICLE_STEP`.
+
+:func:`refuse_if_too_big` raises :class:`Refused` (a ``ValueError``) when the
+memory estimate exceeds the machine's physical memory, when the steps exceed
+:data:`MAX_STEPS`, or when the output rows or snapshots exceed
+:data:`MAX_OUTPUT_ROWS` / :data:`MAX_SNAPSHOTS`. :func:`check_time_step`
+names a time step that is not positive and finite, or one so small that the
+rest of the run would need more than :data:`MAX_STEPS` steps.
+
+Cost: O(1) (a few floating-point operations); nothing is allocated.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+from . import kernel
+
+#: Memory per neighbour pair, bytes. Measured: peak resident memory of
+#: ``sphref run lamb-oseen`` (Morris, h/dx = 1.33, skin 0.2 h, numpy backend)
+#: grew by 121 MB from dx = 0.1 (50209 particles) to dx = 0.05 (197009), i.e.
+#: 820 bytes per particle at 28.4 pairs per particle: 29 bytes per pair.
+BYTES_PER_PAIR = 29.0
+
+#: A snapshot keeps x, y, vx, vy, rho (float64) of every particle in memory
+#: until the run ends (the snapshot file is rewritten whole each time).
+SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8
+
+#: Run-time constant for the printed estimate: seconds per particle and step
+#: (Morris, h/dx = 1.33, numpy backend, two threads; measured in
+#: benchmarks/STUDY_RESULTS.md). Used only to tell the user what to expect.
+SECONDS_PER_PARTICLE_STEP = 1.5e-6
+
+#: A run longer than this (estimated) says its estimated time when it starts.
+ANNOUNCE_SECONDS = 60.0
+
+#: The most time steps a run may take: 1e7 steps of even 1000 particles are
+#: about four hours at :data:`SECONDS_PER_PARTICLE_STEP`; the paper's largest
+#: run (the vortex pair at nr = 526) needs about 15000.
+MAX_STEPS = 10_000_000
+
+#: The most rows of timeseries.csv a run may write (about 300 MB of text).
+MAX_OUTPUT_ROWS = 1_000_000
+
+#: The most snapshots a run may keep (each is rewritten into snapshots.npz).
+MAX_SNAPSHOTS = 10_000
+
+
+class Refused(ValueError):
+    """A run refused before anything was built or written (the message names
+    the options as the user wrote them, their values and the limit)."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """What a run will cost (see the module docstring); floats, so that a
+    parameter that makes a count overflow gives ``inf`` rather than an error."""
+
+    particles: float
+    pairs: float
+    steps: float
+    output_rows: float
+    snapshots: float
+    bytes: float
+    seconds: float
+    #: the time step the steps were estimated with, and its criterion
+    dt: float
+    dt_criterion: str
+
+    def summary(self) -> str:
+        """One phrase: particles, pairs, memory, steps and time."""
+        return (
+            f"~{self.particles:.3g} particles, {self.pairs:.3g} pairs, "
+            f"{self.bytes / 2**30:.3g} GiB, {self.steps:.3g} steps, {format_seconds(self.seconds)}"
+        )
+
+
+def format_seconds(seconds: float) -> str:
+    """``42 s``, ``12 min``, ``3.4 h`` (or ``inf s``)."""
+    if not math.isfinite(seconds) or seconds < 120:
+        return f"{seconds:.3g} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.3g} min"
+    return f"{seconds / 3600:.3g} h"
+
+
+def _ratio(a: float, b: float) -> float:
+    """``a / b`` with IEEE semantics (inf for overflow or a zero ``b``)."""
+    try:
+        return a / b if b != 0 else math.inf
+    except OverflowError:  # pragma: no cover - float division overflows to inf, not an error
+        return math.inf
+
+
+def estimate(
+    *,
+    particles: float,
+    h: float,
+    dx: float,
+    skin: float,
+    sound_speed: float,
+    nu: float,
+    cfl: float,
+    duration: float,
+    output_interval: float,
+    snapshot_interval: float,
+) -> Estimate:
+    """The :class:`Estimate` of a run (formulas in the module docstring); all
+    inputs are positive finite numbers except ``nu`` (>= 0) and ``duration`` (>= 0)."""
+    reach_in_dx = _ratio(kernel.SUPPORT_RADIUS_IN_H * h + skin, dx)
+    neighbours = math.pi * reach_in_dx * reach_in_dx if math.isfinite(reach_in_dx) else math.inf
+    pairs = 0.5 * particles * neighbours
+    sound = _ratio(h, sound_speed)
+    viscous = _ratio(h * h, nu) if nu > 0 else math.inf
+    dt, criterion = (cfl * sound, "sound") if sound <= viscous else (cfl * viscous, "viscous")
+    steps = _ratio(duration, dt) if duration > 0 else 0.0
+    output_rows = _ratio(duration, output_interval) + 1.0
+    snapshots = _ratio(duration, snapshot_interval) + 1.0
+    memory = pairs * BYTES_PER_PAIR + snapshots * particles * SNAPSHOT_BYTES_PER_PARTICLE
+    seconds = particles * steps * SECONDS_PER_PARTICLE_STEP
+    return Estimate(
+        particles=particles,
+        pairs=pairs,
+        steps=steps,
+        output_rows=output_rows,
+        snapshots=snapshots,
+        bytes=memory if not math.isnan(memory) else math.inf,
+        seconds=seconds if not math.isnan(seconds) else math.inf,
+        dt=dt,
+        dt_criterion=criterion,
+    )
+
+
+def physical_memory() -> float:
+    """Bytes of physical memory of this machine (``inf`` where unknown)."""
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        return math.inf
+
+
+def refuse_if_too_big(
+    est: Estimate,
+    *,
+    size_options: str,
+    step_options: dict[str, str],
+    output_option: str = "--output-interval",
+    snapshot_option: str = "--snapshot-interval",
+    memory_limit: float | None = None,
+) -> None:
+    """Raise :class:`Refused` if ``est`` exceeds a limit (module docstring).
+
+    ``size_options``: the options that set particles and pairs, as the user
+    wrote them with their values (``"--dx 0.001, --h-over-dx 1.33"``);
+    ``step_options``: likewise for the time step, by criterion (``sound``,
+    ``viscous``); ``memory_limit``: bytes (default :func:`physical_memory`).
+    """
+    limit = physical_memory() if memory_limit is None else memory_limit
+    if not est.bytes <= limit:
+        raise Refused(
+            f"{size_options}: the run would not fit in memory: {est.particles:.3g} particles and "
+            f"{est.pairs:.3g} neighbour pairs need ~{est.bytes / 2**30:.3g} GiB (estimate), "
+            f"above the limit {limit / 2**30:.3g} GiB (physical memory); allowed: runs whose "
+            "estimate fits (a coarser spacing, a smaller domain or h/dx)"
+        )
+    if not est.steps <= MAX_STEPS:
+        raise Refused(
+            f"{step_options.get(est.dt_criterion, '')}: the run would need ~{est.steps:.3g} time steps "
+            f"(dt = {est.dt:.3g} s from the {est.dt_criterion} limit), above the limit {MAX_STEPS:.3g}; "
+            "allowed: runs of at most that many steps"
+        )
+    if not est.output_rows <= MAX_OUTPUT_ROWS:
+        raise Refused(
+            f"{output_option}: the run would write ~{est.output_rows:.3g} rows, above the limit "
+            f"{MAX_OUTPUT_ROWS:.3g}; allowed: an interval >= the run's duration / {MAX_OUTPUT_ROWS:.3g}"
+        )
+    if not est.snapshots <= MAX_SNAPSHOTS:
+        raise Refused(
+            f"{snapshot_option}: the run would keep ~{est.snapshots:.3g} snapshots, above the limit "
+            f"{MAX_SNAPSHOTS}; allowed: an interval >= the run's duration / {MAX_SNAPSHOTS}"
+        )
+
+
+def steps_left(t: float, t_end: float, dt: float) -> float:
+    """Steps of size ``dt`` from ``t`` to ``t_end`` (``inf`` for a zero ``dt``)."""
+    return _ratio(t_end - t, dt) if t_end > t else 0.0
+
+
+def check_time_step(dt: float, criterion: str, t: float, t_end: float, steps_taken: int) -> str | None:
+    """Why the time step ``dt`` (bound by ``criterion``) at ``t`` cannot finish
+    the run to ``t_end``, or ``None``: not positive and finite, too small to
+    advance ``t`` in floating point, or needing more than :data:`MAX_STEPS`
+    steps in all."""
+    if not (math.isfinite(dt) and dt > 0):
+        return f"time step {dt!r} ({criterion} limit) is not positive and finite"
+    if t + dt == t:
+        return f"time step {dt:.3g} s ({criterion} limit) does not advance t = {t:.6g} in floating point"
+    total = steps_taken + steps_left(t, t_end, dt)
+    if total > MAX_STEPS:
+        return (
+            f"time step {dt:.3g} s ({criterion} limit) would need ~{total:.3g} steps to reach "
+            f"t = {t_end:g}, above the limit {MAX_STEPS:.3g}"
+        )
+    return None
+
+
+def announcement(est: Estimate) -> str | None:
+    """The line a long run prints at its start (``None`` below :data:`ANNOUNCE_SECONDS`)."""
+    if est.seconds < ANNOUNCE_SECONDS:
+        return None
+    return f"estimated run time {format_seconds(est.seconds)} ({est.summary()})"
