@@ -174,13 +174,15 @@ def refuse_if_too_big(
     ``step_options``: likewise for the time step, by criterion (``sound``,
     ``viscous``); ``memory_limit``: bytes (default :func:`physical_memory`).
     """
-    limit = physical_memory() if memory_limit is None else memory_limit
-    if not est.bytes <= limit:
+    if not est.snapshots <= MAX_SNAPSHOTS:
         raise Refused(
-            f"{size_options}: the run would not fit in memory: {est.particles:.3g} particles and "
-            f"{est.pairs:.3g} neighbour pairs need ~{est.bytes / 2**30:.3g} GiB (estimate), "
-            f"above the limit {limit / 2**30:.3g} GiB (physical memory); allowed: runs whose "
-            "estimate fits (a coarser spacing, a smaller domain or h/dx)"
+            f"{snapshot_option}: the run would keep ~{est.snapshots:.3g} snapshots, above the limit "
+            f"{MAX_SNAPSHOTS}; allowed: an interval >= the run's duration / {MAX_SNAPSHOTS}"
+        )
+    if not est.output_rows <= MAX_OUTPUT_ROWS:
+        raise Refused(
+            f"{output_option}: the run would write ~{est.output_rows:.3g} rows, above the limit "
+            f"{MAX_OUTPUT_ROWS:.3g}; allowed: an interval >= the run's duration / {MAX_OUTPUT_ROWS:.3g}"
         )
     if not est.steps <= MAX_STEPS:
         raise Refused(
@@ -188,15 +190,14 @@ def refuse_if_too_big(
             f"(dt = {est.dt:.3g} s from the {est.dt_criterion} limit), above the limit {MAX_STEPS:.3g}; "
             "allowed: runs of at most that many steps"
         )
-    if not est.output_rows <= MAX_OUTPUT_ROWS:
+    limit = physical_memory() if memory_limit is None else memory_limit
+    if not est.bytes <= limit:
         raise Refused(
-            f"{output_option}: the run would write ~{est.output_rows:.3g} rows, above the limit "
-            f"{MAX_OUTPUT_ROWS:.3g}; allowed: an interval >= the run's duration / {MAX_OUTPUT_ROWS:.3g}"
-        )
-    if not est.snapshots <= MAX_SNAPSHOTS:
-        raise Refused(
-            f"{snapshot_option}: the run would keep ~{est.snapshots:.3g} snapshots, above the limit "
-            f"{MAX_SNAPSHOTS}; allowed: an interval >= the run's duration / {MAX_SNAPSHOTS}"
+            f"{size_options}: the run would not fit in memory: {est.particles:.3g} particles, "
+            f"{est.pairs:.3g} neighbour pairs and {est.snapshots:.3g} snapshot(s) need "
+            f"~{est.bytes / 2**30:.3g} GiB (estimate), above the limit {limit / 2**30:.3g} GiB "
+            "(physical memory); allowed: runs whose estimate fits (a coarser spacing, a smaller "
+            "domain or h/dx)"
         )
 
 

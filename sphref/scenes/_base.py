@@ -235,6 +235,8 @@ class Scene(Generic[ParamsT]):
         guards.refuse_if_too_big(
             est,
             size_options=options_text(params, size),
+            output_option=options_text(params, (*duration, "output_interval")),
+            snapshot_option=options_text(params, (*duration, "snapshot_interval")),
             step_options={
                 "sound": options_text(
                     params, (*duration, "cfl", "sound_speed", *self.size_parameters, "h_over_dx")
