@@ -47,7 +47,8 @@ def is_whole(value: Any, minimum: int) -> bool:
 
 
 def _finite_scalar(name: str, value: Any) -> float:
-    if isinstance(value, bool):
+    # a bool, or a string float() would parse ("0.2"), is not a number
+    if isinstance(value, (bool, str, bytes)):
         raise ValueError(f"{name} must be a number, got {value!r}")
     try:
         number = float(value)

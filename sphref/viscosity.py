@@ -32,20 +32,23 @@ key                term                                   continuum limit
 ``takeda-shear``   Takeda shear part only, eq. 25         ``nu lap v``
 =================  =====================================  ==========================
 
-Cost of :func:`acceleration`: dominated by the neighbour search
-(``neighbours.pairs_within``); the pair arithmetic is whole-array NumPy over
-the half list, about 250 bytes of temporaries per pair.
+Cost of :func:`acceleration`: dominated by the neighbour search (the pairs
+of ``neighbours.pairs_within``, found a few particles at a time by
+:func:`half_pairs_in_chunks`); the pair arithmetic is whole-array NumPy over
+chunks of ``pairs.CHUNK`` pairs, about 250 bytes of temporaries per pair of a
+chunk: memory O(N + chunk) however many pairs there are.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Iterator, Protocol
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from . import _checks, kernel, neighbours, pairs
-from ._types import ArrayLike, FloatArray
+from ._types import ArrayLike, FloatArray, IndexArray
 from .pairs import PairData
 
 #: Cleary's fitted constant, kept as an option (likely a 3D value;
@@ -242,6 +245,52 @@ def make(model: str, mu: float, *, xi: float = 4.0, rho_ref: float = 1.0) -> Vis
     return Takeda(mu, shear_only=True, reference_density=rho_ref, key="takeda-shear")
 
 
+def half_pairs_in_chunks(
+    x: FloatArray, y: FloatArray, radius: float, chunk: int
+) -> Iterator[tuple[IndexArray, IndexArray]]:
+    """The pairs of :func:`sphref.neighbours.pairs_within` (``half=True``: ``i < j``,
+    sorted by ``i`` then ``j``, ``|r_i - r_j| <= radius`` by the same test) in
+    consecutive pieces of ``chunk`` pairs (the last shorter), found a few
+    particles at a time: memory is O(N + chunk) however many pairs there are
+    (30000 particles all within one support hold 4.5e8 pairs, 7 GB as one
+    index list). The pieces are those of slicing the whole list every
+    ``chunk`` pairs, so sums over them give the same bits."""
+    n = x.size
+    if n < 2:
+        return
+    points = np.column_stack((x, y))
+    tree = cKDTree(points)
+    reach = radius * neighbours._CANDIDATE_SLACK  # the candidate radius pairs_within searches
+    # candidates per particle (both orders, itself included): plans blocks of ~chunk candidates
+    counts = np.asarray(tree.query_ball_point(points, reach, return_length=True), dtype=np.int64)
+    before = np.concatenate(([0], np.cumsum(counts)))  # candidates of the particles before each
+    pending_i: list[IndexArray] = []
+    pending_j: list[IndexArray] = []
+    pending = 0
+    start = 0
+    while start < n:
+        stop = int(np.searchsorted(before, before[start] + chunk, side="right")) - 1
+        stop = min(max(stop, start + 1), n)
+        for row, found in enumerate(tree.query_ball_point(points[start:stop], reach), start=start):
+            j = np.asarray(found, dtype=np.intp)
+            j = np.sort(j[j > row])
+            dx = x[row] - x[j]
+            dy = y[row] - y[j]
+            j = j[dx * dx + dy * dy <= radius * radius]
+            if j.size:
+                pending_i.append(np.full(j.size, row, dtype=np.intp))
+                pending_j.append(j)
+                pending += j.size
+        while pending >= chunk:
+            i_all, j_all = np.concatenate(pending_i), np.concatenate(pending_j)
+            yield i_all[:chunk], j_all[:chunk]
+            pending_i, pending_j = [i_all[chunk:]], [j_all[chunk:]]
+            pending -= chunk
+        start = stop
+    if pending:
+        yield np.concatenate(pending_i), np.concatenate(pending_j)
+
+
 def acceleration(
     model: str,
     positions: ArrayLike,
@@ -279,14 +328,11 @@ def acceleration(
 
     x, y = np.ascontiguousarray(positions[:, 0]), np.ascontiguousarray(positions[:, 1])
     vx, vy = np.ascontiguousarray(velocities[:, 0]), np.ascontiguousarray(velocities[:, 1])
-    # the half list: each unordered pair once (i < j)
-    i_all, j_all = neighbours.pairs_within(x, y, kernel.support_radius(h), half=True)
     result_x = np.zeros(n)
     result_y = np.zeros(n)
+    # the half list (each unordered pair once, i < j, sorted), found and summed
     # chunk by chunk, so memory stays bounded however many pairs there are
-    for start in range(0, i_all.size, pairs.CHUNK):
-        a = i_all[start : start + pairs.CHUNK]
-        b = j_all[start : start + pairs.CHUNK]
+    for a, b in half_pairs_in_chunks(x, y, kernel.support_radius(h), pairs.CHUNK):
         apart = (x[a] - x[b]) ** 2 + (y[a] - y[b]) ** 2 > 0.0  # the oracle's sums run over 0 < r <= 3h
         a, b = a[apart], b[apart]
         pair = pairs.gather(x, y, vx, vy, densities, a, b, h)
