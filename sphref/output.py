@@ -345,7 +345,8 @@ class RunRecord:
     """A finished run read back from its directory (see the module docstring).
 
     ``status`` is ``ok``, ``blew-up`` or ``error`` (a study driver records an
-    exception so; a run still ``running`` or ``interrupted`` is not loaded); ``reason`` says why a run stopped early; ``series`` holds
+    exception so; a run still ``running`` or ``interrupted`` is not loaded);
+    ``reason`` says why a run stopped early; ``series`` holds
     the ``timeseries.csv`` columns (numbers as float arrays, ``nan`` where
     empty; text columns such as ``dt_criterion`` as string arrays).
     """

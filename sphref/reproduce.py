@@ -7,7 +7,12 @@ least ``markdown`` (its part of the report, paper values beside ours) and
 optionally ``reduced`` (a sentence on what ``--quick`` reduced). A cell's result is written to
 ``DIR/cells/<name>/result.json`` the moment it finishes, so an interrupted
 reproduce keeps the cells already done and a rerun skips them; REPORT.md is
-rewritten after every cell.
+rewritten after every cell. A cell is cached only when whole: its own
+exception, or any of its runs whose ``status.json`` says ``error``,
+``running`` or ``interrupted``, leaves no ``result.json``, so the next
+reproduce runs it again (its whole runs are reused, an interrupted one
+resumes from its checkpoint). Ctrl-C stops the current run at a step
+boundary (exit status 130); the same command resumes.
 
 Cost: ``--quick`` is planned for at most 20 minutes of two-thread CPU;
 ``--full`` runs the paper's resolutions (hours). Command::
@@ -123,28 +128,75 @@ def reproduce(
     selected = select(cells, mode, only)
     out.mkdir(parents=True, exist_ok=True)
     results: dict[str, dict[str, Any]] = {}
+    failed: list[str] = []
     for cell in cells:
         path = _result_path(out, cell)
         if path.exists():
             results[cell.name] = json.loads(path.read_text())
     for cell in selected:
         if cell.name in results and results[cell.name].get("mode") == mode:
-            log(f"[skip] {cell.name}: already done")
-            continue
+            unfinished = runs_not_whole(out / "cells" / cell.name)
+            if not unfinished:
+                log(f"[skip] {cell.name}: already done")
+                continue
+            log(f"[redo] {cell.name}: {len(unfinished)} run(s) not whole ({unfinished[0]})")
+            del results[cell.name]
         estimate = (cell.estimate_s or {}).get(mode)
         log(f"[run ] {cell.name}" + (f" (estimated {estimate:.0f} s)" if estimate else ""))
         cell_dir = out / "cells" / cell.name
         cell_dir.mkdir(parents=True, exist_ok=True)
         started = time.perf_counter()
-        result = dict(cell.run(cell_dir, mode))
+        _result_path(out, cell).unlink(missing_ok=True)  # a result of another mode is stale now
+        try:
+            result = dict(cell.run(cell_dir, mode))
+        except Exception as error:  # not cached: the next reproduce runs the cell again
+            log(f"[fail] {cell.name}: {type(error).__name__}: {error}")
+            failed.append(cell.name)
+            write_report(out, cells, mode, results)
+            continue
         result["seconds"] = time.perf_counter() - started
         result["mode"] = mode
+        unfinished = runs_not_whole(cell_dir)
+        if unfinished:  # reported, not cached as done: the next reproduce reruns what failed
+            log(f"[fail] {cell.name}: {len(unfinished)} run(s) ended in an error ({unfinished[0]})")
+            failed.append(cell.name)
+            results[cell.name] = result
+            write_report(out, cells, mode, results)
+            continue
         _write_json_atomically(_result_path(out, cell), result)
         results[cell.name] = result
         write_report(out, cells, mode, results)
         log(f"[done] {cell.name} in {result['seconds']:.1f} s")
     write_report(out, cells, mode, results)
+    if failed:
+        raise CellsFailed(failed)
     return results
+
+
+class CellsFailed(RuntimeError):
+    """Some cells failed (an exception, or a run that ended in an error); the
+    others' results are written, the failed ones are not cached."""
+
+    def __init__(self, names: list[str]) -> None:
+        super().__init__(f"{len(names)} cell(s) failed: {', '.join(names)} (rerun to retry them)")
+        self.names = names
+
+
+def runs_not_whole(cell_dir: Path) -> list[str]:
+    """The run folders under ``cell_dir`` whose ``status.json`` is not a whole
+    result (``ok`` or ``blew-up``): ``error``, ``running`` (killed) or
+    ``interrupted``, as ``folder: status``."""
+    from .output import WHOLE_STATUSES
+
+    found = []
+    for status_file in sorted(cell_dir.rglob("status.json")):
+        try:
+            status = json.loads(status_file.read_text()).get("status")
+        except (OSError, ValueError):
+            status = "unreadable"
+        if status not in (*WHOLE_STATUSES, "blow-up"):
+            found.append(f"{status_file.parent.relative_to(cell_dir)}: {status}")
+    return found
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -191,7 +243,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as error:
         print(f"sphref reproduce: error: {error}", file=sys.stderr)
         return 2
-    reproduce(args.out, args.mode, only=args.only, cells=cells)
+    try:
+        reproduce(args.out, args.mode, only=args.only, cells=cells)
+    except KeyboardInterrupt as stopped:  # Ctrl-C: the run stopped at a step boundary, checkpointed
+        where = f": {stopped}" if str(stopped) else ""
+        print(
+            f"sphref reproduce: interrupted{where}; rerun the same command to resume",
+            file=sys.stderr,
+        )
+        return 130
+    except CellsFailed as failure:
+        print(f"sphref reproduce: {failure}; wrote {args.out / 'REPORT.md'}", file=sys.stderr)
+        return 1
     print(f"wrote {args.out / 'REPORT.md'}")
     return 0
 

@@ -85,5 +85,5 @@ def test_blown_up_scene_keeps_outputs(tmp_path):
     last_t = float(rows[-1].split(",")[0])
     assert last_t <= result.blow_up.t
     status = json.loads((tmp_path / "status.json").read_text())
-    assert status["status"] == "blow-up" and status["reason"] == str(result.blow_up)
+    assert status["status"] == "blew-up" and status["reason"] == str(result.blow_up)
     assert (tmp_path / "max_speed.png").stat().st_size > 0

@@ -85,11 +85,11 @@ def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:
     # a density band of 1e-9 is violated by the first step's compression
     params = rr.Params(n_rings=5, end_time=0.2, density_band=1e-9)
     result = rr.run(params, tmp_path)
-    assert result.status == "blow-up"
+    assert result.status == "blew-up"
     assert "density" in result.blow_up
     assert result.max_relative_error is None and result.t_reached < 0.2
     status = json.loads((tmp_path / "status.json").read_text())
-    assert status["status"] == "blow-up"
+    assert status["status"] == "blew-up"
     text = rr.table_markdown("II", [result])
     assert "blow-up at t" in text and "Runs that stopped early" in text
 

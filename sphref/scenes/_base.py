@@ -249,9 +249,9 @@ class Scene(Generic[ParamsT]):
 
     def check_start(self, params: ParamsT, setup: Setup) -> None:
         """Refuse (``ValueError``) a built start state that cannot work: fewer
-        fluid particles than one kernel support holds, a start speed whose
-        Mach number squared (the relative density change it causes) reaches
-        the density band, or non-finite start values."""
+        fluid particles than one kernel support holds, a supersonic start speed
+        (Mach >= 1: sound, which carries the pressure, cannot keep up with the
+        flow), or non-finite start values."""
         p = setup.particles
         support = math.pi * (kernel.SUPPORT_RADIUS_IN_H * params.h_over_dx) ** 2
         if p.n_fluid < support:
@@ -265,13 +265,12 @@ class Scene(Generic[ParamsT]):
         k = int(np.argmax(finite_speeds)) if p.n else 0
         speed = float(finite_speeds[k]) if p.n else 0.0
         moves = params.end_time > float(getattr(params, "start_time", 0.0))
-        if moves and (speed / params.sound_speed) ** 2 >= params.density_band:
+        if moves and speed >= params.sound_speed:
             kind = "boundary" if p.is_boundary[k] else "fluid"
             raise ValueError(
                 f"--sound-speed {params.sound_speed!r}: the start speed {speed:.3g} m/s (a {kind} particle) "
-                f"gives a Mach number {speed / params.sound_speed:.3g} whose square reaches "
-                f"--density-band {params.density_band!r}; allowed: --sound-speed > "
-                f"{speed / math.sqrt(params.density_band):.3g}"
+                f"is supersonic (Mach {speed / params.sound_speed:.3g}), where a weakly compressible "
+                f"model does not hold; allowed: --sound-speed > {speed:.3g} (the paper: 10 x the speed)"
             )
         physical = tuple(f.name for f in dataclasses.fields(params) if f.metadata.get("check") is not None)
         for name in ("x", "y", "vx", "vy", "rho"):
@@ -471,9 +470,10 @@ def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
     return saved
 
 
-def resumable(out_dir: str | os.PathLike[str]) -> bool:
+def resumable(out_dir: str | os.PathLike[str], params: CommonParams | None = None) -> bool:
     """Whether ``out_dir`` holds an unfinished run with a checkpoint (``running``
-    after a kill, or ``interrupted``)."""
+    after a kill, or ``interrupted``), of ``params`` if given (its config.json
+    holds the same values)."""
     from .. import checkpoint
 
     path = Path(out_dir)
@@ -481,9 +481,15 @@ def resumable(out_dir: str | os.PathLike[str]) -> bool:
     if not (status_file.is_file() and (path / checkpoint.FILE).is_file()):
         return False
     try:
-        return json.loads(status_file.read_text()).get("status") in ("running", "interrupted")
-    except ValueError:
+        if json.loads(status_file.read_text()).get("status") not in ("running", "interrupted"):
+            return False
+        if params is None:
+            return True
+        config = json.loads((path / "config.json").read_text())
+    except (OSError, ValueError):
         return False
+    wanted = json.loads(json.dumps(dataclasses.asdict(params)))
+    return all(config.get(k) == v for k, v in wanted.items())
 
 
 def run_scene(

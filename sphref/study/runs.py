@@ -23,6 +23,7 @@ from typing import Callable
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, Scene, run_scene
 from ..scenes._base import ParamsT
+from ..scenes._base import resumable as _resumable
 from . import tables
 
 #: Estimated CPU seconds per particle per step (morris, h = 1.33 dx, two
@@ -64,7 +65,9 @@ def run_case(
 ) -> RunRecord:
     """Run ``scene`` with ``params`` into ``run_dir`` and read it back.
 
-    A finished run with the same parameters already in ``run_dir`` is reused.
+    A finished run (``ok`` or ``blew-up``) with the same parameters already in
+    ``run_dir`` is reused; an interrupted one resumes from its checkpoint;
+    anything else (an error, other parameters) runs again.
     A blow-up, or any error raised by the run, becomes the record's
     ``status`` (shown in the tables), never an exception.
     """
@@ -73,15 +76,18 @@ def run_case(
         done = RunRecord.load(run_dir)
     except RunNotFinished:
         done = None
-    if done is not None and all(done.config.get(k) == v for k, v in wanted.items()):
-        return done
+    if done is not None and done.whole and all(done.config.get(k) == v for k, v in wanted.items()):
+        return done  # only a whole result (ok or blew-up) of the same parameters is reused
     log(
         f"  run {run_dir.name}: {scene.name}, {params.viscous_term}, {params.eos}, dx = {params.dx:g}, "
         f"to t = {params.end_time:g}"
     )
     started = time.perf_counter()
     try:
-        run_scene(scene, params, run_dir, progress=progress, overwrite=True)
+        # an interrupted run of these parameters continues from its checkpoint
+        run_scene(
+            scene, params, run_dir, progress=progress, overwrite=True, resume=_resumable(run_dir, params)
+        )
     except Exception as error:  # reported in the table, never hidden
         status = {
             "status": "error",
