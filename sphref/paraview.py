@@ -62,10 +62,10 @@ def sph_vorticity(
     cross = gx * dvy - gy * dvx  # grad_i W_ij x (v_j - v_i); the (j, i) term is the same product
     volume = mass / rho
     n = x.size
-    vorticity: FloatArray = np.bincount(i, volume[j] * cross, minlength=n) + np.bincount(
+    vorticity = np.bincount(i, volume[j] * cross, minlength=n) + np.bincount(
         j, volume[i] * cross, minlength=n
     )
-    return vorticity
+    return vorticity.astype(np.float64)  # bincount's stubs say int; with float weights it is float64
 
 
 def write_run(run_dir: str | os.PathLike[str]) -> Path:
