@@ -149,7 +149,9 @@ def test_reproduce_ctrl_c_exits_130_and_rerun_resumes(tmp_path, uninterrupted):
     assert proc.returncode == 130
     assert stderr.strip().count("\n") == 0 and "interrupted" in stderr and "Traceback" not in stderr
     assert not (out / "cells" / "case" / "result.json").exists()  # not cached
-    assert resumable(run_dir, lamb_oseen.Params(domain_size=12.4, dx=0.2, end_time=3.0, snapshot_interval=0.5))
+    assert resumable(
+        run_dir, lamb_oseen.Params(domain_size=12.4, dx=0.2, end_time=3.0, snapshot_interval=0.5)
+    )
     again = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True)
     assert again.returncode == 0, again.stderr
     _same_bytes(run_dir, uninterrupted)
