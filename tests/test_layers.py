@@ -2,7 +2,8 @@
 
 physics (kernel, eos, viscosity, pairs, neighbours, layouts, particles,
 boundaries) -> core (the right-hand side, backends, integrator, solver,
-diagnostics, output, techniques) -> scenes -> study -> reproduce / cli; and
+diagnostics, output, techniques, guards, checkpoint, interrupt, progress,
+paraview) -> scenes -> study -> reproduce / cli; and
 ``analytic`` (the reference solutions) never imports
 ``sphref``. Each module's imports (also those inside functions) are read with
 ``ast``, relative imports resolved, and checked against the layer table.
@@ -28,6 +29,11 @@ _ABOVE_PHYSICS = (
     "sphref.output",
     "sphref.techniques",
     "sphref.density_reinit",
+    "sphref.guards",
+    "sphref.checkpoint",
+    "sphref.interrupt",
+    "sphref.progress",
+    "sphref.paraview",
 )
 
 #: the building blocks a student reads first: the equations' ingredients
