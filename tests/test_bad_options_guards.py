@@ -121,3 +121,21 @@ def test_chunked_pair_search_memory_stays_bounded_with_every_pair_in_one_support
         tracemalloc.stop()
     assert total == 1500 * 1499 // 2
     assert peak < 16 * total / 2, peak
+
+
+def test_a_run_estimated_over_a_minute_says_so_at_its_start(tmp_path, monkeypatch):
+    """The line comes from the estimate of the scene's options (here the
+    threshold is lowered so that a run of a fraction of a second crosses it)."""
+    from sphref.scenes import run_scene
+
+    params = lamb_oseen.Params(domain="square", domain_size=4.8, dx=0.2, end_time=0.1, output_interval=0.1)
+    est = lamb_oseen.LambOseen().estimate(params)
+    assert est is not None
+    monkeypatch.setattr(guards, "ANNOUNCE_SECONDS", est.seconds / 2)
+    said: list[str] = []
+    run_scene(lamb_oseen.LambOseen(), params, tmp_path, log=said.append)
+    assert said == [f"lamb-oseen: estimated run time {guards.format_seconds(est.seconds)} ({est.summary()})"]
+    monkeypatch.setattr(guards, "ANNOUNCE_SECONDS", est.seconds * 2)
+    said.clear()
+    run_scene(lamb_oseen.LambOseen(), params, tmp_path / "again", log=said.append)
+    assert said == []
