@@ -335,7 +335,9 @@ class Simulation:
                 if max_steps is not None and self.step_count >= max_steps:
                     break
                 dt, criterion = self.next_dt()
-                trouble = guards.check_time_step(dt, criterion, self.t, t_end, self.step_count)
+                # with max_steps the run ends there: only the step itself is checked
+                horizon = t_end if max_steps is None else self.t
+                trouble = guards.check_time_step(dt, criterion, self.t, horizon, self.step_count)
                 if trouble is not None:
                     blow_up = BlowUp(self.t, self.step_count, trouble)
                     break
