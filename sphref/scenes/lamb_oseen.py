@@ -113,7 +113,7 @@ def check_domain(params: WalledVortexParams) -> None:
     cells = params.domain_size / params.dx
     if not math.isfinite(cells) or abs(cells - round(cells)) > 1e-9 * max(1.0, cells) or round(cells) % 2:
         raise ValueError(
-            f"--domain-size {params.domain_size!r} / --dx {params.dx!r} = {cells:.6g} "
+            f"D/dx = --domain-size {params.domain_size!r} / --dx {params.dx!r} = {cells:.6g} "
             "must be an even whole number"
         )
     if round(cells) // 2 <= params.boundary_rows // 2:
