@@ -404,8 +404,13 @@ class RunRecord:
 
     @property
     def outcome(self) -> str:
-        """``ok``, or the status with its reason (``blow-up: blow-up at t=...``)."""
-        return "ok" if self.ok else f"{self.status}: {self.reason}"
+        """``ok``, a blow-up's reason (``blow-up at t=... (step n): what``), or
+        the status with its reason (``error: OSError: ...``)."""
+        if self.ok:
+            return "ok"
+        if self.status == "blew-up" and self.reason:
+            return str(self.reason)
+        return f"{self.status}: {self.reason}"
 
     @property
     def n_particles(self) -> int:

@@ -98,7 +98,7 @@ def test_a_run_that_blows_up_is_a_row_not_a_crash(tmp_path, monkeypatch):
     result = study.table_v_cell(cell_dir, "quick")
     statuses = {row["term"]: row["status"] for row in result["rows"]}
     assert statuses["morris (MVT)"] == "ok"
-    assert statuses["takeda (TVT)"].startswith("blow-up: blow-up at t=")
+    assert statuses["takeda (TVT)"].startswith("blow-up at t=")
     assert "1 run(s) did not finish" in result["markdown"]
 
 
