@@ -537,7 +537,7 @@ def run_scene(
     sim = simulation(setup, params, backend=backend)
     _refuse_bad_start_step(scene, sim, params)
     wanted = {**dataclasses.asdict(params), "scene": scene.name, "backend": backend}
-    saved = _resumable_checkpoint(path, {k: v for k, v in wanted.items()}) if resume else None
+    saved = _resumable_checkpoint(path, wanted) if resume else None
     if saved is None:
         after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
         setup.extra_config.update(technique_info)
@@ -560,14 +560,13 @@ def run_scene(
         label=f"{scene.name}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
         resume=None if saved is None else checkpoint.writer_state(saved),
     )
-    checkpoint_config = {k: v for k, v in wanted.items()}
     if saved is not None:
         checkpoint.restore(sim, saved)
         stops = stops[stops > sim.t + 1e-12]
     last_checkpoint = time.monotonic()
 
     def save_checkpoint(s: Simulation) -> None:
-        checkpoint.save(path, s, writer.state(s.t), checkpoint_config)
+        checkpoint.save(path, s, writer.state(s.t), wanted)
 
     def maybe_checkpoint(s: Simulation) -> None:
         nonlocal last_checkpoint
@@ -603,10 +602,14 @@ def run_scene(
             reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
         )
         raise interrupt.RunInterrupted(result, str(path))
-    writer.finish(result)
-    (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
-    if paraview:
+    if paraview:  # before status.json, which is written last
         from .. import paraview as paraview_output
 
-        paraview_output.write_run(path)
+        try:
+            paraview_output.write_run(path)
+        except Exception as error:
+            writer.finish(result, status="error", reason=f"--paraview: {type(error).__name__}: {error}")
+            raise
+    writer.finish(result)
+    (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
     return result
