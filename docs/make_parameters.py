@@ -99,7 +99,7 @@ def render() -> str:
         "`--force` (write into a non-empty `--out`), `--no-progress`, `--backend`,",
         "`--checkpoint-every SECONDS` (write the full state every SECONDS of wall time),",
         "`--resume DIR` (continue the interrupted run in DIR) and `--paraview` (a VTK",
-        "time series of the snapshots); see the README's \"Running scenes\".",
+        'time series of the snapshots); see the README\'s "Running scenes".',
         "A boolean option is switched with `--name` / `--no-name`.",
         "",
         "## Common options",
