@@ -58,7 +58,8 @@ ANNOUNCE_SECONDS = 60.0
 #: run (the vortex pair at nr = 526) needs about 15000.
 MAX_STEPS = 10_000_000
 
-#: The most rows of timeseries.csv a run may write (about 300 MB of text).
+#: The most rows of timeseries.csv a run may write (a Lamb–Oseen row is 278 bytes
+#: of text: some 280 MB).
 MAX_OUTPUT_ROWS = 1_000_000
 
 #: The most snapshots a run may keep (each is rewritten into snapshots.npz).
