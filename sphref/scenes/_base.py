@@ -450,7 +450,7 @@ def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
     status_file = path / "status.json"
     if status_file.is_file():
         status = json.loads(status_file.read_text()).get("status")
-        if status not in ("running", "interrupted"):
+        if status not in ("running", "interrupted", "error"):  # an error (disk full) may be resumed
             raise ValueError(f"--resume {str(path)!r}: the run there ended ({status!r}); nothing to resume")
     try:
         saved = checkpoint.load(path)
