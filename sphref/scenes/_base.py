@@ -68,11 +68,6 @@ MAX_DELTA_RHO = 1.0
 #: lattice neighbours; below, particles see (almost) no neighbour.
 MIN_H_OVER_DX = 0.5
 
-#: Largest Courant factor: the criteria of docs/equations.md#time-step scale
-#: each limit by it; above 1 the step exceeds every one of them.
-MAX_CFL = 1.0
-
-
 @dataclass(frozen=True)
 class CommonParams:
     """Physics and run control shared by every scene (docs/equations.md)."""
@@ -178,10 +173,9 @@ class Scene(Generic[ParamsT]):
                 f"--h-over-dx must be >= {MIN_H_OVER_DX:g} (the kernel support 3h must reach the "
                 f"nearest neighbours), got {params.h_over_dx!r}"
             )
-        if params.cfl > MAX_CFL:
-            raise ValueError(
-                f"--cfl must be <= {MAX_CFL:g} (the time step criteria's factor), got {params.cfl!r}"
-            )
+        # no upper bound on --cfl: above 1 the step exceeds the criteria of
+        # docs/equations.md#time-step, and such runs are how the stability sweep
+        # finds where the leap-frog fails; a step that is not finite is refused below
         self.refuse_if_too_big(params)
         self.check(params)
 
