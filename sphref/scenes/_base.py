@@ -68,6 +68,7 @@ MAX_DELTA_RHO = 1.0
 #: lattice neighbours; below, particles see (almost) no neighbour.
 MIN_H_OVER_DX = 0.5
 
+
 @dataclass(frozen=True)
 class CommonParams:
     """Physics and run control shared by every scene (docs/equations.md)."""
