@@ -85,6 +85,12 @@ class Params(CommonParams):
         "rows of boundary particles rotating at Omega r (0: a free disc, no wall)",
         check="whole",
     )
+    centre_is_ring: bool = param(
+        False,
+        "count the centre particle as the first of the nr rings: fluid rings at dr .. (nr - 1) dr, "
+        "the wall's first row at R (the reading that gives the paper's Fig. 3 level of L(0))",
+        check=None,
+    )
 
 
 class RingDiscParams(Protocol):
@@ -114,7 +120,7 @@ def resolved(params: _RingDisc) -> _RingDisc:
 def check_ring_disc(params: RingDiscParams) -> None:
     """Checks shared by the ring-disc scenes (this one and the spin-down):
     at least two rings, and ``--dx`` either 0 or the spacing the rings fix."""
-    if params.n_rings < 2:
+    if params.n_rings < (3 if getattr(params, "centre_is_ring", False) else 2):
         raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
     spacing = params.radius / params.n_rings
     if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
@@ -135,15 +141,16 @@ class RigidRotation(Scene[Params]):
     def build(self, params: Params) -> Setup:
         params = resolved(params)
         spacing = params.dx
-        layout = layouts.rings(params.n_rings, spacing, boundary_rows=params.boundary_rows)
+        fluid_rings = params.n_rings - 1 if params.centre_is_ring else params.n_rings
+        layout = layouts.rings(fluid_rings, spacing, boundary_rows=params.boundary_rows)
         rho0 = self.start_density(params)
         vx = -params.omega * layout.y
         vy = params.omega * layout.x
         p = particles.from_layout(layout, rho0, vx, vy)
-        reach = (params.n_rings + params.boundary_rows + 1) * spacing
+        reach = (fluid_rings + params.boundary_rows + 1) * spacing
         limits = self.limits(params, p, rho0, reach)
         # bins centred on the rings: edges half-way between rings
-        edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
+        edges = diagnostics.ring_bin_edges(fluid_rings, spacing)
         frame = diagnostics.Frame(
             centre=(0.0, 0.0),
             rotation_rate=params.omega,

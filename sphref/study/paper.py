@@ -295,6 +295,10 @@ FIGURE_CLAIMS: dict[str, str] = {
     "reinit": "Vortex pair: MLS density re-initialisation every 5-20 steps changed results negligibly.",
 }
 
+#: The range of the angular-momentum axis of the paper's Figure 3 (nr = 44),
+#: read from its tick labels in the scan (1.46 ... 1.55): the level of L it plots.
+FIG3_ANGULAR_MOMENTUM_AXIS: tuple[float, float] = (1.46, 1.55)
+
 #: Parameters the scan does not give; scenes must choose and document them.
 NOT_IN_PAPER: tuple[str, ...] = (
     "rigid rotation: kinematic viscosity nu",

@@ -24,15 +24,24 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from analytic import rigid_rotation as continuum
 
 from .. import _checks
 from ..output import RunRecord
 from ..scenes import prepare, rigid_rotation, run_scene
 from ..scenes.rigid_rotation import Params, resolved
-from . import paper, tables
+from . import paper, tables, verdicts
 from .cell import Cell
-from .rotation_runs import RotationResult, angular_momentum_drift, plot_runs, rotation_result
+from .rotation_runs import (
+    RotationResult,
+    angular_momentum_drift,
+    kinetic_energy_drift,
+    plot_runs,
+    rotation_result,
+)
+from .runs import run_case
 
 #: The paper's three EOS settings, by table: (EOS key, delta_rho), from its tables' data.
 EOS_SETTINGS: dict[str, tuple[str, float]] = {
@@ -114,38 +123,163 @@ def run_table(
             boundary_kind=boundary,
             **overrides,
         )
-        results.append(run(params, Path(out_dir) / f"{model}-nr{n_rings}-{boundary}", progress=progress))
+        results.append(
+            run_or_reuse(params, Path(out_dir) / f"{model}-nr{n_rings}-{boundary}", progress=progress)
+        )
     return results
 
 
-def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
-    """Our max RE and its radius beside the paper's, one row per run, plus a
-    sentence on agreement; blow-ups are listed with their reason."""
+def run_or_reuse(params: Params, out_dir: Path, *, progress: bool = False) -> RotationResult:
+    """:func:`run`, but a finished run with the same parameters already in
+    ``out_dir`` is read back instead (an interrupted cell resumes); an error
+    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+    scene = rigid_rotation.RigidRotation()
+    prepare(scene, params)  # a bad parameter is reported before anything runs
+    params = resolved(params)
+    result = rotation_result(run_case(scene, params, out_dir, progress=progress))
+    plot_runs([result], out_dir / "rotation.png", omega=params.omega)
+    return result
+
+
+def table_rows(table: str, results: Sequence[RotationResult]) -> list[dict[str, Any]]:
+    """One row per run: our max RE and its radius beside the paper's printed
+    ones, ``L(0)``, ``K(0)`` and their largest relative changes, the bin-mean
+    profile's largest departure from ``Omega r``."""
     _checks.choice("table", table, tuple(EOS_SETTINGS))
     rows = []
-    pairs = []
     for res in results:
         printed = paper.rigid_rotation_paper_rows(table, res.model, res.n_rings, res.boundary_kind)
         exact_label = tuple(row for row in printed if row.boundary == res.boundary_kind)
         if len(printed) > 1 and len(exact_label) == 1:
             printed = exact_label  # a row printed with this label beats one whose label was lost
-        paper_re = printed[0].max_relative_error if len(printed) == 1 else None
-        paper_r = printed[0].radius_of_max if len(printed) == 1 else None
+        profile_error = None
+        if res.ok and res.profile_r:
+            r = np.asarray(res.profile_r)
+            v = np.asarray(res.profile_v_theta)
+            profile_error = 100.0 * float(np.nanmax(np.abs(v - r))) if r.size else None
         rows.append(
             {
+                "key": res.model,
                 "model": paper.PAPER_NAMES[res.model],
                 "nr": res.n_rings,
                 "bc": paper.BOUNDARY_NAMES[res.boundary_kind],
                 "nu": res.nu,
                 "status": "ok" if res.ok else f"blow-up at t = {tables.format_number(res.t_reached)}",
                 "re": res.max_relative_error,
-                "re_paper": paper_re,
+                "re_paper": printed[0].max_relative_error if len(printed) == 1 else None,
                 "r": res.max_relative_error_r,
-                "r_paper": paper_r,
+                "r_paper": printed[0].radius_of_max if len(printed) == 1 else None,
+                "l0": res.angular_momentum[0] if res.angular_momentum else None,
                 "l_drift": angular_momentum_drift(res),
+                "k_drift": kinetic_energy_drift(res),
+                "profile_err": profile_error,
             }
         )
-        pairs.append((res.max_relative_error, paper_re))
+    return rows
+
+
+def table_verdicts(table: str, rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """The verdicts on one table's rows (see :func:`table_rows`): the printed
+    max RE; Fig. 2's profile (Table II's setting); Figs 3 and 5 (only MCGVT
+    keeps L and K constant). Fig. 3's level of L is judged on the layout
+    readings (:func:`readings_markdown`)."""
+    found: list[verdicts.Verdict] = []
+    cells = [(f"{r['model']} nr={r['nr']} {r['bc']}", r["re"], r["re_paper"]) for r in rows]
+    if any(o is not None and p for _, o, p in cells):
+        found.append(verdicts.printed_values(f"Table {table}: max RE at t = 4 pi as printed", cells))
+    profiles = {f"{r['model']} nr={r['nr']}": r["profile_err"] for r in rows if r["profile_err"] is not None}
+    if profiles and table == "II":
+        found.append(
+            verdicts.accuracy(
+                "Fig. 2: every term keeps v_theta = Omega r (bin means at t = 4 pi)",
+                profiles,
+                what="largest |v_theta - Omega r| / (Omega R) over the ring bins",
+            )
+        )
+    groups: dict[tuple[int, str], dict[str, dict[str, Any]]] = {}
+    for r in rows:
+        if r["status"] == "ok":
+            groups.setdefault((r["nr"], r["bc"]), {})[r["key"]] = r
+    for (nr, bc), by_term in sorted(groups.items()):
+        others = [k for k in by_term if k != "monaghan"]
+        if "monaghan" not in by_term or not others:
+            continue
+        checks = []
+        for quantity, key in (("L", "l_drift"), ("K", "k_drift")):
+            mine = by_term["monaghan"][key]
+            least = min(by_term[k][key] for k in others)
+            checks.append((quantity, mine, least, mine * verdicts.FACTOR < least))
+        evidence = "; ".join(
+            f"largest relative change of {q}: MCGVT {tables.format_number(m)}, smallest of the others "
+            f"{tables.format_number(o)}" + (" (MCGVT smaller by more than the factor)" if ok else "")
+            for q, m, o, ok in checks
+        )
+        found.append(
+            verdicts.effect(
+                f"Figs 3 and 5 (nr = {nr}, {bc}): only MCGVT keeps L and K constant",
+                present=all(ok for *_, ok in checks),
+                expected=True,
+                evidence=evidence + f"; constant means {verdicts.FACTOR:g} times below every other term's "
+                "change (our wall exerts pressure and viscous torques on every term)",
+            )
+        )
+    return found
+
+
+def _continuum_l(table: str) -> float:
+    """``rho_0 pi R^4 Omega / 2`` for the table's start density."""
+    return (1.0 + EOS_SETTINGS[table][1]) * continuum.angular_momentum()
+
+
+def initial_angular_momentum_readings(n_rings: Sequence[int] = (22, 44, 88)) -> list[dict[str, Any]]:
+    """``L(0)`` of the fluid (rho_0 = 1, Omega = 1) for the two readings of
+    "nr rings" the scene offers (``centre_is_ring``), built from the scene
+    itself (no time stepping): each ring-particle's mass is ``rho_0 dr^2``, so a
+    disc of rings ``1..nr`` holds ``pi/2 (1 + 1/nr)^2``-like, and one of rings
+    ``1..nr-1`` ``pi/2 (1 - 1/nr)^2``-like."""
+    rows = []
+    for n in n_rings:
+        row: dict[str, Any] = {"nr": n}
+        for centre_is_ring in (False, True):
+            params = Params(n_rings=n, delta_rho=0.0, centre_is_ring=centre_is_ring)
+            setup = prepare(rigid_rotation.RigidRotation(), params)
+            p = setup.particles
+            fluid = ~p.is_boundary
+            l0 = float(np.sum(p.mass[fluid] * (p.x[fluid] ** 2 + p.y[fluid] ** 2)))
+            row["centre_ring" if centre_is_ring else "ours"] = l0
+        rows.append(row)
+    return rows
+
+
+def readings_markdown(rows: Sequence[dict[str, Any]]) -> str:
+    """The L(0) table of the two layout readings and its verdict against Fig. 3's axis."""
+    low, high = paper.FIG3_ANGULAR_MOMENTUM_AXIS
+    columns = [
+        tables.Column("nr", "nr"),
+        tables.Column("L(0), fluid rings 1..nr (default)", "ours", 4),
+        tables.Column("L(0), centre counted as ring 1 (--centre-is-ring)", "centre_ring", 4),
+    ]
+    text = tables.markdown_table(columns, rows)
+    at44 = next((r for r in rows if r["nr"] == 44), None)
+    if at44 is not None:
+        for key, name in (("ours", "the default reading"), ("centre_ring", "the centre-is-ring reading")):
+            value = at44[key]
+            text += (
+                "\n"
+                + verdicts.Verdict(
+                    f"Fig. 3's level of L (axis {low:g}–{high:g} at nr = 44), {name}",
+                    verdicts.AGREES if low <= value <= high else verdicts.DIFFERS,
+                    f"L(0) = {tables.format_number(value, 4)} at nr = 44 (rho_0 = 1; x 1.02 for Table II)",
+                ).line()
+                + "\n"
+            )
+    return text
+
+
+def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
+    """Our max RE and its radius beside the paper's, one row per run, then the
+    verdicts; blow-ups are listed with their reason."""
+    rows = table_rows(table, results)
     columns = [
         tables.Column("term", "model"),
         tables.Column("nr", "nr"),
@@ -156,25 +290,30 @@ def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
         tables.Column("max RE (paper)", "re_paper"),
         tables.Column("r(max RE) (ours)", "r"),
         tables.Column("r(max RE) (paper)", "r_paper"),
+        tables.Column("L(0)", "l0", 4),
         tables.Column("max rel. change of L", "l_drift"),
+        tables.Column("max rel. change of K", "k_drift"),
+        tables.Column("max |v - Omega r| / (Omega R) %", "profile_err"),
     ]
     setting = EOS_SETTINGS[table]
     text = tables.markdown_table(columns, rows)
-    text += "\n" + tables.ratio_range_sentence(
-        f"Table {table} analogue ({setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi)", pairs
+    text += (
+        f"\nSetting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi; L(0) for a continuum disc at "
+        f"rho_0: {_continuum_l(table):.4g}.\n\n"
     )
+    text += verdicts.lines(table_verdicts(table, rows))
     blown = [res for res in results if not res.ok]
     if blown:
         text += (
-            " Runs that stopped early: "
+            "\nRuns that stopped early: "
             + "; ".join(
                 f"{paper.PAPER_NAMES[r.model]} nr={r.n_rings} {paper.BOUNDARY_NAMES[r.boundary_kind]}: "
                 f"{r.blow_up}"
                 for r in blown
             )
-            + "."
+            + ".\n"
         )
-    return text + "\n"
+    return text
 
 
 def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
@@ -195,12 +334,18 @@ def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
             f"### Table {table} analogue\n\n"
             + table_markdown(table, results)
             + f"\n![v_theta, L and K, Table {table}](cells/{cell_dir.name}/{figure.name})\n"
-            f"Continuum values: L = pi/2 = {continuum.angular_momentum():.5g}, "
-            f"K = pi/4 = {continuum.kinetic_energy():.4g}. Paper (Figs 3 and 5): "
-            "only MCGVT keeps both constant; ours: the last column gives each run's largest "
-            "relative change of L (the rotating wall exerts torques on every term, so even "
-            "MCGVT's L is not exactly constant here).\n"
         )
+        if table == "II":
+            markdown += (
+                "\n#### L(0): which reading of the ring layout gives the paper's level\n\n"
+                f"The paper: a continuum disc has L = pi/2 = {continuum.angular_momentum():.4g} and L(0) "
+                "converges to it; its Fig. 3 (nr = 44) plots L on an axis from "
+                f"{paper.FIG3_ANGULAR_MOMENTUM_AXIS[0]:g} to {paper.FIG3_ANGULAR_MOMENTUM_AXIS[1]:g}. "
+                "Particles of mass rho_0 dr^2 on rings 1..nr reach half a spacing beyond R, so L(0) "
+                "lies above pi/2; counting the centre particle as the first ring puts the disc's edge "
+                "half a spacing inside R. Built from the scene, rho_0 = 1, no time stepping:\n\n"
+                + readings_markdown(initial_angular_momentum_readings())
+            )
         return {"markdown": markdown, "reduced": reduced, "runs": [result.as_dict() for result in results]}
 
     return run
@@ -220,7 +365,7 @@ def viscosity_sensitivity_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                     **OVERRIDES,
                 }
             )
-            result = run(params, cell_dir / f"{term}-nu{nu:g}", progress=sys.stderr.isatty())
+            result = run_or_reuse(params, cell_dir / f"{term}-nu{nu:g}", progress=sys.stderr.isatty())
             rows.append(
                 {
                     "term": term,

@@ -163,12 +163,21 @@ def rotation_result(record: RunRecord, *, relative_errors: bool = True) -> Rotat
     )
 
 
-def angular_momentum_drift(result: RotationResult) -> float:
-    """``max_t |L(t) - L(t0)| / |L(t0)|`` over the output rows written."""
-    values = np.asarray(result.angular_momentum, dtype=float)
+def _relative_drift(series: Sequence[float]) -> float:
+    values = np.asarray(series, dtype=float)
     if values.size == 0 or values[0] == 0:
         return math.nan
     return float(np.nanmax(np.abs(values - values[0])) / abs(values[0]))
+
+
+def angular_momentum_drift(result: RotationResult) -> float:
+    """``max_t |L(t) - L(t0)| / |L(t0)|`` over the output rows written."""
+    return _relative_drift(result.angular_momentum)
+
+
+def kinetic_energy_drift(result: RotationResult) -> float:
+    """``max_t |K(t) - K(t0)| / |K(t0)|`` over the output rows written."""
+    return _relative_drift(result.kinetic_energy)
 
 
 def plot_runs(
