@@ -15,6 +15,7 @@ Command: ``sphref reproduce --only constant-velocity initial-force --out DIR``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
@@ -22,7 +23,7 @@ from typing import Any
 
 from ..scenes import constant_velocity
 from ..scenes.constant_velocity import ConstantVelocityRow
-from . import initial_force, tables
+from . import initial_force, tables, verdicts
 from .cell import Cell
 
 SECTION_CONSTANT = "Constant velocity (the paper's §5.2)"
@@ -41,13 +42,56 @@ def constant_velocity_markdown(rows: Sequence[ConstantVelocityRow]) -> str:
         tables.Column("paper", "paper"),
     ]
     table = tables.markdown_table(columns, [{**asdict(r), "paper": "0 (stated)"} for r in rows])
-    worst = max((r.max_relative for r in rows), default=0.0)
-    sentence = (
-        f"Every term gives max |Pi| = {tables.format_number(worst)} relative to its natural scale for "
-        "a uniform velocity: exactly zero, because each is built on v_a - v_b, which is exactly 0.0 "
-        "in floating point. This agrees with the paper's §5.2, which gives no numbers."
-    )
-    return table + "\n" + sentence + "\n"
+    return table + "\n" + verdicts.lines(constant_velocity_verdicts([r.max_relative for r in rows]))
+
+
+def constant_velocity_verdicts(max_relative: Sequence[float]) -> list[verdicts.Verdict]:
+    """The paper's §5.2 (no numbers): every term vanishes for a uniform velocity."""
+    worst = max(max_relative, default=0.0)
+    return [
+        verdicts.effect(
+            "§5.2: every viscous term vanishes for a uniform velocity",
+            present=worst <= verdicts.ROUNDOFF,
+            expected=True,
+            evidence=f"largest max |Pi| / (mu |U| / (rho h^2)) over the layouts and terms: "
+            f"{tables.format_number(worst)} (zero below {verdicts.ROUNDOFF:g}; each term is built on "
+            "v_a - v_b, exactly 0.0 in floating point)",
+        )
+    ]
+
+
+def table_i_verdicts(
+    rows: Sequence[tuple[int, str, float, float | None]], falls: dict[str, tuple[float, float]]
+) -> list[verdicts.Verdict]:
+    """Table I: ``rows`` of ``(nr, model, our max, paper)`` and ``falls`` of
+    ``model -> (our decades per ten rings, the paper's)``."""
+    found = []
+    zero = [value for _, model, value, _ in rows if model in ("monaghan", "cleary")]
+    if zero:
+        found.append(
+            verdicts.effect(
+                "§5.3: MCGVT and Cleary give no viscous force for a rigid rotation",
+                present=max(zero) <= verdicts.ROUNDOFF,
+                expected=True,
+                evidence=f"largest interior value {tables.format_number(max(zero))} (zero below "
+                f"{verdicts.ROUNDOFF:g})",
+            )
+        )
+    printed = [(f"{model} nr={n}", value, ref) for n, model, value, ref in rows if ref is not None]
+    if printed:
+        found.append(verdicts.printed_values("Table I: the initial force of MVT and TVT as printed", printed))
+    for model, (ours, theirs) in sorted(falls.items()):
+        found.append(
+            verdicts.effect(
+                f"Table I: the {model} force falls by about {theirs:.1f} decades per ten rings",
+                present=math.isfinite(ours) and ours * verdicts.FACTOR >= theirs,
+                expected=True,
+                evidence=f"ours falls by {ours:.2f} decades per ten rings (nr = 10 to 30) against the "
+                f"paper's {theirs:.2f}; the fall is reproduced when ours is within a factor "
+                f"{verdicts.FACTOR:g} of it",
+            )
+        )
+    return found
 
 
 def constant_velocity_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
@@ -62,6 +106,14 @@ def initial_force_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     rows = initial_force.initial_force_table(out_dir=cell_dir)
     hypotheses = initial_force.initial_force_hypotheses()
     markdown = initial_force.initial_force_markdown(rows, hypotheses)
+    baseline = next(h for h in hypotheses if h.name == "rings")
+    falls = {
+        model: (baseline.decades_per_ten_rings(model), initial_force.paper_decades_per_ten_rings(model))
+        for model in ("morris", "takeda")
+    }
+    markdown += "\n" + verdicts.lines(
+        table_i_verdicts([(r.n_rings, r.model, r.max, r.paper) for r in rows], falls)
+    )
     markdown += "\n![initial force profile](cells/initial-force/initial_force_profile.png)\n"
     return {"markdown": markdown, "rows": [row.__dict__ for row in rows]}
 
