@@ -384,28 +384,54 @@ def viscosity_sensitivity_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         tables.Column("r of max RE", "r"),
         tables.Column("max rel. change of L", "l_drift"),
     ]
-    sentences = []
-    for term in ("monaghan", "morris"):
-        values = [row["re"] for row in rows if row["term"] == term]
-        if len(values) == len(SENSITIVITY_NUS) and all(v is not None and v > 0 for v in values):
-            exponent = math.log(values[-1] / values[0]) / math.log(SENSITIVITY_NUS[-1] / SENSITIVITY_NUS[0])
-            sentences.append(
-                f"{term}: max RE {tables.format_number(values[0])} to {tables.format_number(values[-1])} "
-                f"over nu = {SENSITIVITY_NUS[0]:g}..{SENSITIVITY_NUS[-1]:g}, i.e. RE ~ nu^{exponent:.2f}."
-            )
-        else:
-            sentences.append(f"{term}: some runs stopped early or gave no error (see the table).")
     markdown = (
         "### Sensitivity to the viscosity (not in the scan)\n\n"
         f"Default nu = {rigid_rotation.DEFAULT_NU:g}; nr = {QUICK_RINGS}, Table II setting (Tait, "
         f"delta_rho = 0.02), fixed wall, to t = {end:.4g}.\n\n"
         + tables.markdown_table(columns, rows)
-        + "\nFor an exact rigid rotation every viscous stress vanishes, so nu can only scale the "
-        "spurious viscous force (zero for MCGVT, whose error is then the pressure and layout error "
-        "alone). Measured: " + " ".join(sentences) + "\n"
+        + "\n"
+        + viscosity_sentence(rows)
+        + "\n\n*No verdict: the paper gives no viscosity for the rigid rotation and no claim about it.*\n"
     )
     reduced = "viscosity sensitivity runs stop at t = pi instead of 4 pi" if mode == "quick" else None
     return {"markdown": markdown, "reduced": reduced, "rows": rows}
+
+
+def viscosity_exponent(rows: Sequence[dict[str, Any]], term: str) -> float | None:
+    """``d log(max RE) / d log(nu)`` between the smallest and largest nu of ``term``'s rows."""
+    picked = sorted(
+        (r["nu"], r["re"]) for r in rows if r["term"] == term and r["re"] is not None and r["re"] > 0
+    )
+    if len(picked) < 2 or picked[0][0] == picked[-1][0]:
+        return None
+    (nu0, re0), (nu1, re1) = picked[0], picked[-1]
+    return math.log(re1 / re0) / math.log(nu1 / nu0)
+
+
+def viscosity_sentence(rows: Sequence[dict[str, Any]]) -> str:
+    """What the max RE's dependence on nu says about its cause, per term, from the rows.
+
+    For the exact rigid rotation MCGVT's force is zero and MVT's is a small
+    spurious force proportional to nu (Table I), so an error made by that
+    force would grow with nu (exponent near +1); an error that falls as nu
+    rises is one viscosity damps: pressure and layout noise."""
+    parts = []
+    for term in dict.fromkeys(r["term"] for r in rows):
+        exponent = viscosity_exponent(rows, term)
+        if exponent is None:
+            parts.append(f"{term}: some runs stopped early or gave no error (see the table).")
+            continue
+        nus = sorted(r["nu"] for r in rows if r["term"] == term)
+        direction = (
+            "falls as nu rises: the error is not made by the spurious viscous force (that would grow "
+            "with nu) but is noise that viscosity damps"
+            if exponent < -verdicts.TREND
+            else "grows with nu, as an error made by the spurious viscous force would"
+            if exponent > verdicts.TREND
+            else "hardly depends on nu"
+        )
+        parts.append(f"{term}: max RE ~ nu^{exponent:.2f} over nu = {nus[0]:g}..{nus[-1]:g}; it {direction}.")
+    return "Measured: " + " ".join(parts)
 
 
 def cells() -> list[Cell]:

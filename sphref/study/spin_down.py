@@ -33,9 +33,10 @@ from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
 from ..scenes.spin_down import Params, exact_v_theta, wall_radius
-from . import paper, tables
+from . import paper, tables, verdicts
 from .cell import Cell
 from .rotation_runs import RotationResult, plot_runs, rotation_result
+from .runs import run_case
 
 SECTION = "Vortex spin-down (Figs 6–7)"
 TERMS = ("monaghan", "morris", "takeda")
@@ -102,6 +103,23 @@ def run(
     return result
 
 
+def run_or_reuse(params: Params, out_dir: Path, *, progress: bool = False) -> SpinDownResult:
+    """:func:`run`, but a finished run with the same parameters already in
+    ``out_dir`` is read back instead (an interrupted cell resumes); an error
+    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+    scene = spin_down.SpinDown()
+    prepare(scene, params)  # a bad parameter is reported before anything runs
+    params = resolved(params)
+    result = _collect(run_case(scene, params, out_dir, progress=progress))
+    plot_runs(
+        [result.run],
+        out_dir / "spin_down.png",
+        exact_profile=lambda rr: exact_v_theta(rr, params.end_time, params),
+        title=f"spin-down, t = {params.end_time:g}",
+    )
+    return result
+
+
 def load(out_dir: str | Path) -> SpinDownResult:
     """The :class:`SpinDownResult` of a run already written to ``out_dir``
     (:class:`sphref.output.RunNotFinished` if it did not finish)."""
@@ -146,7 +164,7 @@ def run_comparison(
     for n in n_rings:
         for model in models:
             params = Params(viscous_term=model, n_rings=n, **overrides)
-            results.append(run(params, Path(out_dir) / f"{model}-nr{n}", progress=progress))
+            results.append(run_or_reuse(params, Path(out_dir) / f"{model}-nr{n}", progress=progress))
     plot_profiles(results, Path(out_dir) / "spin_down_profiles.png")
     return results
 
@@ -227,6 +245,7 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
                 "rms": res.rms_error,
                 "max": res.max_error,
                 "r": res.max_error_r,
+                "peak": peak_excess_percent(res),
             }
         )
     columns = [
@@ -239,27 +258,61 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
         tables.Column("RMS |v - v_exact| / (Omega R)", "rms"),
         tables.Column("max", "max"),
         tables.Column("r of max", "r"),
+        tables.Column("peak v_theta / exact peak - 1 %", "peak", 2),
     ]
     text = tables.markdown_table(columns, rows)
     sentences = [
         f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"
     ]
-    # trends in nr, only between runs that differ in nr alone
-    groups: dict[tuple[str, float, float, float], list[tuple[int, float]]] = {}
-    for res in results:
-        if res.rms_error is not None:
-            key = (res.run.model, res.run.nu, res.start_time, res.wall_offset)
-            groups.setdefault(key, []).append((res.run.n_rings, res.rms_error))
-    for (model, nu, t0, offset), series in sorted(groups.items()):
-        series.sort()
-        if len(series) >= 2 and series[0][0] != series[-1][0]:
-            trend = "falls" if series[-1][1] < series[0][1] else "grows"
-            sentences.append(
-                f"Ours, {paper.PAPER_NAMES[model]} (nu = {nu:g}, t0 = {t0:g}, wall offset {offset:g} dr): "
-                f"the RMS error {trend} from {tables.format_number(series[0][1])} (nr = {series[0][0]}) "
-                f"to {tables.format_number(series[-1][1])} (nr = {series[-1][0]})."
+    return text + "\n" + " ".join(sentences) + "\n\n" + verdicts.lines(comparison_verdicts(rows))
+
+
+def peak_excess_percent(res: SpinDownResult) -> float | None:
+    """``100 (max_a v_theta,a / max_a v_exact(r_a) - 1)`` over the fluid
+    particles at the end: how far the profile's peak stands above Batchelor's."""
+    if not res.particle_v_theta:
+        return None
+    exact_peak = max(res.exact_v_theta)
+    return 100.0 * (max(res.particle_v_theta) / exact_peak - 1.0) if exact_peak > 0 else None
+
+
+def comparison_verdicts(rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 6 (nr = 22: MCGVT and MVT on Batchelor's profile, TVT not) and
+    Fig. 7 (MVT and TVT errors fall with nr, MCGVT's grows) from the table's
+    rows (``model`` in the paper's names, ``nr``, ``rms``)."""
+    found: list[verdicts.Verdict] = []
+    done = [r for r in rows if r["rms"] is not None]
+    smallest = min((r["nr"] for r in done), default=None)
+    first = {r["model"]: r["rms"] for r in done if r["nr"] == smallest}
+    if {"MCGVT", "MVT"} <= set(first):
+        found.append(
+            verdicts.accuracy(
+                f"Fig. 6 (nr = {smallest}): MCGVT and MVT agree with the exact profile",
+                {k: 100.0 * first[k] for k in ("MCGVT", "MVT")},
+                what="RMS |v - v_exact| / (Omega R)",
             )
-    return text + "\n" + " ".join(sentences) + "\n"
+        )
+        if "TVT" in first:
+            best = max(first["MCGVT"], first["MVT"])
+            found.append(
+                verdicts.effect(
+                    f"Fig. 6 (nr = {smallest}): TVT does not agree (it is worse than the other two)",
+                    present=first["TVT"] > verdicts.FACTOR * best,
+                    expected=True,
+                    evidence=f"RMS error TVT {tables.format_number(first['TVT'])} against "
+                    f"{tables.format_number(best)} for the worse of MCGVT and MVT (worse means more "
+                    f"than {verdicts.FACTOR:g} times)",
+                )
+            )
+    for model, expected in (("MCGVT", "grows"), ("MVT", "falls"), ("TVT", "falls")):
+        series = [(r["nr"], r["rms"]) for r in done if r["model"] == model]
+        if len({n for n, _ in series}) >= 2:
+            found.append(
+                verdicts.trend_claim(
+                    f"Fig. 7: the {model} error {expected} with nr", expected, series, "our RMS error"
+                )
+            )
+    return found
 
 
 def profiles_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
@@ -288,7 +341,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         ):
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
             params = Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES})
-            result = run(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
+            result = run_or_reuse(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
             rows.append(
                 {
                     "term": term,
@@ -299,6 +352,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                     "status": result.run.status,
                     "rms": result.rms_error,
                     "max": result.max_error,
+                    "peak": peak_excess_percent(result),
                 }
             )
     columns = [
@@ -310,6 +364,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         tables.Column("run", "status"),
         tables.Column("RMS error / (Omega R)", "rms"),
         tables.Column("max error", "max"),
+        tables.Column("peak / exact peak - 1 %", "peak", 2),
     ]
     markdown = (
         "### Sensitivity to the unknowns (nu, t0, where the wall is)\n\n"
@@ -321,7 +376,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         + tables.markdown_table(columns, rows)
         + "\n"
         + _spread_sentence(rows)
-        + "\n"
+        + "\n\n*No verdict: the paper gives neither these parameters nor a claim about them.*\n"
     )
     reduced = "unknowns: Morris only (full: all three terms)" if mode == "quick" else None
     return {"markdown": markdown, "reduced": reduced, "rows": rows}
