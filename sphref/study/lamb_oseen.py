@@ -29,6 +29,7 @@ Command: ``sphref reproduce --quick --only lamb-oseen-table-v --out runs/study``
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,7 +40,7 @@ from ..output import RunRecord
 
 if TYPE_CHECKING:  # typing only: the scene is imported where it runs
     from ..scenes.lamb_oseen import Params as LambOseenParams
-from . import paper, tables
+from . import paper, tables, verdicts
 from .cell import Cell
 from .runs import estimated_seconds, figure_markdown, run_case, short_status
 
@@ -152,9 +153,7 @@ def table_v_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     ]
     figure = _plot_cases(outcomes, cell_dir / "lamb_oseen_max_speed.png")
     first = _case_params(plan[0]) if plan else lamb_oseen.Params()
-    counts_match = all(r["n"] == r["n_paper"] for r in rows)
     finished = [r for r in rows if r["status"] == "ok" and r["err_10"] is not None]
-    large = [r for r in finished if r["D"] >= 24.8]
     parts = [
         "### Lamb–Oseen: Table V matrix (max-speed error against the exact solution)",
         "",
@@ -166,31 +165,9 @@ def table_v_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         f"*{paper.FIGURE_CLAIMS['fig8-10']}*",
         "",
         tables.markdown_table(columns, rows),
-        (
-            "Particle counts: all equal the paper's."
-            if counts_match
-            else "Particle counts: some differ from the paper's (see the two columns)."
-        ),
     ]
-    for domain in ("circle", "square"):
-        group = [r for r in large if r["domain"] == domain]
-        if not group:
-            continue
-        worst = max(group, key=lambda r: abs(r["err_10"]))
-        spread = abs(worst["err_10"])
-        signs = {math.copysign(1.0, r["err_10"]) for r in group}
-        parts.append(
-            f"{domain.capitalize()}s with D >= 24.8: every finished run is within {spread:.2f} % of the "
-            f"exact maximum speed at t = 10 (largest: case {worst['case']} {worst['term']}, "
-            f"{worst['err_10']:+.2f} %"
-            + ("; always above it: the SPH vortex decays a little too slowly" if signs == {1.0} else "")
-            + "), "
-            + (
-                "consistent with the paper's claim that all terms give the same accurate curve."
-                if spread < 3.0
-                else "less accurate than the paper's claim of an accurate curve for every term."
-            )
-        )
+    curves = {_curve_key(run): _error_curve(out) for run, out in outcomes if out.series["t"].size}
+    parts += ["", _sign_sentence(finished, curves), "", verdicts.lines(table_v_verdicts(rows, curves))]
     unfinished = tables.unfinished_runs_sentence(rows, lambda r: f"case {r['case']} {r['term']}")
     if unfinished:
         parts.append(unfinished)
@@ -209,7 +186,147 @@ def table_v_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     return result
 
 
+#: a curve: ``(case id, domain, D, dx, term)``
+CurveKey = tuple[int, str, float, float, str]
+
+
+def _curve_key(run: CaseRun) -> CurveKey:
+    return (run.case.case_id, run.case.domain, run.case.diameter, run.case.dx, run.term)
+
+
+def _error_curve(out: RunRecord) -> tuple[list[float], list[float]]:
+    """``(t, 100 (max speed / exact - 1))`` at every output time of a run."""
+    err = out.series.get("max_speed_relative_error")
+    if err is None:
+        return [], []
+    return [float(v) for v in out.series["t"]], [100.0 * float(v) for v in err]
+
+
+def _sign_sentence(
+    finished: list[dict[str, Any]], curves: dict[CurveKey, tuple[list[float], list[float]]]
+) -> str:
+    """Where the finished runs sit relative to the exact curve over the whole run (t > 0)."""
+    parts = []
+    for key, (t, err) in sorted(curves.items()):
+        late = [e for tt, e in zip(t, err, strict=True) if tt > 0 and math.isfinite(e)]
+        if late:
+            parts.append(f"case {key[0]} {key[4]} {min(late):+.2f} to {max(late):+.2f}")
+    return ("Error range over 0 < t <= 10, in per cent: " + "; ".join(parts) + ".") if parts else ""
+
+
+def curve_distances(
+    curves: dict[CurveKey, tuple[list[float], list[float]]], group: Callable[[CurveKey], Any]
+) -> list[tuple[Any, str, str, float]]:
+    """``(group, term a, term b, max |err_a - err_b| in points)`` for every pair
+    of curves with the same ``group(key)``."""
+    found = []
+    keys = sorted(curves)
+    for i, a in enumerate(keys):
+        for b in keys[i + 1 :]:
+            if group(a) == group(b):
+                distance = verdicts.curve_distance_pp(
+                    (np.asarray(curves[a][0]), np.asarray(curves[a][1])),
+                    (np.asarray(curves[b][0]), np.asarray(curves[b][1])),
+                )
+                if math.isfinite(distance):
+                    found.append((group(a), a[4], b[4], distance))
+    return found
+
+
+def table_v_verdicts(
+    rows: list[dict[str, Any]], curves: dict[CurveKey, tuple[list[float], list[float]]]
+) -> list[verdicts.Verdict]:
+    """Table V and Figs 8–10 from the rows and the error curves: particle
+    counts, accuracy of every term (D >= 24.8), the three terms' curves the same."""
+    found = []
+    mismatched = [r for r in rows if r["n"] != r["n_paper"]]
+    found.append(
+        verdicts.Verdict(
+            "Table V: the particle count of each case",
+            verdicts.AGREES if not mismatched else verdicts.DIFFERS,
+            f"{len(rows) - len(mismatched)} of {len(rows)} runs have exactly the paper's count"
+            + (
+                "; differ: " + ", ".join(f"case {r['case']} {r['n']} vs {r['n_paper']}" for r in mismatched)
+                if mismatched
+                else ""
+            ),
+        )
+    )
+    large = {
+        f"case {r['case']} {r['term'].split()[0]}": r["err_max"]
+        for r in rows
+        if r["D"] >= 24.8 and r["status"] == "ok" and r["err_max"] is not None
+    }
+    if large:
+        found.append(
+            verdicts.accuracy(
+                "Figs 8–10: every term's max speed converges on the exact curve (D >= 24.8)",
+                large,
+                what="largest |error| of the max speed over 0 <= t <= 10",
+            )
+        )
+    pairs = curve_distances(curves, lambda k: k[0])
+    if pairs:
+        worst = max(pairs, key=lambda p: p[3])
+        listed = "; ".join(f"case {case}: {a} vs {b} {d:.2f}" for case, a, b, d in pairs)
+        found.append(
+            verdicts.effect(
+                "Figs 8–10: all three terms give the same curve",
+                present=worst[3] <= verdicts.SAME_CURVE_PP,
+                expected=True,
+                evidence=f"largest distance between two terms' error curves in the same case, in "
+                f"percentage points: {listed} (the same curve: within {verdicts.SAME_CURVE_PP:g})",
+            )
+        )
+    return found
+
+
+def domain_verdicts(curves: dict[CurveKey, tuple[list[float], list[float]]]) -> list[verdicts.Verdict]:
+    """Figs 8–10's domain claim from the circle curves at one dx: D = 12.4
+    departs from D = 24.8 (per term), D = 24.8 and 49.6 are the same curve."""
+    found = []
+    circles = {k: v for k, v in curves.items() if k[1] == "circle"}
+    for term in sorted({k[4] for k in circles}):
+        by_d = {k[2]: k for k in circles if k[4] == term}
+        for small, large, differ in ((12.4, 24.8, True), (24.8, 49.6, False)):
+            if small in by_d and large in by_d:
+                a, b = circles[by_d[small]], circles[by_d[large]]
+                distance = verdicts.curve_distance_pp(
+                    (np.asarray(a[0]), np.asarray(a[1])), (np.asarray(b[0]), np.asarray(b[1]))
+                )
+                claim = (
+                    f"Figs 8–10, {term}: D = 12.4 differs from D = 24.8 (too small)"
+                    if differ
+                    else f"Figs 8–10, {term}: D = 24.8 and 49.6 fully agree"
+                )
+                found.append(
+                    verdicts.effect(
+                        claim,
+                        present=(distance > verdicts.SAME_CURVE_PP)
+                        if differ
+                        else (distance <= verdicts.SAME_CURVE_PP),
+                        expected=True,
+                        evidence=f"the two error curves are at most {distance:.2g} percentage points apart "
+                        f"(the same curve: within {verdicts.SAME_CURVE_PP:g})",
+                    )
+                )
+    return found
+
+
+#: line style and marker per term, so overlapping curves stay distinguishable
+TERM_STYLE = {
+    "morris": {"ls": "-", "marker": "o", "color": "tab:blue"},
+    "monaghan": {"ls": "--", "marker": "s", "color": "tab:orange"},
+    "takeda": {"ls": ":", "marker": "^", "color": "tab:green"},
+}
+#: line style per domain diameter in the domain-size figure
+DIAMETER_STYLE = {12.4: ("--", "v"), 24.8: ("-", "o"), 49.6: (":", "D")}
+
+
 def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> Path:
+    """Per case (a column): max speed against time with the exact curve (top)
+    and its error against the exact curve in per cent (bottom); one style and
+    marker per term; legend below the panels."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -218,28 +335,73 @@ def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> Path:
     from analytic import lamb_oseen as exact
 
     cases = sorted({run.case.case_id for run, _ in outcomes})
-    ncol = min(3, len(cases))
-    nrow = int(math.ceil(len(cases) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.2 * nrow), squeeze=False)
-    # the grid may have more panels than cases (the spare ones are switched off below)
-    for ax, cid in zip(axes.ravel(), cases, strict=False):
+    fig, axes = plt.subplots(
+        2, len(cases), figsize=(3.6 * len(cases), 5.6), squeeze=False, sharex=True, height_ratios=(3, 2)
+    )
+    for column, cid in enumerate(cases):
+        ax, ax_err = axes[0, column], axes[1, column]
         runs = [(run, out) for run, out in outcomes if run.case.case_id == cid]
         t_end = max(run.end_time for run, _ in runs)
         tt = np.linspace(0.0, t_end, 300)
         vortex = _case_params(runs[0][0])
-        exact_curve = exact.max_speed(tt, q=vortex.q, r0=vortex.r0, nu=vortex.viscosity)[0]
-        ax.plot(tt, exact_curve, "k-", lw=1.2, label="exact")
+        ax.plot(
+            tt,
+            exact.max_speed(tt, q=vortex.q, r0=vortex.r0, nu=vortex.viscosity)[0],
+            "k-",
+            lw=2.2,
+            alpha=0.35,
+            label="exact",
+        )
         for run, out in runs:
             if out.series["t"].size:
-                ax.plot(out.series["t"], out.series["max_speed"], lw=1.0, label=run.term)
+                style = TERM_STYLE.get(run.term, {})
+                t = out.series["t"]
+                every = max(1, t.size // 10)
+                label = f"{run.term} ({paper.PAPER_NAMES[run.term]})"
+                ax.plot(
+                    t,
+                    out.series["max_speed"],
+                    lw=1.0,
+                    markevery=every,
+                    ms=4,
+                    mfc="none",
+                    label=label,
+                    **style,
+                )
+                ax_err.plot(
+                    t,
+                    100 * out.series["max_speed_relative_error"],
+                    lw=1.0,
+                    markevery=every,
+                    ms=4,
+                    mfc="none",
+                    **style,
+                )
         c = runs[0][0].case
-        ax.set_title(f"case {cid}: {c.domain} D = {c.diameter:g}, dx = {c.dx:g}", fontsize=9)
-        ax.set_xlabel("t")
-        ax.set_ylabel("max speed")
-        ax.legend(fontsize=7)
-    for ax in axes.ravel()[len(cases) :]:
-        ax.axis("off")
-    fig.tight_layout()
+        ax.set_title(f"case {cid}: {c.domain} D = {c.diameter:g} m, dx = {c.dx:g} m", fontsize=9)
+        ax.set_ylabel("max fluid speed [m/s]")
+        ax_err.axhline(0.0, color="k", lw=0.8)
+        for bound in (-verdicts.ACCURATE_PERCENT, verdicts.ACCURATE_PERCENT):
+            ax_err.axhline(bound, color="0.6", lw=0.8, ls="--")
+        ax_err.set_xlabel("t [s]")
+        ax_err.set_ylabel("error vs exact [%]")
+    handles: dict[str, Any] = {}
+    for ax in axes[0]:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(label, handle)
+    fig.legend(
+        handles=list(handles.values()),
+        labels=list(handles),
+        loc="lower center",
+        ncol=4,
+        fontsize=8,
+        frameon=False,
+    )
+    fig.suptitle(
+        f"Lamb–Oseen: max speed (top) and its error (bottom; dashed grey: ±{verdicts.ACCURATE_PERCENT:g} %)",
+        fontsize=10,
+    )
+    fig.tight_layout(rect=(0, 0.06, 1, 0.96))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -253,74 +415,74 @@ def _domain_size_section(outcomes: list[tuple[CaseRun, RunRecord]], cell_dir: Pa
     import matplotlib.pyplot as plt
 
     circles = [(run, out) for run, out in outcomes if run.case.domain == "circle" and run.case.dx == 0.2]
+    curves = {_curve_key(run): _error_curve(out) for run, out in circles if out.series["t"].size}
+    terms = sorted({run.term for run, _ in circles})
+    fig, axes = plt.subplots(
+        1, max(1, len(terms)), figsize=(4.2 * max(1, len(terms)), 3.8), squeeze=False, sharey=True
+    )
     rows: list[dict[str, Any]] = []
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for run, out in circles:
-        err = out.series.get("max_speed_relative_error")
-        if err is not None and err.size:
-            ax.plot(out.series["t"], 100 * err, label=f"D = {run.case.diameter:g}, {run.term}")
-        err_10 = out.value_at("max_speed_relative_error", 10.0)
-        rows.append(
-            {
-                "D": run.case.diameter,
-                "term": run.term,
-                "err_10": None if err_10 is None else 100 * err_10,
-                "err_max": None if err is None or not err.size else 100 * float(np.nanmax(np.abs(err))),
-            }
+    for ax, term in zip(axes[0], terms, strict=False):
+        mine = sorted(
+            ((run, out) for run, out in circles if run.term == term), key=lambda p: p[0].case.diameter
         )
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("t")
-    ax.set_ylabel("max-speed error vs exact [%]")
-    ax.set_title("Lamb–Oseen domain size (circle, dx = 0.2)")
-    ax.legend(fontsize=7)
+        reference = next((_error_curve(out) for run, out in mine if run.case.diameter == 24.8), None)
+        for run, out in mine:
+            t, err = _error_curve(out)
+            if not t:
+                continue
+            ls, marker = DIAMETER_STYLE.get(run.case.diameter, ("-", "x"))
+            ax.plot(
+                t,
+                err,
+                ls=ls,
+                marker=marker,
+                markevery=max(1, len(t) // 10),
+                ms=4,
+                mfc="none",
+                lw=1.1,
+                label=f"D = {run.case.diameter:g} m",
+            )
+            distance = (
+                verdicts.curve_distance_pp(
+                    (np.asarray(t), np.asarray(err)), (np.asarray(reference[0]), np.asarray(reference[1]))
+                )
+                if reference is not None and run.case.diameter != 24.8
+                else None
+            )
+            err_10 = out.value_at("max_speed_relative_error", 10.0)
+            rows.append(
+                {
+                    "D": run.case.diameter,
+                    "term": term,
+                    "err_10": None if err_10 is None else 100 * err_10,
+                    "distance": distance,
+                }
+            )
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_title(f"{term} ({paper.PAPER_NAMES[term]})", fontsize=9)
+        ax.set_xlabel("t [s]")
+        ax.legend(fontsize=8, loc="best", frameon=False)
+    axes[0, 0].set_ylabel("max-speed error vs exact [%]")
+    fig.suptitle("Lamb–Oseen domain size (circle, dx = 0.2 m)", fontsize=10)
     fig.tight_layout()
     path = cell_dir / "lamb_oseen_domain_size.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    rows.sort(key=lambda r: (r["term"], r["D"]))
     columns = [
         tables.Column("D", "D"),
         tables.Column("term", "term"),
         tables.Column("err % at t=10", "err_10", 2),
-        tables.Column("max abs err % (t<=10)", "err_max", 2),
+        tables.Column("max |err - err(D = 24.8)| over t, points", "distance", 2),
     ]
     text = [
         "### Lamb–Oseen: domain size (circle, dx = 0.2)",
         "",
         "Paper: *the results for D = 12.4 differ significantly from the other two sizes, which fully "
-        "agree; D = 12.4 is not large enough.*",
+        "agree; D = 12.4 is not large enough.* The last column is the largest distance, over all output "
+        "times, between a run's error curve and the D = 24.8 one of the same term.",
         "",
         tables.markdown_table(columns, rows),
-    ]
-    by_d: dict[float, list[float]] = {}
-    for r in rows:
-        if r["err_max"] is not None and r["term"] == "morris":
-            by_d.setdefault(r["D"], []).append(r["err_max"])
-    if {12.4, 24.8} <= set(by_d):
-        small, mid = by_d[12.4][0], by_d[24.8][0]
-        sentence = (
-            f"With morris the largest error over the run is {small:.2f} % at D = 12.4 and {mid:.2f} "
-            "% at D = 24.8"
-        )
-        if 49.6 in by_d:
-            sentence += f" and {by_d[49.6][0]:.2f} % at D = 49.6"
-        # "significant": more than a quarter of a percentage point and 20 % of the larger domain's error
-        if small - mid > max(0.25, 0.2 * mid):
-            sentence += "; the smallest domain is clearly the least accurate, as the paper found"
-        else:
-            sentence += (
-                "; we see no significant domain-size effect at this resolution and end time, "
-                "unlike the paper's finding that D = 12.4 differs significantly"
-            )
-        if 49.6 in by_d:
-            big = by_d[49.6][0]
-            sentence += (
-                ", and D = 24.8 and 49.6 agree to within "
-                f"{abs(mid - big):.2f} percentage points (the paper: they fully agree)"
-            )
-        text.append(sentence + ".")
-    text += [
-        "",
+        verdicts.lines(domain_verdicts(curves)),
         figure_markdown(path, "Lamb–Oseen: max-speed error against time for D = 12.4, 24.8, 49.6", cell_dir),
     ]
     return "\n".join(text)
