@@ -572,19 +572,47 @@ def reynolds_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         tables.markdown_table(columns, rows),
     ]
     if ok:
-        worst = max(abs(r["err"]) for r in ok)
-        text.append(
-            f"All finished runs are within {worst:.2f} % of the exact maximum speed at t = {t_label}"
-            + (", in line with the paper's claim." if worst < 2.0 else ", short of the paper's claim.")
-            + " The sound-speed limit CFL h/c binds at every Re (the viscous limit CFL h^2/nu is "
+        text += [
+            "",
+            "The sound-speed limit CFL h/c binds at every Re (the viscous limit CFL h^2/nu is "
             f"{min(r['dt_visc'] for r in ok) / max(r['dt_sound'] for r in ok):.0f} times longer or more), so "
-            "the cost does not depend on Re; at high Re the exact decay by t = 1 is tiny and the error "
-            "measures the scheme's own (layout and sound-wave) noise rather than viscous diffusion."
-        )
+            "the cost does not depend on Re. Decay ratio = our decay / the exact decay of the max speed "
+            "by the end time: "
+            + ", ".join(
+                f"Re = {r['re']:g}: {tables.format_number(r['decay_ours'] / r['decay_exact'])}"
+                for r in ok
+                if r["decay_ours"] is not None and r["decay_exact"]
+            )
+            + ".",
+            "",
+            verdicts.lines(reynolds_verdicts(rows)),
+        ]
     result = {"markdown": "\n".join(text) + "\n", "rows": rows}
     if mode == "quick":
         result["reduced"] = "Re runs at dx = 0.2 (13038 particles) instead of dx = 0.1"
     return result
+
+
+def reynolds_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Figure 12 (MCGVT agrees with the exact solution at Re = 100, 1000,
+    10000) from the rows: the max speed at the end time, and the decay of the
+    max speed by then (ours / exact, of the same size?)."""
+    claimed = [r for r in rows if r["re"] >= 100 and r["err"] is not None]
+    if not claimed:
+        return []
+    found = [
+        verdicts.accuracy(
+            "Fig. 12: MCGVT's max speed agrees with the exact one at Re = 100, 1000, 10000",
+            {f"Re = {r['re']:g}": r["err"] for r in claimed},
+            what="error of the max speed at the end time",
+        ),
+        verdicts.printed_values(
+            "Fig. 12: MCGVT's decay of the max speed agrees with the exact decay (Re = 100, 1000, 10000)",
+            [(f"Re = {r['re']:g}", r["decay_ours"], r["decay_exact"]) for r in claimed],
+            against="exact",
+        ),
+    ]
+    return found
 
 
 def cells() -> list[Cell]:

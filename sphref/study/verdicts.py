@@ -165,7 +165,9 @@ def _fmt(value: float | None, digits: int = 3) -> str:
 # ---------------------------------------------------------------------------
 
 
-def printed_values(claim: str, cells: Sequence[tuple[str, float | None, float | None]]) -> Verdict:
+def printed_values(
+    claim: str, cells: Sequence[tuple[str, float | None, float | None]], *, against: str = "paper"
+) -> Verdict:
     """Our values against the paper's printed ones, ``(label, ours, paper)``
     per cell: ``agrees`` when every cell with both values is of the same size
     (:data:`FACTOR`), ``differs`` otherwise (the cells outside listed)."""
@@ -174,7 +176,7 @@ def printed_values(claim: str, cells: Sequence[tuple[str, float | None, float | 
         raise ValueError("printed_values needs at least one cell with both our value and the paper's")
     outside = [(label, o, p) for label, o, p in both if not same_size(float(o), float(p))]
     ratios = [float(o) / float(p) for _, o, p in both]
-    span = f"ours/paper from {_fmt(min(ratios))} to {_fmt(max(ratios))} over {len(both)} cell(s)"
+    span = f"ours/{against} from {_fmt(min(ratios))} to {_fmt(max(ratios))} over {len(both)} cell(s)"
     if not outside:
         return Verdict(claim, AGREES, f"{span}, every one within a factor {FACTOR:g}")
     listed = "; ".join(f"{label} {_fmt(o)} vs {_fmt(p)}" for label, o, p in outside)

@@ -54,7 +54,7 @@ import numpy as np
 from .. import layouts
 from .._types import FloatArray
 from ..output import RunRecord
-from . import paper, tables
+from . import paper, tables, verdicts
 from .cell import Cell
 from .runs import estimated_seconds, estimated_steps, figure_markdown, run_case, short_status
 
@@ -121,33 +121,64 @@ def _error_row(out: RunRecord, reference: dict[str, FloatArray]) -> dict[str, An
     return row
 
 
+#: (colour, line style, marker) cycled over the curves of a figure, so overlapping curves stay apart
+CURVE_STYLES = (
+    ("tab:blue", "-", "o"),
+    ("tab:orange", "--", "s"),
+    ("tab:green", ":", "^"),
+    ("tab:red", "-.", "v"),
+    ("tab:purple", "--", "D"),
+    ("tab:brown", ":", "P"),
+    ("tab:pink", "-.", "X"),
+    ("tab:gray", "-", "*"),
+)
+
+
 def _plot(
     curves: list[tuple[str, RunRecord]], reference: dict[str, FloatArray], path: Path, title: str
 ) -> Path:
+    """Max speed against time with the reference (left) and the error against
+    it in per cent (right); one colour, line style and marker per curve;
+    legend below the panels."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4))
-    ax.plot(reference["t"], reference["max_speed"], "k-", lw=1.5, label="spectral reference")
-    for label, out in curves:
+    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(12, 4.6))
+    ax.plot(reference["t"], reference["max_speed"], "k-", lw=2.4, alpha=0.35, label="spectral reference")
+    for k, (label, out) in enumerate(curves):
         if out.series["t"].size:
-            ax.plot(out.series["t"], out.series["max_speed"], lw=1.0, label=label)
+            colour, ls, marker = CURVE_STYLES[k % len(CURVE_STYLES)]
+            style = {"color": colour, "ls": ls, "marker": marker, "ms": 4, "mfc": "none", "lw": 1.0}
+            every = max(1, out.series["t"].size // 12)
+            ax.plot(out.series["t"], out.series["max_speed"], markevery=every, label=label, **style)
             e = _errors(out, reference)
-            ax_err.plot(e["t"], 100 * e["err"], lw=1.0, label=label)
-    ax.set_xlabel("t")
-    ax.set_ylabel("max speed")
+            ax_err.plot(e["t"], 100 * e["err"], markevery=every, **style)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("max fluid speed [m/s]")
     ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
     ax_err.axhline(0.0, color="k", lw=0.8)
-    ax_err.set_xlabel("t")
-    ax_err.set_ylabel("error vs reference [%]")
-    ax_err.legend(fontsize=7)
-    fig.tight_layout()
+    ax_err.set_xlabel("t [s]")
+    ax_err.set_ylabel("max-speed error vs reference [%]")
+    ax_err.set_title("error against the spectral reference", fontsize=9)
+    fig.legend(loc="lower center", ncol=min(4, len(curves) + 1), fontsize=8, frameon=False)
+    rows_of_legend = math.ceil((len(curves) + 1) / min(4, len(curves) + 1))
+    fig.tight_layout(rect=(0, 0.05 * rows_of_legend + 0.02, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def run_slug(label: str) -> str:
+    """A run folder name from a variant's label: its words before any
+    parenthesis or colon, lower case, joined by dashes (``linear EOS (eq. 22)``
+    -> ``linear-eos``)."""
+    head = label.split("(")[0].split(":")[0]
+    words = "".join(ch.lower() if ch.isalnum() else " " for ch in head).split()
+    if not words:
+        raise ValueError(f"label must contain a letter or digit before '(' or ':', got {label!r}")
+    return "-".join(words)
 
 
 def _error_columns(first: list[tables.Column]) -> list[tables.Column]:
@@ -244,7 +275,9 @@ def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         f"{params.h_over_dx * params.dx:.3g}; the paper: nr = 526, {paper.VORTEX_PAIR_PARTICLES[526]} "
         "particles); nu = pi/100 (Re = Gamma/nu = 100, see the viscosity-reading cell), c = "
         f"{params.sound_speed:g} (Mach 0.08), Tait gamma 7, Delta rho = 0.02, {params.initial_density} start "
-        f"density. Run times: {seconds}. Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of "
+        f"density ({START_DENSITY.get(params.initial_density, params.initial_density)}). "
+        f"Run times: {seconds}. "
+        "Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of "
         "the continuous field; ours is the "
         "max over particles, so the t = 0 column is the sampling floor).",
         "",
@@ -252,21 +285,7 @@ def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         "",
         tables.markdown_table(_error_columns([tables.Column("term", "term")]), rows),
     ]
-    done = {r["term"].split()[0]: r for r in rows if r["err_max"] is not None and r["status"] == "ok"}
-    if {"morris", "monaghan", "takeda"} <= set(done):
-        mc, mv, tv = (done[k]["err_max"] for k in ("monaghan", "morris", "takeda"))
-        sentence = (
-            f"Largest error to t = 14: MCGVT {mc:.2f} %, MVT {mv:.2f} %, TVT {tv:.2f} % (at t = "
-            f"{done['takeda']['t_err_max']:g}). "
-        )
-        if tv > 1.5 * max(mc, mv):
-            sentence += "TVT departs from the reference more than the other two, as in the paper."
-        else:
-            sentence += (
-                "At this resolution TVT does not stand out from MCGVT and MVT, unlike the paper's "
-                "TVT departure near t = 6 (seen there at nr = 526)."
-            )
-        text.append(sentence)
+    text += ["", verdicts.lines(terms_verdicts(rows))]
     unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["term"]))
     if unfinished:
         text.append(unfinished)
@@ -371,7 +390,7 @@ def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     outcomes = []
     rows = []
     for k, (label, params) in enumerate(variants_plan(mode)):
-        out = run_case(scene, params, cell_dir / f"variant{k}", progress=mode == "full")
+        out = run_case(scene, params, cell_dir / f"{k}-{run_slug(label)}", progress=mode == "full")
         outcomes.append((label, out))
         row = {"variant": label, **_error_row(out, reference)}
         rows.append(row)
@@ -406,60 +425,8 @@ def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         "",
         tables.markdown_table(columns, rows),
     ]
-    sentences = []
-    base_row = rows[0]
-
-    def find(prefix: str) -> dict[str, Any] | None:
-        return next(
-            (r for r in rows if r["variant"].startswith(prefix) and r.get("err_max") is not None), None
-        )
-
-    lin, g1 = find("linear"), find("Tait gamma 1")
-    if g1 and g1.get("diff_base") is not None:
-        sentences.append(
-            f"Tait gamma 1 moves the curve by at most {g1['diff_base']:.2f} % from gamma 7"
-            + (
-                " (alike, as the paper found)."
-                if g1["diff_base"] <= 1.0
-                else " (more than 'alike', unlike the paper)."
-            )
-        )
-    if lin and lin.get("err_3_5") is not None and base_row.get("err_3_5") is not None:
-        ratio_35 = lin["err_3_5"] / base_row["err_3_5"] if base_row["err_3_5"] else math.inf
-        sentences.append(
-            f"In t in [3, 5] the linear EOS is {lin['err_3_5']:.2f} % from the reference against "
-            f"{base_row['err_3_5']:.2f} % for Tait gamma 7 (largest error to t = 14: {lin['err_max']:.1f} % "
-            f"at t = {lin['t_err_max']:g}): "
-            + (
-                "worse, as the paper found, but by much more than its 'slightly'."
-                if ratio_35 > 1.5
-                else "slightly worse, as the paper found."
-                if ratio_35 > 1.0
-                else "not worse, unlike the paper."
-            )
-        )
-    twin = find("noise twin")
-    if twin and twin.get("diff_base") is not None:
-        if twin["diff_base"] < 0.1:
-            sentences.append(
-                f"The noise twin moves the curve by only {twin['diff_base']:.2g} %: the max-over-particles "
-                "curve is not sensitive to tiny perturbations at this resolution, so the changes below are "
-                "the variants' own."
-            )
-        else:
-            sentences.append(
-                f"The noise twin already moves the curve by up to {twin['diff_base']:.2f} % (largest error "
-                f"{twin['err_max']:.2f} %): differences below that are particle noise, not the variant."
-            )
-    for prefix in ("initial relaxation", "MLS density", "start density balanced", "Delta rho = 0"):
-        for r in (x for x in rows if x["variant"].startswith(prefix) and x.get("err_max") is not None):
-            change = r["err_max"] - base_row["err_max"]
-            sentences.append(
-                f"{r['variant']}: largest error {r['err_max']:.2f} % against the baseline's "
-                f"{base_row['err_max']:.2f} % ("
-                + ("no improvement" if change > -0.5 else f"{-change:.1f} percentage points better")
-                + f"), the curve moved by up to {r.get('diff_base', float('nan')):.2f} %."
-            )
+    sentences = own_variant_sentences(rows)
+    text += ["", verdicts.lines(variants_verdicts(rows))]
     text += ["", " ".join(sentences)] if sentences else []
     unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["variant"]))
     if unfinished:
@@ -479,6 +446,156 @@ def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
             "re-initialisation every 10 steps only (the paper: 5-20), no noise twin"
         )
     return result
+
+
+#: what each start density of the scene is (its ``initial_density`` option)
+START_DENSITY = {
+    "poisson": "the exact incompressible pressure of the initial two-vortex field, from "
+    "lap P = 2 rho det(grad u) (each vortex's own balance plus an FFT Poisson solve for their "
+    "interaction), turned into a density through the EOS",
+    "balanced": "each vortex's own cyclostrophic balance, without the interaction pressure",
+    "uniform": "rho_0 everywhere",
+}
+
+
+def _by_term(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    return {r["term"].split()[0]: r for r in rows if r["err_max"] is not None and r["status"] == "ok"}
+
+
+def terms_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Figs 15–17 from the terms cell's rows: MCGVT and MVT on the reference,
+    TVT departing from it (worse than both by more than the factor)."""
+    done = _by_term(rows)
+    found = []
+    if {"monaghan", "morris"} <= set(done):
+        found.append(
+            verdicts.accuracy(
+                "Figs 15–17: MCGVT and MVT agree with the reference",
+                {"MCGVT": done["monaghan"]["err_max"], "MVT": done["morris"]["err_max"]},
+                what="largest |error| of the max speed against the spectral reference to t = 14",
+            )
+        )
+        if "takeda" in done:
+            worse = max(done["monaghan"]["err_max"], done["morris"]["err_max"])
+            tv = done["takeda"]
+            found.append(
+                verdicts.effect(
+                    "Figs 15–17: TVT departs from the reference, unlike MCGVT and MVT",
+                    present=tv["err_max"] > verdicts.FACTOR * worse,
+                    expected=True,
+                    evidence=f"largest |error| TVT {tv['err_max']:.2f} % (at t = {tv['t_err_max']:g}) "
+                    "against "
+                    f"{worse:.2f} % for the worse of the other two (departs: more than {verdicts.FACTOR:g} "
+                    "times)",
+                )
+            )
+    return found
+
+
+def _variant(rows: list[dict[str, Any]], prefix: str) -> dict[str, Any] | None:
+    return next((r for r in rows if r["variant"].startswith(prefix) and r.get("err_max") is not None), None)
+
+
+def variants_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 20 and the relaxation / re-initialisation claims from the variants
+    cell's rows (the baseline first)."""
+    base = rows[0]
+    found = []
+    g1 = _variant(rows, "Tait gamma 1")
+    if g1 is not None and g1.get("diff_base") is not None:
+        found.append(
+            verdicts.effect(
+                "Fig. 20: Tait gamma 1 and gamma 7 give alike curves",
+                present=g1["diff_base"] <= verdicts.SAME_CURVE_PP,
+                expected=True,
+                evidence=f"the gamma 1 curve is at most {g1['diff_base']:.2f} % from gamma 7's "
+                "(alike: within "
+                f"{verdicts.SAME_CURVE_PP:g} points)",
+            )
+        )
+    lin = _variant(rows, "linear")
+    if lin is not None and lin.get("err_3_5") is not None and base.get("err_3_5"):
+        ratio = lin["err_3_5"] / base["err_3_5"]
+        evidence = (
+            f"largest |error| in t in [3, 5]: linear {lin['err_3_5']:.2f} %, Tait gamma 7 "
+            f"{base['err_3_5']:.2f} %, {ratio:.2f} times (slightly worse: more, but within a factor "
+            f"{verdicts.FACTOR:g})"
+        )
+        outcome = (
+            verdicts.NOT_REPRODUCED
+            if ratio <= 1.0
+            else verdicts.AGREES
+            if ratio <= verdicts.FACTOR
+            else verdicts.DIFFERS
+        )
+        found.append(
+            verdicts.Verdict("Fig. 20: the linear EOS is slightly worse for t in [3, 5]", outcome, evidence)
+        )
+    relax = _variant(rows, "initial relaxation")
+    if relax is not None:
+        gain = base["err_max"] - relax["err_max"]
+        found.append(
+            verdicts.effect(
+                "§5.6: initial relaxation gives no appreciable improvement",
+                present=gain > verdicts.SAME_CURVE_PP,
+                expected=False,
+                evidence=f"largest |error| {relax['err_max']:.2f} % against the baseline's "
+                f"{base['err_max']:.2f} % "
+                f"(appreciable: more than {verdicts.SAME_CURVE_PP:g} points better)",
+            )
+        )
+    for r in (x for x in rows if x["variant"].startswith("MLS density") and x.get("diff_base") is not None):
+        found.append(
+            verdicts.effect(
+                f"§5.6: {r['variant']} changes the results negligibly",
+                present=r["diff_base"] <= verdicts.SAME_CURVE_PP,
+                expected=True,
+                evidence=f"it moves the curve by up to {r['diff_base']:.2f} % from the baseline (negligible: "
+                f"within {verdicts.SAME_CURVE_PP:g} points; largest |error| {r['err_max']:.2f} % against "
+                f"{base['err_max']:.2f} %)",
+            )
+        )
+    return found
+
+
+def own_variant_sentences(rows: list[dict[str, Any]]) -> list[str]:
+    """Sentences on the variants that are ours, not the paper's (no verdict): the
+    noise twin, the balanced start density, Delta rho = 0, and where the linear
+    EOS's largest error falls."""
+    base = rows[0]
+    sentences = []
+    lin = _variant(rows, "linear")
+    if lin is not None and lin.get("t_err_max") is not None:
+        sentences.append(
+            f"The linear EOS's largest error, {lin['err_max']:.1f} %, comes at t = {lin['t_err_max']:g}"
+            + (
+                ", in the start-up: a few particles kicked by the background pressure c^2 rho of eq. 22 "
+                "(docs/investigations.md)."
+                if lin["t_err_max"] < 2.0
+                else "."
+            )
+        )
+    twin = _variant(rows, "noise twin")
+    if twin is not None and twin.get("diff_base") is not None:
+        sentences.append(
+            f"The noise twin moves the curve by up to {twin['diff_base']:.2g} % from the baseline: "
+            + (
+                "differences well above that are the variants' own."
+                if twin["diff_base"] < 0.1
+                else "differences below that are particle noise, not the variant."
+            )
+        )
+    for prefix in ("start density balanced", "Delta rho = 0"):
+        r = _variant(rows, prefix)
+        if r is not None:
+            change = r["err_max"] - base["err_max"]
+            sentences.append(
+                f"{r['variant']} (ours, no claim of the paper): largest error {r['err_max']:.2f} % "
+                "against the "
+                f"baseline's {base['err_max']:.2f} % ({change:+.2f} points), the curve moved by up to "
+                f"{r.get('diff_base', float('nan')):.2f} %."
+            )
+    return sentences
 
 
 def _relax_info(out: RunRecord) -> str | None:
@@ -569,12 +686,35 @@ def reading_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
             "nonetheless: it is the formula the paper states for the pair and the one the shipped reference "
             "(our only quantitative comparison, to t = 14) is computed for."
         )
+    text += ["", verdicts.lines(reading_verdicts(rows))]
     result = {"markdown": "\n".join(text) + "\n", "rows": rows}
     if mode == "quick":
         result["reduced"] = (
             f"spectral viscosity-reading runs at N = {grid.n}, dt = {grid.dt:g} (full: N = 256)"
         )
     return result
+
+
+def reading_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 13's description (separate cores at the t = 70 and 105 snapshots,
+    merging at 133) against each reading's spectral merger time: it fits when
+    the merger comes after t = 105 and no later than 133 plus the trend margin."""
+    latest = SNAPSHOT_TIMES[-1] * (1.0 + verdicts.TREND)
+    found = []
+    for r in rows:
+        merger = r["merger"]
+        fits = math.isfinite(merger) and SNAPSHOT_TIMES[-2] < merger <= latest
+        found.append(
+            verdicts.effect(
+                f"Fig. 13 (FEM): separate cores at t = 70 and 105, merging near t = 133, for "
+                f"{r['reading'].split(' (')[0]}",
+                present=fits,
+                expected=True,
+                evidence=f"our spectral merger time {merger:.1f} (fits: after {SNAPSHOT_TIMES[-2]:g} and by "
+                f"{latest:.0f})",
+            )
+        )
+    return found
 
 
 # ---------------------------------------------------------------------------
