@@ -329,7 +329,18 @@ def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
             reduced = None
         results = run_table(table, cell_dir, cells=cells, progress=sys.stderr.isatty(), **OVERRIDES)
         figure = cell_dir / f"rotation_table_{table}.png"
-        plot_runs(results, figure, title=f"Table {table} setting")
+        rows = table_rows(table, results)
+        plot_runs(
+            results,
+            figure,
+            title=f"Table {table} setting: v_theta at t = 4 pi",
+            paper_points=[
+                (r["r_paper"], r["re_paper"])
+                if r["re_paper"] is not None and r["r_paper"] is not None
+                else None
+                for r in rows
+            ],
+        )
         markdown = (
             f"### Table {table} analogue\n\n"
             + table_markdown(table, results)

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from analytic import rigid_rotation as continuum
+from analytic import rigid_rotation as continuum_disc
 
 from .. import diagnostics
 from .._types import FloatArray
@@ -180,6 +180,17 @@ def kinetic_energy_drift(result: RotationResult) -> float:
     return _relative_drift(result.kinetic_energy)
 
 
+#: (colour, line style, marker) per run in a ring-disc figure
+RUN_STYLES = (
+    ("tab:blue", "-", "o"),
+    ("tab:orange", "--", "s"),
+    ("tab:green", ":", "^"),
+    ("tab:red", "-.", "v"),
+    ("tab:purple", "--", "D"),
+    ("tab:brown", ":", "P"),
+)
+
+
 def plot_runs(
     results: Sequence[RotationResult],
     path: str | Path,
@@ -187,12 +198,17 @@ def plot_runs(
     omega: float = 1.0,
     exact_profile: Callable[[FloatArray], FloatArray] | None = None,
     title: str = "",
+    paper_points: Sequence[tuple[float, float] | None] | None = None,
 ) -> Path:
-    """Three panels: ``v_theta(r)`` at the last snapshot (with ``Omega r``, or
-    ``exact_profile(r)`` if given), and the relative change of the fluid's
-    angular momentum and kinetic energy against time (start values in the
-    legend, rigid rotation's continuum values in the titles: the discrete
-    disc's L(0) is ``(1 + 1/nr)^2``-like above the continuum's)."""
+    """Four panels: ``v_theta(r)`` at the last snapshot (bin means, with
+    ``Omega r``, or ``exact_profile(r)`` if given); its error against that
+    curve — for the rigid rotation the relative error ``|v/(Omega r) - 1|`` of
+    the bin means on a log axis, with each run's max RE of eq. 23 (hollow
+    marker) and the paper's printed ``(r(max RE), max RE)`` (``paper_points``,
+    one per result or ``None``; filled star) —, and the relative change of the
+    fluid's angular momentum and kinetic energy against time (start values in
+    the legend: the discrete disc's L(0) lies ``(1 + 1/nr)^2``-like above the
+    continuum's)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -200,47 +216,97 @@ def plot_runs(
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    fig, grid = plt.subplots(2, 2, figsize=(12, 8.4))
+    ax_v, ax_e, ax_l, ax_k = grid.ravel()
     r_max = 0.0
-    for res in results:
+    points = list(paper_points) if paper_points is not None else [None] * len(results)
+    for k, (res, point) in enumerate(zip(results, points, strict=True)):
+        colour, ls, marker = RUN_STYLES[k % len(RUN_STYLES)]
+        style = {"color": colour, "ls": ls, "lw": 1.0}
         label = (
             f"{paper.PAPER_NAMES.get(res.model, res.model)} nr={res.n_rings} "
             f"{paper.BOUNDARY_NAMES.get(res.boundary_kind, res.boundary_kind)}"
         )
         if res.status != "ok":
             label += " (blow-up)"
+        if res.angular_momentum:
+            label += f", L(0) = {res.angular_momentum[0]:.4g}"
+        if res.kinetic_energy:
+            label += f", K(0) = {res.kinetic_energy[0]:.4g}"
         if res.profile_r:
-            axes[0].plot(res.profile_r, res.profile_v_theta, ".-", ms=3, label=label)
-            r_max = max(r_max, max(res.profile_r))
+            r = np.asarray(res.profile_r)
+            v = np.asarray(res.profile_v_theta)
+            ax_v.plot(r, v, marker=marker, ms=3, mfc="none", label=label, **style)
+            r_max = max(r_max, float(r.max()))
+            if exact_profile is None:
+                inside = r > 0
+                ax_e.semilogy(
+                    r[inside],
+                    np.abs(v[inside] / (omega * r[inside]) - 1.0) + 1e-16,
+                    marker=marker,
+                    ms=3,
+                    mfc="none",
+                    **style,
+                )
+            else:
+                ax_e.plot(r, 100 * (v - exact_profile(r)), marker=marker, ms=3, mfc="none", **style)
+        if (
+            exact_profile is None
+            and res.max_relative_error is not None
+            and res.max_relative_error_r is not None
+        ):
+            ax_e.semilogy(
+                [res.max_relative_error_r],
+                [res.max_relative_error],
+                marker="o",
+                ms=9,
+                mfc="none",
+                mec=colour,
+                ls="none",
+            )
+        if point is not None:
+            ax_e.semilogy([point[0]], [point[1]], marker="*", ms=12, color=colour, ls="none")
         if res.angular_momentum and res.angular_momentum[0] != 0:
-            l0 = res.angular_momentum[0]
-            axes[1].plot(
-                res.t, np.asarray(res.angular_momentum) / l0 - 1.0, "-", label=f"{label}, L(0) = {l0:.4g}"
+            ax_l.plot(
+                res.t, 100 * (np.asarray(res.angular_momentum) / res.angular_momentum[0] - 1.0), **style
             )
         if res.kinetic_energy and res.kinetic_energy[0] != 0:
-            k0 = res.kinetic_energy[0]
-            axes[2].plot(
-                res.t, np.asarray(res.kinetic_energy) / k0 - 1.0, "-", label=f"{label}, K(0) = {k0:.4g}"
-            )
+            ax_k.plot(res.t, 100 * (np.asarray(res.kinetic_energy) / res.kinetic_energy[0] - 1.0), **style)
     rr = np.linspace(0.0, max(r_max, 1e-9), 200)
     if exact_profile is not None:
-        axes[0].plot(rr, exact_profile(rr), "k--", label="exact")
+        ax_v.plot(rr, exact_profile(rr), "k-", lw=2.2, alpha=0.35, label="exact")
+        ax_e.axhline(0.0, color="k", lw=0.8)
+        ax_e.set(
+            xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]", title="profile error (bin means)"
+        )
     else:
-        axes[0].plot(rr, omega * rr, "k--", label="Omega r")
-    continuum_l = (
-        f" (continuum, rho = 1: {continuum.angular_momentum(omega=omega):.4g})"
+        ax_v.plot(rr, omega * rr, "k-", lw=2.2, alpha=0.35, label="Omega r")
+        ax_e.plot([], [], "ko", mfc="none", ms=8, ls="none", label="max RE of eq. 23 (ours, per particle)")
+        ax_e.plot([], [], "k*", ms=10, ls="none", label="max RE printed by the paper")
+        ax_e.legend(fontsize=7, loc="upper right", frameon=False)
+        ax_e.set(
+            xlabel="r [m]",
+            ylabel="|v_theta / (Omega r) - 1|",
+            title="relative error (bin means; markers: max RE)",
+        )
+    ax_v.set(
+        xlabel="r [m]", ylabel="v_theta [m/s]", title=title or "v_theta at the last snapshot (bin means)"
+    )
+    continuum = (
+        f"; continuum rho = 1: L = {continuum_disc.angular_momentum(omega=omega):.4g}, "
+        f"K = {continuum_disc.kinetic_energy(omega=omega):.4g}"
         if exact_profile is None
         else ""
     )
-    continuum_k = (
-        f" (continuum, rho = 1: {continuum.kinetic_energy(omega=omega):.4g})" if exact_profile is None else ""
-    )
-    axes[0].set(xlabel="r", ylabel="v_theta (bin mean)", title=title or "v_theta at the last snapshot")
-    axes[1].set(xlabel="t", ylabel="L(t) / L(0) - 1", title="angular momentum of the fluid" + continuum_l)
-    axes[2].set(xlabel="t", ylabel="K(t) / K(0) - 1", title="kinetic energy of the fluid" + continuum_k)
-    for axis in axes:
-        axis.legend(fontsize=7)
-    fig.tight_layout()
+    ax_l.axhline(0.0, color="k", lw=0.8)
+    ax_k.axhline(0.0, color="k", lw=0.8)
+    ax_l.set(xlabel="t [s]", ylabel="L(t) / L(0) - 1 [%]", title="angular momentum of the fluid")
+    ax_k.set(xlabel="t [s]", ylabel="K(t) / K(0) - 1 [%]", title="kinetic energy of the fluid")
+    handles, labels = ax_v.get_legend_handles_labels()
+    fig.legend(handles=handles, labels=labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    if continuum:
+        fig.suptitle(continuum.lstrip("; "), fontsize=9)
+    fig.tight_layout(rect=(0, 0.03 + 0.025 * math.ceil(len(labels) / 2), 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -62,6 +62,8 @@ class SpinDownResult:
     particle_r: list[float]
     particle_v_theta: list[float]
     exact_v_theta: list[float]
+    #: ``|Omega| R``, the unit of the errors
+    velocity_scale: float = 1.0
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -146,7 +148,17 @@ def _collect(record: RunRecord) -> SpinDownResult:
         order = np.argsort(r, kind="stable")
         pr, pv, pe = r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
     return SpinDownResult(
-        rotation, wall_radius(params), params.wall_offset, params.start_time, rms, max_err, max_r, pr, pv, pe
+        rotation,
+        wall_radius(params),
+        params.wall_offset,
+        params.start_time,
+        rms,
+        max_err,
+        max_r,
+        pr,
+        pv,
+        pe,
+        abs(params.omega) * params.radius,
     )
 
 
@@ -194,8 +206,9 @@ def nu_sensitivity(
 
 
 def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
-    """``v_theta`` of every fluid particle against ``r`` at the end, one panel
-    per nr, each term in its colour, with Batchelor's curve."""
+    """``v_theta`` of every fluid particle against ``r`` at the end, one column
+    per nr, each term in its colour and marker, with Batchelor's curve (top);
+    each particle's error ``(v_theta - v_exact) / (Omega R)`` in per cent (bottom)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -204,25 +217,39 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     rings = sorted({res.run.n_rings for res in results})
-    fig, axes = plt.subplots(1, len(rings), figsize=(5.5 * len(rings), 4.2), squeeze=False)
-    for axis, n in zip(axes[0], rings, strict=True):
+    fig, axes = plt.subplots(
+        2, len(rings), figsize=(5.8 * len(rings), 7.0), squeeze=False, sharex=True, height_ratios=(3, 2)
+    )
+    markers = {"monaghan": "o", "morris": "s", "takeda": "^"}
+    colours = {"monaghan": "tab:blue", "morris": "tab:orange", "takeda": "tab:green"}
+    for column, n in enumerate(rings):
+        axis, axis_err = axes[0, column], axes[1, column]
         drawn_exact = False
         for res in (x for x in results if x.run.n_rings == n):
             if not res.particle_r:
                 continue
             name = paper.PAPER_NAMES.get(res.run.model, res.run.model)
-            axis.plot(
-                res.particle_r,
-                res.particle_v_theta,
-                ".",
-                ms=2,
-                label=f"{name} (RMS err {tables.format_number(res.rms_error)})",
-            )
+            style = {
+                "marker": markers.get(res.run.model, "x"),
+                "color": colours.get(res.run.model, "k"),
+                "ms": 2.5,
+                "ls": "none",
+                "mfc": "none",
+                "mew": 0.5,
+                "alpha": 0.7,
+            }
+            r = np.asarray(res.particle_r)
+            v = np.asarray(res.particle_v_theta)
+            exact_v = np.asarray(res.exact_v_theta)
+            axis.plot(r, v, label=f"{name} (RMS err {tables.format_number(res.rms_error)})", **style)
+            axis_err.plot(r, 100 * (v - exact_v) / res.velocity_scale, **style)
             if not drawn_exact:
-                axis.plot(res.particle_r, res.exact_v_theta, "k-", lw=1, label="Batchelor")
+                axis.plot(r, exact_v, "k-", lw=1.2, label="Batchelor (exact)")
                 drawn_exact = True
-        axis.set(xlabel="r", ylabel="v_theta", title=f"spin-down, nr = {n}")
-        axis.legend(fontsize=7)
+        axis.set(ylabel="v_theta [m/s]", title=f"spin-down at the end time, nr = {n}")
+        axis.legend(fontsize=7, loc="upper left", frameon=False, markerscale=3)
+        axis_err.axhline(0.0, color="k", lw=0.8)
+        axis_err.set(xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
