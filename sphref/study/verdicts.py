@@ -40,6 +40,7 @@ Cost: negligible (comparisons of a few numbers).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -72,10 +73,14 @@ class Verdict:
     def __post_init__(self) -> None:
         if self.verdict not in VOCABULARY:
             raise ValueError(f"verdict must be one of {', '.join(VOCABULARY)}, got {self.verdict!r}")
+        if " — " in self.claim:
+            raise ValueError(
+                f"claim must not contain ' — ' (it separates claim and evidence), got {self.claim!r}"
+            )
 
     def line(self) -> str:
-        """The markdown line of the report: ``**Verdict: agrees** — claim. Evidence.``"""
-        return f"**Verdict: {self.verdict}** — {self.claim.rstrip('.')}. {self.evidence.rstrip('.')}."
+        """The markdown line of the report: ``**Verdict: agrees** — claim — evidence.``"""
+        return f"**Verdict: {self.verdict}** — {self.claim.rstrip('.')} — {self.evidence.rstrip('.')}."
 
     def as_dict(self) -> dict[str, str]:
         return asdict(self)
@@ -226,6 +231,41 @@ def trend_claim(claim: str, expected: str, series: Sequence[tuple[int, float]], 
     return Verdict(claim, AGREES if seen == expected else NOT_REPRODUCED, evidence)
 
 
+#: a verdict line as :meth:`Verdict.line` writes it
+_LINE = re.compile(r"^\*\*Verdict: (?P<verdict>[a-z ]+)\*\* — (?P<claim>.*?) — ", re.MULTILINE)
+
+
+def parse_lines(markdown: str) -> list[tuple[str, str]]:
+    """``(verdict, claim)`` of every verdict line in ``markdown``, in order."""
+    return [(m["verdict"], m["claim"]) for m in _LINE.finditer(markdown)]
+
+
+def summary(cells: Sequence[Any], results: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """Report lines: a table of every verdict of the finished cells (cell,
+    verdict, claim), read from their markdown, and the count of each word."""
+    found = [
+        (cell.name, verdict, claim)
+        for cell in cells
+        if cell.name in results
+        for verdict, claim in parse_lines(str(results[cell.name].get("markdown", "")))
+    ]
+    if not found:
+        return []
+    counts = ", ".join(f"{sum(1 for _, v, _ in found if v == word)} {word}" for word in VOCABULARY)
+    out = [
+        "## Verdicts at a glance",
+        "",
+        f"{len(found)} verdicts: {counts}.",
+        "",
+        "| cell | verdict | claim |",
+    ]
+    out.append("|---|---|---|")
+    out += [
+        f"| `{name}` | {verdict} | {claim.replace('|', chr(92) + '|')} |" for name, verdict, claim in found
+    ]
+    return [*out, ""]
+
+
 def records(verdicts: Iterable[Verdict]) -> list[dict[str, Any]]:
     """JSON-able form for a cell's result (``result["verdicts"]``)."""
     return [v.as_dict() for v in verdicts]
@@ -246,10 +286,12 @@ __all__ = [
     "curve_distance_pp",
     "effect",
     "lines",
+    "parse_lines",
     "preamble",
     "printed_values",
     "records",
     "same_size",
+    "summary",
     "trend",
     "trend_claim",
 ]
