@@ -138,6 +138,9 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         f"sphref run {args.scene}: done, t={result.t:g} in {result.steps} steps, "
         f"{result.wall_seconds:.1f} s; outputs in {args.out}"
     )
+    from .study.end_error import end_error_line
+
+    print(end_error_line(args.out))
     return EXIT_OK
 
 

@@ -56,7 +56,7 @@ def test_table_v_cell_in_test_mode_holds_the_papers_numbers(tmp_path, monkeypatc
     result = study.table_v_cell(cell_dir, "quick")
     text = result["markdown"]
     assert "| 3509 | 3509 |" in text  # our count beside the paper's (Table V case 1)
-    assert "Particle counts: all equal the paper's." in text
+    assert "**Verdict: agrees** — Table V: the particle count of each case" in text
     assert "D = 12.4 too small" in text  # the paper's claim, quoted
     for term in ("MVT", "MCGVT", "TVT"):
         assert term in text
