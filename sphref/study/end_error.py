@@ -40,7 +40,7 @@ def end_error(out_dir: str | os.PathLike[str]) -> tuple[str, float | None, str]:
     if scene == "spin-down":
         from . import spin_down
 
-        result = spin_down.load(out_dir)
+        result = spin_down.load(Path(out_dir))
         return term, result.rms_error, f"RMS |v_theta - v_exact| / (Omega R) against Batchelor at t = {t}"
     if scene == "constant-velocity":
         rows = config.get("viscous_force_table") or []
