@@ -461,7 +461,8 @@ def _domain_size_section(outcomes: list[tuple[CaseRun, RunRecord]], cell_dir: Pa
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_title(f"{term} ({paper.PAPER_NAMES[term]})", fontsize=9)
         ax.set_xlabel("t [s]")
-        ax.legend(fontsize=8, loc="best", frameon=False)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8, loc="best", frameon=False)
     axes[0, 0].set_ylabel("max-speed error vs exact [%]")
     fig.suptitle("Lamb–Oseen domain size (circle, dx = 0.2 m)", fontsize=10)
     fig.tight_layout()
@@ -615,13 +616,38 @@ def reynolds_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
     return found
 
 
+def table_v_estimate(mode: str) -> float:
+    """Estimated wall seconds of the Table V cell in ``mode`` (the runs' cost model)."""
+    return sum(estimated_seconds(run.case.n_particles, _case_params(run)) for run in table_v_plan(mode))
+
+
+def reynolds_estimate(mode: str) -> float:
+    """Estimated wall seconds of the Reynolds cell in ``mode``."""
+    from ..scenes import lamb_oseen
+
+    total = 0.0
+    for _, size, dx, t_end in reynolds_plan(mode):
+        count = next(
+            c.n_particles for c in paper.TABLE_V if c.domain == "circle" and c.diameter == size and c.dx == dx
+        )
+        total += estimated_seconds(count, lamb_oseen.Params(domain_size=size, dx=dx, end_time=t_end))
+    return total
+
+
 def cells() -> list[Cell]:
     """The Lamb–Oseen cells of the study (see module docstring)."""
+    modes = ("quick", "full")
     return [
         Cell(
-            "lamb-oseen-table-v", "Lamb–Oseen vortex", table_v_cell, estimate_s={"quick": 270, "full": 11000}
+            "lamb-oseen-table-v",
+            "Lamb–Oseen vortex",
+            table_v_cell,
+            estimate_s={m: table_v_estimate(m) for m in modes},
         ),
         Cell(
-            "lamb-oseen-reynolds", "Lamb–Oseen vortex", reynolds_cell, estimate_s={"quick": 15, "full": 100}
+            "lamb-oseen-reynolds",
+            "Lamb–Oseen vortex",
+            reynolds_cell,
+            estimate_s={m: reynolds_estimate(m) for m in modes},
         ),
     ]

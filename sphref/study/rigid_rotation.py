@@ -28,7 +28,7 @@ import numpy as np
 
 from analytic import rigid_rotation as continuum
 
-from .. import _checks
+from .. import _checks, layouts
 from ..output import RunRecord
 from ..scenes import prepare, rigid_rotation, run_scene
 from ..scenes.rigid_rotation import Params, resolved
@@ -41,7 +41,7 @@ from .rotation_runs import (
     plot_runs,
     rotation_result,
 )
-from .runs import run_case
+from .runs import estimated_seconds, run_case
 
 #: The paper's three EOS settings, by table: (EOS key, delta_rho), from its tables' data.
 EOS_SETTINGS: dict[str, tuple[str, float]] = {
@@ -318,14 +318,13 @@ def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
 
 def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
     def run(cell_dir: Path, mode: str) -> dict[str, Any]:
+        cells = _plan(mode)
         if mode == "quick":
-            cells = [(term, QUICK_RINGS, "fixed") for term in QUICK_TERMS]
             reduced = (
                 f"Table {table}: nr = {QUICK_RINGS}, fixed wall only (the paper also has "
                 "nr = 44, 88 and moving walls; `--full` runs them)"
             )
         else:
-            cells = [(term, rings, wall) for term in QUICK_TERMS for rings in FULL_RINGS for wall in WALLS]
             reduced = None
         results = run_table(table, cell_dir, cells=cells, progress=sys.stderr.isatty(), **OVERRIDES)
         figure = cell_dir / f"rotation_table_{table}.png"
@@ -445,24 +444,52 @@ def viscosity_sentence(rows: Sequence[dict[str, Any]]) -> str:
     return "Measured: " + " ".join(parts)
 
 
+def _plan(mode: str) -> list[tuple[str, int, str]]:
+    """The (term, nr, wall) runs of a table cell in ``mode``."""
+    if mode == "quick":
+        return [(term, QUICK_RINGS, "fixed") for term in QUICK_TERMS]
+    return [(term, rings, wall) for term in QUICK_TERMS for rings in FULL_RINGS for wall in WALLS]
+
+
+def _estimate(runs: Sequence[Params]) -> float:
+    """Estimated wall seconds of ``runs`` (:func:`sphref.study.runs.estimated_seconds`)."""
+    return sum(
+        estimated_seconds(layouts.ring_particle_count(p.n_rings + p.boundary_rows), resolved(p)) for p in runs
+    )
+
+
+def table_estimate(table: str, mode: str) -> float:
+    """Estimated wall seconds of a table cell in ``mode``."""
+    eos_key, delta_rho = EOS_SETTINGS[table]
+    return _estimate(
+        [
+            Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
+            for t, n, w in _plan(mode)
+        ]
+    )
+
+
+def viscosity_estimate(mode: str) -> float:
+    """Estimated wall seconds of the viscosity-sensitivity cell in ``mode``."""
+    end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
+    runs = [Params(viscous_term=t, n_rings=QUICK_RINGS, viscosity=nu, end_time=end) for nu in SENSITIVITY_NUS
+            for t in ("monaghan", "morris")]  # fmt: skip
+    return _estimate(runs)
+
+
 def cells() -> list[Cell]:
+    def table(name: str) -> Cell:
+        estimates = {mode: table_estimate(name, mode) for mode in ("quick", "full")}
+        return Cell(f"rigid-rotation-table-{name}", SECTION, _table_cell(name), estimate_s=estimates)
+
     return [
-        Cell(
-            "rigid-rotation-table-II", SECTION, _table_cell("II"), estimate_s={"quick": 150, "full": 4 * 3600}
-        ),
-        Cell(
-            "rigid-rotation-table-III",
-            SECTION,
-            _table_cell("III"),
-            estimate_s={"quick": 150, "full": 4 * 3600},
-        ),
-        Cell(
-            "rigid-rotation-table-IV", SECTION, _table_cell("IV"), estimate_s={"quick": 150, "full": 3 * 3600}
-        ),
+        table("II"),
+        table("III"),
+        table("IV"),
         Cell(
             "rigid-rotation-viscosity",
             SECTION,
             viscosity_sensitivity_cell,
-            estimate_s={"quick": 60, "full": 400},
+            estimate_s={mode: viscosity_estimate(mode) for mode in ("quick", "full")},
         ),
     ]

@@ -25,10 +25,24 @@ from ..scenes import CommonParams, Scene, run_scene
 from ..scenes._base import ParamsT
 from . import tables
 
-#: Estimated CPU seconds per particle per step (morris, h = 1.33 dx, two
-#: threads); used only for printed estimates. Measured values:
-#: benchmarks/STUDY_RESULTS.md.
-SECONDS_PER_PARTICLE_STEP = 1.5e-6
+#: The measured cost of a run, used only for printed estimates: wall seconds
+#: = steps * (SECONDS_PER_STEP + N * seconds per particle-step of the
+#: backend). Fitted by least squares to the 50 runs of a quick reproduce
+#: (2030 to 50209 particles, 160 to 16640 steps, every term; two threads,
+#: load 1.0-2.3); the reference backend's figure is the numpy one times
+#: their measured ratio. Measurements: benchmarks/STUDY_RESULTS.md.
+SECONDS_PER_STEP = 4.7e-4
+#: seconds per particle-step, by backend (see :data:`SECONDS_PER_STEP`)
+SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
+    "numpy": 1.32e-6,
+    # numpy / reference wall time: 1.9-2.6 from 16641 to 64009 particles (benchmarks/SOLVER_RESULTS.md)
+    "reference": 1.32e-6 * 2.3,
+}
+#: the numpy backend's (the default), kept under its old name
+SECONDS_PER_PARTICLE_STEP = SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"]
+#: extra cost of MLS density re-initialisation every 10 steps (25.3 s against
+#: 16.2 s for the same vortex-pair run; benchmarks/STUDY_RESULTS.md)
+REINIT_EVERY_10_FACTOR = 1.56
 
 
 def estimated_steps(params: CommonParams) -> float:
@@ -38,9 +52,18 @@ def estimated_steps(params: CommonParams) -> float:
     return duration / (params.cfl * params.h_over_dx * params.dx / params.sound_speed)
 
 
-def estimated_seconds(n_particles: int, params: CommonParams) -> float:
-    """Estimated run time of ``n_particles`` particles for ``params``."""
-    return n_particles * estimated_steps(params) * SECONDS_PER_PARTICLE_STEP
+def estimated_seconds(n_particles: int, params: CommonParams, *, backend: str = "numpy") -> float:
+    """Estimated wall time of a run of ``n_particles`` particles for ``params``
+    with ``backend`` (the measured cost model of :data:`SECONDS_PER_STEP`);
+    MLS density re-initialisation adds its measured share."""
+    if backend not in SECONDS_PER_PARTICLE_STEP_BY_BACKEND:
+        raise ValueError(
+            f"backend must be one of {', '.join(SECONDS_PER_PARTICLE_STEP_BY_BACKEND)}, got {backend!r}"
+        )
+    per_step = SECONDS_PER_STEP + n_particles * SECONDS_PER_PARTICLE_STEP_BY_BACKEND[backend]
+    every = int(getattr(params, "reinit_every", 0) or 0)
+    reinit = 1.0 + (REINIT_EVERY_10_FACTOR - 1.0) * 10.0 / every if every > 0 else 1.0
+    return estimated_steps(params) * per_step * reinit
 
 
 def figure_markdown(path: Path, caption: str, cell_dir: Path) -> str:

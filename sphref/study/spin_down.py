@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import diagnostics
+from .. import diagnostics, layouts
 from .._types import FloatArray
 from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
@@ -36,7 +36,7 @@ from ..scenes.spin_down import Params, exact_v_theta, wall_radius
 from . import paper, tables, verdicts
 from .cell import Cell
 from .rotation_runs import RotationResult, plot_runs, rotation_result
-from .runs import run_case
+from .runs import estimated_seconds, run_case
 
 SECTION = "Vortex spin-down (Figs 6–7)"
 TERMS = ("monaghan", "morris", "takeda")
@@ -357,15 +357,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     terms = ("morris",) if mode == "quick" else TERMS
     rows = []
     for term in terms:
-        for label, overrides in (
-            ("nu", {"viscosity": 0.02}),
-            ("nu", {"viscosity": spin_down.DEFAULT_NU}),
-            ("nu", {"viscosity": 0.1}),
-            ("t0", {"start_time": 0.05}),
-            ("t0", {"start_time": 0.2}),
-            ("wall", {"wall_offset": 0.0}),
-            ("wall", {"wall_offset": 1.0}),
-        ):
+        for label, overrides in UNKNOWNS:
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
             params = Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES})
             result = run_or_reuse(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
@@ -431,8 +423,48 @@ def _spread_sentence(rows: list[dict[str, Any]]) -> str:
     return ("Measured: " + "; ".join(parts) + ".") if parts else "Every sensitivity run stopped early."
 
 
+#: the runs of the unknowns cell: (what is varied, Params overrides)
+UNKNOWNS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("nu", {"viscosity": 0.02}),
+    ("nu", {"viscosity": spin_down.DEFAULT_NU}),
+    ("nu", {"viscosity": 0.1}),
+    ("t0", {"start_time": 0.05}),
+    ("t0", {"start_time": 0.2}),
+    ("wall", {"wall_offset": 0.0}),
+    ("wall", {"wall_offset": 1.0}),
+)
+
+
+def _estimate(runs: Sequence[Params]) -> float:
+    return sum(
+        estimated_seconds(layouts.ring_particle_count(p.n_rings + p.boundary_rows), resolved(p)) for p in runs
+    )
+
+
+def profiles_estimate(mode: str) -> float:
+    """Estimated wall seconds of the profiles cell in ``mode``."""
+    return _estimate([Params(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS])
+
+
+def unknowns_estimate(mode: str) -> float:
+    """Estimated wall seconds of the unknowns cell in ``mode``."""
+    terms = ("morris",) if mode == "quick" else TERMS
+    return _estimate(
+        [
+            dataclasses.replace(Params(viscous_term=t, n_rings=UNKNOWNS_RINGS), **o)
+            for t in terms
+            for _, o in UNKNOWNS
+        ]
+    )
+
+
 def cells() -> list[Cell]:
+    modes = ("quick", "full")
     return [
-        Cell("spin-down-profiles", SECTION, profiles_cell, estimate_s={"quick": 75, "full": 3 * 3600}),
-        Cell("spin-down-unknowns", SECTION, unknowns_cell, estimate_s={"quick": 120, "full": 400}),
+        Cell(
+            "spin-down-profiles", SECTION, profiles_cell, estimate_s={m: profiles_estimate(m) for m in modes}
+        ),
+        Cell(
+            "spin-down-unknowns", SECTION, unknowns_cell, estimate_s={m: unknowns_estimate(m) for m in modes}
+        ),
     ]

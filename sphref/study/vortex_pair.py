@@ -738,6 +738,18 @@ def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int
     return per_particle_step * _nr526_particles(full) * estimated_steps(full)
 
 
+def particle_count(params: VortexPairParams) -> int:
+    """Particles of the pair's ring disc for ``params`` (boundary rings included),
+    without building it."""
+    rings = int(round(params.domain_size / (2 * params.dx))) + params.boundary_rows // 2
+    return layouts.ring_particle_count(rings, even=params.even_counts)
+
+
+def _plan_estimate(plan: list[tuple[str, VortexPairParams]]) -> float:
+    """Estimated wall seconds of a plan's runs (:func:`sphref.study.runs.estimated_seconds`)."""
+    return sum(estimated_seconds(particle_count(params), params) for _, params in plan)
+
+
 def _nr526_particles(params: VortexPairParams) -> int:
     """Particles of the pair at the paper's 526 rings (boundary rings included)."""
     from ..scenes import vortex_pair
@@ -806,13 +818,16 @@ def cells() -> list[Cell]:
             estimate_s={"quick": 25, "full": 250},
         ),
         Cell(
-            "vortex-pair-terms", "Co-rotating vortex pair", terms_cell, estimate_s={"quick": 65, "full": 1500}
+            "vortex-pair-terms",
+            "Co-rotating vortex pair",
+            terms_cell,
+            estimate_s={m: _plan_estimate(terms_plan(m)) for m in ("quick", "full")},
         ),
         Cell(
             "vortex-pair-variants",
             "Co-rotating vortex pair",
             variants_cell,
-            estimate_s={"quick": 110, "full": 3000},
+            estimate_s={m: _plan_estimate(variants_plan(m)) for m in ("quick", "full")},
         ),
     ]
     for term in TERMS:
