@@ -586,7 +586,7 @@ def reynolds_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
             )
             + ".",
             "",
-            verdicts.lines(reynolds_verdicts(rows)),
+            verdicts.lines(reynolds_verdicts(rows), investigated="docs/investigations.md#reynolds-decay"),
         ]
     result = {"markdown": "\n".join(text) + "\n", "rows": rows}
     if mode == "quick":

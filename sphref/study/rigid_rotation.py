@@ -273,6 +273,10 @@ def readings_markdown(rows: Sequence[dict[str, Any]]) -> str:
                 ).line()
                 + "\n"
             )
+        if not low <= at44["ours"] <= high:
+            text += (
+                "\n*The default's level is investigated in docs/investigations.md#angular-momentum-level.*\n"
+            )
     return text
 
 
@@ -301,7 +305,7 @@ def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
         f"\nSetting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi; L(0) for a continuum disc at "
         f"rho_0: {_continuum_l(table):.4g}.\n\n"
     )
-    text += verdicts.lines(table_verdicts(table, rows))
+    text += verdicts.lines(table_verdicts(table, rows), investigated="docs/investigations.md#tables-iii-iv")
     blown = [res for res in results if not res.ok]
     if blown:
         text += (

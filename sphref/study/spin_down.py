@@ -291,7 +291,13 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
     sentences = [
         f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"
     ]
-    return text + "\n" + " ".join(sentences) + "\n\n" + verdicts.lines(comparison_verdicts(rows))
+    return (
+        text
+        + "\n"
+        + " ".join(sentences)
+        + "\n\n"
+        + verdicts.lines(comparison_verdicts(rows), investigated="docs/investigations.md#spin-down")
+    )
 
 
 def peak_excess_percent(res: SpinDownResult) -> float | None:

@@ -112,7 +112,8 @@ def initial_force_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         for model in ("morris", "takeda")
     }
     markdown += "\n" + verdicts.lines(
-        table_i_verdicts([(r.n_rings, r.model, r.max, r.paper) for r in rows], falls)
+        table_i_verdicts([(r.n_rings, r.model, r.max, r.paper) for r in rows], falls),
+        investigated="docs/investigations.md#table-i",
     )
     markdown += "\n![initial force profile](cells/initial-force/initial_force_profile.png)\n"
     return {"markdown": markdown, "rows": [row.__dict__ for row in rows]}

@@ -86,9 +86,14 @@ class Verdict:
         return asdict(self)
 
 
-def lines(verdicts: Iterable[Verdict]) -> str:
-    """The verdict lines of a section, one paragraph each."""
-    return "\n\n".join(v.line() for v in verdicts) + "\n"
+def lines(verdicts: Iterable[Verdict], *, investigated: str | None = None) -> str:
+    """The verdict lines of a section, one paragraph each; ``investigated``
+    (a docs page and anchor) is cited after them when a verdict is not ``agrees``."""
+    found = list(verdicts)
+    text = "\n\n".join(v.line() for v in found) + "\n"
+    if investigated and any(v.verdict != AGREES for v in found):
+        text += f"\n*The disagreement is investigated in {investigated}.*\n"
+    return text
 
 
 def preamble() -> str:

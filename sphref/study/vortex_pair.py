@@ -570,7 +570,7 @@ def own_variant_sentences(rows: list[dict[str, Any]]) -> list[str]:
             f"The linear EOS's largest error, {lin['err_max']:.1f} %, comes at t = {lin['t_err_max']:g}"
             + (
                 ", in the start-up: a few particles kicked by the background pressure c^2 rho of eq. 22 "
-                "(docs/investigations.md)."
+                "(docs/investigations.md#linear-eos-spike)."
                 if lin["t_err_max"] < 2.0
                 else "."
             )
