@@ -130,6 +130,13 @@ def reproduce(
         path = _result_path(out, cell)
         if path.exists():
             results[cell.name] = json.loads(path.read_text())
+    todo = [c for c in selected if not (c.name in results and results[c.name].get("mode") == mode)]
+    total = sum((c.estimate_s or {}).get(mode, 0.0) for c in todo)
+    if todo:
+        log(
+            f"[plan] {len(todo)} cell(s) to run, estimated {total / 60:.0f} min in all "
+            "(the measured cost model at load 1-2; a busier machine takes longer)"
+        )
     for cell in selected:
         if cell.name in results and results[cell.name].get("mode") == mode:
             log(f"[skip] {cell.name}: already done")
