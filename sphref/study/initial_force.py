@@ -44,7 +44,7 @@ import numpy as np
 from .. import _checks, kernel, layouts, viscosity
 from .._types import FloatArray
 from ..scenes.rigid_rotation import BOUNDARY_ROWS, H_OVER_DR
-from . import paper, tables
+from . import paper, tables, verdicts
 
 #: Rings of Table I.
 TABLE_I_RINGS = (10, 20, 30)
@@ -289,26 +289,39 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
         tables.Column("paper", "paper"),
     ]
     parts = [tables.markdown_table(columns, [asdict(r) for r in rows])]
-    morris = sorted((r.n_rings, r.max, r.rms) for r in rows if r.model == "morris")
+    morris = sorted((r.n_rings, r.max, r.rms, r.paper) for r in rows if r.model == "morris")
     takeda = sorted((r.n_rings, r.max, r.rms) for r in rows if r.model == "takeda")
     zero_terms = sorted({r.model for r in rows if r.model in ("monaghan", "cleary")})
     zero_max = max((r.max for r in rows if r.model in zero_terms), default=0.0)
     sentences = []
     if zero_terms:
         sentences.append(
-            f"{', '.join(zero_terms)} give {tables.format_number(zero_max)} at every nr "
-            "(each pair's v_ab . r_ab is exactly zero), as the paper says."
+            f"{', '.join(zero_terms)}: largest interior value {tables.format_number(zero_max)} over every nr "
+            "(each pair's v_ab . r_ab is exactly zero for a rigid rotation)."
         )
     if morris and takeda:
+        same = all(
+            math.isclose(v[1], series[0][1], rel_tol=1e-9) for series in (morris, takeda) for v in series
+        )
         sentences.append(
-            "For MVT and TVT our interior maximum is the same at every nr "
-            f"({tables.format_number(morris[0][1])} and {tables.format_number(takeda[0][1])}), on the "
-            "first ring, because with h/dr fixed each ring's neighbourhood is the same figure scaled "
-            f"by dr; the RMS falls slowly ({tables.format_number(morris[0][2])} to "
-            f"{tables.format_number(morris[-1][2])} for MVT). The paper's values fall by "
+            (
+                "For MVT and TVT our interior maximum is the same at every nr "
+                f"({tables.format_number(morris[0][1])} and {tables.format_number(takeda[0][1])}), because "
+                "with h/dr fixed each ring's neighbourhood is the same figure scaled by dr"
+                if same
+                else "For MVT our interior maximum goes from "
+                f"{tables.format_number(morris[0][1])} to {tables.format_number(morris[-1][1])} and for TVT "
+                f"from {tables.format_number(takeda[0][1])} to {tables.format_number(takeda[-1][1])}"
+            )
+            + f"; the RMS goes from {tables.format_number(morris[0][2])} to "
+            + f"{tables.format_number(morris[-1][2])} for MVT. The paper's values fall by "
             f"{paper_decades_per_ten_rings('morris'):.1f} (MVT) and "
-            f"{paper_decades_per_ten_rings('takeda'):.1f} (TVT) decades per ten rings and start "
-            "10x higher than ours at nr = 10: we do not reproduce Table I."
+            f"{paper_decades_per_ten_rings('takeda'):.1f} (TVT) decades per ten rings"
+            + (
+                f" and start {morris[0][3] / morris[0][1]:.1f} times ours at nr = {morris[0][0]} (MVT)."
+                if morris[0][3] and morris[0][1] > 0
+                else "."
+            )
         )
     parts.append(" ".join(sentences) + "\n")
     if hypotheses:
@@ -347,10 +360,14 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
             default=None,
         )
         lattice = next((h for h in hypotheses if h.name == "lattice"), None)
-        text = (
-            "None of these readings gives the paper's steady fall of about five decades per ten rings "
-            "from a value near 0.4-0.7 at nr = 10"
-        )
+        fall = min(paper_decades_per_ten_rings(m) for m in ("morris", "takeda"))
+        if best is None or best[0] * verdicts.FACTOR < fall:
+            text = (
+                f"None of these readings gives the paper's fall of {fall:.1f} or more decades per ten rings "
+                f"(within a factor {verdicts.FACTOR:g})"
+            )
+        else:
+            text = f"The reading {best[1]} ({best[2]}) gives a fall of the paper's size"
         if best is not None:
             text += (
                 f" (the steepest finite fall is {best[0]:.2f} decades per ten rings: {best[1]}, {best[2]})"
@@ -360,8 +377,8 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
             lat_max = max(r.max for r in lattice.rows)
             text += (
                 f" On a square lattice the interior force is round-off ({tables.format_number(lat_max)}) "
-                "at every nr, by symmetry: a lattice-like interior would explain tiny values but not a "
-                "0.37 at nr = 10 followed by a steady fall."
+                "at every nr, by symmetry: a lattice-like interior would explain tiny values but not the "
+                "paper's large value at nr = 10 followed by a steady fall."
             )
         text += (
             " Which particle, norm, viscosity and h the paper used for Table I is not in the scan; "

@@ -337,8 +337,13 @@ def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                 "From t = 6 on, the largest particle deviation from the smoothed field reaches "
                 f"{max(r['noise_max'] for r in late):.3f} (against {max(r['noise_max'] for r in early):.3f} "
                 f"by t = 2), while the smoothed maximum stays {min(r['smoothed_err'] for r in late):+.1f} to "
-                f"{max(r['smoothed_err'] for r in late):+.1f} % from the reference: the excess of the "
-                "particle maximum is carried by a few noisy particles, not by the resolved flow."
+                f"{max(r['smoothed_err'] for r in late):+.1f} % from the reference"
+                + (
+                    ": the excess of the particle maximum is carried by a few noisy particles, not by "
+                    "the resolved flow."
+                    if max(r["smoothed_err"] for r in late) < 0.0 < max(r["particle_err"] for r in late)
+                    else "."
+                )
             )
     result = {"markdown": "\n".join(text) + "\n", "rows": rows, "noise": noise_rows}
     if mode == "quick":
