@@ -392,7 +392,9 @@ def plot_initial_force_profiles(
     profiles: dict[tuple[int, str], tuple[FloatArray, FloatArray]], path: Path
 ) -> Path:
     """``initial_force_profile.png``: normalised ``|Pi|`` against ``r`` per
-    ``(nr, model)`` profile, one panel for MVT and one for TVT."""
+    ``(nr, model)`` profile (one marker and colour per nr), one panel for MVT
+    and one for TVT, the paper's Table I value of each nr as a dashed line of
+    the same colour; values below 1e-17 (round-off zeros) drawn at 1e-17."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -400,17 +402,34 @@ def plot_initial_force_profiles(
 
     path.parent.mkdir(parents=True, exist_ok=True)
     models = [m for m in ("morris", "takeda") if any(key[1] == m for key in profiles)]
-    fig, axes = plt.subplots(1, max(1, len(models)), figsize=(5 * max(1, len(models)), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, max(1, len(models)), figsize=(5.5 * max(1, len(models)), 4.4), squeeze=False)
+    styles = ("o", "s", "^", "v", "D")
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
+    rings = sorted({n for n, _ in profiles})
     for axis, model in zip(axes[0], models, strict=False):  # no model: one empty panel, no pair
         for (n, m), (r, values) in sorted(profiles.items()):
             if m != model:
                 continue
-            axis.semilogy(r, np.maximum(values, 1e-17), ".", ms=3, label=f"nr = {n}")
-        axis.set_xlabel("r")
-        axis.set_ylabel(f"|Pi| rho h / ({'4 ' if model == 'morris' else ''}Omega mu)")
-        axis.set_title(f"{paper.PAPER_NAMES[model]}: initial force, rigid rotation")
-        axis.legend()
-    fig.tight_layout()
+            k = rings.index(n) % len(styles)
+            axis.semilogy(
+                r,
+                np.maximum(values, 1e-17),
+                styles[k],
+                ms=3,
+                mfc="none",
+                mew=0.6,
+                color=colours[k],
+                label=f"ours, nr = {n}",
+            )
+            printed = _paper_table_i(model, n)
+            if printed is not None:
+                axis.axhline(printed, color=colours[k], ls="--", lw=1.0, label=f"paper, nr = {n}")
+        axis.set_xlabel("r [m]")
+        axis.set_ylabel(f"|Pi| rho h / ({'4 ' if model == 'morris' else ''}Omega mu) [-]")
+        axis.set_title(f"{paper.PAPER_NAMES[model]}: initial force, rigid rotation", fontsize=10)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles=handles, labels=labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
