@@ -264,7 +264,8 @@ def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         outcomes,
         reference,
         cell_dir / "vortex_pair_terms.png",
-        f"vortex pair, dx = {params.dx:g}, nu = {params.viscosity:.4g}, c = {params.sound_speed:g}",
+        f"vortex pair, dx = {params.dx:g} m, nu = {params.viscosity:.4g} m^2/s, "
+        f"c = {params.sound_speed:g} m/s",
     )
     n = rows[0]["n"] if rows else 0
     seconds = ", ".join(f"{r['term'].split()[0]} {r['seconds']:.0f} s" for r in rows)
@@ -412,7 +413,7 @@ def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         outcomes,
         reference,
         cell_dir / "vortex_pair_variants.png",
-        f"vortex pair variants (morris), dx = {params.dx:g}",
+        f"vortex pair variants (morris), dx = {params.dx:g} m",
     )
     columns = _error_columns([tables.Column("variant", "variant")])
     columns.insert(-3, tables.Column("max abs diff from baseline %", "diff_base", 3))
