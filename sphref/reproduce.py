@@ -9,8 +9,9 @@ optionally ``reduced`` (a sentence on what ``--quick`` reduced). A cell's result
 reproduce keeps the cells already done and a rerun skips them; REPORT.md is
 rewritten after every cell.
 
-Cost: ``--quick`` is planned for at most 20 minutes of two-thread CPU;
-``--full`` runs the paper's resolutions (hours). Command::
+Cost: ``--quick`` took 19 to 27 minutes on two cores (measured at load 1-3,
+benchmarks/STUDY_RESULTS.md; the estimate printed first comes from the
+cells' measured cost model); ``--full`` runs the paper's resolutions (hours). Command::
 
     sphref reproduce --quick --out runs/reproduce
 """
@@ -168,7 +169,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_const",
         const="quick",
         dest="mode",
-        help="reduced resolutions, about 20 minutes (default)",
+        help="reduced resolutions, 19-27 minutes measured on 2 cores (default)",
     )
     group.add_argument(
         "--full", action="store_const", const="full", dest="mode", help="the paper's resolutions (hours)"
