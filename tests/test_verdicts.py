@@ -289,3 +289,20 @@ def test_variant_run_folders_are_named_after_the_variant() -> None:
     assert vortex_pair.run_slug("Delta rho = 0 (no background pressure)") == "delta-rho-0"
     with pytest.raises(ValueError, match="label must contain"):
         vortex_pair.run_slug("(only a parenthesis)")
+
+
+def test_nr526_verdict_flips_and_skips_tvt() -> None:
+    def row(err: float) -> dict[str, object]:
+        return {"err_max": err, "status": "ok"}
+
+    assert (
+        verdicts.parse_lines(vortex_pair.nr526_verdict_text("morris", row(ACCURATE_PERCENT * IN)))[0][0]
+        == AGREES
+    )
+    assert verdicts.parse_lines(vortex_pair.nr526_verdict_text("monaghan", row(ACCURATE_PERCENT * OUT)))[0][
+        0
+    ] == (DIFFERS)
+    assert "No verdict" in vortex_pair.nr526_verdict_text("takeda", row(1.0))
+    assert "did not finish" in vortex_pair.nr526_verdict_text(
+        "morris", {"err_max": None, "status": "blew-up"}
+    )

@@ -763,6 +763,28 @@ def _nr526_particles(params: VortexPairParams) -> int:
     return layouts.ring_particle_count(vortex_pair.PAPER_RINGS, even=params.even_counts)
 
 
+def nr526_verdict_text(term: str, row: dict[str, Any]) -> str:
+    """The verdict of an nr = 526 cell: MCGVT and MVT judged on their own
+    against the reference (Figs 15–17); TVT's departure needs the other two."""
+    if term == "takeda":
+        return (
+            "*No verdict in this cell: TVT's departure is judged against the other two terms (the "
+            "vortex-pair-terms cell).*\n"
+        )
+    if row.get("err_max") is None or row.get("status") != "ok":
+        return "*No verdict: the run did not finish.*\n"
+    name = paper.PAPER_NAMES[term]
+    return verdicts.lines(
+        [
+            verdicts.accuracy(
+                f"Figs 15–17 (nr = 526): {name} agrees with the reference",
+                {name: row["err_max"]},
+                what="largest |error| of the max speed against the spectral reference to t = 14",
+            )
+        ]
+    )
+
+
 def _nr526_cell(term: str) -> Callable[[Path, str], dict[str, Any]]:
     def run(cell_dir: Path, mode: str) -> dict[str, Any]:
         from ..scenes import vortex_pair
@@ -803,8 +825,9 @@ def _nr526_cell(term: str) -> Callable[[Path, str], dict[str, Any]]:
                 else "not available (the run did not finish)."
             ),
             "",
-            figure_markdown(figure, f"Vortex pair nr = 526, {term}: max speed and error", cell_dir),
         ]
+        text += [nr526_verdict_text(term, row), ""]
+        text += [figure_markdown(figure, f"Vortex pair nr = 526, {term}: max speed and error", cell_dir)]
         return {"markdown": "\n".join(text) + "\n", "rows": [row]}
 
     return run
