@@ -51,7 +51,7 @@ def test_constant_velocity_markdown_and_bad_input() -> None:
     text = static.constant_velocity_markdown(
         constant_velocity.constant_velocity_forces(n_rings=5, n_random=50, models=("morris",))
     )
-    assert "exactly zero" in text and text.count("\n| ") >= 3
+    assert "**Verdict: agrees** — §5.2" in text and text.count("\n| ") >= 3
     with pytest.raises(ValueError, match="velocity must be nonzero"):
         constant_velocity.constant_velocity_forces(velocity=(0.0, 0.0))
     with pytest.raises(ValueError, match="n_random must be a whole number >= 2"):
@@ -132,7 +132,7 @@ def test_hypotheses_and_markdown() -> None:
             assert hyp.decades_per_ten_rings(model) < 0.5 * initial_force.paper_decades_per_ten_rings(model)
     rows = initial_force.initial_force_table(n_rings=(10, 20), models=("monaghan", "morris", "takeda"))
     text = initial_force.initial_force_markdown(rows, hyps)
-    assert "0.366" in text and "we do not reproduce Table I" in text
+    assert "0.366" in text and "None of these readings gives the paper's fall" in text
     assert r"\|Pi\|" in text  # the table separator is escaped inside cells
 
 
