@@ -192,6 +192,9 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     print(
         f"{prog}: done, t={result.t:g} in {result.steps} steps, {result.wall_seconds:.1f} s; outputs in {out}"
     )
+    from .study.end_error import end_error_line
+
+    print(end_error_line(args.out))
     return EXIT_OK
 
 

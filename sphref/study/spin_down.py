@@ -27,15 +27,16 @@ from typing import Any
 
 import numpy as np
 
-from .. import diagnostics
+from .. import diagnostics, layouts
 from .._types import FloatArray
 from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
 from ..scenes.spin_down import Params, exact_v_theta, wall_radius
-from . import paper, tables
+from . import paper, tables, verdicts
 from .cell import Cell
 from .rotation_runs import RotationResult, plot_runs, rotation_result
+from .runs import estimated_seconds, run_case
 
 SECTION = "Vortex spin-down (Figs 6–7)"
 TERMS = ("monaghan", "morris", "takeda")
@@ -61,6 +62,8 @@ class SpinDownResult:
     particle_r: list[float]
     particle_v_theta: list[float]
     exact_v_theta: list[float]
+    #: ``|Omega| R``, the unit of the errors
+    velocity_scale: float = 1.0
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -102,6 +105,23 @@ def run(
     return result
 
 
+def run_or_reuse(params: Params, out_dir: Path, *, progress: bool = False) -> SpinDownResult:
+    """:func:`run`, but a finished run with the same parameters already in
+    ``out_dir`` is read back instead (an interrupted cell resumes); an error
+    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+    scene = spin_down.SpinDown()
+    prepare(scene, params)  # a bad parameter is reported before anything runs
+    params = resolved(params)
+    result = _collect(run_case(scene, params, out_dir, progress=progress))
+    plot_runs(
+        [result.run],
+        out_dir / "spin_down.png",
+        exact_profile=lambda rr: exact_v_theta(rr, params.end_time, params),
+        title=f"spin-down, t = {params.end_time:g}",
+    )
+    return result
+
+
 def load(out_dir: str | Path) -> SpinDownResult:
     """The :class:`SpinDownResult` of a run already written to ``out_dir``
     (:class:`sphref.output.RunNotFinished` if it did not finish)."""
@@ -128,7 +148,17 @@ def _collect(record: RunRecord) -> SpinDownResult:
         order = np.argsort(r, kind="stable")
         pr, pv, pe = r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
     return SpinDownResult(
-        rotation, wall_radius(params), params.wall_offset, params.start_time, rms, max_err, max_r, pr, pv, pe
+        rotation,
+        wall_radius(params),
+        params.wall_offset,
+        params.start_time,
+        rms,
+        max_err,
+        max_r,
+        pr,
+        pv,
+        pe,
+        abs(params.omega) * params.radius,
     )
 
 
@@ -146,7 +176,7 @@ def run_comparison(
     for n in n_rings:
         for model in models:
             params = Params(viscous_term=model, n_rings=n, **overrides)
-            results.append(run(params, Path(out_dir) / f"{model}-nr{n}", progress=progress))
+            results.append(run_or_reuse(params, Path(out_dir) / f"{model}-nr{n}", progress=progress))
     plot_profiles(results, Path(out_dir) / "spin_down_profiles.png")
     return results
 
@@ -176,8 +206,9 @@ def nu_sensitivity(
 
 
 def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
-    """``v_theta`` of every fluid particle against ``r`` at the end, one panel
-    per nr, each term in its colour, with Batchelor's curve."""
+    """``v_theta`` of every fluid particle against ``r`` at the end, one column
+    per nr, each term in its colour and marker, with Batchelor's curve (top);
+    each particle's error ``(v_theta - v_exact) / (Omega R)`` in per cent (bottom)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -186,25 +217,39 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     rings = sorted({res.run.n_rings for res in results})
-    fig, axes = plt.subplots(1, len(rings), figsize=(5.5 * len(rings), 4.2), squeeze=False)
-    for axis, n in zip(axes[0], rings, strict=True):
+    fig, axes = plt.subplots(
+        2, len(rings), figsize=(5.8 * len(rings), 7.0), squeeze=False, sharex=True, height_ratios=(3, 2)
+    )
+    markers = {"monaghan": "o", "morris": "s", "takeda": "^"}
+    colours = {"monaghan": "tab:blue", "morris": "tab:orange", "takeda": "tab:green"}
+    for column, n in enumerate(rings):
+        axis, axis_err = axes[0, column], axes[1, column]
         drawn_exact = False
         for res in (x for x in results if x.run.n_rings == n):
             if not res.particle_r:
                 continue
             name = paper.PAPER_NAMES.get(res.run.model, res.run.model)
-            axis.plot(
-                res.particle_r,
-                res.particle_v_theta,
-                ".",
-                ms=2,
-                label=f"{name} (RMS err {tables.format_number(res.rms_error)})",
-            )
+            style = {
+                "marker": markers.get(res.run.model, "x"),
+                "color": colours.get(res.run.model, "k"),
+                "ms": 2.5,
+                "ls": "none",
+                "mfc": "none",
+                "mew": 0.5,
+                "alpha": 0.7,
+            }
+            r = np.asarray(res.particle_r)
+            v = np.asarray(res.particle_v_theta)
+            exact_v = np.asarray(res.exact_v_theta)
+            axis.plot(r, v, label=f"{name} (RMS err {tables.format_number(res.rms_error)})", **style)
+            axis_err.plot(r, 100 * (v - exact_v) / res.velocity_scale, **style)
             if not drawn_exact:
-                axis.plot(res.particle_r, res.exact_v_theta, "k-", lw=1, label="Batchelor")
+                axis.plot(r, exact_v, "k-", lw=1.2, label="Batchelor (exact)")
                 drawn_exact = True
-        axis.set(xlabel="r", ylabel="v_theta", title=f"spin-down, nr = {n}")
-        axis.legend(fontsize=7)
+        axis.set(ylabel="v_theta [m/s]", title=f"spin-down at the end time, nr = {n}")
+        axis.legend(fontsize=7, loc="upper left", frameon=False, markerscale=3)
+        axis_err.axhline(0.0, color="k", lw=0.8)
+        axis_err.set(xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -227,6 +272,7 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
                 "rms": res.rms_error,
                 "max": res.max_error,
                 "r": res.max_error_r,
+                "peak": peak_excess_percent(res),
             }
         )
     columns = [
@@ -239,27 +285,67 @@ def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
         tables.Column("RMS |v - v_exact| / (Omega R)", "rms"),
         tables.Column("max", "max"),
         tables.Column("r of max", "r"),
+        tables.Column("peak v_theta / exact peak - 1 %", "peak", 2),
     ]
     text = tables.markdown_table(columns, rows)
     sentences = [
         f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"
     ]
-    # trends in nr, only between runs that differ in nr alone
-    groups: dict[tuple[str, float, float, float], list[tuple[int, float]]] = {}
-    for res in results:
-        if res.rms_error is not None:
-            key = (res.run.model, res.run.nu, res.start_time, res.wall_offset)
-            groups.setdefault(key, []).append((res.run.n_rings, res.rms_error))
-    for (model, nu, t0, offset), series in sorted(groups.items()):
-        series.sort()
-        if len(series) >= 2 and series[0][0] != series[-1][0]:
-            trend = "falls" if series[-1][1] < series[0][1] else "grows"
-            sentences.append(
-                f"Ours, {paper.PAPER_NAMES[model]} (nu = {nu:g}, t0 = {t0:g}, wall offset {offset:g} dr): "
-                f"the RMS error {trend} from {tables.format_number(series[0][1])} (nr = {series[0][0]}) "
-                f"to {tables.format_number(series[-1][1])} (nr = {series[-1][0]})."
+    return (
+        text
+        + "\n"
+        + " ".join(sentences)
+        + "\n\n"
+        + verdicts.lines(comparison_verdicts(rows), investigated="docs/investigations.md#spin-down")
+    )
+
+
+def peak_excess_percent(res: SpinDownResult) -> float | None:
+    """``100 (max_a v_theta,a / max_a v_exact(r_a) - 1)`` over the fluid
+    particles at the end: how far the profile's peak stands above Batchelor's."""
+    if not res.particle_v_theta:
+        return None
+    exact_peak = max(res.exact_v_theta)
+    return 100.0 * (max(res.particle_v_theta) / exact_peak - 1.0) if exact_peak > 0 else None
+
+
+def comparison_verdicts(rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 6 (nr = 22: MCGVT and MVT on Batchelor's profile, TVT not) and
+    Fig. 7 (MVT and TVT errors fall with nr, MCGVT's grows) from the table's
+    rows (``model`` in the paper's names, ``nr``, ``rms``)."""
+    found: list[verdicts.Verdict] = []
+    done = [r for r in rows if r["rms"] is not None]
+    smallest = min((r["nr"] for r in done), default=None)
+    first = {r["model"]: r["rms"] for r in done if r["nr"] == smallest}
+    if {"MCGVT", "MVT"} <= set(first):
+        found.append(
+            verdicts.accuracy(
+                f"Fig. 6 (nr = {smallest}): MCGVT and MVT agree with the exact profile",
+                {k: 100.0 * first[k] for k in ("MCGVT", "MVT")},
+                what="RMS |v - v_exact| / (Omega R)",
             )
-    return text + "\n" + " ".join(sentences) + "\n"
+        )
+        if "TVT" in first:
+            best = max(first["MCGVT"], first["MVT"])
+            found.append(
+                verdicts.effect(
+                    f"Fig. 6 (nr = {smallest}): TVT does not agree (it is worse than the other two)",
+                    present=first["TVT"] > verdicts.FACTOR * best,
+                    expected=True,
+                    evidence=f"RMS error TVT {tables.format_number(first['TVT'])} against "
+                    f"{tables.format_number(best)} for the worse of MCGVT and MVT (worse means more "
+                    f"than {verdicts.FACTOR:g} times)",
+                )
+            )
+    for model, expected in (("MCGVT", "grows"), ("MVT", "falls"), ("TVT", "falls")):
+        series = [(r["nr"], r["rms"]) for r in done if r["model"] == model]
+        if len({n for n, _ in series}) >= 2:
+            found.append(
+                verdicts.trend_claim(
+                    f"Fig. 7: the {model} error {expected} with nr", expected, series, "our RMS error"
+                )
+            )
+    return found
 
 
 def profiles_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
@@ -277,18 +363,10 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     terms = ("morris",) if mode == "quick" else TERMS
     rows = []
     for term in terms:
-        for label, overrides in (
-            ("nu", {"viscosity": 0.02}),
-            ("nu", {"viscosity": spin_down.DEFAULT_NU}),
-            ("nu", {"viscosity": 0.1}),
-            ("t0", {"start_time": 0.05}),
-            ("t0", {"start_time": 0.2}),
-            ("wall", {"wall_offset": 0.0}),
-            ("wall", {"wall_offset": 1.0}),
-        ):
+        for label, overrides in UNKNOWNS:
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
             params = Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES})
-            result = run(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
+            result = run_or_reuse(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
             rows.append(
                 {
                     "term": term,
@@ -299,6 +377,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                     "status": result.run.status,
                     "rms": result.rms_error,
                     "max": result.max_error,
+                    "peak": peak_excess_percent(result),
                 }
             )
     columns = [
@@ -310,6 +389,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         tables.Column("run", "status"),
         tables.Column("RMS error / (Omega R)", "rms"),
         tables.Column("max error", "max"),
+        tables.Column("peak / exact peak - 1 %", "peak", 2),
     ]
     markdown = (
         "### Sensitivity to the unknowns (nu, t0, where the wall is)\n\n"
@@ -321,7 +401,7 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         + tables.markdown_table(columns, rows)
         + "\n"
         + _spread_sentence(rows)
-        + "\n"
+        + "\n\n*No verdict: the paper gives neither these parameters nor a claim about them.*\n"
     )
     reduced = "unknowns: Morris only (full: all three terms)" if mode == "quick" else None
     return {"markdown": markdown, "reduced": reduced, "rows": rows}
@@ -349,8 +429,48 @@ def _spread_sentence(rows: list[dict[str, Any]]) -> str:
     return ("Measured: " + "; ".join(parts) + ".") if parts else "Every sensitivity run stopped early."
 
 
+#: the runs of the unknowns cell: (what is varied, Params overrides)
+UNKNOWNS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("nu", {"viscosity": 0.02}),
+    ("nu", {"viscosity": spin_down.DEFAULT_NU}),
+    ("nu", {"viscosity": 0.1}),
+    ("t0", {"start_time": 0.05}),
+    ("t0", {"start_time": 0.2}),
+    ("wall", {"wall_offset": 0.0}),
+    ("wall", {"wall_offset": 1.0}),
+)
+
+
+def _estimate(runs: Sequence[Params]) -> float:
+    return sum(
+        estimated_seconds(layouts.ring_particle_count(p.n_rings + p.boundary_rows), resolved(p)) for p in runs
+    )
+
+
+def profiles_estimate(mode: str) -> float:
+    """Estimated wall seconds of the profiles cell in ``mode``."""
+    return _estimate([Params(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS])
+
+
+def unknowns_estimate(mode: str) -> float:
+    """Estimated wall seconds of the unknowns cell in ``mode``."""
+    terms = ("morris",) if mode == "quick" else TERMS
+    return _estimate(
+        [
+            dataclasses.replace(Params(viscous_term=t, n_rings=UNKNOWNS_RINGS), **o)
+            for t in terms
+            for _, o in UNKNOWNS
+        ]
+    )
+
+
 def cells() -> list[Cell]:
+    modes = ("quick", "full")
     return [
-        Cell("spin-down-profiles", SECTION, profiles_cell, estimate_s={"quick": 75, "full": 3 * 3600}),
-        Cell("spin-down-unknowns", SECTION, unknowns_cell, estimate_s={"quick": 120, "full": 400}),
+        Cell(
+            "spin-down-profiles", SECTION, profiles_cell, estimate_s={m: profiles_estimate(m) for m in modes}
+        ),
+        Cell(
+            "spin-down-unknowns", SECTION, unknowns_cell, estimate_s={m: unknowns_estimate(m) for m in modes}
+        ),
     ]
