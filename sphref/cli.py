@@ -9,7 +9,8 @@ line on stderr and exits with status 2 (no traceback, nothing written). A
 run that blows up prints its one-line reason and exits with status 1, keeping
 what it wrote.
 
-``sphref reproduce ...`` hands its arguments to :func:`sphref.reproduce.main`.
+``sphref reproduce ...`` hands its arguments to :func:`sphref.reproduce.main`,
+``sphref oracle ...`` to :func:`sphref.oracle.cli.main`.
 
 Commands::
 
@@ -122,15 +123,21 @@ def build_parser() -> argparse.ArgumentParser:
             "--backend",
             choices=backends.BACKENDS,
             default=backends.DEFAULT,
-            help="implementation of the right-hand side: numpy (tuned, the default) or "
-            "reference (the plain transcription of the equations, slower); they agree "
-            f"to round-off (default: {backends.DEFAULT})",
+            help="implementation of the right-hand side: numpy (tuned, the default), "
+            "reference (the plain transcription of the equations, slower) or numba (compiled, "
+            "pip install 'sphref[fast]'); they agree to round-off "
+            f"(default: {backends.DEFAULT})",
         )
     # `sphref reproduce ...` is handed to sphref.reproduce.main(argv) before parsing;
     # it is listed here so that `sphref --help` shows it
     commands.add_parser(
         "reproduce",
         help="reproduce the paper's tables and figures (dispatches to sphref.reproduce)",
+        add_help=False,
+    )
+    commands.add_parser(
+        "oracle",
+        help="golden cases and a checker for faster SPH codes (dispatches to sphref.oracle.cli)",
         add_help=False,
     )
     return parser
@@ -157,6 +164,7 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
             warnings.simplefilter("ignore", RuntimeWarning)
             setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
+        backends.require(args.backend)  # an optional backend's missing dependency, likewise
         prepare_out_dir(out, overwrite=args.force or args.resume is not None)
         if args.paraview:
             from . import paraview
@@ -180,7 +188,7 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except ValueError as error:  # bad options, refused before anything is written
+    except (ValueError, ImportError) as error:  # bad options, refused before anything is written
         print(f"{prog}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     except (OSError, MemoryError) as error:  # during the run: status.json says error
@@ -230,6 +238,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         from . import reproduce
 
         return int(reproduce.main(argv[1:]) or 0)
+    if argv[:1] == ["oracle"]:
+        from .oracle import cli as oracle_cli
+
+        return oracle_cli.main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

@@ -13,13 +13,15 @@ Cost: that of the runs.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
+from .. import backends
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, Scene, run_scene
 from ..scenes._base import ParamsT
@@ -44,6 +46,30 @@ SECONDS_PER_PARTICLE_STEP = SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"]
 #: extra cost of MLS density re-initialisation every 10 steps (25.3 s against
 #: 16.2 s for the same vortex-pair run; benchmarks/STUDY_RESULTS.md)
 REINIT_EVERY_10_FACTOR = 1.56
+
+
+#: the right-hand side the study's runs use (``sphref reproduce --backend``;
+#: the backends agree to round-off), set with :func:`backend_for_runs`
+_runs_backend = backends.DEFAULT
+
+
+@contextlib.contextmanager
+def backend_for_runs(backend: str) -> Iterator[None]:
+    """Within the block, :func:`run_case` runs with ``backend``
+    (:data:`sphref.backends.BACKENDS`)."""
+    global _runs_backend
+    if backend not in backends.BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(backends.BACKENDS)}, got {backend!r}")
+    before, _runs_backend = _runs_backend, backend
+    try:
+        yield
+    finally:
+        _runs_backend = before
+
+
+def runs_backend() -> str:
+    """The backend :func:`run_case` uses now (:func:`backend_for_runs`)."""
+    return _runs_backend
 
 
 def estimated_steps(params: CommonParams) -> float:
@@ -109,7 +135,13 @@ def run_case(
     try:
         # an interrupted run of these parameters continues from its checkpoint
         run_scene(
-            scene, params, run_dir, progress=progress, overwrite=True, resume=_resumable(run_dir, params)
+            scene,
+            params,
+            run_dir,
+            progress=progress,
+            overwrite=True,
+            resume=_resumable(run_dir, params),
+            backend=_runs_backend,
         )
     except Exception as error:  # reported in the table, never hidden
         status = {
