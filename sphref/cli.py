@@ -9,7 +9,8 @@ line on stderr and exits with status 2 (no traceback, nothing written). A
 run that blows up prints its one-line reason and exits with status 1, keeping
 what it wrote.
 
-``sphref reproduce ...`` hands its arguments to :func:`sphref.reproduce.main`.
+``sphref reproduce ...`` hands its arguments to :func:`sphref.reproduce.main`;
+``sphref sweep ...`` and ``sphref chart ...`` to :func:`sphref.sweep.cli.main`.
 
 Commands::
 
@@ -112,6 +113,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="reproduce the paper's tables and figures (dispatches to sphref.reproduce)",
         add_help=False,
     )
+    for name, text in (
+        ("sweep", "run a sweep of scene runs on an executor (dispatches to sphref.sweep)"),
+        ("chart", "work-precision charts and stability maps of a sweep (dispatches to sphref.sweep)"),
+    ):
+        commands.add_parser(name, help=text, add_help=False)
     return parser
 
 
@@ -148,6 +154,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         from . import reproduce
 
         return int(reproduce.main(argv[1:]) or 0)
+    if argv[:1] in (["sweep"], ["chart"]):
+        from .sweep import cli as sweep_cli
+
+        return sweep_cli.main(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

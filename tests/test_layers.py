@@ -2,7 +2,7 @@
 
 physics (kernel, eos, viscosity, pairs, neighbours, layouts, particles,
 boundaries) -> core (the right-hand side, backends, integrator, solver,
-diagnostics, output, techniques) -> scenes -> study -> reproduce / cli; and
+diagnostics, output, techniques) -> scenes -> study -> reproduce / sweep / cli; and
 ``analytic`` (the reference solutions) never imports
 ``sphref``. Each module's imports (also those inside functions) are read with
 ``ast``, relative imports resolved, and checked against the layer table.
@@ -45,10 +45,11 @@ PHYSICS = (
 )
 
 FORBIDDEN = {
-    "physics": _ABOVE_PHYSICS + ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.cli"),
-    "core": ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.cli"),
-    "scenes": ("sphref.study", "sphref.reproduce", "sphref.cli"),
-    "study": ("sphref.reproduce", "sphref.cli"),
+    "physics": _ABOVE_PHYSICS
+    + ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.sweep", "sphref.cli"),
+    "core": ("sphref.scenes", "sphref.study", "sphref.reproduce", "sphref.sweep", "sphref.cli"),
+    "scenes": ("sphref.study", "sphref.reproduce", "sphref.sweep", "sphref.cli"),
+    "study": ("sphref.reproduce", "sphref.sweep", "sphref.cli"),
     "top": (),
 }
 
@@ -64,7 +65,7 @@ def _layer(module: str) -> str:
     parts = module.split(".")
     if len(parts) >= 2 and parts[1] in ("scenes", "study"):
         return parts[1]
-    if module in ("sphref.reproduce", "sphref.cli"):
+    if module in ("sphref.reproduce", "sphref.cli") or module.startswith("sphref.sweep"):
         return "top"
     return "physics" if module in PHYSICS else "core"
 

@@ -13,7 +13,11 @@ never the other way round. Modules:
 - one cell module per scene: :mod:`~sphref.study.static` (constant velocity,
   initial force), :mod:`~sphref.study.rigid_rotation`,
   :mod:`~sphref.study.spin_down`, :mod:`~sphref.study.lamb_oseen`,
-  :mod:`~sphref.study.vortex_pair`; each exposes ``cells() -> list[Cell]``.
+  :mod:`~sphref.study.vortex_pair`; each exposes ``cells() -> list[Cell]``;
+- the sweeps: :mod:`~sphref.study.sweep_cases` (a case, its run and its
+  measured row), :mod:`~sphref.study.sweep_plans` (the built-in sweeps),
+  :mod:`~sphref.study.charts` (work-precision charts, stability maps) and
+  their cells :mod:`~sphref.study.work_precision`, :mod:`~sphref.study.stability`.
 
 :func:`cells` concatenates them in report order; ``sphref reproduce`` runs
 them (see :mod:`sphref.reproduce`).
@@ -26,7 +30,16 @@ import importlib
 from .cell import Cell
 
 #: report order: the scenes of docs/scenes.md
-MODULES = ("static", "rigid_rotation", "spin_down", "lamb_oseen", "vortex_pair")
+MODULES = (
+    "static",
+    "rigid_rotation",
+    "spin_down",
+    "lamb_oseen",
+    "vortex_pair",
+    # the sweeps' cells: work precision and stability over all terms
+    "work_precision",
+    "stability",
+)
 
 
 def cells() -> list[Cell]:

@@ -1,0 +1,511 @@
+"""Work-precision charts and stability maps from a sweep's rows (docs/sweeps.md).
+
+The rows are those of ``results.csv`` (:mod:`sphref.study.sweep_cases`), as
+dicts. Two charts, each with its table and its computed sentences:
+
+- **work precision** (:func:`work_precision_report`): per scene, the main
+  error measure against cost, log-log, cost once as CPU seconds and once as
+  particle-steps (which does not depend on the machine); one curve per
+  viscous term, each point labelled by its resolution, the convergence
+  order fitted by least squares to ``log error = p log spacing + c``
+  (:func:`fit_order`) in the legend; the backend and machine the cost was
+  measured on in the title. :func:`cost_at_error` interpolates (log-log,
+  between measured points, never extrapolated) the CPU seconds at which a
+  term first reaches an error level.
+- **stability map** (:func:`stability_report`): per viscous term, one panel
+  per part of the sweep over its two swept parameters, each case marked
+  stable, inaccurate (finished, error above :data:`INACCURATE_ERROR`) or
+  blew up (with the blow-up time and the kind of reason); and per term a
+  sentence per swept parameter saying where along it the runs blew up
+  (:func:`boundary_sentence`).
+
+Every sentence is computed from the numbers beside it, with its threshold.
+Cost: negligible (a few small figures).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..scenes import get
+from . import tables
+
+#: an order below this is "does not converge" (an error that falls by less
+#: than 2^0.5 = 1.4 per halving of the spacing is not converging in any useful sense)
+CONVERGED_ORDER = 0.5
+#: a finished run whose main error is above this is "inaccurate" on the stability map
+INACCURATE_ERROR = 0.05
+#: the error level whose cost the work-precision report quotes
+TARGET_ERROR = 0.01
+
+#: what each swept parameter of the stability sweep probes, quoted when runs blew up along it
+MECHANISMS: dict[str, str] = {
+    "delta_rho": "a negative background pressure (delta_rho < 0 puts the whole fluid in tension) "
+    "lets particles clump: the tensile instability",
+    "eos": "the equation of state sets the background pressure",
+    "cfl": "a time step beyond the leap-frog's acoustic limit (the time-step criterion dt = CFL h/c)",
+    "h_over_dx": "too few neighbours (small h/dx), or a time step too long for the kernel "
+    "(the time-step criteria scale with h)",
+    "viscosity": "too little viscosity (high Reynolds number) to damp particle noise",
+    "dx": "the resolution",
+    "sound_speed": "the Mach number and the acoustic time step",
+}
+
+_STATUS_STYLE = {
+    "stable": ("o", "tab:green"),
+    "inaccurate": ("s", "tab:orange"),
+    "blew-up": ("X", "tab:red"),
+    "error": ("P", "black"),
+}
+
+
+def sweep_meta(out: Path) -> dict[str, Any]:
+    """``DIR/sweep.json`` ({} if missing)."""
+    path = Path(out) / "sweep.json"
+    return dict(json.loads(path.read_text())) if path.is_file() else {}
+
+
+def measured_on(meta: Mapping[str, Any], rows: Sequence[Mapping[str, Any]] = ()) -> str:
+    """``backend numpy on HOST (PROCESSOR, N cores)``: where the cost was measured."""
+    machine = meta.get("machine", {})
+    backend = meta.get("backend") or (rows[0].get("backend") if rows else "?")
+    hosts = sorted({str(r.get("host")) for r in rows if r.get("host")}) or [str(machine.get("host", "?"))]
+    where = hosts[0] if len(hosts) == 1 else f"{len(hosts)} hosts"
+    return (
+        f"backend {backend} on {where} ({machine.get('processor', '?')}, {machine.get('cores', '?')} cores)"
+    )
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and math.isfinite(value)
+
+
+def fit_order(spacing: Sequence[float], error: Sequence[float]) -> float:
+    """Least-squares slope ``p`` of ``log error`` against ``log spacing`` (``nan``
+    with fewer than two distinct positive points)."""
+    pairs = [
+        (s, e) for s, e in zip(spacing, error, strict=True) if _finite(s) and _finite(e) and s > 0 and e > 0
+    ]
+    if len({s for s, _ in pairs}) < 2:
+        return math.nan
+    x = np.log([s for s, _ in pairs])
+    y = np.log([e for _, e in pairs])
+    slope = np.polyfit(x, y, 1)[0]
+    return float(slope)
+
+
+def cost_at_error(
+    spacing: Sequence[float], cost: Sequence[float], error: Sequence[float], target: float
+) -> float:
+    """Cost at which a term first reaches ``error <= target``, going from the
+    coarsest resolution to the finest: interpolated log-log (in error) between
+    the last point above and the first at or below it; the coarsest point's
+    cost if it is already below; ``nan`` if no point is (never extrapolated)."""
+    points = sorted(
+        (
+            (s, c, e)
+            for s, c, e in zip(spacing, cost, error, strict=True)
+            if _finite(c) and _finite(e) and c > 0 and e > 0
+        ),
+        key=lambda p: -p[0],
+    )
+    for k, (_, c, e) in enumerate(points):
+        if e <= target:
+            if k == 0:
+                return c
+            _, c0, e0 = points[k - 1]
+            w = (math.log(target) - math.log(e0)) / (math.log(e) - math.log(e0))
+            return math.exp(math.log(c0) + w * (math.log(c) - math.log(c0)))
+    return math.nan
+
+
+def convergence_sentence(scene: str, term: str, order: float, threshold: float = CONVERGED_ORDER) -> str:
+    """Whether ``term`` converges on ``scene``, from its fitted order and the threshold."""
+    if not math.isfinite(order):
+        return f"{scene}, {term}: too few finished resolutions to fit an order."
+    if order >= threshold:
+        return f"{scene}, {term}: converges, fitted order {order:.2f} (>= {threshold:g})."
+    return f"{scene}, {term}: does not converge, fitted order {order:.2f} (< {threshold:g})."
+
+
+def cheapest_sentence(scene: str, costs: Mapping[str, float], target: float = TARGET_ERROR) -> str:
+    """Which term reaches ``target`` error for the least CPU time on ``scene``."""
+    reached = {t: c for t, c in costs.items() if math.isfinite(c)}
+    missing = sorted(t for t in costs if t not in reached)
+    level = f"{100 * target:g} %"
+    if not reached:
+        return f"{scene}: no term reached {level} error at the resolutions run."
+    order = sorted(reached, key=lambda t: reached[t])
+    text = f"{scene}: cheapest to {level} error is {order[0]} ({reached[order[0]]:.3g} CPU s)"
+    if len(order) > 1:
+        text += ", then " + ", ".join(f"{t} ({reached[t]:.3g} s)" for t in order[1:])
+    if missing:
+        text += f"; not reached: {', '.join(missing)}"
+    return text + "."
+
+
+def _by(rows: Sequence[Mapping[str, Any]], key: str) -> dict[Any, list[Mapping[str, Any]]]:
+    groups: dict[Any, list[Mapping[str, Any]]] = {}
+    for row in rows:
+        groups.setdefault(row.get(key), []).append(row)
+    return groups
+
+
+def _error_label(row: Mapping[str, Any]) -> str:
+    return {
+        "max_speed_error": "max-speed error (largest over the run)",
+        "rotation_error": "eq. 23 max RE (largest over the run)",
+        "profile_error_rms": "RMS profile error / (Omega R) at the end",
+    }.get(str(row.get("error_measure")), str(row.get("error_measure")))
+
+
+def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: str, path: Path) -> Path:
+    """The work-precision PNG of one scene (see the module docstring)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    mine = [
+        r for r in rows if r.get("scene") == scene and r.get("status") == "ok" and _finite(r.get("error"))
+    ]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.2))
+    markers = "osD^v<>"
+    for k, (term, group) in enumerate(sorted(_by(mine, "viscous_term").items())):
+        group = sorted(group, key=lambda r: float(r["cpu_seconds"]))
+        order = fit_order([r["spacing"] for r in group], [r["error"] for r in group])
+        for ax, cost in zip(axes, ("cpu_seconds", "particle_steps"), strict=True):
+            x = [float(r[cost]) for r in group]
+            y = [float(r["error"]) for r in group]
+            label = f"{term} (order {order:.2f})" if math.isfinite(order) else term
+            ax.loglog(x, y, marker=markers[k % len(markers)], label=label)
+            for xi, yi, r in zip(x, y, group, strict=True):
+                ax.annotate(
+                    str(r["resolution"]), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7
+                )
+    ylabel = _error_label(mine[0]) if mine else "error"
+    axes[0].set_xlabel("cost: CPU time [s]")
+    axes[1].set_xlabel("cost: particle-steps (particles x steps)")
+    for ax in axes:
+        ax.set_ylabel(ylabel + " [-]")
+        ax.grid(True, which="both", alpha=0.3)
+    if mine:
+        axes[1].legend(
+            loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, title="viscous term (order in dx)"
+        )
+    fig.suptitle(f"{scene}: error against cost; cost measured with {where}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def work_precision_summary(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Per scene and term: fitted order, finest resolution's error and cost, CPU s to :data:`TARGET_ERROR`."""
+    out: list[dict[str, Any]] = []
+    for scene, scene_rows in _by(rows, "scene").items():
+        for term, group in sorted(_by(scene_rows, "viscous_term").items()):
+            ok = [r for r in group if r.get("status") == "ok" and _finite(r.get("error"))]
+            finest = min(ok, key=lambda r: float(r["spacing"])) if ok else None
+            out.append(
+                {
+                    "scene": scene,
+                    "term": term,
+                    "measure": group[0].get("error_measure", ""),
+                    "order": fit_order([r["spacing"] for r in ok], [r["error"] for r in ok]),
+                    "finished": f"{len(ok)}/{len(group)}",
+                    "finest": finest["resolution"] if finest else None,
+                    "finest_error": finest["error"] if finest else None,
+                    "finest_cpu": finest["cpu_seconds"] if finest else None,
+                    "cpu_to_target": cost_at_error(
+                        [r["spacing"] for r in ok],
+                        [r["cpu_seconds"] for r in ok],
+                        [r["error"] for r in ok],
+                        TARGET_ERROR,
+                    ),
+                    "steps_to_target": cost_at_error(
+                        [r["spacing"] for r in ok],
+                        [r["particle_steps"] for r in ok],
+                        [r["error"] for r in ok],
+                        TARGET_ERROR,
+                    ),
+                }
+            )
+    return out
+
+
+def work_precision_report(
+    rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
+) -> tuple[list[Path], str]:
+    """PNGs (one per scene) into ``out`` and the markdown: table and sentences."""
+    if not any(r.get("scene") for r in rows):
+        raise ValueError("results.csv holds no finished case")
+    where = measured_on(meta, rows)
+    paths = [
+        work_precision_chart(rows, scene, where, Path(out) / f"work-precision-{scene}.png")
+        for scene in _by(rows, "scene")
+    ]
+    summary = work_precision_summary(rows)
+    level = f"{100 * TARGET_ERROR:g} %"
+    table = tables.markdown_table(
+        [
+            tables.Column("scene", "scene"),
+            tables.Column("term", "term"),
+            tables.Column("error measure", "measure"),
+            tables.Column("finished", "finished"),
+            tables.Column("fitted order", "order"),
+            tables.Column("finest", "finest"),
+            tables.Column("error there", "finest_error"),
+            tables.Column("CPU s there", "finest_cpu"),
+            tables.Column(f"CPU s to {level}", "cpu_to_target"),
+            tables.Column(f"particle-steps to {level}", "steps_to_target"),
+        ],
+        summary,
+    )
+    sentences = [convergence_sentence(s["scene"], s["term"], s["order"]) for s in summary]
+    for scene, group in _by(summary, "scene").items():
+        sentences.append(cheapest_sentence(scene, {s["term"]: s["cpu_to_target"] for s in group}))
+    blown = [r for r in rows if r.get("status") != "ok"]
+    markdown = "\n".join(
+        [
+            "### Work precision: error against cost",
+            "",
+            f"Cost measured with {where}. Order: least-squares slope of log error against log spacing "
+            f"(converging means order >= {CONVERGED_ORDER:g}); CPU s to {level}: log-log interpolation "
+            "between the measured points, blank where no resolution run reached it.",
+            "",
+            table,
+            "",
+            *[f"- {s}" for s in sentences],
+            "",
+            f"{len(blown)} case(s) did not finish: "
+            + ("; ".join(f"{r['case']} ({r.get('status')}: {r.get('reason')})" for r in blown) or "none")
+            + ".",
+            "",
+        ]
+    )
+    return paths, markdown
+
+
+# -- stability ---------------------------------------------------------------------
+
+
+def classify(row: Mapping[str, Any], threshold: float = INACCURATE_ERROR) -> str:
+    """``stable``, ``inaccurate`` (finished with error above ``threshold``),
+    ``blew-up`` or ``error``."""
+    status = row.get("status")
+    if status == "blew-up":
+        return "blew-up"
+    if status != "ok":
+        return "error"
+    error = row.get("error")
+    return "inaccurate" if isinstance(error, (int, float)) and error > threshold else "stable"
+
+
+def _swept(row: Mapping[str, Any]) -> dict[str, str]:
+    pairs = [p.split("=", 1) for p in str(row.get("swept", "")).split(";") if "=" in p]
+    return {k: v for k, v in pairs}
+
+
+def _axis_values(rows: Sequence[Mapping[str, Any]], name: str) -> list[Any]:
+    values = list(dict.fromkeys(r.get(name) for r in rows))
+    if all(isinstance(v, (int, float)) for v in values):
+        return sorted(values)
+    return values
+
+
+def _baseline(scene: str, name: str, values: Sequence[Any]) -> Any:
+    """The scene's default for ``name`` if it is one of ``values``, else the first value."""
+    default = getattr(get(scene).Params(), name, None)
+    return default if default in values else values[0]
+
+
+def _units(scene: str, name: str) -> str:
+    import dataclasses
+
+    for f in dataclasses.fields(get(scene).Params):
+        if f.name == name and f.metadata.get("units"):
+            return f" [{f.metadata['units']}]"
+    return " [-]" if name not in ("eos", "viscous_term", "domain") else ""
+
+
+def _plane_axes(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    names = list(_swept(rows[0])) if rows else []
+    return [n for n in names if n != "viscous_term"]
+
+
+def _mark_text(row: Mapping[str, Any]) -> str:
+    kind = classify(row)
+    if kind == "blew-up":
+        return f"t={float(row['blow_up_time']):.2g}\n{row.get('blow_up_kind')}"
+    if kind in ("stable", "inaccurate") and _finite(row.get("error")):
+        return f"{100 * float(row['error']):.1f}%"
+    return ""
+
+
+def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, path: Path) -> Path:
+    """One term's stability map: a panel per part over its swept parameters."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    parts = _by([r for r in rows if r.get("viscous_term") == term], "part")
+    fig, axes = plt.subplots(1, max(1, len(parts)), figsize=(5.0 * max(1, len(parts)), 4.8), squeeze=False)
+    for ax, (part, group) in zip(axes[0], parts.items(), strict=False):
+        names = _plane_axes(group)
+        scene = str(group[0]["scene"])
+        xname = names[-1] if names else "viscous_term"
+        yname = names[0] if len(names) > 1 else None
+        xs = _axis_values(group, xname)
+        ys = _axis_values(group, yname) if yname else [None]
+        for row in group:
+            i = xs.index(row.get(xname))
+            j = ys.index(row.get(yname)) if yname else 0
+            marker, colour = _STATUS_STYLE[classify(row)]
+            ax.scatter([i], [j], marker=marker, s=160, color=colour, zorder=3)
+            ax.annotate(
+                _mark_text(row), (i, j), textcoords="offset points", xytext=(0, -24), ha="center", fontsize=7
+            )
+        ax.set_xticks(range(len(xs)), [tables.format_number(v) for v in xs])
+        ax.set_yticks(range(len(ys)), [tables.format_number(v) if yname else "" for v in ys])
+        ax.set_xlim(-0.6, len(xs) - 0.4)
+        ax.set_ylim(-0.8, len(ys) - 0.4)
+        ax.set_xlabel(xname + _units(scene, xname))
+        ax.set_ylabel((yname + _units(scene, yname)) if yname else "")
+        ax.set_title(f"{part}", fontsize=10)
+        ax.grid(True, alpha=0.2)
+    handles = [
+        Line2D([], [], marker=m, color=c, linestyle="", markersize=9, label=label)
+        for label, (m, c) in (
+            ("stable (error below)", _STATUS_STYLE["stable"]),
+            (f"inaccurate (error > {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["inaccurate"]),
+            ("blew up (time, kind)", _STATUS_STYLE["blew-up"]),
+            ("error", _STATUS_STYLE["error"]),
+        )
+    ]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, frameon=False)
+    fig.suptitle(
+        f"stability map, {term}: numbers are the main error (max-speed error) or the blow-up; {where}",
+        fontsize=9,
+    )
+    fig.tight_layout(rect=(0, 0.07, 1, 0.95))
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def boundary_sentence(
+    rows: Sequence[Mapping[str, Any]], term: str, axis: str, held: Mapping[str, Any]
+) -> str:
+    """Along ``axis`` (the other swept parameters at ``held``): where ``term``
+    ran stable or inaccurate and where it blew up, with each blow-up's time
+    and kind, and the mechanism that parameter probes when any blew up."""
+    line = [
+        r
+        for r in rows
+        if r.get("viscous_term") == term and all(r.get(k) == v for k, v in held.items() if k != axis)
+    ]
+    if not line:
+        return f"{term}, {axis}: no cases."
+    line = sorted(line, key=lambda r: _axis_values(line, axis).index(r.get(axis)))
+    blown = [r for r in line if classify(r) == "blew-up"]
+    finished = [r for r in line if classify(r) in ("stable", "inaccurate")]
+    context = ", ".join(f"{k} = {tables.format_number(v)}" for k, v in held.items() if k != axis)
+    fmt = tables.format_number
+    text = f"{term}, along {axis}" + (f" ({context})" if context else "") + ": "
+    if finished:
+        text += "ran to the end at " + ", ".join(
+            f"{fmt(r.get(axis))}" + (" (inaccurate)" if classify(r) == "inaccurate" else "") for r in finished
+        )
+    if blown:
+        text += (
+            ("; " if finished else "")
+            + "blew up at "
+            + ", ".join(
+                f"{fmt(r.get(axis))} (t = {float(r['blow_up_time']):.3g}, {r.get('blow_up_kind')})"
+                for r in blown
+            )
+        )
+        text += f" — {MECHANISMS.get(axis, axis)}"
+    else:
+        text += "; no blow-up in the range swept"
+    return text + "."
+
+
+def stability_summary(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Per term and part: counts of stable / inaccurate / blew-up / error cases."""
+    out = []
+    for term, group in _by(rows, "viscous_term").items():
+        for part, cases in _by(group, "part").items():
+            kinds = [classify(r) for r in cases]
+            out.append(
+                {
+                    "term": term,
+                    "part": part,
+                    **{k: kinds.count(k) for k in ("stable", "inaccurate", "blew-up", "error")},
+                    "first_blow_up": min(
+                        (float(r["blow_up_time"]) for r in cases if classify(r) == "blew-up"), default=None
+                    ),
+                }
+            )
+    return out
+
+
+def stability_sentences(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """Every term's boundary sentences, one per part and swept parameter, the
+    others held at their baseline (the scene default when swept, else the first value)."""
+    sentences = []
+    for term, group in _by(rows, "viscous_term").items():
+        for _part, cases in _by(group, "part").items():
+            names = _plane_axes(cases)
+            scene = str(cases[0]["scene"])
+            held = {n: _baseline(scene, n, _axis_values(cases, n)) for n in names}
+            for axis in names:
+                sentences.append(boundary_sentence(cases, str(term), axis, held))
+    return sentences
+
+
+def stability_report(
+    rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
+) -> tuple[list[Path], str]:
+    """PNGs (one per term) into ``out`` and the markdown: counts and sentences."""
+    if not any(r.get("viscous_term") for r in rows):
+        raise ValueError("results.csv holds no finished case")
+    where = measured_on(meta, rows)
+    terms = list(_by(rows, "viscous_term"))
+    paths = [stability_chart(rows, str(t), where, Path(out) / f"stability-{t}.png") for t in terms]
+    table = tables.markdown_table(
+        [
+            tables.Column("term", "term"),
+            tables.Column("part", "part"),
+            tables.Column("stable", "stable"),
+            tables.Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
+            tables.Column("blew up", "blew-up"),
+            tables.Column("error", "error"),
+            tables.Column("first blow-up t [s]", "first_blow_up"),
+        ],
+        stability_summary(rows),
+    )
+    markdown = "\n".join(
+        [
+            "### Stability: where each viscous term fails",
+            "",
+            f"Each case is stable, inaccurate (finished with its main error above "
+            f"{100 * INACCURATE_ERROR:g} %), or blew up (stopped by a blow-up check: density band, "
+            "non-finite, escaped, energy growth). Sentences: along each swept parameter with the "
+            "others at the scene default (or the first value swept).",
+            "",
+            table,
+            "",
+            *[f"- {s}" for s in stability_sentences(rows)],
+            "",
+        ]
+    )
+    return paths, markdown

@@ -1,0 +1,389 @@
+"""Sweep cases: a grid of scene runs, each measured against its exact or reference solution.
+
+A *sweep* is a list of :class:`Part` s; a part is one scene with some
+parameters held fixed and others crossed (one case per combination of the
+``axes`` values). :func:`expand` turns a sweep into :class:`Case` s, each one
+scene run in its own directory; :func:`run_case` runs a case there (or
+reuses a finished run of exactly that case) and returns its row of
+``results.csv`` (:data:`COLUMNS` and :data:`MEASURES` say what each column
+is). This module is the study's half of ``sphref sweep``: the command line,
+the TOML files, the executors and ``results.csv`` itself live above it in
+:mod:`sphref.sweep`; the study cells run the same cases in-process.
+
+**Which finished runs are trusted.** A case directory is reused only when
+its ``status.json`` says ``ok`` (or records the run's own blow-up:
+``blow-up``/``blew-up``), its ``config.json`` holds exactly the parameters
+and backend asked for, and its ``row.json`` (the measured row, written last)
+is there; anything else — missing, ``running``, ``interrupted``, ``error``,
+other parameters — is run again from scratch.
+
+**Cost measures.** ``cpu_seconds`` is the process CPU time of the run (all
+threads of the worker process, so it does not depend on how many runs share
+the machine, unlike ``wall_seconds``); ``particle_steps`` is particles
+(fluid and boundary: both are in the pair sums) times steps, which does not
+depend on the machine at all.
+
+Cost: that of the runs; measuring a row is O(output rows + one snapshot).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import itertools
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from .. import __version__, backends
+from ..output import RunNotFinished, RunRecord
+from ..scenes import CommonParams, get, run_scene
+
+#: status words of a row: the run finished, it blew up (stopped by a blow-up
+#: check, with its time and reason), or it raised an error
+STATUSES = ("ok", "blew-up", "error")
+#: what ``status.json`` may say for a run stopped by its own blow-up check
+_BLOW_UP_STATUSES = ("blow-up", "blew-up")
+
+#: the kinds of blow-up reason (:func:`blow_up_kind`), as the solver words them
+BLOW_UP_KINDS = ("density band", "non-finite", "escaped", "energy growth")
+
+#: leading columns of a row, with their meaning (docs/sweeps.md)
+COLUMNS: dict[str, str] = {
+    "index": "case number in the sweep (0-based, the order of expansion)",
+    "part": "name of the part of the sweep the case belongs to",
+    "case": "the case's directory name under DIR/cases/",
+    "scene": "the scene run (sphref run SCENE)",
+    "swept": "the swept parameters of the case, 'name=value' joined by ';'",
+}
+#: columns after the parameters (the scene's own measures follow these)
+RESULT_COLUMNS: dict[str, str] = {
+    "backend": "right-hand-side implementation (--backend)",
+    "host": "name of the machine the case ran on",
+    "spacing": "particle spacing actually used [m] (dx, or radius / n_rings for the ring discs)",
+    "resolution": "the resolution as the scene states it: 'nr = 22' for ring discs, 'dx = 0.2' otherwise",
+    "n_particles": "particles, fluid and boundary",
+    "steps": "time steps taken",
+    "t_reached": "simulated time reached [s]",
+    "wall_seconds": "wall time of the run [s] (depends on the load)",
+    "cpu_seconds": "process CPU time of the run, all threads [s]",
+    "particle_steps": "n_particles x steps (machine-independent cost)",
+    "error_measure": "name of the column copied into error",
+    "error": "the scene's main error measure (see error_measure), a fraction",
+    "status": "ok, blew-up or error",
+    "blow_up_time": "simulated time of the blow-up [s] (empty if none)",
+    "blow_up_kind": "density band, non-finite, escaped or energy growth (empty if none)",
+    "reason": "the run's one-line reason for stopping early (empty if ok)",
+}
+#: timing columns: the only ones that differ between two runs of the same sweep
+TIMING_COLUMNS = ("wall_seconds", "cpu_seconds", "host")
+
+#: per scene: its error measures (column: meaning) and the main one (first)
+MEASURES: dict[str, dict[str, str]] = {
+    "lamb-oseen": {
+        "max_speed_error": "largest |max speed / exact - 1| over the output times (exact: Lamb-Oseen)",
+        "max_speed_error_end": "|max speed / exact - 1| at the end time",
+    },
+    "vortex-pair": {
+        "max_speed_error": "largest |max speed / reference - 1| over the output times up to t = 14 "
+        "(the spectral reference; nu = pi/100, q, r0 and separation of the reference)",
+        "max_speed_error_end": "|max speed / reference - 1| at the end time",
+    },
+    "rigid-rotation": {
+        "rotation_error": "largest eq. 23 max RE over the output times (exact: v = Omega x r)",
+        "rotation_error_end": "eq. 23 max RE at the end time",
+    },
+    "spin-down": {
+        "profile_error_rms": "RMS of (v_theta - Batchelor) / (Omega R) over the fluid at the end time",
+        "profile_error_max": "max of |v_theta - Batchelor| / (Omega R) at the end time",
+    },
+    "constant-velocity": {
+        "velocity_error": "largest |max speed / U - 1| over the output times (exact: uniform U)",
+    },
+}
+
+
+@dataclass(frozen=True)
+class Part:
+    """One block of a sweep: ``scene`` run with ``fixed`` options and every
+    combination of the ``axes`` values (in the order given, last axis fastest)."""
+
+    scene: str
+    fixed: Mapping[str, Any] = field(default_factory=dict)
+    axes: Mapping[str, Sequence[Any]] = field(default_factory=dict)
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A named sweep: its parts, and a sentence on what it measures."""
+
+    name: str
+    parts: tuple[Part, ...]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One scene run of a sweep."""
+
+    index: int
+    part: str
+    scene: str
+    swept: tuple[tuple[str, Any], ...]
+    fixed: tuple[tuple[str, Any], ...]
+
+    @property
+    def options(self) -> dict[str, Any]:
+        """Every option set for this case (fixed and swept)."""
+        return {**dict(self.fixed), **dict(self.swept)}
+
+    @property
+    def name(self) -> str:
+        """Directory name: the part, then the swept values (readable and unique in a sweep)."""
+        pieces = [self.part or self.scene] + [f"{k}={_short(v)}" for k, v in self.swept]
+        return re.sub(r"[^A-Za-z0-9_.=+-]", "_", "__".join(pieces))
+
+    def params(self) -> CommonParams:
+        """The scene's ``Params`` for this case (``ValueError`` for an unknown option)."""
+        scene = get(self.scene)
+        names = {f.name for f in dataclasses.fields(scene.Params)}
+        unknown = sorted(set(self.options) - names)
+        if unknown:
+            raise ValueError(f"{unknown[0]!r} is not an option of sphref run {self.scene}")
+        return scene.Params(**self.options)
+
+
+def _short(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def expand(sweep: Sweep) -> list[Case]:
+    """Every case of ``sweep``: the parts in order, each the cross product of its axes."""
+    cases: list[Case] = []
+    for part in sweep.parts:
+        names = list(part.axes)
+        fixed = tuple(part.fixed.items())
+        for values in itertools.product(*(part.axes[n] for n in names)):
+            cases.append(
+                Case(len(cases), part.name, part.scene, tuple(zip(names, values, strict=True)), fixed)
+            )
+    return cases
+
+
+def check(cases: Sequence[Case]) -> None:
+    """Validate every case before anything runs: ``ValueError`` naming the
+    first bad case and its bad option (the scene's own checks)."""
+    names: set[str] = set()
+    for case in cases:
+        if case.name in names:
+            raise ValueError(f"two cases share the directory name {case.name!r}")
+        names.add(case.name)
+        try:
+            get(case.scene).validate(case.params())
+        except ValueError as error:
+            raise ValueError(f"case {case.name}: {error}") from None
+
+
+def blow_up_kind(reason: str | None) -> str:
+    """The kind of a blow-up reason written by the solver (:data:`BLOW_UP_KINDS`), '' if none."""
+    if not reason:
+        return ""
+    if "non-finite" in reason or "overflows" in reason:
+        return "non-finite"
+    if "density" in reason:
+        return "density band"
+    if "left the domain" in reason:
+        return "escaped"
+    if "kinetic energy" in reason:
+        return "energy growth"
+    return "other"
+
+
+def _blow_up_time(reason: str | None) -> float:
+    found = re.search(r"blow-up at t=([0-9.eE+-]+)", reason or "")
+    return float(found.group(1)) if found else math.nan
+
+
+def _finite_max(values: np.ndarray[Any, Any] | None) -> float:
+    if values is None or values.size == 0:
+        return math.nan
+    values = np.abs(values[np.isfinite(values)])
+    return float(values.max()) if values.size else math.nan
+
+
+def _last_finite(values: np.ndarray[Any, Any] | None) -> float:
+    if values is None or values.size == 0 or not math.isfinite(float(values[-1])):
+        return math.nan
+    return float(abs(values[-1]))
+
+
+def measures(scene: str, record: RunRecord) -> dict[str, float]:
+    """The scene's error measures (:data:`MEASURES`) from a finished run
+    (``nan`` where the run did not produce them)."""
+    series = record.series
+    if scene in ("lamb-oseen", "vortex-pair"):
+        err = series.get("max_speed_relative_error")
+        return {"max_speed_error": _finite_max(err), "max_speed_error_end": _last_finite(err)}
+    if scene == "rigid-rotation":
+        err = series.get("max_relative_error")
+        return {"rotation_error": _finite_max(err), "rotation_error_end": _last_finite(err)}
+    if scene == "spin-down":
+        from .spin_down import load
+
+        result = load(record.out_dir)
+        nan = math.nan
+        return {
+            "profile_error_rms": nan if result.rms_error is None else result.rms_error,
+            "profile_error_max": nan if result.max_error is None else result.max_error,
+        }
+    if scene == "constant-velocity":
+        speed = series.get("max_speed")
+        u = math.hypot(
+            float(record.config.get("velocity_x", math.nan)), float(record.config.get("velocity_y", 0.0))
+        )
+        return {"velocity_error": _finite_max(None if speed is None else speed / u - 1.0)}
+    return {}
+
+
+def wanted_config(case: Case, backend: str) -> dict[str, Any]:
+    """The parameters (as ``config.json`` holds them) and backend a reusable run must have."""
+    return {**json.loads(json.dumps(dataclasses.asdict(case.params()))), "backend": backend}
+
+
+def trusted_row(case: Case, case_dir: Path, backend: str) -> dict[str, Any] | None:
+    """The row of a finished run of exactly ``case`` in ``case_dir``, or ``None``
+    (see the module docstring for what is trusted)."""
+    try:
+        record = RunRecord.load(case_dir)
+    except (RunNotFinished, ValueError, KeyError):
+        return None
+    if record.status != "ok" and record.status not in _BLOW_UP_STATUSES:
+        return None
+    wanted = wanted_config(case, backend)
+    if any(record.config.get(k) != v for k, v in wanted.items()):
+        return None
+    row_file = case_dir / "row.json"
+    if not row_file.is_file():
+        return None
+    row: dict[str, Any] = json.loads(row_file.read_text())
+    if row.get("case") != case.name or row.get("index") != case.index:
+        return None
+    return row
+
+
+def run_case(case: Case, case_dir: str, backend: str = backends.DEFAULT) -> dict[str, Any]:
+    """Run ``case`` into ``case_dir`` (or reuse a trusted finished run there)
+    and return its row. Runs in whatever process the executor gives it; a
+    blow-up or an exception becomes the row's status, never an exception."""
+    path = Path(case_dir)
+    row = trusted_row(case, path, backend)
+    if row is not None:
+        return {**row, "reused": True}
+    if path.exists():
+        shutil.rmtree(path)  # a stale, failed or interrupted run: start clean
+    scene = get(case.scene)
+    params = case.params()
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401  imported once per process before the clock (the run's plot needs it)
+
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    try:
+        run_scene(scene, params, path, overwrite=True, backend=backend)
+    except Exception as error:  # reported in results.csv, never hidden
+        path.mkdir(parents=True, exist_ok=True)
+        status = {"status": "error", "reason": f"{type(error).__name__}: {error}", "steps": 0, "t": math.nan}
+        (path / "status.json").write_text(json.dumps(status, indent=2) + "\n")
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    row = make_row(case, RunRecord.load(path), params, backend, wall_seconds=wall, cpu_seconds=cpu)
+    partial = path / "row.json.partial"
+    partial.write_text(json.dumps(row, indent=2, sort_keys=True, default=str) + "\n")
+    os.replace(partial, path / "row.json")
+    return {**row, "reused": False}
+
+
+def make_row(
+    case: Case,
+    record: RunRecord,
+    params: CommonParams,
+    backend: str,
+    *,
+    wall_seconds: float,
+    cpu_seconds: float,
+) -> dict[str, Any]:
+    """The ``results.csv`` row of ``case`` from its run record (see :data:`COLUMNS`)."""
+    status = {"ok": "ok", "error": "error"}.get(record.status, "blew-up")
+    if record.status not in ("ok", "error") and record.status not in _BLOW_UP_STATUSES:
+        status = "error"  # an unknown word in status.json: not a result to trust
+    row: dict[str, Any] = {
+        "index": case.index,
+        "part": case.part,
+        "case": case.name,
+        "scene": case.scene,
+        "swept": ";".join(f"{k}={_short(v)}" for k, v in case.swept),
+    }
+    row.update(json.loads(json.dumps(dataclasses.asdict(params))))
+    ring = "n_rings" in row
+    spacing = float(record.config.get("ring_spacing", params.dx)) if record.config else math.nan
+    found = measures(case.scene, record) if status != "error" else {}
+    main = next(iter(MEASURES.get(case.scene, {"": ""})))
+    n = record.n_particles
+    row.update(
+        backend=backend,
+        host=platform.node(),
+        spacing=spacing,
+        resolution=f"nr = {row['n_rings']}" if ring else f"dx = {params.dx:g}",
+        n_particles=n,
+        steps=record.steps,
+        t_reached=record.t,
+        wall_seconds=wall_seconds,
+        cpu_seconds=cpu_seconds,
+        particle_steps=n * record.steps,
+        error_measure=main,
+        error=found.get(main, math.nan),
+        status=status,
+        blow_up_time=_blow_up_time(record.reason) if status == "blew-up" else math.nan,
+        blow_up_kind=blow_up_kind(record.reason) if status == "blew-up" else "",
+        reason=record.reason or "",
+    )
+    for name in MEASURES.get(case.scene, {}):
+        row[name] = found.get(name, math.nan)
+    return row
+
+
+def machine() -> dict[str, Any]:
+    """Where the sweep was started: host, processor, cores, Python and package versions."""
+    processor = platform.processor()
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                processor = line.split(":", 1)[1].strip()
+                break
+    return {
+        "host": platform.node(),
+        "processor": processor or "unknown processor",
+        "cores": os.cpu_count(),
+        "system": f"{platform.system()} {platform.release()}",
+        "python": platform.python_version(),
+        "sphref": __version__,
+    }
+
+
+def run_serially(sweep: Sweep, out: Path, *, backend: str = backends.DEFAULT) -> list[dict[str, Any]]:
+    """Every case of ``sweep`` run one after the other in this process into
+    ``out/cases/`` (the study cells' way; ``sphref sweep`` adds executors,
+    ``results.csv`` and progress). Returns the rows in case order."""
+    cases = expand(sweep)
+    check(cases)
+    return [run_case(case, str(out / "cases" / case.name), backend) for case in cases]

@@ -1,0 +1,117 @@
+"""The two built-in sweeps: ``work-precision`` and ``stability`` (docs/sweeps.md).
+
+Each is a :class:`~sphref.study.sweep_cases.Sweep` per mode: ``quick``
+(planned for at most 20 minutes on two cores with ``--workers 2``),
+``full`` (more resolutions, longer runs; hours) and ``report`` (the
+reduced subset the reproduce cells run, a few minutes in-process).
+
+**work-precision** — accuracy against cost: the four classic viscous terms
+(:data:`TERMS`) at three or more resolutions on each flow with a known
+answer: the Lamb–Oseen vortex (exact), the spin-down (Batchelor's series),
+rigid rotation (exact, eq. 23) and the vortex pair (spectral reference).
+Runs are shortened against the paper's (quick: Lamb–Oseen to t = 2 in a
+square of side 12.8, rigid rotation to t = pi, the pair to t = 4) so that the
+finest resolution fits the budget.
+
+**stability** — where WCSPH fails: a Lamb–Oseen vortex (square of side
+12.8, dx = 0.2 unless swept, to t = 3) crossed over three planes per term:
+background pressure (start density offset ``delta_rho`` x EOS: a negative
+background pressure invites the tensile instability; the linear EOS's
+background ``c^2 rho`` is large), time step (CFL x ``h/dx``), and resolution x
+Reynolds number (``dx`` x ``nu``, Re = Gamma / (2 pi nu) = q r0^2 / nu).
+The axes were chosen to hold stable and blown-up cases for every term.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .sweep_cases import Part, Sweep
+
+#: the classic viscous terms the sweeps compare (takeda-shear is left out: a variant of TVT)
+TERMS = ("monaghan", "cleary", "morris", "takeda")
+MODES = ("quick", "full", "report")
+
+#: Lamb–Oseen runs of both sweeps: a square lattice (a circle's rings
+#: cannot take every dx), side 12.8 so that D/dx is even for dx = 0.4 ... 0.05
+_LAMB_OSEEN: dict[str, Any] = {"domain": "square", "domain_size": 12.8, "snapshot_interval": 1.0}
+
+
+def work_precision(mode: str) -> Sweep:
+    """The work-precision sweep of ``mode`` (:data:`MODES`)."""
+    _check_mode(mode)
+    terms = {"viscous_term": list(TERMS)}
+    if mode == "report":
+        parts: tuple[Part, ...] = (
+            Part(
+                "lamb-oseen",
+                {**_LAMB_OSEEN, "end_time": 2.0, "output_interval": 0.1},
+                {**terms, "dx": [0.4, 0.2, 0.1]},
+                "lamb-oseen",
+            ),
+        )
+        return Sweep("work-precision", parts, "Lamb–Oseen only, three resolutions, to t = 2")
+    full = mode == "full"
+    lamb_dx = [0.4, 0.2, 0.1, 0.05] if full else [0.4, 0.2, 0.1]
+    rings = [11, 16, 22, 32, 44] if full else [11, 16, 22]
+    pair_dx = [0.75, 0.5, 0.3, 0.2] if full else [0.75, 0.5, 0.3]
+    parts = (
+        Part(
+            "lamb-oseen",
+            {**_LAMB_OSEEN, "end_time": 2.0, "output_interval": 0.1},
+            {**terms, "dx": lamb_dx},
+            "lamb-oseen",
+        ),
+        Part("spin-down", {}, {**terms, "n_rings": rings}, "spin-down"),
+        Part(
+            "rigid-rotation",
+            {"end_time": 12.566370614359172 if full else 3.141592653589793},
+            {**terms, "n_rings": rings},
+            "rigid-rotation",
+        ),
+        Part(
+            "vortex-pair",
+            {"end_time": 14.0 if full else 4.0, "output_interval": 0.1, "snapshot_interval": 2.0},
+            {**terms, "dx": pair_dx},
+            "vortex-pair",
+        ),
+    )
+    return Sweep("work-precision", parts, "error against cost, four terms, four flows")
+
+
+def stability(mode: str) -> Sweep:
+    """The stability sweep of ``mode`` (:data:`MODES`)."""
+    _check_mode(mode)
+    terms = {"viscous_term": list(TERMS)}
+    base = {**_LAMB_OSEEN, "dx": 0.2, "end_time": 3.0, "output_interval": 0.1}
+    if mode == "report":
+        parts: tuple[Part, ...] = (
+            Part("lamb-oseen", base, {**terms, "delta_rho": [-0.05, -0.02, 0.0]}, "background-pressure"),
+            Part("lamb-oseen", base, {**terms, "cfl": [0.5, 1.0]}, "time-step"),
+        )
+        return Sweep("stability", parts, "two one-dimensional cuts: delta_rho (Tait) and CFL")
+    full = mode == "full"
+    delta_rho = [-0.1, -0.05, -0.02, -0.01, 0.0, 0.02, 0.05] if full else [-0.05, -0.02, -0.01, 0.0, 0.02]
+    cfl = [0.0625, 0.125, 0.25, 0.5, 0.75, 1.0, 1.5] if full else [0.125, 0.5, 0.75, 1.0]
+    h_over_dx = [0.8, 1.0, 1.33, 1.6, 2.0] if full else [0.8, 1.33, 2.0]
+    dx = [0.4, 0.2, 0.1, 0.05] if full else [0.4, 0.2, 0.1]
+    nu = [0.1, 0.01, 0.001, 0.0] if full else [0.1, 0.001]
+    parts = (
+        Part(
+            "lamb-oseen",
+            base,
+            {**terms, "eos": ["tait", "linear"], "delta_rho": delta_rho},
+            "background-pressure",
+        ),
+        Part("lamb-oseen", base, {**terms, "h_over_dx": h_over_dx, "cfl": cfl}, "time-step"),
+        Part("lamb-oseen", base, {**terms, "viscosity": nu, "dx": dx}, "resolution-reynolds"),
+    )
+    return Sweep("stability", parts, "background pressure, time step, resolution and Reynolds number")
+
+
+BUILTIN = {"work-precision": work_precision, "stability": stability}
+
+
+def _check_mode(mode: str) -> None:
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")

@@ -1,0 +1,163 @@
+"""``sphref sweep`` and ``sphref chart`` (docs/sweeps.md).
+
+Commands::
+
+    sphref sweep work-precision --quick --out runs/wp --workers 2
+    sphref sweep stability --quick --out runs/stab --dask local
+    sphref sweep my-sweep.toml --out runs/mine --dask tcp://scheduler:8786
+    sphref chart work-precision runs/wp
+    sphref chart stability runs/stab
+
+Exit status: 0 done (a case that blew up is a result, not a failure), 1 some
+case raised an error (its reason is in ``results.csv``), 2 bad input (one
+line on stderr, nothing run or written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import NoReturn, Sequence
+
+from .. import backends
+
+EXIT_OK, EXIT_CASE_ERRORS, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def sweep_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="sphref sweep",
+        description="Run a sweep of scene runs (a built-in name or a TOML file) and write DIR/results.csv.",
+    )
+    parser.add_argument("sweep", metavar="SWEEP", help="work-precision, stability, or a .toml sweep file")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--quick",
+        dest="mode",
+        action="store_const",
+        const="quick",
+        help="built-in sweeps: <= 20 min (default)",
+    )
+    mode.add_argument(
+        "--full", dest="mode", action="store_const", const="full", help="built-in sweeps: hours"
+    )
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (resumed)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default 1)")
+    where.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        help="run on a Dask cluster: a scheduler address, or 'local' for a LocalCluster "
+        "(--workers N processes with it; needs sphref[cluster])",
+    )
+    parser.add_argument(
+        "--backend", choices=backends.BACKENDS, default=backends.DEFAULT, help="right-hand side"
+    )
+    parser.set_defaults(mode=None)
+    return parser
+
+
+def chart_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="sphref chart", description="Charts of a finished sweep directory.")
+    parser.add_argument("kind", choices=("work-precision", "stability"), help="which chart")
+    parser.add_argument(
+        "dir", type=Path, metavar="DIR", help="a sweep's output directory (holds results.csv)"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, metavar="PNGDIR", help="where the PNGs go (default DIR/charts)"
+    )
+    return parser
+
+
+def _fail(prog: str, message: str) -> int:
+    print(f"{prog}: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def sweep_main(argv: Sequence[str]) -> int:
+    """``sphref sweep ...``; returns the exit status."""
+    from . import definition, engine
+
+    args = sweep_parser().parse_args(argv)
+    prog = "sphref sweep"
+    workers = 1 if args.workers is None else args.workers
+    if workers < 1:
+        return _fail(prog, f"--workers must be >= 1, got {workers}")
+    if args.dask is None and args.workers is None:
+        workers = 1
+    if args.dask is not None and args.workers is None:
+        workers = 2
+    is_file = args.sweep.endswith(".toml") or Path(args.sweep).is_file()
+    try:
+        if is_file:
+            if args.mode is not None:
+                raise ValueError(f"--{args.mode} applies to the built-in sweeps only, not to {args.sweep!r}")
+            sweep = definition.load(args.sweep)
+        else:
+            sweep = definition.builtin(args.sweep, args.mode or "quick")
+        if args.out.exists() and not args.out.is_dir():
+            raise ValueError(f"--out {str(args.out)!r} exists and is not a directory")
+        if args.dask is not None:
+            import importlib.util
+
+            if importlib.util.find_spec("distributed") is None:
+                raise ValueError(f"--dask needs Dask's distributed scheduler: {engine.DASK_HINT}")
+        from ..study import sweep_cases
+
+        sweep_cases.check(sweep_cases.expand(sweep))
+    except ValueError as error:
+        return _fail(prog, str(error))
+    with engine.executor(workers, args.dask) as (pool, description):
+        rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=args.backend)
+    counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "blew-up", "error")}
+    print(
+        f"sphref sweep {sweep.name}: {counts['ok']} ok, {counts['blew-up']} blew up, "
+        f"{counts['error']} errors; {args.out / 'results.csv'}"
+    )
+    return EXIT_CASE_ERRORS if counts["error"] else EXIT_OK
+
+
+def chart_main(argv: Sequence[str]) -> int:
+    """``sphref chart KIND DIR``; returns the exit status."""
+    from ..study import charts
+    from . import engine
+
+    args = chart_parser().parse_args(argv)
+    prog = "sphref chart"
+    results = args.dir / "results.csv"
+    if not results.is_file():
+        return _fail(
+            prog, f"DIR {str(args.dir)!r} holds no results.csv (run sphref sweep --out {args.dir} first)"
+        )
+    rows = engine.read_results(results)
+    meta = charts.sweep_meta(args.dir)
+    out = args.out or args.dir / "charts"
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        if args.kind == "work-precision":
+            paths, markdown = charts.work_precision_report(rows, meta, out)
+        else:
+            paths, markdown = charts.stability_report(rows, meta, out)
+    except ValueError as error:
+        return _fail(prog, str(error))
+    summary = out / f"{args.kind}.md"
+    summary.write_text(markdown)
+    for path in paths:
+        print(f"wrote {path}")
+    print(f"wrote {summary}")
+    return EXIT_OK
+
+
+def main(argv: Sequence[str]) -> int:
+    """``argv`` starts with ``sweep`` or ``chart``."""
+    if argv[:1] == ["sweep"]:
+        return sweep_main(argv[1:])
+    if argv[:1] == ["chart"]:
+        return chart_main(argv[1:])
+    return _fail("sphref", f"expected sweep or chart, got {' '.join(argv[:1])!r}")

@@ -1,0 +1,239 @@
+"""Run a sweep's cases on an executor and write ``DIR/results.csv`` (docs/sweeps.md).
+
+Layout of ``DIR``::
+
+    DIR/sweep.json      the sweep (parts, axes, fixed options), backend, the machine
+    DIR/cases/NAME/     one scene run per case (config.json, timeseries.csv, ..., row.json)
+    DIR/results.csv     one row per finished case, in case order, rewritten after each one
+
+Executors (:func:`executor`): one worker runs the cases here, one after the
+other (:class:`InProcessExecutor`); ``workers > 1`` a
+:class:`~concurrent.futures.ProcessPoolExecutor`; ``dask`` the executor of a
+``dask.distributed.Client`` (``"local"`` starts a ``LocalCluster`` of worker
+processes, anything else is a scheduler address). Each case is the
+picklable call ``sphref.study.sweep_cases.run_case(case, case_dir, backend)``,
+so every executor gives the same rows, to the bit, apart from the timings
+(:data:`~sphref.study.sweep_cases.TIMING_COLUMNS`).
+
+Resume: a case whose directory holds a trusted finished run of exactly that
+case is not run again (:func:`sphref.study.sweep_cases.trusted_row`); the
+others (never started, interrupted, errors) are.
+
+Cost: that of the cases, divided among the workers; the bookkeeping is
+O(cases) per finished case.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import csv
+import dataclasses
+import json
+import math
+import os
+import sys
+import time
+from concurrent.futures import Executor, Future
+from pathlib import Path
+from typing import Any, Callable, Iterator, Sequence, TypeVar
+
+from .. import backends
+from ..scenes import get
+from ..study import sweep_cases
+from ..study.sweep_cases import Case, Sweep
+
+_T = TypeVar("_T")
+
+#: what to install for --dask
+DASK_HINT = "pip install 'sphref[cluster]'"
+
+
+class InProcessExecutor(Executor):
+    """An executor that runs each call at once, here (one worker, no processes)."""
+
+    def submit(self, fn: Callable[..., _T], /, *args: Any, **kwargs: Any) -> Future[_T]:
+        future: Future[_T] = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as error:  # handed to the caller through the future
+            future.set_exception(error)
+        return future
+
+
+@contextlib.contextmanager
+def executor(workers: int = 1, dask: str | None = None) -> Iterator[tuple[Executor, str]]:
+    """The executor for ``workers`` / ``dask`` and a one-line description of it."""
+    if dask is not None:
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise ValueError(f"--dask needs Dask's distributed scheduler: {DASK_HINT}") from None
+        if dask == "local":
+            with (
+                # Dask's constructors are not annotated (a typed distributed API is not published)
+                LocalCluster(  # type: ignore[no-untyped-call]
+                    n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+                ) as cluster,
+                Client(cluster) as client,  # type: ignore[no-untyped-call]
+            ):
+                yield client.get_executor(), f"Dask LocalCluster, {workers} worker processes"
+        else:
+            with Client(dask) as client:  # type: ignore[no-untyped-call]  # not annotated by Dask
+                yield client.get_executor(), f"Dask scheduler {dask}"
+        return
+    if workers == 1:
+        yield InProcessExecutor(), "in-process, one worker"
+        return
+    import multiprocessing
+
+    # spawn: a fresh interpreter per worker, no threads inherited half-way
+    with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        yield pool, f"process pool, {workers} workers"
+
+
+def columns(cases: Sequence[Case]) -> list[str]:
+    """The ``results.csv`` header: case columns, every parameter of the scenes
+    in the sweep (their declaration order), the result columns, the scenes' measures."""
+    params: list[str] = []
+    measures: list[str] = []
+    for scene in dict.fromkeys(case.scene for case in cases):
+        for f in dataclasses.fields(get(scene).Params):
+            if f.name not in params:
+                params.append(f.name)
+        for name in sweep_cases.MEASURES.get(scene, {}):
+            if name not in measures:
+                measures.append(name)
+    return list(sweep_cases.COLUMNS) + params + list(sweep_cases.RESULT_COLUMNS) + measures
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if math.isnan(value) else repr(value)
+    return str(value)
+
+
+def write_results(path: Path, header: Sequence[str], rows: Sequence[dict[str, Any]]) -> None:
+    """``results.csv``: ``rows`` in case order (written whole, then moved into place)."""
+    partial = path.with_suffix(".csv.partial")
+    with open(partial, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        for row in sorted(rows, key=lambda r: int(r["index"])):
+            writer.writerow([_cell(row.get(c)) for c in header])
+    os.replace(partial, path)
+
+
+def read_results(path: Path) -> list[dict[str, Any]]:
+    """``results.csv`` back as dicts (numbers as float/int, empty cells as ``nan``/'')."""
+    with open(path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    return [{k: _parse(v) for k, v in row.items()} for row in rows]
+
+
+def _parse(text: str) -> Any:
+    if text == "":
+        return math.nan
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    if text in ("True", "False"):
+        return text == "True"
+    return text
+
+
+def _duration(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "?"
+    minutes, secs = divmod(int(round(seconds)), 60)
+    return f"{minutes} min {secs:02d} s" if minutes else f"{secs} s"
+
+
+def _describe(sweep: Sweep) -> dict[str, Any]:
+    return {
+        "name": sweep.name,
+        "description": sweep.description,
+        "parts": [
+            {
+                "name": p.name,
+                "scene": p.scene,
+                "fixed": dict(p.fixed),
+                "axes": {k: list(v) for k, v in p.axes.items()},
+            }
+            for p in sweep.parts
+        ],
+    }
+
+
+def run(
+    sweep: Sweep,
+    out: Path,
+    *,
+    pool: Executor,
+    pool_description: str = "",
+    backend: str = backends.DEFAULT,
+    log: Callable[[str], None] = lambda line: print(line, file=sys.stderr, flush=True),
+) -> list[dict[str, Any]]:
+    """Run every case of ``sweep`` not already done in ``out`` on ``pool``;
+    returns the rows in case order (``results.csv`` holds the same)."""
+    cases = sweep_cases.expand(sweep)
+    sweep_cases.check(cases)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "cases").mkdir(exist_ok=True)
+    meta = {
+        **_describe(sweep),
+        "backend": backend,
+        "machine": sweep_cases.machine(),
+        "executor": pool_description,
+    }
+    (out / "sweep.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    header = columns(cases)
+    rows: dict[int, dict[str, Any]] = {}
+    reused = 0
+    todo: list[Case] = []
+    for case in cases:  # trusted runs are read here, not sent to a worker
+        row = sweep_cases.trusted_row(case, out / "cases" / case.name, backend)
+        if row is None:
+            todo.append(case)
+        else:
+            rows[case.index] = row
+            reused += 1
+    write_results(out / "results.csv", header, list(rows.values()))
+    log(
+        f"sweep {sweep.name}: {len(cases)} cases, {reused} already done, {len(todo)} to run "
+        f"({pool_description or 'executor'})"
+    )
+    started = time.perf_counter()
+    pending: dict[Future[dict[str, Any]], Case] = {}
+    queue = list(todo)
+    in_flight = 1 if isinstance(pool, InProcessExecutor) else len(queue)
+    done = 0
+    while queue or pending:
+        while queue and len(pending) < in_flight:
+            case = queue.pop(0)
+            pending[pool.submit(sweep_cases.run_case, case, str(out / "cases" / case.name), backend)] = case
+        finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+        for future in finished:
+            case = pending.pop(future)
+            try:
+                row = future.result()
+            except Exception as error:  # the worker itself failed (lost, killed): an error row
+                row = {"index": case.index, "case": case.name, "part": case.part, "scene": case.scene}
+                row.update(status="error", reason=f"{type(error).__name__}: {error}")
+            row.pop("reused", None)
+            rows[case.index] = row
+            done += 1
+            write_results(out / "results.csv", header, list(rows.values()))
+            elapsed = time.perf_counter() - started
+            eta = elapsed / done * (len(todo) - done)
+            extra = f" ({row.get('reason')})" if row.get("status") != "ok" else ""
+            log(
+                f"[{reused + done}/{len(cases)}] {case.name}: {row.get('status')}{extra}, "
+                f"{_cell(round(float(row.get('wall_seconds', math.nan)), 1))} s; "
+                f"elapsed {_duration(elapsed)}, ETA {_duration(eta)}"
+            )
+    return [rows[case.index] for case in cases]
