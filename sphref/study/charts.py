@@ -189,6 +189,8 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
                     str(r["resolution"]), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7
                 )
     ylabel = _error_label(mine[0]) if mine else "error"
+    for ax in axes:
+        ax.margins(x=0.15, y=0.1)
     axes[0].set_xlabel("cost: CPU time [s]")
     axes[1].set_xlabel("cost: particle-steps (particles x steps)")
     for ax in axes:
@@ -357,7 +359,8 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
     from matplotlib.lines import Line2D
 
     parts = _by([r for r in rows if r.get("viscous_term") == term], "part")
-    fig, axes = plt.subplots(1, max(1, len(parts)), figsize=(5.0 * max(1, len(parts)), 4.8), squeeze=False)
+    panels = max(1, len(parts))
+    fig, axes = plt.subplots(1, panels, figsize=(max(9.0, 5.0 * panels), 5.2), squeeze=False)
     for ax, (part, group) in zip(axes[0], parts.items(), strict=False):
         names = _plane_axes(group)
         scene = str(group[0]["scene"])
@@ -384,18 +387,22 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
     handles = [
         Line2D([], [], marker=m, color=c, linestyle="", markersize=9, label=label)
         for label, (m, c) in (
-            ("stable (error below)", _STATUS_STYLE["stable"]),
+            (f"stable (error <= {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["stable"]),
             (f"inaccurate (error > {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["inaccurate"]),
             ("blew up (time, kind)", _STATUS_STYLE["blew-up"]),
             ("error", _STATUS_STYLE["error"]),
         )
     ]
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, frameon=False)
-    fig.suptitle(
-        f"stability map, {term}: numbers are the main error (max-speed error) or the blow-up; {where}",
-        fontsize=9,
+    fig.text(
+        0.5,
+        0.055,
+        "below each mark: the main error of a finished run, or the blow-up time and the kind of its reason",
+        ha="center",
+        fontsize=8,
     )
-    fig.tight_layout(rect=(0, 0.07, 1, 0.95))
+    fig.suptitle(f"stability map, {term}\n(runs: {where})", fontsize=9)
+    fig.tight_layout(rect=(0, 0.1, 1, 0.93))
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

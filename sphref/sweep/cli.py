@@ -48,9 +48,8 @@ def sweep_parser() -> argparse.ArgumentParser:
         "--full", dest="mode", action="store_const", const="full", help="built-in sweeps: hours"
     )
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (resumed)")
-    where = parser.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default 1)")
-    where.add_argument(
+    parser.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default 1)")
+    parser.add_argument(
         "--dask",
         metavar="ADDRESS",
         help="run on a Dask cluster: a scheduler address, or 'local' for a LocalCluster "
@@ -89,9 +88,9 @@ def sweep_main(argv: Sequence[str]) -> int:
     workers = 1 if args.workers is None else args.workers
     if workers < 1:
         return _fail(prog, f"--workers must be >= 1, got {workers}")
-    if args.dask is None and args.workers is None:
-        workers = 1
-    if args.dask is not None and args.workers is None:
+    if args.dask is not None and args.dask != "local" and args.workers is not None:
+        return _fail(prog, "--workers applies to --dask local only (a scheduler has its own workers)")
+    if args.dask == "local" and args.workers is None:
         workers = 2
     is_file = args.sweep.endswith(".toml") or Path(args.sweep).is_file()
     try:
