@@ -43,7 +43,9 @@ def _wp_rows(order: float = 2.0) -> list[dict[str, Any]]:
 
 
 def test_the_fitted_order_of_an_error_c_dx_squared_is_two() -> None:
-    assert charts.fit_order([0.4, 0.2, 0.1], [0.5 * dx**2 for dx in (0.4, 0.2, 0.1)]) == pytest.approx(2.0, abs=1e-12)
+    assert charts.fit_order([0.4, 0.2, 0.1], [0.5 * dx**2 for dx in (0.4, 0.2, 0.1)]) == pytest.approx(
+        2.0, abs=1e-12
+    )
     assert math.isnan(charts.fit_order([0.2], [0.1]))
     assert math.isnan(charts.fit_order([0.2, 0.1], [0.1, math.nan]))
 
@@ -136,10 +138,18 @@ def test_the_stability_report_has_a_map_per_term(tmp_path: Path) -> None:
     assert "| morris | plane | 1 | 1 | 4 | 0 | 1.5 |" in markdown
 
 
-TINY = {"domain": "square", "domain_size": 6.4, "end_time": 0.2, "output_interval": 0.1, "snapshot_interval": 0.2}
+TINY = {
+    "domain": "square",
+    "domain_size": 6.4,
+    "end_time": 0.2,
+    "output_interval": 0.1,
+    "snapshot_interval": 0.2,
+}
 
 
-def test_the_chart_command_reads_a_sweep_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_the_chart_command_reads_a_sweep_directory(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     toml = tmp_path / "s.toml"
     toml.write_text(
         'scene = "lamb-oseen"\n[fixed]\n'
@@ -162,7 +172,10 @@ def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     tiny_wp = Sweep("wp", (Part("lamb-oseen", TINY, {"viscous_term": ["morris"], "dx": [0.8, 0.4]}, "lo"),))
-    tiny_st = Sweep("st", (Part("lamb-oseen", {**TINY, "dx": 0.4}, {"viscous_term": ["morris"], "cfl": [0.125, 2.0]}, "ts"),))
+    tiny_st = Sweep(
+        "st",
+        (Part("lamb-oseen", {**TINY, "dx": 0.4}, {"viscous_term": ["morris"], "cfl": [0.125, 2.0]}, "ts"),),
+    )
     monkeypatch.setattr(sweep_plans, "work_precision", lambda mode: tiny_wp)
     monkeypatch.setattr(sweep_plans, "stability", lambda mode: tiny_st)
     wp = work_precision.work_precision_cell(tmp_path / "cells" / "work-precision", "quick")

@@ -65,7 +65,7 @@ def test_a_toml_sweep_crosses_its_axes_with_the_fixed_options() -> None:
     ]
     params = cases[1].params()
     assert (params.viscous_term, params.dx, params.end_time) == ("morris", 0.4, 0.2)
-    assert getattr(params, "domain") == "square"
+    assert params.domain == "square"
     assert len({c.name for c in cases}) == 4
 
 
@@ -74,12 +74,21 @@ def test_a_toml_sweep_crosses_its_axes_with_the_fixed_options() -> None:
     [
         ('scene = "lamb-oseen"\n[axes]\ndx = 0.2\n', "[axes] dx: must be a non-empty list"),
         ('scene = "lamb-oseen"\n[axes]\ndx = []\n', "[axes] dx: must be a non-empty list"),
-        ('scene = "lamb-oseen"\n[fixed]\nwidth = 3.0\n', "[fixed] width: not an option of sphref run lamb-oseen"),
+        (
+            'scene = "lamb-oseen"\n[fixed]\nwidth = 3.0\n',
+            "[fixed] width: not an option of sphref run lamb-oseen",
+        ),
         ('scene = "lamb-oseen"\n[fixed]\ndx = "fine"\n', "[fixed] dx: must be a float, got 'fine'"),
-        ('scene = "lamb-oseen"\n[axes]\nviscous_term = ["morris", "mine"]\n', "[axes] viscous_term[1]: must be one of"),
+        (
+            'scene = "lamb-oseen"\n[axes]\nviscous_term = ["morris", "mine"]\n',
+            "[axes] viscous_term[1]: must be one of",
+        ),
         ('scene = "lamb-oseen"\n[fixed]\nrelax = 1\n', "[fixed] relax: must be true or false"),
         ('scene = "lamb-oseen"\n[fixed]\nboundary_rows = 4.0\n', "[fixed] boundary_rows: must be an int"),
-        ('scene = "lamb-oseen"\n[fixed]\ndx = 0.2\n[axes]\ndx = [0.4]\n', "[axes] dx: set in both [fixed] and [axes]"),
+        (
+            'scene = "lamb-oseen"\n[fixed]\ndx = 0.2\n[axes]\ndx = [0.4]\n',
+            "[axes] dx: set in both [fixed] and [axes]",
+        ),
         ('scene = "lamb-oseen"\n[axes]\ndx = [0.4, 0.4]\n', "[axes] dx: repeats a value"),
         ('scene = "lamb-oseen"\n[axes]\ndx = [0.4, -0.2]\n', "--dx must be > 0"),
         ('scene = "lamb-oseen"\n[axes]\ndx = [0.3]\n', "D/dx must be an even whole number"),
@@ -141,7 +150,12 @@ def test_a_sweep_writes_one_row_per_case_and_resumes_only_what_is_unfinished(tmp
     written = _rows(out / "results.csv")
     assert [r["case"] for r in written] == [c.name for c in sweep_cases.expand(sweep)]
     first = written[1]
-    assert (first["viscous_term"], first["dx"], first["domain"], first["status"]) == ("morris", "0.4", "square", "ok")
+    assert (first["viscous_term"], first["dx"], first["domain"], first["status"]) == (
+        "morris",
+        "0.4",
+        "square",
+        "ok",
+    )
     assert int(first["particle_steps"]) == int(first["n_particles"]) * int(first["steps"]) > 0
     assert float(first["cpu_seconds"]) > 0 and first["error_measure"] == "max_speed_error"
     assert 0 < float(first["error"]) == float(first["max_speed_error"]) < 0.1
@@ -204,7 +218,10 @@ def test_a_case_that_raises_is_an_error_row_and_exit_status_1(
     [
         ("blow-up at t=1 (step 3): density 1.4 outside [0.7, 1.3] at particle 5 (0, 1)", "density band"),
         ("blow-up at t=1 (step 3): non-finite vx (nan) at particle 2", "non-finite"),
-        ("blow-up at t=1 (step 3): vx overflows float64 when summed (|vx| up to 1e308 at particle 2)", "non-finite"),
+        (
+            "blow-up at t=1 (step 3): vx overflows float64 when summed (|vx| up to 1e308 at particle 2)",
+            "non-finite",
+        ),
         ("blow-up at t=1 (step 3): particle 7 left the domain [-1, 1] x [-1, 1] at (2, 0)", "escaped"),
         ("blow-up at t=1 (step 3): kinetic energy 3 above the bound 2", "energy growth"),
         (None, ""),
@@ -231,7 +248,9 @@ def test_a_process_pool_and_a_dask_local_cluster_give_the_in_process_results_bit
         for row in rows:  # the cases ran in the directories of this sweep
             assert (out / "cases" / row["case"] / "row.json").is_file()
         meta = json.loads((out / "sweep.json").read_text())
-        assert meta["executor"].startswith({"1": "in-process", "2": "process pool", "local": "Dask"}[where[1]])
+        assert meta["executor"].startswith(
+            {"1": "in-process", "2": "process pool", "local": "Dask"}[where[1]]
+        )
         expected = rows if expected is None else expected
         assert rows == expected
 
@@ -242,8 +261,12 @@ def test_without_dask_the_dask_option_is_one_clear_line(
     import importlib.util
 
     real = importlib.util.find_spec
-    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "distributed" else real(name, *a))
-    assert cli.main(["sweep", str(_small_file(tmp_path)), "--out", str(tmp_path / "o"), "--dask", "local"]) == 2
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "distributed" else real(name, *a)
+    )
+    assert (
+        cli.main(["sweep", str(_small_file(tmp_path)), "--out", str(tmp_path / "o"), "--dask", "local"]) == 2
+    )
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "pip install 'sphref[cluster]'" in err
     assert not (tmp_path / "o").exists()

@@ -10,7 +10,7 @@ reduced subset the reproduce cells run, a few minutes in-process).
 answer: the Lamb–Oseen vortex (exact), the spin-down (Batchelor's series),
 rigid rotation (exact, eq. 23) and the vortex pair (spectral reference).
 Runs are shortened against the paper's (quick: Lamb–Oseen to t = 2 in a
-square of side 12.8, rigid rotation to t = pi, the pair to t = 4) so that the
+square of side 24.8, rigid rotation to t = pi, the pair to t = 4) so that the
 finest resolution fits the budget.
 
 **stability** — where WCSPH fails: a Lamb–Oseen vortex (square of side
@@ -33,8 +33,15 @@ TERMS = ("monaghan", "cleary", "morris", "takeda")
 MODES = ("quick", "full", "report")
 
 #: Lamb–Oseen runs of both sweeps: a square lattice (a circle's rings
-#: cannot take every dx), side 12.8 so that D/dx is even for dx = 0.4 ... 0.05
-_LAMB_OSEEN: dict[str, Any] = {"domain": "square", "domain_size": 12.8, "snapshot_interval": 1.0}
+#: cannot take every dx) of the paper's size D = 24.8 (D/dx even for dx = 0.4 ... 0.05).
+#: The fixed walls at rest, where the vortex still moves at q r0^2 / (D/2), send a
+#: sound wave inward that reaches the core (r = 1.12 r0) at t = (D/2 - 1.12) / c:
+#: 2.26 here, so the work-precision runs stop at t = 2, before it.
+_LAMB_OSEEN: dict[str, Any] = {"domain": "square", "domain_size": 24.8, "snapshot_interval": 1.0}
+#: the stability runs: a square of side 12.8 (four times fewer particles); the
+#: wall wave reaches the core at t = 1.06 and adds about 1.5 % to the max-speed
+#: error (measured), well below the "inaccurate" threshold of the maps
+_LAMB_OSEEN_SMALL: dict[str, Any] = {**_LAMB_OSEEN, "domain_size": 12.8}
 
 
 def work_precision(mode: str) -> Sweep:
@@ -45,12 +52,12 @@ def work_precision(mode: str) -> Sweep:
         parts: tuple[Part, ...] = (
             Part(
                 "lamb-oseen",
-                {**_LAMB_OSEEN, "end_time": 2.0, "output_interval": 0.1},
+                {**_LAMB_OSEEN, "end_time": 1.0, "output_interval": 0.1},
                 {**terms, "dx": [0.4, 0.2, 0.1]},
                 "lamb-oseen",
             ),
         )
-        return Sweep("work-precision", parts, "Lamb–Oseen only, three resolutions, to t = 2")
+        return Sweep("work-precision", parts, "Lamb–Oseen only, three resolutions, to t = 1")
     full = mode == "full"
     lamb_dx = [0.4, 0.2, 0.1, 0.05] if full else [0.4, 0.2, 0.1]
     rings = [11, 16, 22, 32, 44] if full else [11, 16, 22]
@@ -83,7 +90,7 @@ def stability(mode: str) -> Sweep:
     """The stability sweep of ``mode`` (:data:`MODES`)."""
     _check_mode(mode)
     terms = {"viscous_term": list(TERMS)}
-    base = {**_LAMB_OSEEN, "dx": 0.2, "end_time": 3.0, "output_interval": 0.1}
+    base = {**_LAMB_OSEEN_SMALL, "dx": 0.2, "end_time": 3.0, "output_interval": 0.1}
     if mode == "report":
         parts: tuple[Part, ...] = (
             Part("lamb-oseen", base, {**terms, "delta_rho": [-0.05, -0.02, 0.0]}, "background-pressure"),
