@@ -164,12 +164,21 @@ def _error_label(row: Mapping[str, Any]) -> str:
     }.get(str(row.get("error_measure")), str(row.get("error_measure")))
 
 
+def _two_and_five(value: float, _position: object) -> str:
+    """Minor log-axis labels at 2 and 5 times a power of ten only (the others crowd)."""
+    if value <= 0:
+        return ""
+    mantissa = value / 10 ** math.floor(math.log10(value) + 1e-9)
+    return f"{value:g}" if min(abs(mantissa - 2), abs(mantissa - 5)) < 1e-6 else ""
+
+
 def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: str, path: Path) -> Path:
     """The work-precision PNG of one scene (see the module docstring)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter
 
     mine = [
         r for r in rows if r.get("scene") == scene and r.get("status") == "ok" and _finite(r.get("error"))
@@ -177,17 +186,26 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
     fig, axes = plt.subplots(1, 2, figsize=(12, 5.2))
     markers = "osD^v<>"
     for k, (term, group) in enumerate(sorted(_by(mine, "viscous_term").items())):
-        group = sorted(group, key=lambda r: float(r["cpu_seconds"]))
+        group = sorted(group, key=lambda r: -float(r["spacing"]))  # coarse to fine
         order = fit_order([r["spacing"] for r in group], [r["error"] for r in group])
         for ax, cost in zip(axes, ("cpu_seconds", "particle_steps"), strict=True):
             x = [float(r[cost]) for r in group]
             y = [float(r["error"]) for r in group]
             label = f"{term} (order {order:.2f})" if math.isfinite(order) else term
             ax.loglog(x, y, marker=markers[k % len(markers)], label=label)
-            for xi, yi, r in zip(x, y, group, strict=True):
-                ax.annotate(
-                    str(r["resolution"]), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7
-                )
+    # each resolution labelled once per panel, above its highest point (curves may overlap)
+    for ax, cost in zip(axes, ("cpu_seconds", "particle_steps"), strict=True):
+        for resolution, points in _by(mine, "resolution").items():
+            top = max(points, key=lambda r: float(r["error"]))
+            ax.annotate(
+                str(resolution),
+                (float(top[cost]), float(top["error"])),
+                textcoords="offset points",
+                xytext=(0, 7),
+                ha="center",
+                fontsize=7,
+            )
+        ax.xaxis.set_minor_formatter(FuncFormatter(_two_and_five))
     ylabel = _error_label(mine[0]) if mine else "error"
     for ax in axes:
         ax.margins(x=0.15, y=0.1)
