@@ -3,11 +3,11 @@
 Runs the built-in ``stability`` sweep's cases in-process
 (:mod:`sphref.study.sweep_plans`; quick: the ``report`` subset, two cuts
 through the Lamb–Oseen vortex at dx = 0.2 — start density offset
-``delta_rho`` = -0.05, -0.02, 0 and CFL = 0.5, 1 — for the four terms; full:
+``delta_rho`` = -0.05, -0.02, 0 and CFL = 0.5, 1, 2 — for the four terms; full:
 the quick sweep's three planes) and reports the maps, the counts and the
 boundary sentences of :mod:`sphref.study.charts`.
 
-Cost: quick under a minute (20 runs of 4225 particles to t = 3, several
+Cost: quick about a minute (24 runs of 4761 particles to t = 3, several
 stopping early); full: the quick sweep run serially, about 10 minutes.
 """
 
@@ -32,7 +32,7 @@ def stability_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         figure_markdown(p, f"stability map: {p.stem.removeprefix('stability-')}", cell_dir) for p in paths
     ]
     reduced = (
-        "stability: two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1) at dx = 0.2, "
+        "stability: two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
         "one process; the three planes are `sphref sweep stability --quick`"
         if mode == "quick"
         else None

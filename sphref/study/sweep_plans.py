@@ -91,15 +91,19 @@ def stability(mode: str) -> Sweep:
     _check_mode(mode)
     terms = {"viscous_term": list(TERMS)}
     base = {**_LAMB_OSEEN_SMALL, "dx": 0.2, "end_time": 3.0, "output_interval": 0.1}
+    # the run lands exactly on every output time, which shortens the steps that would
+    # cross one: output every 0.5 s keeps that from capping the time step CFL h/c
+    # (0.11 s at CFL 2) in the time-step plane
+    sparse = {**base, "output_interval": 0.5}
     if mode == "report":
         parts: tuple[Part, ...] = (
             Part("lamb-oseen", base, {**terms, "delta_rho": [-0.05, -0.02, 0.0]}, "background-pressure"),
-            Part("lamb-oseen", base, {**terms, "cfl": [0.5, 1.0]}, "time-step"),
+            Part("lamb-oseen", sparse, {**terms, "cfl": [0.5, 1.0, 2.0]}, "time-step"),
         )
         return Sweep("stability", parts, "two one-dimensional cuts: delta_rho (Tait) and CFL")
     full = mode == "full"
     delta_rho = [-0.1, -0.05, -0.02, -0.01, 0.0, 0.02, 0.05] if full else [-0.05, -0.02, -0.01, 0.0, 0.02]
-    cfl = [0.0625, 0.125, 0.25, 0.5, 0.75, 1.0, 1.5] if full else [0.125, 0.5, 0.75, 1.0]
+    cfl = [0.0625, 0.125, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0] if full else [0.125, 0.5, 0.75, 1.0, 1.5, 2.0]
     h_over_dx = [0.8, 1.0, 1.33, 1.6, 2.0] if full else [0.8, 1.33, 2.0]
     dx = [0.4, 0.2, 0.1, 0.05] if full else [0.4, 0.2, 0.1]
     nu = [0.1, 0.01, 0.001, 0.0] if full else [0.1, 0.001]
@@ -110,7 +114,7 @@ def stability(mode: str) -> Sweep:
             {**terms, "eos": ["tait", "linear"], "delta_rho": delta_rho},
             "background-pressure",
         ),
-        Part("lamb-oseen", base, {**terms, "h_over_dx": h_over_dx, "cfl": cfl}, "time-step"),
+        Part("lamb-oseen", sparse, {**terms, "h_over_dx": h_over_dx, "cfl": cfl}, "time-step"),
         Part("lamb-oseen", base, {**terms, "viscosity": nu, "dx": dx}, "resolution-reynolds"),
     )
     return Sweep("stability", parts, "background pressure, time step, resolution and Reynolds number")
