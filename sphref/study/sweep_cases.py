@@ -276,9 +276,10 @@ def trusted_row(case: Case, case_dir: Path, backend: str) -> dict[str, Any] | No
     if not row_file.is_file():
         return None
     row: dict[str, Any] = json.loads(row_file.read_text())
-    if row.get("case") != case.name or row.get("index") != case.index:
+    if row.get("case") != case.name:
         return None
-    return row
+    # the same case may sit elsewhere in a sweep whose axes grew
+    return {**row, "index": case.index, "part": case.part}
 
 
 def run_case(case: Case, case_dir: str, backend: str = backends.DEFAULT) -> dict[str, Any]:

@@ -81,6 +81,7 @@ def _fail(prog: str, message: str) -> int:
 
 def sweep_main(argv: Sequence[str]) -> int:
     """``sphref sweep ...``; returns the exit status."""
+    from ..study import sweep_plans
     from . import definition, engine
 
     args = sweep_parser().parse_args(argv)
@@ -92,7 +93,9 @@ def sweep_main(argv: Sequence[str]) -> int:
         return _fail(prog, "--workers applies to --dask local only (a scheduler has its own workers)")
     if args.dask == "local" and args.workers is None:
         workers = 2
-    is_file = args.sweep.endswith(".toml") or Path(args.sweep).is_file()
+    is_file = args.sweep not in sweep_plans.BUILTIN and (
+        args.sweep.endswith(".toml") or Path(args.sweep).is_file()
+    )
     try:
         if is_file:
             if args.mode is not None:
