@@ -271,6 +271,10 @@ def work_precision_report(
         for scene in _by(rows, "scene")
     ]
     summary = work_precision_summary(rows)
+    # not reached: a blank cell (the table's dash), not "nan"
+    shown = [
+        {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in s.items()} for s in summary
+    ]
     level = f"{100 * TARGET_ERROR:g} %"
     table = tables.markdown_table(
         [
@@ -285,7 +289,7 @@ def work_precision_report(
             tables.Column(f"CPU s to {level}", "cpu_to_target"),
             tables.Column(f"particle-steps to {level}", "steps_to_target"),
         ],
-        summary,
+        shown,
     )
     sentences = [convergence_sentence(s["scene"], s["term"], s["order"]) for s in summary]
     for scene, group in _by(summary, "scene").items():
@@ -297,7 +301,7 @@ def work_precision_report(
             "",
             f"Cost measured with {where}. Order: least-squares slope of log error against log spacing "
             f"(converging means order >= {CONVERGED_ORDER:g}); CPU s to {level}: log-log interpolation "
-            "between the measured points, blank where no resolution run reached it.",
+            "between the measured points, a dash where no resolution run reached it.",
             "",
             table,
             "",
