@@ -366,7 +366,8 @@ def _plane_axes(rows: Sequence[Mapping[str, Any]]) -> list[str]:
 def _mark_text(row: Mapping[str, Any]) -> str:
     kind = classify(row)
     if kind == "blew-up":
-        return f"t={float(row['blow_up_time']):.2g}\n{row.get('blow_up_kind')}"
+        short = {"energy growth": "energy", "density band": "density"}.get(str(row.get("blow_up_kind")))
+        return f"t={float(row['blow_up_time']):.2g}\n{short or row.get('blow_up_kind')}"
     if kind in ("stable", "inaccurate") and _finite(row.get("error")):
         return f"{100 * float(row['error']):.1f}%"
     return ""
@@ -411,7 +412,7 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
         for label, (m, c) in (
             (f"stable (error <= {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["stable"]),
             (f"inaccurate (error > {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["inaccurate"]),
-            ("blew up (time, kind)", _STATUS_STYLE["blew-up"]),
+            ("blew up (time; energy growth, density band, non-finite, escaped)", _STATUS_STYLE["blew-up"]),
             ("error", _STATUS_STYLE["error"]),
         )
     ]
