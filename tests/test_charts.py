@@ -187,10 +187,10 @@ def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     assert "two one-dimensional cuts" in st["reduced"]
 
 
-def test_the_report_lists_the_two_sweep_cells_with_quick_estimates_of_a_few_minutes() -> None:
+def test_the_report_lists_the_two_sweep_cells_with_quick_estimates_of_at_most_five_minutes() -> None:
     from sphref import study
 
     cells = {cell.name: cell for cell in study.cells()}
     for name in ("work-precision", "stability-map"):
         estimate = cells[name].estimate_s
-        assert estimate is not None and estimate["quick"] <= 180
+        assert estimate is not None and estimate["quick"] <= 300

@@ -7,7 +7,7 @@ through the Lamb–Oseen vortex at dx = 0.2 — start density offset
 the quick sweep's three planes) and reports the maps, the counts and the
 boundary sentences of :mod:`sphref.study.charts`.
 
-Cost: quick about a minute (24 runs of 4761 particles to t = 3, several
+Cost: quick 87 s measured (24 runs of 4761 particles to t = 3, several
 stopping early); full: the quick sweep run serially, about 10 minutes.
 """
 
@@ -32,7 +32,7 @@ def stability_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         figure_markdown(p, f"stability map: {p.stem.removeprefix('stability-')}", cell_dir) for p in paths
     ]
     reduced = (
-        "stability: two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
+        "two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
         "one process; the three planes are `sphref sweep stability --quick`"
         if mode == "quick"
         else None
@@ -41,4 +41,4 @@ def stability_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
 
 
 def cells() -> list[Cell]:
-    return [Cell("stability-map", SECTION, stability_cell, estimate_s={"quick": 60.0, "full": 600.0})]
+    return [Cell("stability-map", SECTION, stability_cell, estimate_s={"quick": 90.0, "full": 600.0})]

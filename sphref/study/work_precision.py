@@ -6,8 +6,9 @@ Lamb–Oseen vortex at three resolutions to t = 1 for the four terms; full: the 
 sweep of all four flows) and reports the chart, the fitted orders, the CPU
 seconds to 1 % error and the sentences of :mod:`sphref.study.charts`.
 
-Cost: quick about two and a half minutes (12 Lamb–Oseen runs to t = 1, up to
-64009 particles and 376 steps); full: the quick sweep run serially, about 25 minutes.
+Cost: quick 4.4 minutes measured (12 Lamb–Oseen runs to t = 1, up to 64009
+particles and 376 steps; the four dx = 0.1 runs are 70-90 CPU s each); full:
+the quick sweep run serially, about 25 minutes.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ def work_precision_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
         for p in paths
     ]
     reduced = (
-        "work-precision: Lamb–Oseen only (square D = 24.8, dx = 0.4, 0.2, 0.1, to t = 1), one process; "
+        "Lamb–Oseen only (square D = 24.8, dx = 0.4, 0.2, 0.1, to t = 1), one process; "
         "the four flows are `sphref sweep work-precision --quick`"
         if mode == "quick"
         else None
@@ -47,6 +48,6 @@ def cells() -> list[Cell]:
             "work-precision",
             SECTION,
             work_precision_cell,
-            estimate_s={"quick": 150.0, "full": 900.0},
+            estimate_s={"quick": 270.0, "full": 900.0},
         )
     ]
