@@ -154,7 +154,7 @@ def test_the_chart_command_reads_a_sweep_directory(
     toml.write_text(
         'scene = "lamb-oseen"\n[fixed]\n'
         + "".join(f"{k} = {v!r}\n".replace("'", '"') for k, v in TINY.items())
-        + '[axes]\nviscous_term = ["morris", "monaghan"]\ndx = [0.8, 0.4]\n'
+        + '[axes]\nviscous_term = ["morris", "monaghan"]\ndx = [0.4, 0.2]\n'
     )
     out = tmp_path / "out"
     assert cli.main(["sweep", str(toml), "--out", str(out)]) == 0
@@ -171,7 +171,7 @@ def test_the_chart_command_reads_a_sweep_directory(
 def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    tiny_wp = Sweep("wp", (Part("lamb-oseen", TINY, {"viscous_term": ["morris"], "dx": [0.8, 0.4]}, "lo"),))
+    tiny_wp = Sweep("wp", (Part("lamb-oseen", TINY, {"viscous_term": ["morris"], "dx": [0.4, 0.2]}, "lo"),))
     tiny_st = Sweep(
         "st",
         (Part("lamb-oseen", {**TINY, "dx": 0.4}, {"viscous_term": ["morris"], "cfl": [0.125, 2.0]}, "ts"),),

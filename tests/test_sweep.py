@@ -1,7 +1,7 @@
 """``sphref sweep``: sweep files, cases, results.csv, resume, executors.
 
 The sweeps here are tiny Lamb–Oseen runs (a square of side 6.4, dx = 0.4 or
-0.8, to t = 0.2: a few hundred particles, tens of steps), so every test
+0.2, to t = 0.2: a few hundred particles, tens of steps), so every test
 takes seconds; what they check does not depend on the size.
 """
 
@@ -29,7 +29,7 @@ output_interval = 0.1
 snapshot_interval = 0.2
 [axes]
 viscous_term = ["morris", "takeda"]
-dx = [0.8, 0.4]
+dx = [0.4, 0.2]
 """
 
 #: a case that blows up within a second: a background pressure of -0.2 c^2 (tensile instability)
@@ -58,13 +58,13 @@ def test_a_toml_sweep_crosses_its_axes_with_the_fixed_options() -> None:
     sweep = definition.parse(SMALL_TOML, "small.toml")
     cases = sweep_cases.expand(sweep)
     assert [dict(c.swept) for c in cases] == [
-        {"viscous_term": "morris", "dx": 0.8},
         {"viscous_term": "morris", "dx": 0.4},
-        {"viscous_term": "takeda", "dx": 0.8},
+        {"viscous_term": "morris", "dx": 0.2},
         {"viscous_term": "takeda", "dx": 0.4},
+        {"viscous_term": "takeda", "dx": 0.2},
     ]
     params = cases[1].params()
-    assert (params.viscous_term, params.dx, params.end_time) == ("morris", 0.4, 0.2)
+    assert (params.viscous_term, params.dx, params.end_time) == ("morris", 0.2, 0.2)
     assert params.domain == "square"
     assert len({c.name for c in cases}) == 4
 
@@ -91,7 +91,7 @@ def test_a_toml_sweep_crosses_its_axes_with_the_fixed_options() -> None:
         ),
         ('scene = "lamb-oseen"\n[axes]\ndx = [0.4, 0.4]\n', "[axes] dx: repeats a value"),
         ('scene = "lamb-oseen"\n[axes]\ndx = [0.4, -0.2]\n', "--dx must be > 0"),
-        ('scene = "lamb-oseen"\n[axes]\ndx = [0.3]\n', "D/dx must be an even whole number"),
+        ('scene = "lamb-oseen"\n[axes]\ndx = [0.3]\n', "must be an even whole number"),
         ('scene = "pipe"\n', "scene: must be one of"),
         ("[axes]\ndx = [0.4]\n", "scene: required"),
         ('scene = "lamb-oseen"\nspeed = 3\n', "speed: unknown key"),
@@ -110,7 +110,7 @@ def test_a_bad_sweep_file_is_one_line_naming_the_key(text: str, message: str) ->
 def test_the_cli_reports_a_bad_sweep_file_on_one_line_and_writes_nothing(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    path = _small_file(tmp_path, SMALL_TOML.replace("dx = [0.8, 0.4]", "dx = [0.8, -0.4]"))
+    path = _small_file(tmp_path, SMALL_TOML.replace("dx = [0.4, 0.2]", "dx = [0.4, -0.2]"))
     out = tmp_path / "out"
     assert cli.main(["sweep", str(path), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
@@ -152,7 +152,7 @@ def test_a_sweep_writes_one_row_per_case_and_resumes_only_what_is_unfinished(tmp
     first = written[1]
     assert (first["viscous_term"], first["dx"], first["domain"], first["status"]) == (
         "morris",
-        "0.4",
+        "0.2",
         "square",
         "ok",
     )

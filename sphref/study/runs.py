@@ -23,12 +23,27 @@ from typing import Callable
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, Scene, run_scene
 from ..scenes._base import ParamsT
+from ..scenes._base import resumable as _resumable
 from . import tables
 
-#: Estimated CPU seconds per particle per step (morris, h = 1.33 dx, two
-#: threads); used only for printed estimates. Measured values:
-#: benchmarks/STUDY_RESULTS.md.
-SECONDS_PER_PARTICLE_STEP = 1.5e-6
+#: The measured cost of a run, used only for printed estimates: wall seconds
+#: = steps * (SECONDS_PER_STEP + N * seconds per particle-step of the
+#: backend). Fitted by least squares to the 50 runs of a quick reproduce
+#: (2030 to 50209 particles, 160 to 16640 steps, every term; two threads,
+#: load 1.0-2.3); the reference backend's figure is the numpy one times
+#: their measured ratio. Measurements: benchmarks/STUDY_RESULTS.md.
+SECONDS_PER_STEP = 4.7e-4
+#: seconds per particle-step, by backend (see :data:`SECONDS_PER_STEP`)
+SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
+    "numpy": 1.32e-6,
+    # numpy / reference wall time: 1.9-2.6 from 16641 to 64009 particles (benchmarks/SOLVER_RESULTS.md)
+    "reference": 1.32e-6 * 2.3,
+}
+#: the numpy backend's (the default), kept under its old name
+SECONDS_PER_PARTICLE_STEP = SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"]
+#: extra cost of MLS density re-initialisation every 10 steps (25.3 s against
+#: 16.2 s for the same vortex-pair run; benchmarks/STUDY_RESULTS.md)
+REINIT_EVERY_10_FACTOR = 1.56
 
 
 def estimated_steps(params: CommonParams) -> float:
@@ -38,9 +53,18 @@ def estimated_steps(params: CommonParams) -> float:
     return duration / (params.cfl * params.h_over_dx * params.dx / params.sound_speed)
 
 
-def estimated_seconds(n_particles: int, params: CommonParams) -> float:
-    """Estimated run time of ``n_particles`` particles for ``params``."""
-    return n_particles * estimated_steps(params) * SECONDS_PER_PARTICLE_STEP
+def estimated_seconds(n_particles: int, params: CommonParams, *, backend: str = "numpy") -> float:
+    """Estimated wall time of a run of ``n_particles`` particles for ``params``
+    with ``backend`` (the measured cost model of :data:`SECONDS_PER_STEP`);
+    MLS density re-initialisation adds its measured share."""
+    if backend not in SECONDS_PER_PARTICLE_STEP_BY_BACKEND:
+        raise ValueError(
+            f"backend must be one of {', '.join(SECONDS_PER_PARTICLE_STEP_BY_BACKEND)}, got {backend!r}"
+        )
+    per_step = SECONDS_PER_STEP + n_particles * SECONDS_PER_PARTICLE_STEP_BY_BACKEND[backend]
+    every = int(getattr(params, "reinit_every", 0) or 0)
+    reinit = 1.0 + (REINIT_EVERY_10_FACTOR - 1.0) * 10.0 / every if every > 0 else 1.0
+    return estimated_steps(params) * per_step * reinit
 
 
 def figure_markdown(path: Path, caption: str, cell_dir: Path) -> str:
@@ -64,7 +88,9 @@ def run_case(
 ) -> RunRecord:
     """Run ``scene`` with ``params`` into ``run_dir`` and read it back.
 
-    A finished run with the same parameters already in ``run_dir`` is reused.
+    A finished run (``ok`` or ``blew-up``) with the same parameters already in
+    ``run_dir`` is reused; an interrupted one resumes from its checkpoint;
+    anything else (an error, other parameters) runs again.
     A blow-up, or any error raised by the run, becomes the record's
     ``status`` (shown in the tables), never an exception.
     """
@@ -73,15 +99,18 @@ def run_case(
         done = RunRecord.load(run_dir)
     except RunNotFinished:
         done = None
-    if done is not None and all(done.config.get(k) == v for k, v in wanted.items()):
-        return done
+    if done is not None and done.whole and all(done.config.get(k) == v for k, v in wanted.items()):
+        return done  # only a whole result (ok or blew-up) of the same parameters is reused
     log(
         f"  run {run_dir.name}: {scene.name}, {params.viscous_term}, {params.eos}, dx = {params.dx:g}, "
         f"to t = {params.end_time:g}"
     )
     started = time.perf_counter()
     try:
-        run_scene(scene, params, run_dir, progress=progress, overwrite=True)
+        # an interrupted run of these parameters continues from its checkpoint
+        run_scene(
+            scene, params, run_dir, progress=progress, overwrite=True, resume=_resumable(run_dir, params)
+        )
     except Exception as error:  # reported in the table, never hidden
         status = {
             "status": "error",
