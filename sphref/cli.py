@@ -10,7 +10,8 @@ run that blows up prints its one-line reason and exits with status 1, keeping
 what it wrote.
 
 ``sphref reproduce ...`` hands its arguments to :func:`sphref.reproduce.main`,
-``sphref oracle ...`` to :func:`sphref.oracle.cli.main`.
+``sphref oracle ...`` to :func:`sphref.oracle.cli.main`, and
+``sphref sweep ...`` and ``sphref chart ...`` to :func:`sphref.sweep.cli.main`.
 
 Commands::
 
@@ -140,6 +141,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="golden cases and a checker for faster SPH codes (dispatches to sphref.oracle.cli)",
         add_help=False,
     )
+    for name, text in (
+        ("sweep", "run a sweep of scene runs on an executor (dispatches to sphref.sweep)"),
+        ("chart", "work-precision charts and stability maps of a sweep (dispatches to sphref.sweep)"),
+    ):
+        commands.add_parser(name, help=text, add_help=False)
     return parser
 
 
@@ -242,6 +248,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .oracle import cli as oracle_cli
 
         return oracle_cli.main(argv[1:])
+    if argv[:1] in (["sweep"], ["chart"]):
+        from .sweep import cli as sweep_cli
+
+        return sweep_cli.main(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

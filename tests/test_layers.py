@@ -3,7 +3,7 @@
 physics (kernel, eos, viscosity, pairs, neighbours, layouts, particles,
 boundaries) -> core (the right-hand side, backends, integrator, solver,
 diagnostics, output, techniques, guards, checkpoint, interrupt, progress,
-paraview) -> scenes -> study -> reproduce / oracle / cli; and
+paraview) -> scenes -> study -> reproduce / oracle / sweep / cli; and
 ``analytic`` (the reference solutions) never imports
 ``sphref``. Each module's imports (also those inside functions) are read with
 ``ast``, relative imports resolved, and checked against the layer table.
@@ -51,7 +51,7 @@ PHYSICS = (
 )
 
 #: the entry points: the reproduction, the oracle kit (cases, checker) and the CLI
-_TOP = ("sphref.reproduce", "sphref.oracle", "sphref.cli")
+_TOP = ("sphref.reproduce", "sphref.oracle", "sphref.sweep", "sphref.cli")
 
 FORBIDDEN = {
     "physics": _ABOVE_PHYSICS + ("sphref.scenes", "sphref.study") + _TOP,
