@@ -1,31 +1,89 @@
-"""The teaching notebooks run end to end as scripts, and the claims they
-assert (each notebook checks the statements its text makes) hold."""
+"""The teaching notebooks execute as notebooks (jupytext -> ipynb -> a
+Python kernel, as a student opens them) without an error, show every figure
+their introduction promises, leave no file behind, and the rendered HTML set
+builds and reads offline.
+
+The claims each notebook makes are checked in its final "Checks" cell,
+which runs as part of the execution here.
+"""
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
+import importlib.util
+import re
+import time
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
-NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.py"))
+NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+
+def _render_module() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("sphref_notebooks_render", NOTEBOOK_DIR / "render.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-def test_there_are_notebooks() -> None:
-    assert NOTEBOOKS, "notebooks/ holds no percent-format notebook"
+render = _render_module()
+
+#: A notebook's default run must stay well under a minute (the fast suite's budget).
+BUDGET_S = 60.0
 
 
-@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda path: path.stem)
-def test_notebook_runs_as_script(notebook: Path, tmp_path: Path) -> None:
-    env = dict(os.environ, MPLBACKEND="Agg")
-    completed = subprocess.run(
-        [sys.executable, str(notebook)],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
+def test_every_notebook_is_in_the_reading_order() -> None:
+    on_disk = {path.stem for path in NOTEBOOK_DIR.glob("*.py")} - {"render"}
+    assert on_disk == set(render.ORDER)
+
+
+@pytest.mark.parametrize("name", render.ORDER)
+def test_notebook_opens_with_a_parameter_cell_and_ends_with_checks(name: str) -> None:
+    import jupytext
+
+    notebook = jupytext.read(render.notebook_path(name))
+    code = [cell for cell in notebook.cells if cell.cell_type == "code"]
+    assert "parameters" in code[0].metadata.get("tags", []), "the first code cell holds the parameters"
+    headings = [cell.source for cell in notebook.cells if cell.cell_type == "markdown"]
+    assert any(re.search(r"^## Exercises", text, re.MULTILINE) for text in headings)
+    assert re.search(r"^## Checks", headings[-1], re.MULTILINE), "the last markdown cell heads the checks"
+    assert "matplotlib.use(" not in render.notebook_path(name).read_text(), "no backend forced"
+
+
+@pytest.mark.parametrize("name", render.ORDER)
+def test_notebook_executes_with_its_figures(name: str, tmp_path: Path) -> None:
+    workdir = tmp_path / "work"
+    kernel_tmp = tmp_path / "tmp"
+    workdir.mkdir()
+    kernel_tmp.mkdir()
+    source = render.notebook_path(name).read_text()
+    start = time.perf_counter()
+    notebook = render.execute(render.notebook_path(name), workdir=workdir, temp_dir=kernel_tmp)
+    seconds = time.perf_counter() - start
+    assert render.image_count(notebook) == render.promised_figures(source)
+    assert not list(workdir.iterdir()), "the notebook wrote into its working directory"
+    leftovers = [p.name for p in kernel_tmp.iterdir()]
+    assert not leftovers, f"the notebook left temporary files behind: {leftovers}"
+    assert seconds < BUDGET_S, f"{name} took {seconds:.0f} s at its default size"
+
+
+def test_render_writes_an_offline_page(tmp_path: Path) -> None:
+    out = tmp_path / "html"
+    assert render.main(["--only", "kernel_consistency", "--out", str(out)]) == 0
+    page = (out / "kernel_consistency.html").read_text()
+    assert page.count("data:image/png;base64") == render.promised_figures(
+        render.notebook_path("kernel_consistency").read_text()
     )
-    assert completed.returncode == 0, completed.stderr[-4000:]
+    assert (out / "mathjax" / "MathJax.js").exists()
+    assert 'src="mathjax/MathJax.js' in page
+    remote = re.findall(r"""<(?:script|link)[^>]+(?:src|href)=["']https?://[^"']+""", page)
+    assert not remote, remote
+    index = (out / "index.html").read_text()
+    assert 'href="kernel_consistency.html"' in index
+    assert (out / "kernel_consistency.ipynb").exists()
+
+
+def test_render_rejects_an_unknown_notebook(capsys: pytest.CaptureFixture[str]) -> None:
+    assert render.main(["--only", "no_such_notebook", "--out", "unused"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
