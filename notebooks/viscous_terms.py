@@ -12,12 +12,23 @@
 #
 # This notebook derives the viscous terms of the study (docs/equations.md#viscous-terms; the paper's
 # eqs. 10–21) for the truncated Gaussian kernel, and then measures, with the
-# code in `sphref.viscosity`, what each one approximates and what it conserves.
+# code in `sphref.viscosity`, what each one approximates — on a lattice and
+# on the paper's rings — and what each makes of a rigid rotation, which
+# should feel no viscosity at all (the paper's Table I).
 #
-# Cost: about 10 s. Run it as a script with
-# `python notebooks/viscous_terms.py`, or open it with jupytext:
-# `jupytext --to ipynb notebooks/viscous_terms.py`.
-#
+# Reading time: about 15 minutes; it runs in a few seconds and draws 3 figures.
+# Open it in Jupyter (`jupytext --to ipynb notebooks/viscous_terms.py`) or
+# read the rendered page (`python notebooks/render.py`). The notebook
+# before it, `kernel_consistency.py`, measures the kernel sums these terms
+# are built from.
+
+# %% tags=["parameters"]
+# Parameters: lower SPACING to refine the layouts (cost ~ 1/SPACING^2).
+SPACING = 0.05  # particle spacing of the lattice and the rings (disc of radius 1)
+H_OVER_DX = 1.33  # the paper's smoothing length
+TABLE_I_RINGS = 20  # rings of the initial-force picture (the paper's Table I: 10, 20, 30)
+
+# %% [markdown]
 # ## 1. The kernel and its derivatives
 #
 # The paper's kernel is a Gaussian cut at $3h$ and renormalised,
@@ -31,13 +42,15 @@
 #   \nabla\nabla W = \Big(\frac{4\,\mathbf r\mathbf r^T}{h^4} - \frac{2}{h^2} I\Big) W .$$
 
 # %%
-import matplotlib
-import numpy as np
+import math
 
-matplotlib.use("Agg")  # the notebook also runs as a plain script
 import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import LogNorm
+from scipy import integrate
 
-from sphref import kernel, viscosity
+from sphref import kernel, layouts, viscosity
+from sphref.study import initial_force, paper
 
 h = 1.0
 r = np.linspace(0.0, 3.5, 351)
@@ -47,6 +60,8 @@ ax.plot(r, -kernel.gradient(r, np.zeros_like(r), h)[0], label=r"$|\nabla W|$")
 ax.plot(r, kernel.laplacian(r, h), label=r"$\nabla^2 W$")
 ax.axvline(kernel.support_radius(h), color="grey", lw=0.8, ls=":")
 ax.set_xlabel("r / h")
+ax.set_ylabel("value for h = 1 (m^-2, m^-3, m^-4)")
+ax.set_title("the truncated Gaussian and its derivatives")
 ax.legend()
 fig.tight_layout()
 
@@ -93,23 +108,27 @@ fig.tight_layout()
 # On a square lattice with $h = 1.33\,dx$, apply each term to $\mathbf v = (y^2, 0)$
 # (pure shear: $\nabla^2\mathbf v = (2, 0)$, $\nabla\cdot\mathbf v = 0$) and to
 # $\mathbf v = (x^2, 0)$ ($\nabla^2\mathbf v = (2,0)$, $\nabla(\nabla\cdot\mathbf v) = (2,0)$).
-# Divide by $\nu$ (here $\mu = \rho = 1$) and compare with each term's continuum limit.
+# Divide by $\nu$ (here $\mu = \rho = 1$) and compare with each term's continuum limit:
+# $\nu\nabla^2\mathbf v + 2\nu\nabla(\nabla\cdot\mathbf v)$ for MCGVT and CVT,
+# $\nu\nabla^2\mathbf v$ for Morris and Takeda's shear part,
+# $\nu\nabla^2\mathbf v + \frac{\nu}{3}\nabla(\nabla\cdot\mathbf v)$ for Takeda.
 
 
 # %%
-def lattice(n_half: int, dx: float):
-    grid = np.arange(-n_half, n_half + 1) * dx
-    gx, gy = np.meshgrid(grid, grid)
-    positions = np.column_stack((gx.ravel(), gy.ravel()))
-    centre = int(np.argmin(np.hypot(positions[:, 0], positions[:, 1])))
-    return positions, centre
+def lattice_disc(spacing: float):
+    """Square-lattice points of the given spacing inside the unit disc."""
+    n_half = int(round(1.0 / spacing))
+    grid = np.arange(-n_half, n_half + 1) * spacing
+    gx, gy = (a.ravel() for a in np.meshgrid(grid, grid))
+    inside = np.hypot(gx, gy) <= 1.0 + 1e-9
+    return gx[inside], gy[inside]
 
 
-dx = 0.05
-h = 1.33 * dx
-positions, centre = lattice(12, dx)
-masses = np.full(len(positions), dx * dx)
-densities = np.ones(len(positions))
+def test_fields(x, y):
+    """The two quadratic velocity fields, (y^2, 0) and (x^2, 0)."""
+    return {"(y^2, 0)": np.column_stack((y * y, 0 * y)), "(x^2, 0)": np.column_stack((x * x, 0 * x))}
+
+
 expected = {  # continuum limit of each term, x component, for (y^2,0) and (x^2,0)
     "monaghan": (2.0, 6.0),
     "cleary": (2.0, 6.0),
@@ -117,68 +136,221 @@ expected = {  # continuum limit of each term, x component, for (y^2,0) and (x^2,
     "takeda": (2.0, 2.0 + 2.0 / 3.0),
     "takeda-shear": (2.0, 2.0),
 }
-print(f"{'term':<14}{'(y^2,0)':>12}{'rel. err':>10}{'(x^2,0)':>12}{'rel. err':>10}")
-for model in viscosity.MODELS:
-    row = []
-    for field, exact in zip(
-        (
-            np.column_stack((positions[:, 1] ** 2, 0 * positions[:, 1])),
-            np.column_stack((positions[:, 0] ** 2, 0 * positions[:, 0])),
-        ),
-        expected[model],
-        strict=True,
-    ):
-        value = viscosity.acceleration(model, positions, field, masses, densities, 1.0, h)[centre, 0]
-        row += [value, value / exact - 1.0]
-    print(f"{model:<14}{row[0]:12.5f}{row[1]:10.2%}{row[2]:12.5f}{row[3]:10.2%}")
-    # every term is a consistent approximation of its continuum limit to
-    # within the 7 % that the coarse h = 1.33 dx sampling of MCGVT costs
-    assert abs(row[1]) < 0.07 and abs(row[3]) < 0.07, (model, row)
+
+
+def relative_errors(model, x, y, h, targets):
+    """Each term's relative error against its continuum limit, per field, at ``targets``."""
+    positions = np.column_stack((x, y))
+    n = x.size
+    out = {}
+    for (field_name, field), exact in zip(test_fields(x, y).items(), expected[model], strict=True):
+        value = viscosity.acceleration(model, positions, field, np.full(n, SPACING**2), np.ones(n), 1.0, h)
+        out[field_name] = value[targets, 0] / exact - 1.0
+    return out
+
+
+lattice_x, lattice_y = lattice_disc(SPACING)
+h = H_OVER_DX * SPACING
+centre = np.array([int(np.argmin(np.hypot(lattice_x, lattice_y)))])
+lattice_errors = {model: relative_errors(model, lattice_x, lattice_y, h, centre) for model in viscosity.MODELS}
+print(f"square lattice, h = {H_OVER_DX} dx: relative error of each term against its continuum limit")
+print(f"{'term':<14}{'(y^2,0)':>10}{'(x^2,0)':>10}")
+for model, errors in lattice_errors.items():
+    print(f"{model:<14}" + "".join(f"{float(e[0]):10.2%}" for e in errors.values()))
 
 # %% [markdown]
 # Morris is within a fraction of a percent. Takeda is about 2 % low: the cut
 # at $3h$ removes the tail of $r^2\nabla^2 W$, whose moment carries the whole
-# Laplacian, and that loss does not shrink as $h/dx$ grows. MCGVT's
+# Laplacian, and that loss does not shrink as $h/dx$ grows — it tends to the
+# continuum value $\frac14\int \nabla^2 W\, r^2\, dA - 1 = -1.1\,\%$
+# (computed below by quadrature; the Gaussian without the cut gives 0). MCGVT's
 # $(\mathbf v\cdot\mathbf r)\mathbf r/r^2$ weight has an angular structure that
 # a lattice with only $h = 1.33\,dx$ samples coarsely; its error falls with
-# $h/dx$:
+# $h/dx$. On the rings every term is worse, because the rings' kernel sums
+# are off by about a per cent (`kernel_consistency.py`). The figure shows
+# both, the lattice at its centre and the rings as the largest error over
+# the particles whose support lies inside the disc:
 
 # %%
-for ratio in (1.33, 1.6, 2.0, 2.5):
-    h_ratio = ratio * dx
-    positions_r, centre_r = lattice(int(np.ceil(3 * ratio)) + 3, dx)
-    n = len(positions_r)
-    field = np.column_stack((positions_r[:, 1] ** 2, np.zeros(n)))
-    value = viscosity.acceleration(
-        "monaghan", positions_r, field, np.full(n, dx * dx), np.ones(n), 1.0, h_ratio
-    )[centre_r, 0]
-    print(f"h/dx = {ratio:4.2f}: MCGVT on (y^2, 0) gives {value:.5f}, error {value / 2 - 1:+.3%}")
+ratios = np.array([1.0, 1.15, 1.33, 1.5, 1.75, 2.0, 2.5])
+ring_layout = layouts.rings(int(round(1.0 / SPACING)), SPACING)
+sweep = {"lattice": {}, "rings": {}}
+for ratio in ratios:
+    h_r = ratio * SPACING
+    ring_interior = np.flatnonzero(np.hypot(ring_layout.x, ring_layout.y) <= 1.0 - kernel.support_radius(h_r))
+    for model in viscosity.MODELS:
+        on_lattice = relative_errors(model, lattice_x, lattice_y, h_r, centre)
+        on_rings = relative_errors(model, ring_layout.x, ring_layout.y, h_r, ring_interior)
+        for layout_name, errors in (("lattice", on_lattice), ("rings", on_rings)):
+            for field_name, values in errors.items():
+                sweep[layout_name].setdefault((model, field_name), []).append(np.abs(values).max())
+
+# the continuum limit of Takeda's Laplacian with the cut: (1/4) int lap W r^2 dA - 1
+takeda_cut, _ = integrate.quad(lambda s: 0.25 * kernel.laplacian(s, 1.0) * s**2 * 2 * math.pi * s, 0.0, 3.0)
+takeda_cut -= 1.0
+shown_models = ("monaghan", "morris", "takeda", "takeda-shear")  # cleary = monaghan at uniform density
+colours = dict(zip(shown_models, ("C0", "C1", "C2", "C3"), strict=True))
+fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+for ax, layout_name in zip(axes, ("lattice", "rings"), strict=True):
+    for (model, field_name), values in sweep[layout_name].items():
+        if model not in shown_models:
+            continue
+        style = "o-" if field_name == "(y^2, 0)" else "s--"
+        label = f"{paper.PAPER_NAMES[model]}, v = {field_name}"
+        ax.semilogy(ratios, values, style, color=colours[model], ms=4, label=label)
+    ax.set_xlabel("h / dx")
+    ax.grid(True, alpha=0.3)
+axes[0].axhline(abs(takeda_cut), color="k", ls=":", lw=0.8, label="Takeda, continuum with the cut")
+axes[0].set_title("square lattice (centre particle)")
+axes[1].set_title("rings (largest over the interior)")
+axes[0].set_ylabel("|relative error| against the continuum limit")
+handles, labels = axes[0].get_legend_handles_labels()
+fig.legend(handles, labels, loc="center right", fontsize=8, frameon=False)
+fig.tight_layout(rect=(0, 0, 0.78, 1))
 
 # %% [markdown]
-# ## 4. Rigid rotation: which terms feel it?
+# ## 4. Rigid rotation: which terms feel it? (Table I as a picture)
 #
 # A rigid rotation $\mathbf v = \Omega\hat z\times\mathbf r$ has no viscous
-# stress; a correct term gives zero. On concentric rings ($n_r = 22$, $R = 1$)
-# MCGVT and CVT give zero to round-off; Morris and Takeda do not, because
-# their pair forces are along $\mathbf v_{ab}$ and their discrete Laplacian of
-# a linear field is not exactly zero on an irregular layout.
+# stress; a correct term gives zero. For MCGVT and CVT
+# $\mathbf v_{ab}\cdot\mathbf r_{ab} = \Omega\,(\hat z\times\mathbf r_{ab})\cdot\mathbf r_{ab} = 0$
+# in every pair, so they give zero on *any* layout. Morris and Takeda sum
+# $\mathbf v_{ab}$ with weights whose discrete Laplacian of a linear field is
+# exactly zero only where the layout is symmetric enough — on a lattice, not
+# on rings. The paper's Table I reports the non-dimensional initial force
+# $|\Pi|\rho h/(k\,\Omega\mu)$ ($k = 4$ for MVT, 1 for TVT) on $n_r$ rings
+# with three boundary rows rotating with the fluid
+# (`sphref.study.initial_force`). Colouring every particle by it shows where
+# the error lives:
 
 # %%
-from sphref import layouts
-
-disc = layouts.rings(22, 1.0 / 22)
+disc = initial_force.disc_layout(TABLE_I_RINGS)
 positions = np.column_stack((disc.x, disc.y))
-velocities = np.column_stack((-disc.y, disc.x))
-n = len(positions)
-h = 1.33 / 22
-interior = np.hypot(disc.x, disc.y) < 1.0 - 3 * h
+velocities = np.column_stack((-disc.y, disc.x))  # Omega = 1
+h_disc = H_OVER_DX * disc.spacing
+fluid = ~disc.is_boundary
+normalised = {}
 for model in viscosity.MODELS:
-    acc = viscosity.acceleration(model, positions, velocities, np.full(n, 1 / 22**2), np.ones(n), 1.0, h)
-    magnitude = np.hypot(acc[:, 0], acc[:, 1])[interior]
-    print(f"{model:<14} max |Pi| / (nu Omega) over the interior = {magnitude.max():.3g}")
-    if model in ("monaghan", "cleary"):
-        # the claim of this section, checked: exactly zero up to round-off
-        # (pair terms are O(nu Omega / dr) ~ 20 here, summed in float64)
-        assert magnitude.max() < 1e-10, (model, magnitude.max())
+    pi = viscosity.acceleration(model, positions, velocities, disc.area, np.ones(disc.n_particles), 1.0, h_disc)
+    normalised[model] = np.hypot(pi[:, 0], pi[:, 1]) * h_disc / initial_force.force_normalisation(model)
+
+fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), layout="constrained")
+colour_scale = LogNorm(vmin=1e-4, vmax=1e-1)
+for ax, model in zip(axes, ("morris", "takeda"), strict=True):
+    ax.scatter(disc.x[~fluid], disc.y[~fluid], s=3, color="0.75")
+    shown = ax.scatter(
+        disc.x[fluid], disc.y[fluid], c=np.maximum(normalised[model][fluid], 1e-4), s=8, norm=colour_scale
+    )
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_title(f"{paper.PAPER_NAMES[model]}: initial force of a rigid rotation, nr = {TABLE_I_RINGS}")
+axes[0].set_ylabel("y (m)")
+fig.colorbar(shown, ax=axes, label="|Pi| rho h / (k Omega mu)  (k = 4 MVT, 1 TVT)", shrink=0.9)
+
+summaries = {model: initial_force.initial_force(TABLE_I_RINGS, model)[0] for model in viscosity.MODELS}
+print(f"nr = {TABLE_I_RINGS}: largest normalised force over the interior (r <= R - 3h)")
+for model, summary in summaries.items():
+    paper_value = "" if summary.paper is None else f"   the paper's Table I: {summary.paper:.3g}"
+    print(f"{model:<14}{summary.max:10.3g} at r = {summary.radius_of_max:.2f}{paper_value}")
+
+# %% [markdown]
+# MCGVT and CVT are zero to round-off everywhere (not drawn). For Morris
+# and Takeda the force is largest on the innermost rings, where the rings
+# are least like a lattice, and it does not fall with $n_r$ at fixed
+# $h/dr$: the neighbourhood of ring $k$ is the same figure scaled by $dr$.
+# The paper's Table I falls steeply with $n_r$; which particle, norm and
+# $h$ it used is not in the scan, and `sphref.study.initial_force` tests
+# the readings that might explain it (see the report of
+# `sphref reproduce --only initial-force`).
+#
+# ## Exercises
+#
+# Put your number in place of `None` and run the cell after the list.
+#
+# 1. **Cleary's ξ = 4.9633.** CVT with $\xi = 4$ equals MCGVT at uniform
+#    density. Cleary fitted $\xi = 4.9633$ (likely a 3D value). From the
+#    MCGVT row of the lattice table, predict CVT's relative error on
+#    $(y^2, 0)$ with the fitted $\xi$.
+# 2. **An η² regulariser.** Many codes write Morris' term with
+#    $\mathbf r_{ab}\cdot\nabla_a W_{ab}/(r^2 + \eta^2)$, $\eta^2 = 0.01h^2$,
+#    to avoid dividing by zero. Here $F_{ab}$ needs none. Estimate the
+#    relative change of the lattice value of Morris on $(y^2, 0)$ that the
+#    regulariser causes: each pair's weight $F_{ab}\,y_b^2$ is multiplied by
+#    $r^2/(r^2+\eta^2) \approx 1 - \eta^2/r^2$, so the change is $-\eta^2$ times the
+#    mean of $1/r^2$ under those weights (a short sum over the lattice; to 10 %).
+# 3. **Takeda's 14/3.** For $\mathbf v_{ab}\perp\mathbf r_{ab}$ Takeda's pair
+#    factor is $W\,[4r^2/h^4 - c/h^2]$. Derive $c$ from $\nabla^2 W$ and
+#    $\frac13\nabla\nabla W$; it is why TVT can create kinetic energy for
+#    pairs closer than $\sqrt{c/4}\,h$.
+
+
+# %%
+def check(name, answer, computed, rel_tol=1e-3):
+    """Compare an answer with the value the code computes (printed only once answered)."""
+    if answer is None:
+        print(f"{name}: not answered yet — replace None above and run this cell again")
+    elif math.isclose(answer, computed, rel_tol=rel_tol):
+        print(f"{name}: right ({answer:.6g})")
     else:
-        assert magnitude.max() > 0.1, (model, magnitude.max())
+        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+
+
+answer_1 = None  # CVT's relative error on (y^2, 0) with xi = 4.9633, e.g. 0.2 for +20 %
+answer_2 = None  # relative change of Morris on (y^2, 0) with eta^2 = 0.01 h^2, e.g. -0.01
+answer_3 = None  # Takeda's constant c
+
+positions_lattice = np.column_stack((lattice_x, lattice_y))
+n_lattice = lattice_x.size
+shear = test_fields(lattice_x, lattice_y)["(y^2, 0)"]
+cleary_fitted = viscosity.acceleration(
+    "cleary", positions_lattice, shear, np.full(n_lattice, SPACING**2), np.ones(n_lattice), 1.0, h,
+    xi=viscosity.CLEARY_FITTED_XI,
+)[centre[0], 0]
+check("exercise 1", answer_1, cleary_fitted / 2.0 - 1.0, rel_tol=1e-3)
+
+# the regularised Morris sum at the centre particle, written out (F r^2 / (r^2 + eta^2))
+offsets_x = lattice_x - lattice_x[centre[0]]
+offsets_y = lattice_y - lattice_y[centre[0]]
+r2 = offsets_x**2 + offsets_y**2
+neighbour = (r2 > 0) & (r2 <= kernel.support_radius(h) ** 2)
+weights = 2.0 * SPACING**2 * kernel.gradient_factor_from_r2(r2[neighbour], h) * -(shear[neighbour, 0] - shear[centre[0], 0])
+plain = weights.sum()
+regularised = np.sum(weights * r2[neighbour] / (r2[neighbour] + 0.01 * h * h))
+check("exercise 2", answer_2, regularised / plain - 1.0, rel_tol=0.1)
+
+r_probe = 0.3 * h  # any r: c does not depend on it
+w = kernel.value(r_probe, h)
+lap = kernel.laplacian(r_probe, h)
+hess_perp = kernel.hessian(0.0, r_probe, h)[0]  # v along x, r along y: v^T (hess W) v = H_xx
+takeda_factor = lap + hess_perp / 3.0
+check("exercise 3", answer_3, (4 * r_probe**2 / h**4 - takeda_factor / w) * h * h, rel_tol=1e-6)
+
+# %% [markdown]
+# ## Checks
+#
+# The claims above, checked (the test suite runs this cell). The thresholds
+# hold at the default parameters.
+
+# %%
+# every term approximates its continuum limit on the lattice at h = 1.33 dx to within the
+# 7 % that the coarse sampling costs MCGVT (a term without an entry in `expected` fails here)
+for model in viscosity.MODELS:
+    for field_name, error in relative_errors(model, lattice_x, lattice_y, h, centre).items():
+        assert abs(float(error[0])) < 0.07, (model, field_name, float(error[0]))
+# MCGVT's lattice error falls with h/dx; Takeda's tends to the cut's continuum value (to 20 %)
+mcgvt = sweep["lattice"][("monaghan", "(y^2, 0)")]
+assert all(later < earlier for earlier, later in zip(mcgvt, mcgvt[1:], strict=False)), mcgvt
+takeda_widest = sweep["lattice"][("takeda-shear", "(y^2, 0)")][-1]
+assert math.isclose(takeda_widest, abs(takeda_cut), rel_tol=0.2), (takeda_widest, takeda_cut)
+# the rings are worse than the lattice for every term at the paper's h/dx
+at_paper = int(np.argmin(np.abs(ratios - 1.33)))
+for key, values in sweep["rings"].items():
+    assert values[at_paper] > sweep["lattice"][key][at_paper], key
+# rigid rotation: MCGVT and CVT exactly zero up to round-off (pair terms O(nu Omega / dr) ~ 20,
+# summed in float64), Morris and Takeda visibly not
+for model, summary in summaries.items():
+    if model in ("monaghan", "cleary"):
+        assert summary.max < 1e-10, (model, summary.max)
+    else:
+        assert summary.max > 1e-3, (model, summary.max)
+print("all checks hold")
