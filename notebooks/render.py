@@ -65,12 +65,15 @@ def notebook_path(name: str) -> Path:
     return NOTEBOOK_DIR / f"{name}.py"
 
 
-def promised_figures(source: str) -> int:
+def promised_figures(path: Path) -> int:
     """The number of figures the notebook's text promises ("draws N figures");
-    ``ValueError`` if it promises none or more than once."""
-    found = _PROMISE.findall(source)
+    ``ValueError`` if its markdown says it not exactly once."""
+    import jupytext
+
+    text = " ".join(cell.source for cell in jupytext.read(path).cells if cell.cell_type == "markdown")
+    found = _PROMISE.findall(text)
     if len(found) != 1:
-        raise ValueError(f"a notebook must say once how many figures it draws ('draws N figures'), found {found}")
+        raise ValueError(f"{path.name} must say once how many figures it draws ('draws N figures'), found {found}")
     return int(found[0])
 
 

@@ -57,11 +57,10 @@ def test_notebook_executes_with_its_figures(name: str, tmp_path: Path) -> None:
     kernel_tmp = tmp_path / "tmp"
     workdir.mkdir()
     kernel_tmp.mkdir()
-    source = render.notebook_path(name).read_text()
     start = time.perf_counter()
     notebook = render.execute(render.notebook_path(name), workdir=workdir, temp_dir=kernel_tmp)
     seconds = time.perf_counter() - start
-    assert render.image_count(notebook) == render.promised_figures(source)
+    assert render.image_count(notebook) == render.promised_figures(render.notebook_path(name))
     assert not list(workdir.iterdir()), "the notebook wrote into its working directory"
     leftovers = [p.name for p in kernel_tmp.iterdir()]
     assert not leftovers, f"the notebook left temporary files behind: {leftovers}"
@@ -72,9 +71,7 @@ def test_render_writes_an_offline_page(tmp_path: Path) -> None:
     out = tmp_path / "html"
     assert render.main(["--only", "kernel_consistency", "--out", str(out)]) == 0
     page = (out / "kernel_consistency.html").read_text()
-    assert page.count("data:image/png;base64") == render.promised_figures(
-        render.notebook_path("kernel_consistency").read_text()
-    )
+    assert page.count("data:image/png;base64") == render.promised_figures(render.notebook_path("kernel_consistency"))
     assert (out / "mathjax" / "MathJax.js").exists()
     assert 'src="mathjax/MathJax.js' in page
     remote = re.findall(r"""<(?:script|link)[^>]+(?:src|href)=["']https?://[^"']+""", page)
