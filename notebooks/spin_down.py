@@ -1,0 +1,255 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown]
+# # Spin-down against Batchelor's series
+#
+# Stop the wall of a rotating disc of fluid and the fluid spins down: the
+# wall's no-slip condition diffuses inward as a layer of vorticity that
+# thickens like $\sqrt{\nu t}$, until the whole disc is at rest. Batchelor
+# solved it exactly as a Fourier–Bessel series. This notebook derives that
+# series, shows how fast it converges, and measures three SPH viscous terms
+# against it (the paper's §5.4, Monaghan's test, Figs 6–7).
+#
+# Reading time: about 15 minutes; it runs in about half a minute and draws
+# 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/spin_down.py`)
+# or read the rendered page (`python notebooks/render.py`).
+
+# %% tags=["parameters"]
+# Parameters: the paper's comparison is at nr = 22 (and finer); cost ~ nr^3.
+N_RINGS = 16  # fluid rings of the disc (radius 1)
+TERMS = ("monaghan", "morris", "takeda")
+CONVERGENCE_RINGS = (8, 12, N_RINGS)  # the MCGVT runs of the convergence plot
+END_TIME = 1.14  # the paper's comparison time (s)
+
+# %% [markdown]
+# ## 1. Deriving the series
+#
+# The flow stays azimuthal, $\mathbf v = v(r,t)\,\hat{\boldsymbol\theta}$, with
+# no pressure gradient along $\theta$, so the $\theta$ momentum equation is
+# pure diffusion of $v$:
+# $$\frac{\partial v}{\partial t} = \nu\Big(\frac{\partial^2 v}{\partial r^2}
+#   + \frac1r\frac{\partial v}{\partial r} - \frac{v}{r^2}\Big),
+#   \qquad v(R,t) = 0,\qquad v(r,0) = \Omega r .$$
+# Separating $v = f(r)\,e^{-\lambda t}$ gives Bessel's equation of order one,
+# $f'' + f'/r + (\lambda/\nu - 1/r^2) f = 0$, whose solution regular at the
+# centre is $J_1(kr)$ with $k^2 = \lambda/\nu$. The wall condition
+# $J_1(kR) = 0$ picks $k_n = l_n/R$, where $l_n$ are the zeros of $J_1$
+# ($l_1 = 3.8317$, $l_2 = 7.0156$, …). The initial condition fixes the
+# coefficients: expand $\Omega r = \sum_n a_n J_1(l_n r/R)$ and use the
+# orthogonality $\int_0^R r J_1(l_m r/R) J_1(l_n r/R)\,dr = \delta_{mn} R^2 J_2(l_n)^2/2$
+# together with $\int_0^R r^2 J_1(l_n r/R)\,dr = R^3 J_2(l_n)/l_n$:
+# $$a_n = \frac{2\,\Omega R}{l_n J_2(l_n)},\qquad
+#   v(r,t) = 2\Omega R\sum_{n\ge1} \frac{J_1(l_n r/R)}{l_n J_2(l_n)}\, e^{-l_n^2\nu t/R^2}.$$
+# At $t = 0$ the series converges slowly (it has to build the jump from
+# $\Omega R$ to 0 at the wall); for $t > 0$ the factor $e^{-l_n^2\nu t/R^2}$
+# makes it converge fast. `analytic.spin_down.tangential_velocity` sums it
+# with a bound on the truncation error; here it is summed by hand to see
+# the convergence.
+
+# %%
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+from scipy.special import j1, jn_zeros, jv
+
+from analytic import spin_down as batchelor
+from sphref import diagnostics, scenes
+from sphref.scenes import spin_down
+from sphref.study import spin_down as spin_down_study
+
+defaults = spin_down.Params()
+NU = defaults.viscosity
+R_WALL = spin_down.wall_radius(spin_down.Params(n_rings=N_RINGS))
+zeros = jn_zeros(1, 40)
+
+
+def partial_sum(r, t, n_terms):
+    """The first n_terms of Batchelor's series (Omega = 1, wall at R_WALL)."""
+    l_n = zeros[:n_terms, None]
+    terms = j1(l_n * r / R_WALL) / (l_n * jv(2, l_n)) * np.exp(-(l_n**2) * NU * t / R_WALL**2)
+    return 2.0 * R_WALL * terms.sum(axis=0)
+
+
+r = np.linspace(0.0, R_WALL, 400)
+fig, (ax_sum, ax_time) = plt.subplots(1, 2, figsize=(11, 4))
+for n_terms in (1, 2, 5, 20):
+    ax_sum.plot(r, partial_sum(r, defaults.start_time, n_terms), label=f"{n_terms} term{'s' if n_terms > 1 else ''}")
+ax_sum.plot(r, batchelor.tangential_velocity(r, defaults.start_time, radius=R_WALL, nu=NU), "k:",
+            lw=2, label="analytic.spin_down")
+ax_sum.set_title(f"partial sums at t0 = {defaults.start_time} s")
+for t in (0.1, 0.3, 0.6, 1.14, 3.0):
+    ax_time.plot(r, batchelor.tangential_velocity(r, t, radius=R_WALL, nu=NU), label=f"t = {t} s")
+ax_time.plot(r, r, "k--", lw=0.8, label="rigid rotation (t = 0)")
+ax_time.set_title(f"the spin-down, nu = {NU} m^2/s")
+for ax in (ax_sum, ax_time):
+    ax.set_xlabel("r (m)")
+    ax.set_ylabel("v_theta (m/s)")
+    ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+
+# %% [markdown]
+# At the start time $t_0 = 0.1$ five terms already draw the profile; the
+# wall layer has thickness $\sqrt{\nu t_0} = 0.07$. Later the layer spreads
+# inward and the core decays, slowest mode last, at the rate $l_1^2\nu/R^2$.
+#
+# ## 2. The SPH run
+#
+# The scene (`sphref.scenes.spin_down`) starts the disc from Batchelor's
+# profile at $t_0 = 0.1$ — starting from rigid rotation would put a velocity
+# jump at the wall, which WCSPH cannot take — with three rings of boundary
+# particles at rest. The no-slip surface is taken half-way between the last
+# fluid ring and the first boundary ring, $R_{wall} = R + dr/2$. Each run
+# goes to $t = 1.14$, the paper's comparison time, in memory.
+
+# %%
+def run(p):
+    """Run the spin-down in memory; returns the final particles and the diagnostics rows."""
+    setup = scenes.prepare(scenes.get("spin-down"), p)
+    simulation = scenes.simulation(setup, p)
+    n_outputs = round((p.end_time - p.start_time) / p.output_interval)
+    times = p.start_time + (p.end_time - p.start_time) * np.arange(n_outputs + 1) / n_outputs
+    rows = []
+    result = simulation.run(
+        p.end_time, times, lambda sim: rows.append((sim.t, diagnostics.summary(sim.particles, setup.frame)))
+    )
+    if not result.ok:
+        raise RuntimeError(f"the run blew up: {result.blow_up}")  # reported, never hidden
+    return simulation.particles, rows
+
+
+def end_profile(p, particles):
+    """Radius, v_theta and the error against Batchelor (units Omega R) of each fluid particle."""
+    fluid = particles.fluid
+    radius, _, v_theta = diagnostics.polar_velocity(
+        particles.x[fluid], particles.y[fluid], particles.vx[fluid], particles.vy[fluid]
+    )
+    rms, largest, where, exact = spin_down_study.profile_error(radius, v_theta, p.end_time, p)
+    return radius, v_theta, exact, rms, largest
+
+
+profiles = {}
+for term in TERMS:
+    p = spin_down.Params(viscous_term=term, n_rings=N_RINGS, end_time=END_TIME)
+    particles, _ = run(p)
+    profiles[term] = end_profile(p, particles)
+
+fig, (ax_v, ax_e) = plt.subplots(1, 2, figsize=(11, 4.2))
+r_exact = np.linspace(0.0, R_WALL, 300)
+ax_v.plot(r_exact, spin_down.exact_v_theta(r_exact, END_TIME, spin_down.Params(n_rings=N_RINGS)), "k-",
+          lw=2, label="Batchelor")
+for k, (term, (radius, v_theta, exact, rms, largest)) in enumerate(profiles.items()):
+    ax_v.plot(radius, v_theta, ".", ms=3, color=f"C{k}", label=term)
+    ax_e.plot(radius, v_theta - exact, ".", ms=3, color=f"C{k}", label=f"{term}: RMS {rms:.2e}")
+ax_v.set_ylabel("v_theta (m/s)")
+ax_v.set_title(f"profile at t = {END_TIME} s, nr = {N_RINGS}")
+ax_v.legend(fontsize=8, markerscale=3)
+ax_e.axhline(0.0, color="k", lw=0.8)
+ax_e.set_ylabel("v_theta - Batchelor (m/s)")
+ax_e.set_title("error of each particle (Omega R = 1 m/s)")
+ax_e.legend(fontsize=8, markerscale=3, loc="lower left")
+for ax in (ax_v, ax_e):
+    ax.set_xlabel("r (m)")
+fig.tight_layout()
+
+# %% [markdown]
+# ## 3. Measuring: the error against resolution
+#
+# The RMS over the fluid particles of $(v_\theta - v_{exact})/(\Omega R)$
+# (`sphref.study.spin_down.profile_error`) for MCGVT at three ring counts.
+# A consistent scheme's error should fall with $dr$; the fitted slope on
+# log axes is its order.
+
+# %%
+convergence = []
+for n_rings in CONVERGENCE_RINGS:
+    if n_rings == N_RINGS and "monaghan" in profiles:  # already run above
+        convergence.append(profiles["monaghan"][3])
+        continue
+    p = spin_down.Params(viscous_term="monaghan", n_rings=n_rings, end_time=END_TIME)
+    particles, _ = run(p)
+    convergence.append(end_profile(p, particles)[3])
+spacing = 1.0 / np.array(CONVERGENCE_RINGS)
+order, log_constant = np.polyfit(np.log(spacing), np.log(convergence), 1)
+
+fig, ax = plt.subplots(figsize=(5.5, 4))
+ax.loglog(spacing, convergence, "o-", label=f"MCGVT, fitted order {order:.2f}")
+ax.loglog(spacing, np.exp(log_constant) * spacing**order, "k:", lw=0.8, label="fit")
+ax.set_xlabel("ring spacing dr (m)")
+ax.set_ylabel("RMS |v_theta - Batchelor| / (Omega R)")
+ax.set_title(f"spin-down at t = {END_TIME} s")
+ax.legend()
+fig.tight_layout()
+for n_rings, error in zip(CONVERGENCE_RINGS, convergence, strict=True):
+    print(f"nr = {n_rings:3d}: RMS error {error:.3e}")
+
+# %% [markdown]
+# What to read off: all three terms follow Batchelor's profile to a few per
+# cent of $\Omega R$ at this resolution, MCGVT and Morris alike, Takeda a
+# little worse. All three spin the fluid down too slowly: the error is
+# positive and grows towards the wall, and the largest errors sit in the wall layer, where the profile
+# bends most and the kernel reaches into the boundary rows. The error falls
+# about like $dr$ (the fitted order): the wall is where the scheme is
+# first-order — the exact no-slip surface lies somewhere between the last
+# fluid ring and the first boundary ring, an $O(dr)$ uncertainty
+# (`sphref.study.spin_down` measures the sensitivity to where it is put).
+#
+# ## Exercises
+#
+# Put your number in place of `None` and run the cell after the list.
+#
+# 1. **The slowest mode.** At late times only the first term is left. Give
+#    its decay rate $l_1^2\nu/R^2$ (1/s) for the default $\nu$ and the wall
+#    radius of the default run (printed below as `R_WALL`).
+# 2. **The first coefficient.** Give $a_1/(\Omega R) = 2/(l_1 J_2(l_1))$.
+# 3. **The thickness of the wall layer.** The layer is thin while
+#    $\sqrt{\nu t}\ll R$. At what time does $\sqrt{\nu t}$ reach a quarter of
+#    the radius ($R = 1$)?
+
+
+# %%
+def check(name, answer, computed, rel_tol=1e-3):
+    """Compare an answer with the value the code computes (printed only once answered)."""
+    if answer is None:
+        print(f"{name}: not answered yet — replace None above and run this cell again")
+    elif math.isclose(answer, computed, rel_tol=rel_tol):
+        print(f"{name}: right ({answer:.6g})")
+    else:
+        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+
+
+print(f"R_WALL = {R_WALL:.6g} m, nu = {NU} m^2/s")
+answer_1 = None  # l1^2 nu / R_WALL^2 (1/s)
+answer_2 = None  # 2 / (l1 J2(l1))
+answer_3 = None  # t with sqrt(nu t) = 1/4 (s)
+
+check("exercise 1", answer_1, batchelor.slowest_decay_rate(radius=R_WALL, nu=NU))
+check("exercise 2", answer_2, 2.0 / (zeros[0] * jv(2, zeros[0])))
+check("exercise 3", answer_3, 0.25**2 / NU)
+
+# %% [markdown]
+# ## Checks
+#
+# The claims above, checked (the test suite runs this cell).
+
+# %%
+# the hand-summed series agrees with analytic.spin_down once 20 terms are in (t0 = 0.1)
+assert np.allclose(
+    partial_sum(r, defaults.start_time, 20),
+    batchelor.tangential_velocity(r, defaults.start_time, radius=R_WALL, nu=NU),
+    atol=1e-6,
+)
+# every term follows Batchelor to 10 % of Omega R (RMS) at the default resolution
+for term, (_, _, _, rms, largest) in profiles.items():
+    assert rms < 0.1, (term, rms)
+# MCGVT's error falls with the ring spacing
+assert all(later < earlier for earlier, later in zip(convergence, convergence[1:], strict=False)), convergence
+assert order > 0.5, order
+print("all checks hold")
