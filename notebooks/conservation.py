@@ -74,7 +74,9 @@ h = rigid_rotation.H_OVER_DR / N_RINGS
 fig, axes = plt.subplots(1, len(TERMS), figsize=(4.2 * len(TERMS), 4.2), layout="constrained")
 torque_scale = 4 * VISCOSITY * 1.5  # the colour range: a few nu Omega
 for ax, term in zip(axes, TERMS, strict=True):
-    pi = viscosity.acceleration(term, positions, velocities, disc.area, np.ones(disc.n_particles), VISCOSITY, h)
+    pi = viscosity.acceleration(
+        term, positions, velocities, disc.area, np.ones(disc.n_particles), VISCOSITY, h
+    )
     torque = disc.x * pi[:, 1] - disc.y * pi[:, 0]
     shown = ax.scatter(disc.x, disc.y, c=torque, s=14, cmap="RdBu_r", vmin=-torque_scale, vmax=torque_scale)
     ax.set_aspect("equal")
@@ -161,8 +163,10 @@ fig, ax = plt.subplots(figsize=(6, 3.6))
 for term, s in series.items():
     drift = np.abs(s["angular_momentum"] / s["angular_momentum"][0] - 1.0)
     ax.semilogy(s["t"][1:], np.maximum(drift[1:], 1e-17), label=term)
-    print(f"{term:<9} largest relative change: L {drift.max():.3g}, "
-          f"K {np.abs(s['kinetic_energy'] / s['kinetic_energy'][0] - 1).max():.3g}")
+    print(
+        f"{term:<9} largest relative change: L {drift.max():.3g}, "
+        f"K {np.abs(s['kinetic_energy'] / s['kinetic_energy'][0] - 1).max():.3g}"
+    )
 ax.axhline(np.finfo(float).eps, color="grey", ls=":", lw=0.8, label="machine epsilon")
 ax.set_xlabel("t (s)")
 ax.set_ylabel("|L(t) / L(0) - 1|")
@@ -214,8 +218,12 @@ check("exercise 2", answer_2, slope_k / slope_l, rel_tol=0.05)
 # The claims above, checked (the test suite runs this cell).
 
 # %%
-drift = {term: np.abs(s["angular_momentum"] / s["angular_momentum"][0] - 1.0).max() for term, s in series.items()}
-energy = {term: np.abs(s["kinetic_energy"] / s["kinetic_energy"][0] - 1.0).max() for term, s in series.items()}
+drift = {
+    term: np.abs(s["angular_momentum"] / s["angular_momentum"][0] - 1.0).max() for term, s in series.items()
+}
+energy = {
+    term: np.abs(s["kinetic_energy"] / s["kinetic_energy"][0] - 1.0).max() for term, s in series.items()
+}
 # MCGVT to round-off (L ~ 1, sums of ~1e4 pair torques in float64); Morris and Takeda visibly
 assert drift["monaghan"] < 1e-12, drift
 assert drift["morris"] > 1e-2 and drift["takeda"] > 1e-3, drift

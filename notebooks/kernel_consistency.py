@@ -178,16 +178,16 @@ for ax, (name, (x, y)) in zip(axes, layouts_by_name.items(), strict=True):
     m0_error, _ = zeroth_and_first_moments(x, y, area, h_map, inside)
     errors_at_map[name] = m0_error
     ax.scatter(x, y, s=2, color="0.8")
-    shown = ax.scatter(
-        x[inside], y[inside], c=100 * m0_error, s=5, cmap="RdBu_r", vmin=-3, vmax=3
-    )
+    shown = ax.scatter(x[inside], y[inside], c=100 * m0_error, s=5, cmap="RdBu_r", vmin=-3, vmax=3)
     ax.add_patch(plt.Circle((0.3, 0.0), kernel.support_radius(h_map), fill=False, color="k", lw=0.8))
     ax.set_aspect("equal")
     ax.set_title(f"{name}\nlargest |M0 - 1| = {np.abs(m0_error).max():.1e}", fontsize=10)
     ax.set_xlabel("x (m)")
 axes[0].set_ylabel("y (m)")
 fig.colorbar(shown, ax=axes, label="zeroth moment error  M0 - 1  (%)", shrink=0.85)
-fig.suptitle(f"SPH sum of the kernel at h = {H_OVER_DX} dx (grey: within 3h of the edge; circle: one support)")
+fig.suptitle(
+    f"SPH sum of the kernel at h = {H_OVER_DX} dx (grey: within 3h of the edge; circle: one support)"
+)
 
 # %% [markdown]
 # The lattice is white: its error ($\sim 10^{-4}$) is far below the colour

@@ -70,7 +70,9 @@ from sphref.scenes import lamb_oseen
 
 x_star = optimize.brentq(lambda x: (1 + 2 * x * x) * math.exp(-x * x) - 1.0, 0.5, 2.0)
 print(f"x* by root finding: {x_star:.7f}   analytic.lamb_oseen: {exact.RADIUS_OF_MAX_SPEED:.7f}")
-print(f"g(x*):              {(1 - math.exp(-x_star**2)) / x_star:.7f}   analytic.lamb_oseen: {exact.MAX_SPEED_FACTOR:.7f}")
+print(
+    f"g(x*):              {(1 - math.exp(-(x_star**2))) / x_star:.7f}   analytic.lamb_oseen: {exact.MAX_SPEED_FACTOR:.7f}"
+)
 
 r = np.linspace(1e-6, 6.0, 600)
 fig, (ax_v, ax_w) = plt.subplots(1, 2, figsize=(11, 4))
@@ -78,8 +80,12 @@ for t in (0.0, 2.0, 5.0, 10.0):
     ax_v.plot(r, exact.tangential_velocity(r, t), label=f"t = {t:g} s")
     ax_w.plot(r, exact.vorticity(r, t), label=f"t = {t:g} s")
 t_locus = np.linspace(0.0, 10.0, 50)
-ax_v.plot(exact.RADIUS_OF_MAX_SPEED * exact.core_size(t_locus), exact.max_speed(t_locus)[0], "k:",
-          label="the maximum, r* = 1.1209 s(t)")
+ax_v.plot(
+    exact.RADIUS_OF_MAX_SPEED * exact.core_size(t_locus),
+    exact.max_speed(t_locus)[0],
+    "k:",
+    label="the maximum, r* = 1.1209 s(t)",
+)
 ax_v.set_ylabel("v_theta (m/s)")
 ax_w.set_ylabel("vorticity (1/s)")
 ax_v.set_title("velocity (q = 0.5 m/s, r0 = 1 m, nu = 0.1 m^2/s)")
@@ -135,7 +141,11 @@ def max_speed_run(p):
 
 def params(term, dx):
     return lamb_oseen.Params(
-        domain="circle", domain_size=DOMAIN_SIZE, dx=dx, viscous_term=term, end_time=END_TIME,
+        domain="circle",
+        domain_size=DOMAIN_SIZE,
+        dx=dx,
+        viscous_term=term,
+        end_time=END_TIME,
         output_interval=END_TIME / 20,
     )
 
@@ -152,7 +162,7 @@ for term in TERMS:
 t_exact = np.linspace(0.0, END_TIME, 101)
 fig, (ax_s, ax_e, ax_p) = plt.subplots(1, 3, figsize=(15, 4))
 ax_s.plot(t_exact, exact.max_speed(t_exact)[0], "k-", lw=2, label="exact, 0.63817 q r0^2 / s")
-for term, (t, speed, particles, _) in curves.items():
+for term, (t, speed, _, _) in curves.items():
     ax_s.plot(t, speed, "--", label=term)
     ax_e.plot(t, 100 * (speed / exact.max_speed(t)[0] - 1.0), "o-", ms=3, label=term)
 ax_s.set_ylabel("max speed (m/s)")
@@ -197,7 +207,9 @@ for dx in CONVERGENCE_DX:
     else:
         t, speed, particles, _ = max_speed_run(params("morris", dx))
     convergence.append(np.abs(speed / exact.max_speed(t)[0] - 1.0).max())
-    print(f"dx = {dx:5.3f}: {particles.n:5d} particles, largest relative error of the max speed {convergence[-1]:.3%}")
+    print(
+        f"dx = {dx:5.3f}: {particles.n:5d} particles, largest relative error of the max speed {convergence[-1]:.3%}"
+    )
 spacing = np.array(CONVERGENCE_DX)
 order, log_constant = np.polyfit(np.log(spacing), np.log(convergence), 1)
 

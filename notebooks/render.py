@@ -73,7 +73,9 @@ def promised_figures(path: Path) -> int:
     text = " ".join(cell.source for cell in jupytext.read(path).cells if cell.cell_type == "markdown")
     found = _PROMISE.findall(text)
     if len(found) != 1:
-        raise ValueError(f"{path.name} must say once how many figures it draws ('draws N figures'), found {found}")
+        raise ValueError(
+            f"{path.name} must say once how many figures it draws ('draws N figures'), found {found}"
+        )
     return int(found[0])
 
 

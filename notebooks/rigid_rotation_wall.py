@@ -93,7 +93,9 @@ def run(p):
         ring = np.clip(np.searchsorted(setup.frame.profile_edges, r) - 1, 0, p.n_rings)
         ring_density = np.bincount(ring, weights=sim.particles.rho[fluid], minlength=p.n_rings + 1)
         ring_density /= np.bincount(ring, minlength=p.n_rings + 1)
-        rows.append({"t": sim.t, "ring_density": ring_density, **diagnostics.summary(sim.particles, setup.frame)})
+        rows.append(
+            {"t": sim.t, "ring_density": ring_density, **diagnostics.summary(sim.particles, setup.frame)}
+        )
         if min(abs(sim.t - t) for t in (0.0, SNAPSHOT_TIME, p.end_time)) < 1e-9:
             snapshots[round(sim.t, 9)] = sim.particles.copy()
 
@@ -116,8 +118,10 @@ for term in TERMS:
             output_interval=END_TIME / 64,
         )
         runs[(term, kind)] = run(params)
-        print(f"{term:<9} {kind:<7} {runs[(term, kind)][3].steps} steps, "
-              f"max RE at the end {runs[(term, kind)][0]['max_relative_error'][-1]:.3g}")
+        print(
+            f"{term:<9} {kind:<7} {runs[(term, kind)][3].steps} steps, "
+            f"max RE at the end {runs[(term, kind)][0]['max_relative_error'][-1]:.3g}"
+        )
 
 # %% [markdown]
 # ## Watch: where the particles go
@@ -139,7 +143,9 @@ for ax, kind in zip(axes, ("fixed", "moving"), strict=True):
     ax.scatter(p.x[boundary], p.y[boundary], s=6, color="0.6", label="boundary (wall)")
     ax.scatter(p.x[on_axis], p.y[on_axis], s=22, color="C3", label="started on the x axis")
     angle = SNAPSHOT_TIME
-    ax.plot([0, 1.4 * math.cos(angle)], [0, 1.4 * math.sin(angle)], "k:", lw=0.8, label="exact: turned by Omega t")
+    ax.plot(
+        [0, 1.4 * math.cos(angle)], [0, 1.4 * math.sin(angle)], "k:", lw=0.8, label="exact: turned by Omega t"
+    )
     ax.set_aspect("equal")
     ax.set_title(f"{kind} wall, t = {SNAPSHOT_TIME:.2f} s ({TERMS[0]})")
     ax.set_xlabel("x (m)")
@@ -153,14 +159,23 @@ fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
 # %%
 fig, (ax_t, ax_v, ax_rho) = plt.subplots(1, 3, figsize=(15, 4.2))
 styles = {"fixed": "-", "moving": "--"}
-for (term, kind), (series, snapshots, frame, _) in runs.items():
+for (term, kind), (series, snapshots, _, _) in runs.items():
     colour = f"C{TERMS.index(term)}"
-    ax_t.semilogy(series["t"], series["max_relative_error"], styles[kind], color=colour, label=f"{term}, {kind}")
+    ax_t.semilogy(
+        series["t"], series["max_relative_error"], styles[kind], color=colour, label=f"{term}, {kind}"
+    )
     end = snapshots[round(END_TIME, 9)]
     r, v_r, v_theta = diagnostics.polar_velocity(end.x, end.y, end.vx, end.vy)
     fluid = end.fluid[r[end.fluid] > 0]
-    ax_v.plot(r[fluid], v_theta[fluid] / r[fluid] - 1.0, ".", ms=2, color=colour,
-              alpha=0.6 if kind == "fixed" else 0.3, label=f"{term}, {kind}")
+    ax_v.plot(
+        r[fluid],
+        v_theta[fluid] / r[fluid] - 1.0,
+        ".",
+        ms=2,
+        color=colour,
+        alpha=0.6 if kind == "fixed" else 0.3,
+        label=f"{term}, {kind}",
+    )
     if term == TERMS[0] and kind == "fixed":
         late = series["t"] >= END_TIME / 2
         ring_radius = np.arange(N_RINGS + 1) / N_RINGS
@@ -182,8 +197,12 @@ ax_v.legend(fontsize=8, markerscale=4, loc="lower right")
 # the balance, fitted: rho = rho(0) + b r^2, against b = rho(0) Omega^2 / (2 c^2)
 curvature, rho_centre = np.polyfit(ring_radius**2, mean_density, 1)
 r_line = np.linspace(0.0, 1.0, 50)
-ax_rho.plot(r_line, rho_centre * (1 + r_line**2 / (2 * SOUND_SPEED**2)), "k-",
-            label="balance: rho(0) (1 + Omega^2 r^2 / 2c^2)")
+ax_rho.plot(
+    r_line,
+    rho_centre * (1 + r_line**2 / (2 * SOUND_SPEED**2)),
+    "k-",
+    label="balance: rho(0) (1 + Omega^2 r^2 / 2c^2)",
+)
 ax_rho.set_xlabel("r (m)")
 ax_rho.set_ylabel("density (kg/m^2)")
 ax_rho.set_title(f"ring densities ({TERMS[0]}, fixed; thin: each output)")
@@ -192,12 +211,16 @@ fig.tight_layout()
 
 # %%
 print(f"max RE at t = {END_TIME:.2f} s and where (nr = {N_RINGS}):")
-for (term, kind), (series, _, _, result) in runs.items():
-    print(f"  {term:<9} {kind:<7} {series['max_relative_error'][-1]:.3g} at r = {series['max_relative_error_r'][-1]:.3f}")
+for (term, kind), (series, _, _, _) in runs.items():
+    print(
+        f"  {term:<9} {kind:<7} {series['max_relative_error'][-1]:.3g} at r = {series['max_relative_error_r'][-1]:.3f}"
+    )
 print("the paper's Table II (nr = 22, t = 4 pi, Tait, delta_rho = 0.02), for scale:")
 for row in paper.TABLE_II:
     if row.n_rings == 22 and row.model in TERMS:
-        print(f"  {row.model:<9} {row.boundary:<7} {row.max_relative_error:.3g} at r = {row.radius_of_max:.3f}")
+        print(
+            f"  {row.model:<9} {row.boundary:<7} {row.max_relative_error:.3g} at r = {row.radius_of_max:.3f}"
+        )
 
 # %% [markdown]
 # What to read off:

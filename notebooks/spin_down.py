@@ -81,9 +81,16 @@ def partial_sum(r, t, n_terms):
 r = np.linspace(0.0, R_WALL, 400)
 fig, (ax_sum, ax_time) = plt.subplots(1, 2, figsize=(11, 4))
 for n_terms in (1, 2, 5, 20):
-    ax_sum.plot(r, partial_sum(r, defaults.start_time, n_terms), label=f"{n_terms} term{'s' if n_terms > 1 else ''}")
-ax_sum.plot(r, batchelor.tangential_velocity(r, defaults.start_time, radius=R_WALL, nu=NU), "k:",
-            lw=2, label="analytic.spin_down")
+    ax_sum.plot(
+        r, partial_sum(r, defaults.start_time, n_terms), label=f"{n_terms} term{'s' if n_terms > 1 else ''}"
+    )
+ax_sum.plot(
+    r,
+    batchelor.tangential_velocity(r, defaults.start_time, radius=R_WALL, nu=NU),
+    "k:",
+    lw=2,
+    label="analytic.spin_down",
+)
 ax_sum.set_title(f"partial sums at t0 = {defaults.start_time} s")
 for t in (0.1, 0.3, 0.6, 1.14, 3.0):
     ax_time.plot(r, batchelor.tangential_velocity(r, t, radius=R_WALL, nu=NU), label=f"t = {t} s")
@@ -108,6 +115,7 @@ fig.tight_layout()
 # particles at rest. The no-slip surface is taken half-way between the last
 # fluid ring and the first boundary ring, $R_{wall} = R + dr/2$. Each run
 # goes to $t = 1.14$, the paper's comparison time, in memory.
+
 
 # %%
 def run(p):
@@ -143,9 +151,14 @@ for term in TERMS:
 
 fig, (ax_v, ax_e) = plt.subplots(1, 2, figsize=(11, 4.2))
 r_exact = np.linspace(0.0, R_WALL, 300)
-ax_v.plot(r_exact, spin_down.exact_v_theta(r_exact, END_TIME, spin_down.Params(n_rings=N_RINGS)), "k-",
-          lw=2, label="Batchelor")
-for k, (term, (radius, v_theta, exact, rms, largest)) in enumerate(profiles.items()):
+ax_v.plot(
+    r_exact,
+    spin_down.exact_v_theta(r_exact, END_TIME, spin_down.Params(n_rings=N_RINGS)),
+    "k-",
+    lw=2,
+    label="Batchelor",
+)
+for k, (term, (radius, v_theta, exact, rms, _)) in enumerate(profiles.items()):
     ax_v.plot(radius, v_theta, ".", ms=3, color=f"C{k}", label=term)
     ax_e.plot(radius, v_theta - exact, ".", ms=3, color=f"C{k}", label=f"{term}: RMS {rms:.2e}")
 ax_v.set_ylabel("v_theta (m/s)")
@@ -247,7 +260,7 @@ assert np.allclose(
     atol=1e-6,
 )
 # every term follows Batchelor to 10 % of Omega R (RMS) at the default resolution
-for term, (_, _, _, rms, largest) in profiles.items():
+for term, (_, _, _, rms, _) in profiles.items():
     assert rms < 0.1, (term, rms)
 # MCGVT's error falls with the ring spacing
 assert all(later < earlier for earlier, later in zip(convergence, convergence[1:], strict=False)), convergence

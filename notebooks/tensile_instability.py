@@ -143,16 +143,22 @@ def nearest_neighbour(particles, spacing):
 
 
 def run_case(**options):
-    p = rigid_rotation.Params(viscous_term=TERM, n_rings=N_RINGS, end_time=END_TIME,
-                              output_interval=END_TIME / 16, **options)
+    p = rigid_rotation.Params(
+        viscous_term=TERM, n_rings=N_RINGS, end_time=END_TIME, output_interval=END_TIME / 16, **options
+    )
     setup = scenes.prepare(scenes.get("rigid-rotation"), p)
     simulation = scenes.simulation(setup, p)
     spacing = 1.0 / N_RINGS
     history = []
 
     def record(sim):
-        history.append((sim.t, nearest_neighbour(sim.particles, spacing),
-                        diagnostics.summary(sim.particles, setup.frame)["max_relative_error"]))
+        history.append(
+            (
+                sim.t,
+                nearest_neighbour(sim.particles, spacing),
+                diagnostics.summary(sim.particles, setup.frame)["max_relative_error"],
+            )
+        )
 
     result = simulation.run(p.end_time, p.output_interval * np.arange(17), record)
     t, closest, rotation_error = (np.array(column) for column in zip(*history, strict=True))
@@ -164,8 +170,14 @@ def run_case(**options):
         verdict = "inaccurate"
     else:
         verdict = "stable"
-    return {"verdict": verdict, "t": t, "closest": closest, "re": rotation_error,
-            "particles": simulation.particles, "result": result}
+    return {
+        "verdict": verdict,
+        "t": t,
+        "closest": closest,
+        "re": rotation_error,
+        "particles": simulation.particles,
+        "result": result,
+    }
 
 
 cases = {}
@@ -178,9 +190,11 @@ for key in ("tait-gamma1", "linear"):
     )
 for (key, offset, ratio), case in cases.items():
     end = case["result"]
-    print(f"{key:<12} delta_rho {offset:+.2f}  h/dx {ratio:4.2f}: {case['verdict']:<10} "
-          f"closest pair {case['closest'][-1]:.2f} dr, max RE {case['re'][-1]:.3g}"
-          + ("" if end.ok else f"  ({end.blow_up.reason} at t = {end.blow_up.time:.2f})"))
+    print(
+        f"{key:<12} delta_rho {offset:+.2f}  h/dx {ratio:4.2f}: {case['verdict']:<10} "
+        f"closest pair {case['closest'][-1]:.2f} dr, max RE {case['re'][-1]:.3g}"
+        + ("" if end.ok else f"  ({end.blow_up.reason} at t = {end.blow_up.time:.2f})")
+    )
 
 # %%
 fig, axes = plt.subplots(1, 4, figsize=(16, 4.4), layout="constrained")
@@ -221,20 +235,34 @@ for (key, offset, ratio), case in cases.items():
         continue
     marker, colour = marks[case["verdict"]]
     ax_map.scatter(offset, ratio, marker=marker, color=colour, s=160)
-    ax_map.annotate(f"{case['re'][-1]:.2g}", (offset, ratio), textcoords="offset points", xytext=(0, -20),
-                ha="center", fontsize=8)
+    ax_map.annotate(
+        f"{case['re'][-1]:.2g}",
+        (offset, ratio),
+        textcoords="offset points",
+        xytext=(0, -20),
+        ha="center",
+        fontsize=8,
+    )
 eos_cases = [("tait", 0.02, 1.33), ("tait-gamma1", 0.02, 1.33), ("linear", 0.0, 1.33)]
 for index, key in enumerate(eos_cases):
     marker, colour = marks[cases[key]["verdict"]]
     ax_eos.scatter(index, 0, marker=marker, color=colour, s=160)
-    ax_eos.annotate(f"{cases[key]['re'][-1]:.2g}", (index, 0), textcoords="offset points", xytext=(0, -20),
-                    ha="center", fontsize=8)
+    ax_eos.annotate(
+        f"{cases[key]['re'][-1]:.2g}",
+        (index, 0),
+        textcoords="offset points",
+        xytext=(0, -20),
+        ha="center",
+        fontsize=8,
+    )
 ax_map.set_xticks(DELTA_RHO)
 ax_map.set_yticks(H_OVER_DX)
 ax_map.set_xlabel("start density offset delta_rho (kg/m^2), Tait")
 ax_map.set_ylabel("h / dx")
-ax_map.set_title(f"{paper.PAPER_NAMES[TERM]}, rigid rotation, nr = {N_RINGS}, t = {END_TIME:.2f} s "
-                 "(number: max RE at the end)")
+ax_map.set_title(
+    f"{paper.PAPER_NAMES[TERM]}, rigid rotation, nr = {N_RINGS}, t = {END_TIME:.2f} s "
+    "(number: max RE at the end)"
+)
 ax_map.margins(0.15)
 ax_eos.set_xticks(range(len(eos_cases)), [f"{k}\ndelta_rho {o:g}" for k, o, _ in eos_cases], fontsize=8)
 ax_eos.set_yticks([])
@@ -262,8 +290,10 @@ fig.tight_layout(rect=(0, 0.08, 1, 1))
 # %%
 for row in paper.TABLE_III:
     if row.n_rings == 22:
-        print(f"  {paper.PAPER_NAMES[row.model]:<5} {row.boundary or '?':<7} max RE {row.max_relative_error:.4g} "
-              f"at r = {row.radius_of_max:.4f}")
+        print(
+            f"  {paper.PAPER_NAMES[row.model]:<5} {row.boundary or '?':<7} max RE {row.max_relative_error:.4g} "
+            f"at r = {row.radius_of_max:.4f}"
+        )
 
 # %% [markdown]
 # ## Exercises

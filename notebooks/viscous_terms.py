@@ -152,7 +152,9 @@ def relative_errors(model, x, y, h, targets):
 lattice_x, lattice_y = lattice_disc(SPACING)
 h = H_OVER_DX * SPACING
 centre = np.array([int(np.argmin(np.hypot(lattice_x, lattice_y)))])
-lattice_errors = {model: relative_errors(model, lattice_x, lattice_y, h, centre) for model in viscosity.MODELS}
+lattice_errors = {
+    model: relative_errors(model, lattice_x, lattice_y, h, centre) for model in viscosity.MODELS
+}
 print(f"square lattice, h = {H_OVER_DX} dx: relative error of each term against its continuum limit")
 print(f"{'term':<14}{'(y^2,0)':>10}{'(x^2,0)':>10}")
 for model, errors in lattice_errors.items():
@@ -231,7 +233,9 @@ h_disc = H_OVER_DX * disc.spacing
 fluid = ~disc.is_boundary
 normalised = {}
 for model in viscosity.MODELS:
-    pi = viscosity.acceleration(model, positions, velocities, disc.area, np.ones(disc.n_particles), 1.0, h_disc)
+    pi = viscosity.acceleration(
+        model, positions, velocities, disc.area, np.ones(disc.n_particles), 1.0, h_disc
+    )
     normalised[model] = np.hypot(pi[:, 0], pi[:, 1]) * h_disc / initial_force.force_normalisation(model)
 
 fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), layout="constrained")
@@ -303,7 +307,13 @@ positions_lattice = np.column_stack((lattice_x, lattice_y))
 n_lattice = lattice_x.size
 shear = test_fields(lattice_x, lattice_y)["(y^2, 0)"]
 cleary_fitted = viscosity.acceleration(
-    "cleary", positions_lattice, shear, np.full(n_lattice, SPACING**2), np.ones(n_lattice), 1.0, h,
+    "cleary",
+    positions_lattice,
+    shear,
+    np.full(n_lattice, SPACING**2),
+    np.ones(n_lattice),
+    1.0,
+    h,
     xi=viscosity.CLEARY_FITTED_XI,
 )[centre[0], 0]
 check("exercise 1", answer_1, cleary_fitted / 2.0 - 1.0, rel_tol=1e-3)
@@ -313,7 +323,12 @@ offsets_x = lattice_x - lattice_x[centre[0]]
 offsets_y = lattice_y - lattice_y[centre[0]]
 r2 = offsets_x**2 + offsets_y**2
 neighbour = (r2 > 0) & (r2 <= kernel.support_radius(h) ** 2)
-weights = 2.0 * SPACING**2 * kernel.gradient_factor_from_r2(r2[neighbour], h) * -(shear[neighbour, 0] - shear[centre[0], 0])
+weights = (
+    2.0
+    * SPACING**2
+    * kernel.gradient_factor_from_r2(r2[neighbour], h)
+    * -(shear[neighbour, 0] - shear[centre[0], 0])
+)
 plain = weights.sum()
 regularised = np.sum(weights * r2[neighbour] / (r2[neighbour] + 0.01 * h * h))
 check("exercise 2", answer_2, regularised / plain - 1.0, rel_tol=0.1)

@@ -78,7 +78,9 @@ from sphref.scenes import vortex_pair
 
 reference = spectral.reference()  # the shipped series, N = 256, L = 80, dt = 0.1, to t = 14 s
 config = spectral.REFERENCE_CONFIG
-print(f"the shipped reference: box {config.box} m, N = {config.n}, dt = {config.dt} s, to t = {config.t_end} s")
+print(
+    f"the shipped reference: box {config.box} m, N = {config.n}, dt = {config.dt} s, to t = {config.t_end} s"
+)
 end = int(np.argmin(np.abs(reference["t"] - END_TIME)))
 
 
@@ -96,8 +98,10 @@ for n_points in SPECTRAL_POINTS:
     recomputed[n_points] = series
     speed_error = abs(series["max_speed"][-1] / reference["max_speed"][end] - 1.0)
     angle_error = abs(angle_difference(series["angle"][-1], reference["angle"][end]))
-    print(f"N = {n_points:3d}: max speed at t = {END_TIME:g} s off the reference by {speed_error:.2e}, "
-          f"the pair's angle by {angle_error:.2e} rad")
+    print(
+        f"N = {n_points:3d}: max speed at t = {END_TIME:g} s off the reference by {speed_error:.2e}, "
+        f"the pair's angle by {angle_error:.2e} rad"
+    )
 
 # %% [markdown]
 # ## 2. Show: the vorticity, and the SPH particles
@@ -127,8 +131,15 @@ grid = finest["x"]
 extent = (grid[0], grid[-1] + grid[1] - grid[0], grid[0], grid[-1] + grid[1] - grid[0])
 fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), layout="constrained")
 for ax, t in zip(axes[:2], (0.0, END_TIME), strict=True):
-    shown = ax.imshow(finest["snapshots"][t], origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=1,
-                      interpolation="bilinear")
+    shown = ax.imshow(
+        finest["snapshots"][t],
+        origin="lower",
+        extent=extent,
+        cmap="viridis",
+        vmin=0,
+        vmax=1,
+        interpolation="bilinear",
+    )
     ax.set_title(f"spectral vorticity, t = {t:g} s (N = {max(SPECTRAL_POINTS)})")
 fig.colorbar(shown, ax=axes[:2], label="vorticity (1/s)", shrink=0.8)
 particles = simulation.particles
@@ -162,8 +173,12 @@ axes[0].set_ylabel("y (m)")
 
 # %%
 points = np.array(SPECTRAL_POINTS)
-speed_errors = [abs(recomputed[n]["max_speed"][-1] / reference["max_speed"][end] - 1.0) for n in SPECTRAL_POINTS]
-angle_errors = [abs(angle_difference(recomputed[n]["angle"][-1], reference["angle"][end])) for n in SPECTRAL_POINTS]
+speed_errors = [
+    abs(recomputed[n]["max_speed"][-1] / reference["max_speed"][end] - 1.0) for n in SPECTRAL_POINTS
+]
+angle_errors = [
+    abs(angle_difference(recomputed[n]["angle"][-1], reference["angle"][end])) for n in SPECTRAL_POINTS
+]
 fig, ax = plt.subplots(figsize=(6.5, 4.2))
 ax.semilogy(points, speed_errors, "o-", label="max speed, relative")
 ax.semilogy(points, angle_errors, "s-", label="angle of the pair (rad)")

@@ -65,8 +65,12 @@ from matplotlib.ticker import NullFormatter
 cost = np.logspace(4, 8, 50)
 fig, ax = plt.subplots(figsize=(6.5, 4.2))
 for p_order, constant, style in ((1, 1.0, "-"), (2, 30.0, "-"), (2, 100.0, "--"), (4, 1e5, "-")):
-    ax.loglog(cost, constant * cost ** (-p_order / 3), style,
-              label=f"order {p_order}: error = {constant:g} cost^(-{p_order}/3)")
+    ax.loglog(
+        cost,
+        constant * cost ** (-p_order / 3),
+        style,
+        label=f"order {p_order}: error = {constant:g} cost^(-{p_order}/3)",
+    )
 ax.set_xlabel("cost (particle-steps)")
 ax.set_ylabel("error")
 ax.set_title("ideal work-precision lines: slope -p/3 in 2D")
@@ -99,8 +103,14 @@ from sphref.study import paper, runs
 
 def run_case(term, dx):
     """One case: its parameters, cost and error, as one row of a results table."""
-    p = lamb_oseen.Params(domain="circle", domain_size=DOMAIN_SIZE, dx=dx, viscous_term=term,
-                          end_time=END_TIME, output_interval=END_TIME / 20)
+    p = lamb_oseen.Params(
+        domain="circle",
+        domain_size=DOMAIN_SIZE,
+        dx=dx,
+        viscous_term=term,
+        end_time=END_TIME,
+        output_interval=END_TIME / 20,
+    )
     setup = scenes.prepare(scenes.get("lamb-oseen"), p)
     simulation = scenes.simulation(setup, p)
     speeds = []
@@ -129,11 +139,14 @@ load = os.getloadavg()[0]
 rows = [run_case(term, dx) for term in TERMS for dx in SPACINGS]
 print(f"{'term':<10}{'dx':>7}{'particles':>10}{'steps':>7}{'particle-steps':>16}{'CPU s':>8}{'error':>9}")
 for row in rows:
-    print(f"{row['viscous_term']:<10}{row['dx']:7.3f}{row['n_particles']:10d}{row['steps']:7d}"
-          f"{row['particle_steps']:16.3e}{row['cpu_seconds']:8.2f}{row['error']:9.2%}")
+    print(
+        f"{row['viscous_term']:<10}{row['dx']:7.3f}{row['n_particles']:10d}{row['steps']:7d}"
+        f"{row['particle_steps']:16.3e}{row['cpu_seconds']:8.2f}{row['error']:9.2%}"
+    )
 
 # %% [markdown]
 # ## 3. The chart
+
 
 # %%
 def order_of(term_rows):
@@ -149,7 +162,9 @@ def cost_at(term_rows, target, cost_key):
     for coarse, fine in zip(term_rows, term_rows[1:], strict=False):
         if coarse["error"] > target >= fine["error"]:
             fraction = math.log(coarse["error"] / target) / math.log(coarse["error"] / fine["error"])
-            return math.exp(math.log(coarse[cost_key]) + fraction * math.log(fine[cost_key] / coarse[cost_key]))
+            return math.exp(
+                math.log(coarse[cost_key]) + fraction * math.log(fine[cost_key] / coarse[cost_key])
+            )
     return None
 
 
@@ -162,19 +177,35 @@ for ax, cost_key, label in zip(
     for k, (term, term_rows) in enumerate(by_term.items()):
         cost = [row[cost_key] for row in term_rows]
         error = [row["error"] for row in term_rows]
-        ax.loglog(cost, error, "o-", color=f"C{k}",
-                  label=f"{paper.PAPER_NAMES[term]} ({term}), order {orders[term]:.2f}")
+        ax.loglog(
+            cost,
+            error,
+            "o-",
+            color=f"C{k}",
+            label=f"{paper.PAPER_NAMES[term]} ({term}), order {orders[term]:.2f}",
+        )
         for row in term_rows:
-            ax.annotate(f"dx = {row['dx']:g}", (row[cost_key], row["error"]), textcoords="offset points",
-                        xytext=(4, 4), fontsize=7, color=f"C{k}")
+            ax.annotate(
+                f"dx = {row['dx']:g}",
+                (row[cost_key], row["error"]),
+                textcoords="offset points",
+                xytext=(4, 4),
+                fontsize=7,
+                color=f"C{k}",
+            )
     ax.axhline(TARGET_ERROR, color="grey", ls=":", lw=0.8, label=f"reading level {TARGET_ERROR:.1%}")
     ax.set_xlabel(label)
     ax.set_ylabel("max over t of |max speed / exact - 1|")
     ax.grid(True, which="both", alpha=0.2)
     ax.xaxis.set_minor_formatter(NullFormatter())  # the decade labels only: the minor ones overlap
 slope_cost = np.array([rows[0]["particle_steps"], rows[-1]["particle_steps"] * 2])
-axes[0].loglog(slope_cost, rows[0]["error"] * (slope_cost / slope_cost[0]) ** (-2.0 / 3.0), "k--", lw=0.8,
-               label="slope -2/3 (second order)")
+axes[0].loglog(
+    slope_cost,
+    rows[0]["error"] * (slope_cost / slope_cost[0]) ** (-2.0 / 3.0),
+    "k--",
+    lw=0.8,
+    label="slope -2/3 (second order)",
+)
 axes[0].legend(fontsize=8, loc="lower left")
 axes[0].set_title("work precision: Lamb–Oseen, D = 12.4 m, t <= 1 s")
 axes[1].set_title(f"the same, CPU time ({backends.DEFAULT} backend, this machine, load {load:.1f})")
@@ -208,10 +239,14 @@ for term, term_rows in by_term.items():
     if steps_needed is None:
         print(f"  {term:<9} not reached at the spacings run (finest error {term_rows[-1]['error']:.2%})")
     else:
-        print(f"  {term:<9} {steps_needed:.3g} particle-steps, {seconds_needed:.3g} CPU s; order {orders[term]:.2f}")
-cheapest = min((steps, term) for term, steps in reached.items() if steps is not None)[1] if any(
-    steps is not None for steps in reached.values()
-) else None
+        print(
+            f"  {term:<9} {steps_needed:.3g} particle-steps, {seconds_needed:.3g} CPU s; order {orders[term]:.2f}"
+        )
+cheapest = (
+    min((steps, term) for term, steps in reached.items() if steps is not None)[1]
+    if any(steps is not None for steps in reached.values())
+    else None
+)
 print(f"cheapest to {TARGET_ERROR:.1%}: {cheapest}" if cheapest else f"no term reaches {TARGET_ERROR:.1%}")
 
 # %% [markdown]
@@ -254,13 +289,20 @@ answer_1 = None  # k
 answer_2 = None  # particle-steps at dx = 0.124
 answer_3 = None  # Takeda's cost / Morris' cost at the reading level
 
-measured_k = -float(np.polyfit(np.log([r["dx"] for r in by_term["morris"]]),
-                               np.log([r["particle_steps"] for r in by_term["morris"]]), 1)[0])
+measured_k = -float(
+    np.polyfit(
+        np.log([r["dx"] for r in by_term["morris"]]),
+        np.log([r["particle_steps"] for r in by_term["morris"]]),
+        1,
+    )[0]
+)
 check("exercise 1", answer_1, measured_k, rel_tol=0.1)
 finer = lamb_oseen.Params(domain="circle", domain_size=DOMAIN_SIZE, dx=0.124, end_time=END_TIME)
 finer_particles = scenes.prepare(scenes.get("lamb-oseen"), finer).particles.n
 check("exercise 2", answer_2, finer_particles * runs.estimated_steps(finer), rel_tol=0.05)
-ratio = None if reached["morris"] is None or reached["takeda"] is None else reached["takeda"] / reached["morris"]
+ratio = (
+    None if reached["morris"] is None or reached["takeda"] is None else reached["takeda"] / reached["morris"]
+)
 check("exercise 3", answer_3, ratio, rel_tol=0.05)
 
 # %% [markdown]

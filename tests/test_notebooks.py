@@ -19,6 +19,7 @@ import pytest
 
 NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 
+
 def _render_module() -> ModuleType:
     spec = importlib.util.spec_from_file_location("sphref_notebooks_render", NOTEBOOK_DIR / "render.py")
     assert spec is not None and spec.loader is not None
@@ -71,7 +72,9 @@ def test_render_writes_an_offline_page(tmp_path: Path) -> None:
     out = tmp_path / "html"
     assert render.main(["--only", "kernel_consistency", "--out", str(out)]) == 0
     page = (out / "kernel_consistency.html").read_text()
-    assert page.count("data:image/png;base64") == render.promised_figures(render.notebook_path("kernel_consistency"))
+    assert page.count("data:image/png;base64") == render.promised_figures(
+        render.notebook_path("kernel_consistency")
+    )
     assert (out / "mathjax" / "MathJax.js").exists()
     assert 'src="mathjax/MathJax.js' in page
     remote = re.findall(r"""<(?:script|link)[^>]+(?:src|href)=["']https?://[^"']+""", page)
