@@ -313,6 +313,9 @@ assert np.allclose(np.array(lattice["M0"])[small], aliasing[small], rtol=0.1), l
 # beyond h/dx = 2 the first moment is the cut's continuum value 9 e^-9 to 10 %
 assert math.isclose(lattice["M1"][-1], truncation_m1, rel_tol=0.1), lattice["M1"][-1]
 assert math.isclose(first_moment - 1.0, -truncation_m1, rel_tol=1e-6)
+# the answers of exercises 1 and 2 follow from the derivations
+assert math.isclose(second_moment, (1 - 10 * math.exp(-9)) / (1 - math.exp(-9)), rel_tol=1e-9)
+assert math.isclose(lattice_m0_at_h_eq_dx - 1.0, 4 * math.exp(-(math.pi**2)), rel_tol=0.02)
 # rings and disorder are at least ten times worse than the lattice at the paper's h/dx
 at_paper = int(np.argmin(np.abs(ratios - 1.33)))
 for name in ("rings", "disordered lattice"):

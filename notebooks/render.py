@@ -159,7 +159,12 @@ def render(names: Sequence[str], out: Path) -> list[tuple[str, str, float, int]]
     out.mkdir(parents=True, exist_ok=True)
     if not (out / "mathjax" / "MathJax.js").exists():
         shutil.copytree(mathjax, out / "mathjax", dirs_exist_ok=True)
-    exporter = HTMLExporter(mathjax_url="mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe")
+    exporter = HTMLExporter(
+        mathjax_url="mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe",
+        # require.js serves interactive widgets, which these notebooks do not have; the
+        # template would load it from the network, so it gets an empty inline script instead
+        require_js_url="data:text/javascript,",
+    )
     rows = []
     for name in names:
         start = time.perf_counter()

@@ -289,4 +289,7 @@ for term in TERMS:
     assert abs(final[(term, "fixed")] / final[(term, "moving")] - 1.0) < 0.1, final
 # the density rises outward by the balance's Omega^2 R^2 / (2 c^2) to 30 %
 assert math.isclose(curvature, rho_centre / (2 * SOUND_SPEED**2), rel_tol=0.3), curvature
+# exercise 2: the sound limit binds, END_TIME / (0.125 h / c) steps plus a few to land on outputs
+sound_limited = END_TIME / (0.125 * rigid_rotation.H_OVER_DR / N_RINGS / SOUND_SPEED)
+assert math.isclose(runs[(TERMS[0], "fixed")][3].steps, sound_limited, rel_tol=0.03)
 print("all checks hold")

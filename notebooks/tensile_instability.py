@@ -349,4 +349,9 @@ assert verdict[("tait", 0.02, 2.0)] != "stable", verdict
 # the linear EOS: no pairing, but a larger error than Tait with delta_rho = 0.02
 assert verdict[("linear", 0.0, 1.33)] != "paired", verdict
 assert cases[("linear", 0.0, 1.33)]["re"][-1] > cases[("tait", 0.02, 1.33)]["re"][-1]
+# the answers of exercises 2 and 3 follow from the derivations
+assert math.isclose(
+    float(eos.make("tait", 10.0).pressure(np.array([1.02]))[0]), 100 / 7 * (1.02**7 - 1), rel_tol=1e-12
+)
+assert math.isclose(mean_over_disc - 1.0, 1.0 / (4 * 10.0**2), rel_tol=1e-9)
 print("all checks hold")

@@ -368,4 +368,9 @@ for model, summary in summaries.items():
         assert summary.max < 1e-10, (model, summary.max)
     else:
         assert summary.max > 1e-3, (model, summary.max)
+# the answers of exercises 1 and 3 follow from the derivations: CVT scales with xi, and
+# Takeda's factor for v perpendicular to r is W (4 r^2/h^4 - 14/(3 h^2))
+mcgvt_shear = float(lattice_errors["monaghan"]["(y^2, 0)"][0])
+assert math.isclose(cleary_fitted / 2.0, viscosity.CLEARY_FITTED_XI / 4.0 * (1.0 + mcgvt_shear), rel_tol=1e-9)
+assert math.isclose((4 * r_probe**2 / h**4 - takeda_factor / w) * h * h, 14.0 / 3.0, rel_tol=1e-9)
 print("all checks hold")

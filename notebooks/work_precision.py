@@ -60,7 +60,7 @@ import time
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import LogLocator, NullFormatter
 
 cost = np.logspace(4, 8, 50)
 fig, ax = plt.subplots(figsize=(6.5, 4.2))
@@ -197,7 +197,6 @@ for ax, cost_key, label in zip(
     ax.set_xlabel(label)
     ax.set_ylabel("max over t of |max speed / exact - 1|")
     ax.grid(True, which="both", alpha=0.2)
-    ax.xaxis.set_minor_formatter(NullFormatter())  # the decade labels only: the minor ones overlap
 slope_cost = np.array([rows[0]["particle_steps"], rows[-1]["particle_steps"] * 2])
 axes[0].loglog(
     slope_cost,
@@ -207,6 +206,9 @@ axes[0].loglog(
     label="slope -2/3 (second order)",
 )
 axes[0].legend(fontsize=8, loc="lower left")
+for ax in axes:  # ticks at 1, 2 and 5 times each decade, labelled; the other minor ticks unlabelled
+    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_minor_formatter(NullFormatter())
 axes[0].set_title("work precision: Lamb–Oseen, D = 12.4 m, t <= 1 s")
 axes[1].set_title(f"the same, CPU time ({backends.DEFAULT} backend, this machine, load {load:.1f})")
 fig.tight_layout()
@@ -266,7 +268,8 @@ print(f"cheapest to {TARGET_ERROR:.1%}: {cheapest}" if cheapest else f"no term r
 # 2. **Predict a run.** Give the particle-steps of Morris at $dx = 0.124$
 #    ($D/dx = 100$) by scaling the finest run with your $k$. The check builds
 #    that scene (without running it) and multiplies its particle count by
-#    the sound-limited step count (to 5 %).
+#    the sound-limited step count (to 10 %: $k = 3$ slightly overestimates,
+#    exercise 1).
 # 3. **Read the chart.** How many times fewer particle-steps than Takeda
 #    does Morris need to reach the reading level? (If either does not reach
 #    it, the check says so.)
@@ -299,7 +302,7 @@ measured_k = -float(
 check("exercise 1", answer_1, measured_k, rel_tol=0.1)
 finer = lamb_oseen.Params(domain="circle", domain_size=DOMAIN_SIZE, dx=0.124, end_time=END_TIME)
 finer_particles = scenes.prepare(scenes.get("lamb-oseen"), finer).particles.n
-check("exercise 2", answer_2, finer_particles * runs.estimated_steps(finer), rel_tol=0.05)
+check("exercise 2", answer_2, finer_particles * runs.estimated_steps(finer), rel_tol=0.1)
 ratio = (
     None if reached["morris"] is None or reached["takeda"] is None else reached["takeda"] / reached["morris"]
 )
@@ -322,4 +325,8 @@ for term, term_rows in by_term.items():
     assert orders[term] >= 0.5, (term, orders[term])
     errors = [row["error"] for row in term_rows]
     assert all(later < earlier for earlier, later in zip(errors, errors[1:], strict=False)), (term, errors)
+# exercise 2: scaling the finest run with k = 3 predicts the finer run to 10 %
+finest = by_term["morris"][-1]
+predicted = finest["particle_steps"] * (finest["dx"] / 0.124) ** 3
+assert math.isclose(predicted, finer_particles * runs.estimated_steps(finer), rel_tol=0.1)
 print("all checks hold")

@@ -72,9 +72,8 @@ def test_render_writes_an_offline_page(tmp_path: Path) -> None:
     out = tmp_path / "html"
     assert render.main(["--only", "kernel_consistency", "--out", str(out)]) == 0
     page = (out / "kernel_consistency.html").read_text()
-    assert page.count("data:image/png;base64") == render.promised_figures(
-        render.notebook_path("kernel_consistency")
-    )
+    figures = re.findall(r'<img[^>]+src="data:image/png;base64,', page)
+    assert len(figures) == render.promised_figures(render.notebook_path("kernel_consistency"))
     assert (out / "mathjax" / "MathJax.js").exists()
     assert 'src="mathjax/MathJax.js' in page
     remote = re.findall(r"""<(?:script|link)[^>]+(?:src|href)=["']https?://[^"']+""", page)
