@@ -113,13 +113,20 @@ def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout:
     return notebook
 
 
+#: What rendering needs, all in the ``notebooks`` extra.
+_EXTRA_MODULES = ("jupytext", "nbclient", "nbconvert", "nbformat", "ipykernel", "jupyter_server_mathjax")
+
+
+def missing_modules() -> list[str]:
+    """The modules of the ``notebooks`` extra that cannot be imported here."""
+    import importlib.util
+
+    return [name for name in _EXTRA_MODULES if importlib.util.find_spec(name) is None]
+
+
 def _mathjax_source() -> Path:
-    try:
-        import jupyter_server_mathjax
-    except ImportError as error:  # the extra's one clear line
-        raise SystemExit(
-            "render.py needs MathJax from jupyter-server-mathjax: pip install -e '.[notebooks]'"
-        ) from error
+    import jupyter_server_mathjax
+
     return Path(jupyter_server_mathjax.__file__).resolve().parent / "static"
 
 
@@ -189,6 +196,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--only", nargs="+", metavar="NAME", help=f"render only these notebooks (of: {', '.join(ORDER)})"
     )
     args = parser.parse_args(argv)
+    missing = missing_modules()
+    if missing:
+        print(
+            f"render.py needs the notebooks extra (missing: {', '.join(missing)}): pip install -e '.[notebooks]'",
+            file=sys.stderr,
+        )
+        return 2
     names = args.only or list(ORDER)
     unknown = [name for name in names if name not in ORDER]
     if unknown:

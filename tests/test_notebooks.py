@@ -86,3 +86,12 @@ def test_render_writes_an_offline_page(tmp_path: Path) -> None:
 def test_render_rejects_an_unknown_notebook(capsys: pytest.CaptureFixture[str]) -> None:
     assert render.main(["--only", "no_such_notebook", "--out", "unused"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_render_without_the_extra_says_so_in_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(render, "missing_modules", lambda: ["nbclient"])
+    assert render.main(["--out", "unused"]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and "nbclient" in error and "[notebooks]" in error
