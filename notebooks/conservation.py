@@ -14,10 +14,12 @@
 # stress and no external torque: its angular momentum $L$ must stay
 # constant, and so must its kinetic energy $K$, since a rigid rotation
 # dissipates nothing. This notebook shows why the Monaghan–Cleary–Gingold
-# term (MCGVT) keeps both to round-off while the Morris and Takeda terms do
-# not, first on paper and then in runs of the solver.
+# term (MCGVT) keeps $L$ to round-off and takes no kinetic energy from the
+# rotation (what $K$ does then is the pressure's small work as the free disc
+# settles), while the Morris and Takeda terms brake the disc, first on paper
+# and then in runs of the solver.
 #
-# Reading time: about 10 minutes; it runs in a few seconds and draws 3 figures.
+# Reading time: about 10 minutes; it runs in about ten seconds and draws 3 figures.
 # Open it in Jupyter (`jupytext --to ipynb notebooks/conservation.py`) or read
 # the rendered page (`python notebooks/render.py`).
 

@@ -19,7 +19,7 @@
 # the vortex with three viscous terms and measures the error against the
 # particle spacing (the paper's §5.5, Table V).
 #
-# Reading time: about 15 minutes; it runs in about half a minute and draws
+# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/lamb_oseen.py`)
 # or read the rendered page (`python notebooks/render.py`).
 

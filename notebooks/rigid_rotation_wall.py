@@ -19,7 +19,7 @@
 # particles that stay where they are while carrying the wall's velocity
 # (*fixed*, the paper's fb) or that turn with the wall (*moving*, mpb).
 #
-# Reading time: about 10 minutes; it runs in about half a minute and draws
+# Reading time: about 10 minutes; it runs in about fifteen seconds and draws
 # 2 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/rigid_rotation_wall.py`)
 # or read the rendered page (`python notebooks/render.py`).
 

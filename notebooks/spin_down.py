@@ -17,7 +17,7 @@
 # series, shows how fast it converges, and measures three SPH viscous terms
 # against it (the paper's §5.4, Monaghan's test, Figs 6–7).
 #
-# Reading time: about 15 minutes; it runs in about half a minute and draws
+# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/spin_down.py`)
 # or read the rendered page (`python notebooks/render.py`).
 

@@ -21,7 +21,7 @@
 # instability happen in the rotating disc (the paper's Table III), and maps
 # where it appears against $\Delta\rho$, the equation of state and $h/dx$.
 #
-# Reading time: about 15 minutes; it runs in about half a minute and draws
+# Reading time: about 15 minutes; it runs in about twenty seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/tensile_instability.py`)
 # or read the rendered page (`python notebooks/render.py`).
 

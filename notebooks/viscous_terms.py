@@ -16,7 +16,7 @@
 # on the paper's rings — and what each makes of a rigid rotation, which
 # should feel no viscosity at all (the paper's Table I).
 #
-# Reading time: about 15 minutes; it runs in a few seconds and draws 3 figures.
+# Reading time: about 15 minutes; it runs in about ten seconds and draws 3 figures.
 # Open it in Jupyter (`jupytext --to ipynb notebooks/viscous_terms.py`) or
 # read the rendered page (`python notebooks/render.py`). The notebook
 # before it, `kernel_consistency.py`, measures the kernel sums these terms

@@ -18,7 +18,7 @@
 # such a chart should look like for SPH, makes one at a small size for the
 # Lamb–Oseen vortex and three viscous terms, and reads it.
 #
-# Reading time: about 10 minutes; it runs in about half a minute and draws
+# Reading time: about 10 minutes; it runs in about fifteen seconds and draws
 # 2 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/work_precision.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
