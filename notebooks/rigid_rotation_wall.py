@@ -234,9 +234,7 @@ for row in paper.TABLE_II:
 #   inner fluid — the angular-velocity profile sags near the centre.
 # * The wall kind hardly matters for these numbers, as in the paper's
 #   Table II (fb and mpb agree to two or three digits): the error lives at
-#   the centre, far from the wall. Where the wall matters is its first
-#   fluid ring, which a fixed wall shears against particles that do not
-#   move.
+#   the centre, far from the wall.
 # * Averaged over the second half of the run, the ring densities rise
 #   outward as the balance requires, with ring-to-ring steps of a few
 #   $10^{-3}$ on top: the pressure gradient's particle sum is not exact on

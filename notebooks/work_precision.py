@@ -227,9 +227,11 @@ fig.tight_layout()
 #    to reach it (interpolated between the runs that bracket it, never
 #    extrapolated).
 # 3. **Machine.** The particle-steps chart holds on any machine; the CPU
-#    chart is this machine at this load, and the three terms differ a little
-#    in cost per particle-step (Takeda needs the Hessian factor, MCGVT
-#    divides by $r^2$).
+#    chart is this machine at this load (in its title). The work per pair
+#    differs a little between the terms (Takeda needs the Hessian factor,
+#    MCGVT divides by $r^2$), and a shared machine's load moves the CPU
+#    times too: where the two panels disagree on which curve is left, trust
+#    the particle-steps and measure the CPU cost on a quiet machine.
 
 # %%
 print(f"cost to reach {TARGET_ERROR:.1%} error in the maximum speed:")
