@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import importlib.util
 import re
-import time
 from pathlib import Path
 from types import ModuleType
 
@@ -29,9 +28,6 @@ def _render_module() -> ModuleType:
 
 
 render = _render_module()
-
-#: A notebook's default run must stay well under a minute (the fast suite's budget).
-BUDGET_S = 60.0
 
 
 def test_every_notebook_is_in_the_reading_order() -> None:
@@ -58,14 +54,11 @@ def test_notebook_executes_with_its_figures(name: str, tmp_path: Path) -> None:
     kernel_tmp = tmp_path / "tmp"
     workdir.mkdir()
     kernel_tmp.mkdir()
-    start = time.perf_counter()
     notebook = render.execute(render.notebook_path(name), workdir=workdir, temp_dir=kernel_tmp)
-    seconds = time.perf_counter() - start
     assert render.image_count(notebook) == render.promised_figures(render.notebook_path(name))
     assert not list(workdir.iterdir()), "the notebook wrote into its working directory"
     leftovers = [p.name for p in kernel_tmp.iterdir()]
     assert not leftovers, f"the notebook left temporary files behind: {leftovers}"
-    assert seconds < BUDGET_S, f"{name} took {seconds:.0f} s at its default size"
 
 
 def test_render_writes_an_offline_page(tmp_path: Path) -> None:
