@@ -209,10 +209,10 @@ for n_rings, error in zip(CONVERGENCE_RINGS, convergence, strict=True):
 # little worse. All three spin the fluid down too slowly: the error is
 # positive and grows towards the wall, and the largest errors sit in the wall layer, where the profile
 # bends most and the kernel reaches into the boundary rows. The error falls
-# about like $dr$ (the fitted order): the wall is where the scheme is
-# first-order — the exact no-slip surface lies somewhere between the last
-# fluid ring and the first boundary ring, an $O(dr)$ uncertainty
-# (`sphref.study.spin_down` measures the sensitivity to where it is put).
+# about like $dr$ (the fitted order). A likely reason is the wall: where
+# the no-slip surface lies between the last fluid ring and the first
+# boundary ring is uncertain by $O(dr)$ (`sphref.study.spin_down` measures
+# how the error moves with where it is put).
 #
 # ## Exercises
 #
