@@ -56,7 +56,7 @@ def test_table_v_cell_in_test_mode_holds_the_papers_numbers(tmp_path, monkeypatc
     result = study.table_v_cell(cell_dir, "quick")
     text = result["markdown"]
     assert "| 3509 | 3509 |" in text  # our count beside the paper's (Table V case 1)
-    assert "Particle counts: all equal the paper's." in text
+    assert "**Verdict: agrees** — Table V: the particle count of each case" in text
     assert "D = 12.4 too small" in text  # the paper's claim, quoted
     for term in ("MVT", "MCGVT", "TVT"):
         assert term in text
@@ -98,7 +98,7 @@ def test_a_run_that_blows_up_is_a_row_not_a_crash(tmp_path, monkeypatch):
     result = study.table_v_cell(cell_dir, "quick")
     statuses = {row["term"]: row["status"] for row in result["rows"]}
     assert statuses["morris (MVT)"] == "ok"
-    assert statuses["takeda (TVT)"].startswith("blow-up: blow-up at t=")
+    assert statuses["takeda (TVT)"].startswith("blow-up at t=")
     assert "1 run(s) did not finish" in result["markdown"]
 
 
