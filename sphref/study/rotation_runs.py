@@ -29,7 +29,7 @@ from .._types import FloatArray
 from ..output import RunRecord
 from ..particles import Particles
 from ..scenes.rigid_rotation import CENTRE_PARTICLE
-from . import paper
+from . import paper, tables
 
 
 @dataclass
@@ -180,17 +180,6 @@ def kinetic_energy_drift(result: RotationResult) -> float:
     return _relative_drift(result.kinetic_energy)
 
 
-#: (colour, line style, marker) per run in a ring-disc figure
-RUN_STYLES = (
-    ("tab:blue", "-", "o"),
-    ("tab:orange", "--", "s"),
-    ("tab:green", ":", "^"),
-    ("tab:red", "-.", "v"),
-    ("tab:purple", "--", "D"),
-    ("tab:brown", ":", "P"),
-)
-
-
 def plot_runs(
     results: Sequence[RotationResult],
     path: str | Path,
@@ -221,7 +210,7 @@ def plot_runs(
     r_max = 0.0
     points = list(paper_points) if paper_points is not None else [None] * len(results)
     for k, (res, point) in enumerate(zip(results, points, strict=True)):
-        colour, ls, marker = RUN_STYLES[k % len(RUN_STYLES)]
+        colour, ls, marker = tables.curve_style(k)
         style = {"color": colour, "ls": ls, "lw": 1.0}
         label = (
             f"{paper.PAPER_NAMES.get(res.model, res.model)} nr={res.n_rings} "

@@ -136,3 +136,22 @@ def figure(path: str | os.PathLike[str], caption: str, *, relative_to: str | os.
 
 
 __all__ = ["MISSING", "Column", "figure", "format_number", "markdown_table", "ratio", "ratio_range_sentence"]
+
+
+#: (colour, line style, marker) cycled over the curves of a study figure, so
+#: that overlapping curves stay apart in colour, dash and marker at once
+CURVE_STYLES = (
+    ("tab:blue", "-", "o"),
+    ("tab:orange", "--", "s"),
+    ("tab:green", ":", "^"),
+    ("tab:red", "-.", "v"),
+    ("tab:purple", "--", "D"),
+    ("tab:brown", ":", "P"),
+    ("tab:pink", "-.", "X"),
+    ("tab:gray", "-", "*"),
+)
+
+
+def curve_style(k: int) -> tuple[str, str, str]:
+    """``(colour, line style, marker)`` of the ``k``-th curve of a figure."""
+    return CURVE_STYLES[k % len(CURVE_STYLES)]

@@ -121,19 +121,6 @@ def _error_row(out: RunRecord, reference: dict[str, FloatArray]) -> dict[str, An
     return row
 
 
-#: (colour, line style, marker) cycled over the curves of a figure, so overlapping curves stay apart
-CURVE_STYLES = (
-    ("tab:blue", "-", "o"),
-    ("tab:orange", "--", "s"),
-    ("tab:green", ":", "^"),
-    ("tab:red", "-.", "v"),
-    ("tab:purple", "--", "D"),
-    ("tab:brown", ":", "P"),
-    ("tab:pink", "-.", "X"),
-    ("tab:gray", "-", "*"),
-)
-
-
 def _plot(
     curves: list[tuple[str, RunRecord]], reference: dict[str, FloatArray], path: Path, title: str
 ) -> Path:
@@ -149,7 +136,7 @@ def _plot(
     ax.plot(reference["t"], reference["max_speed"], "k-", lw=2.4, alpha=0.35, label="spectral reference")
     for k, (label, out) in enumerate(curves):
         if out.series["t"].size:
-            colour, ls, marker = CURVE_STYLES[k % len(CURVE_STYLES)]
+            colour, ls, marker = tables.curve_style(k)
             style = {"color": colour, "ls": ls, "marker": marker, "ms": 4, "mfc": "none", "lw": 1.0}
             every = max(1, out.series["t"].size // 12)
             ax.plot(out.series["t"], out.series["max_speed"], markevery=every, label=label, **style)
