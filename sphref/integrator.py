@@ -22,7 +22,10 @@ Positions are second order exactly as in velocity Verlet; the prediction
 stays second order globally (tests/test_solver_integrator.py measures it).
 :func:`half_kick`, :func:`drift` and :func:`kick_in_place` are these
 updates; :meth:`sphref.solver.Simulation.step` calls them in the order
-above. Cost: a few O(N) array updates per step.
+above, and :func:`max_squared_norm` gives the step criteria their largest
+``|a|`` and ``|v|``. Cost: a few O(N) array updates per step. A backend may
+bring compiled versions of these four (``updates``, see
+:func:`sphref.backends.updates`) that give the same bits.
 """
 
 from __future__ import annotations
@@ -80,3 +83,9 @@ def kick_in_place(value_half: FloatArray, rate: FloatArray, dt: float) -> FloatA
     """``v_{n+1} = v_half + dt/2 a_{n+1}`` (or ``rho``), in place; returns ``value_half``."""
     value_half += (0.5 * dt) * rate
     return value_half
+
+
+def max_squared_norm(u: FloatArray, v: FloatArray) -> float:
+    """``max_k (u_k^2 + v_k^2)`` (0 for empty arrays): the largest squared
+    acceleration or speed of the step criteria."""
+    return float(np.max(u * u + v * v)) if u.size else 0.0

@@ -27,7 +27,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import backends, diagnostics, integrator, kernel
+from . import backends, diagnostics, kernel
 from ._types import FloatArray
 from .boundaries import Wall, bind_all
 from .eos import EquationOfState
@@ -152,6 +152,9 @@ class Simulation:
         skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
         self.backend = backend
         self.rhs = backends.right_hand_side(backend, physics.h, physics.eos, physics.viscous, threads=threads)
+        # the leap-frog's array updates: the backend's compiled ones where it has
+        # them (the same bits), else those of sphref.integrator
+        self.updates = backends.updates(self.rhs)
         # the backend's own neighbour search where it has one (same pairs)
         self.neighbours: NeighbourList = backends.neighbour_list(
             self.rhs,
@@ -211,8 +214,8 @@ class Simulation:
         if self.fixed_dt is not None:
             return float(self.fixed_dt), "fixed"
         p = self.particles
-        a_max = math.sqrt(float(np.max(self.ax * self.ax + self.ay * self.ay)))
-        v_max = math.sqrt(float(np.max(p.vx * p.vx + p.vy * p.vy)))
+        a_max = math.sqrt(self.updates.max_squared_norm(self.ax, self.ay))
+        v_max = math.sqrt(self.updates.max_squared_norm(p.vx, p.vy))
         ph = self.physics
         return time_step(ph.h, ph.sound_speed, ph.nu, a_max, v_max, cfl=self.cfl)
 
@@ -220,7 +223,7 @@ class Simulation:
         """Advance by ``dt`` with the kick-drift-kick leap-frog of :mod:`sphref.integrator`."""
         t0 = time.perf_counter()
         p = self.particles
-        kick, drift = integrator.half_kick, integrator.drift
+        kick, drift = self.updates.half_kick, self.updates.drift
         vx_half = kick(p.vx, self.ax, dt)  # v_half = v_n + dt/2 a_n
         vy_half = kick(p.vy, self.ay, dt)
         rho_half = kick(p.rho, self.drho, dt)
@@ -237,9 +240,9 @@ class Simulation:
         self._evaluate(vx_pred, vy_pred, rho_pred)
         t0 = time.perf_counter()
         # v_{n+1} = v_half + dt/2 a_{n+1}, rho likewise
-        p.vx = integrator.kick_in_place(vx_half, self.ax, dt)
-        p.vy = integrator.kick_in_place(vy_half, self.ay, dt)
-        p.rho = integrator.kick_in_place(rho_half, self.drho, dt)
+        p.vx = self.updates.kick_in_place(vx_half, self.ax, dt)
+        p.vy = self.updates.kick_in_place(vy_half, self.ay, dt)
+        p.rho = self.updates.kick_in_place(rho_half, self.drho, dt)
         for m in self._moving_motions:
             m.impose(p, self.t)
         self.step_count += 1
@@ -251,6 +254,10 @@ class Simulation:
         """The first blow-up condition the current state meets, or ``None``."""
         p = self.particles
         lim = self.limits
+        clear = getattr(self.updates, "clearly_sound", None)
+        if clear is not None and clear(p, lim):
+            # a backend's one-pass proof that none of the tests below can fire
+            return None
 
         def stop(what: str) -> BlowUp:
             return BlowUp(self.t, self.step_count, what)

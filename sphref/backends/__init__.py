@@ -142,3 +142,32 @@ def neighbour_list(
         made: NeighbourList = make(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)
         return made
     return NeighbourList(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)
+
+
+class ArrayUpdates(Protocol):
+    """The leap-frog's per-step array work (:mod:`sphref.integrator`'s
+    functions of the same names): what a backend may bring compiled. Each
+    gives the same bits as :mod:`sphref.integrator`. A backend's may also have
+    ``clearly_sound(particles, limits) -> bool``: ``True`` only when none of
+    :meth:`sphref.solver.Simulation.check`'s tests can fire (the check then
+    ends there; otherwise it runs as written)."""
+
+    def half_kick(self, value: FloatArray, rate: FloatArray, dt: float) -> FloatArray: ...
+
+    def drift(self, position: FloatArray, velocity: FloatArray, dt: float) -> None: ...
+
+    def kick_in_place(self, value_half: FloatArray, rate: FloatArray, dt: float) -> FloatArray: ...
+
+    def max_squared_norm(self, u: FloatArray, v: FloatArray) -> float: ...
+
+
+def updates(rhs: RightHandSideBackend) -> ArrayUpdates:
+    """The leap-frog's array updates for backend ``rhs``: its own
+    (an ``updates`` attribute, e.g. the Numba backend's compiled loops) or
+    else :mod:`sphref.integrator`'s NumPy functions."""
+    from .. import integrator
+
+    own: ArrayUpdates | None = getattr(rhs, "updates", None)
+    if own is not None:
+        return own
+    return integrator  # a module with these four functions: it satisfies the protocol

@@ -26,9 +26,13 @@ Determinism, for any thread count: the particles are cut into
 ``k`` writes only to particles of blocks ``k`` and ``k+1`` (checked: every
 partner ``b`` of the block lies below the start of block ``k+2``; where it
 does not, e.g. an unordered cloud, the blocks are merged until it holds,
-down to one), so the even blocks run in parallel, then the odd ones: no two
-threads ever write the same number, and each rate is summed in the same
-order whatever the number of threads. No atomics.
+down to one), into a buffer of its own; the blocks run in parallel, then
+each particle's rate is its block's sum plus the previous block's, in that
+order. No two threads ever write the same number, and each rate is summed
+in the same order whatever the number of threads. No atomics. One parallel
+region per evaluation: waking the worker threads is the costly part of a
+short one. The leap-frog's array updates (:class:`NumbaUpdates`) are
+compiled serial loops, the same bits as :mod:`sphref.integrator`.
 
 Cost: about 10 ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
 memory: the half list (8 bytes per pair: 32-bit indices) and a few arrays
@@ -41,17 +45,21 @@ from __future__ import annotations
 
 import os
 import weakref
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numba
 import numpy as np
 
 from .. import kernel
 from .._types import ArrayLike, BoolArray, FloatArray, IndexArray
-from ..eos import EquationOfState
+from ..eos import EquationOfState, Linear, Tait
 from ..neighbours import NeighbourList
+from ..particles import Particles
 from ..viscosity import Cleary, Monaghan, Morris, Takeda, ViscousTerm
 from . import numba_kernels
+
+if TYPE_CHECKING:  # the solver is built on the backends: its types only
+    from ..solver import Limits
 
 #: Blocks of particles the pair loop is cut into (fixed: the result does not
 #: depend on the thread count); merged pairwise when partners reach too far.
@@ -97,6 +105,24 @@ class CellListNeighbours(NeighbourList):
         self.threads = threads
         self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
 
+    def needs_rebuild(self, x: FloatArray, y: FloatArray) -> bool:
+        """:meth:`sphref.neighbours.NeighbourList.needs_rebuild`, the largest
+        displacement since the build computed in one compiled pass."""
+        if (
+            self._x_built is None
+            or self._y_built is None
+            or self.always_rebuild
+            or self._x_built.shape != x.shape
+        ):
+            return True
+        moved2 = numba_kernels.max_squared_displacement(
+            np.ascontiguousarray(x, dtype=np.float64),
+            np.ascontiguousarray(y, dtype=np.float64),
+            self._x_built,
+            self._y_built,
+        )
+        return bool(moved2 > (0.5 * self.skin) ** 2)
+
     def build(self, x: ArrayLike, y: ArrayLike) -> None:
         """Find every pair within ``radius + skin`` now (sorted by ``i``, ``j``)."""
         x = np.ascontiguousarray(x, dtype=np.float64)
@@ -114,6 +140,80 @@ class CellListNeighbours(NeighbourList):
         self._x_built = x.copy()
         self._y_built = y.copy()
         self.n_builds += 1
+
+
+def _eos_code(eos: EquationOfState) -> tuple[int, float, float]:
+    """``(code, stiffness, reference density)`` of the compiled
+    :func:`numba_kernels.pressure_over_density2` for ``eos`` (code 0: none,
+    NumPy evaluates it). The constants are computed as :mod:`sphref.eos` does."""
+    if type(eos) is Linear:
+        return numba_kernels.EOS_LINEAR, eos.sound_speed**2, eos.reference_density
+    if type(eos) is Tait and eos.gamma in (7.0, 1.0):
+        code = numba_kernels.EOS_TAIT7 if eos.gamma == 7.0 else numba_kernels.EOS_TAIT1
+        stiffness = eos.reference_density * eos.sound_speed**2 / eos.gamma
+        return code, stiffness, eos.reference_density
+    return 0, 0.0, 1.0
+
+
+class NumbaUpdates:
+    """The leap-frog's array work (:class:`sphref.backends.ArrayUpdates`)
+    compiled, in parallel: the same bits as :mod:`sphref.integrator`, and
+    :meth:`clearly_sound`, a one-pass test that the blow-up check cannot
+    fire."""
+
+    def __init__(self, rhs: "NumbaRightHandSide") -> None:
+        self._rhs = rhs  # its thread count is the one used
+
+    @property
+    def threads(self) -> int:
+        """Worker threads: those of the right-hand side."""
+        return self._rhs.threads
+
+    def half_kick(self, value: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
+        """``value + dt/2 rate`` as a new array."""
+        out: FloatArray = numba_kernels.half_kick(value, rate, 0.5 * dt)
+        return out
+
+    def drift(self, position: FloatArray, velocity: FloatArray, dt: float) -> None:
+        """``position += dt velocity``."""
+        numba_kernels.add_scaled(position, velocity, dt)
+
+    def kick_in_place(self, value_half: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
+        """``value_half += dt/2 rate``; returns ``value_half``."""
+        numba_kernels.add_scaled(value_half, rate, 0.5 * dt)
+        return value_half
+
+    def max_squared_norm(self, u: FloatArray, v: FloatArray) -> float:
+        """``max (u^2 + v^2)``."""
+        return float(numba_kernels.max_squared_norm(u, v))
+
+    def clearly_sound(self, particles: Particles, limits: Limits) -> bool:
+        """``True`` only if none of :meth:`sphref.solver.Simulation.check`'s
+        tests can fire: every value finite and at most ``1e300 / N`` in size
+        (so no sum of ``N`` of them overflows), the fluid density within the
+        band, every particle within the domain, and the kinetic energy below
+        its bound by more than ``4 N`` units of round-off (a sum of ``N``
+        non-negative terms in another order differs by less than ``N``
+        units relative). Otherwise ``False``: the check runs as written."""
+        p = particles
+        n = p.n
+        if n == 0:
+            return False
+        s = numba_kernels.state_summary(p.x, p.y, p.vx, p.vy, p.rho, p.mass, p.is_boundary)
+        if s[0] != 0 or s[1] > 1e300 / n:
+            return False
+        lo, hi = limits.density_band
+        if s[2] <= s[3] and not (lo <= s[2] and s[3] <= hi):  # (no fluid: no density test)
+            return False
+        if limits.domain is not None:
+            xmin, xmax, ymin, ymax = limits.domain
+            if not (xmin <= s[4] and s[5] <= xmax and ymin <= s[6] and s[7] <= ymax):
+                return False
+        if limits.max_kinetic_energy is not None:
+            energy = 0.5 * float(s[8])
+            if not energy * (1.0 + 4.0 * n * np.finfo(np.float64).eps) < limits.max_kinetic_energy:
+                return False
+        return True
 
 
 def _viscous_code(term: ViscousTerm | None) -> tuple[int, float]:
@@ -150,6 +250,10 @@ class NumbaRightHandSide:
         self.viscous = viscous
         self.threads = default_threads() if threads is None else int(threads)
         self._model, self._coefficient = _viscous_code(viscous)
+        self._eos = _eos_code(eos)
+        self._p_over_rho2 = np.empty(0)
+        #: the leap-frog's array work, compiled (the solver takes it)
+        self.updates = NumbaUpdates(self)
         self._layout_key: tuple[Any, ...] | None = None
         self._layout: tuple[IndexArray, IndexArray, int] | None = None
         self._work: tuple[FloatArray, FloatArray] | None = None
@@ -227,10 +331,16 @@ class NumbaRightHandSide:
             return np.zeros(0), np.zeros(0), np.zeros(0)
         offsets, starts, max_run = self._blocks(i, j, n)
         _use_threads(self.threads)
-        p_over_rho2 = np.ascontiguousarray(self.eos.pressure(rhos) / (rhos * rhos))
         if self._work is None or self._work[0].shape[0] != n:
             # work arrays, kept between calls (fresh ones cost page faults)
-            self._work = (np.empty((n, len(numba_kernels.STATE_COLUMNS))), np.empty((n, 4)))
+            self._work = (np.empty((n, len(numba_kernels.STATE_COLUMNS))), np.empty((2 * n, 4)))
+            self._p_over_rho2 = np.empty(n)
+        p_over_rho2 = self._p_over_rho2
+        code, stiffness, reference_density = self._eos
+        if code:
+            numba_kernels.pressure_over_density2(rhos, code, stiffness, reference_density, p_over_rho2)
+        else:
+            p_over_rho2[:] = self.eos.pressure(rhos) / (rhos * rhos)
         h = self.h
         drho, ax, ay = numba_kernels.rates(
             starts,

@@ -228,6 +228,12 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
 PARTICLES_PER_CHUNK = 64
 
 
+#: floating-point liberties of the pair loop: fused multiply-adds only (no
+#: reassociation: every sum keeps its order, so the bits do not depend on
+#: the thread count)
+_PAIR_LOOP_MATH = {"contract"}
+
+
 @numba.njit(cache=True, nogil=True, fastmath={"contract"})
 def _kernel_values(
     r2s: np.ndarray, ws: np.ndarray, n_pairs: int, inv_h2: float, normalisation: float, support2: float
@@ -265,8 +271,9 @@ def _particle_block(
     max_run: int,
 ) -> None:  # pragma: no cover - compiled
     """Add the pairs of particles ``lo <= a < hi`` to ``out`` (columns ``d
-    rho/dt, ax, ay``): ``a``'s side summed in registers and added once,
-    ``b``'s side added pair by pair.
+    rho/dt, ax, ay``; row ``a - lo`` is particle ``a``: the block's own
+    buffer): ``a``'s side summed in registers and added once, ``b``'s side
+    added pair by pair.
 
     Chunk by chunk of :data:`PARTICLES_PER_CHUNK` particles: first the
     separations of all the chunk's pairs (a gather), then their kernel values
@@ -343,12 +350,12 @@ def _particle_block(
                 sum_rho += mb * rate
                 sum_x += mb * gx
                 sum_y += mb * gy
-                out[b, 0] += ma * rate
-                out[b, 1] -= ma * gx
-                out[b, 2] -= ma * gy
-            out[a, 0] += sum_rho
-            out[a, 1] += sum_x
-            out[a, 2] += sum_y
+                out[b - lo, 0] += ma * rate
+                out[b - lo, 1] -= ma * gx
+                out[b - lo, 2] -= ma * gy
+            out[a - lo, 0] += sum_rho
+            out[a - lo, 1] += sum_x
+            out[a - lo, 2] += sum_y
 
 
 @numba.njit(cache=True, parallel=True)
@@ -370,18 +377,22 @@ def rates(
     viscous_coefficient: float,
     max_run: int,
     state: np.ndarray,
-    out: np.ndarray,
+    buffer: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """``(d rho/dt, ax, ay)`` over the half list, in two colours of blocks.
+    """``(d rho/dt, ax, ay)`` over the half list, block by block in parallel.
 
-    ``state`` (``(N, 8)``) and ``out`` (``(N, 4)``) are work arrays: first
-    filled with the per-particle inputs (columns :data:`STATE_COLUMNS`) and
-    zeros. Block ``k`` holds the particles ``block_starts[k] <= a <
-    block_starts[k+1]`` and writes only to particles below
-    ``block_starts[k+2]`` (the caller checks it), so the even blocks cannot
-    touch each other and run in parallel, then the odd ones."""
+    ``state`` (``(N, 8)``) is a work array, first filled with the
+    per-particle inputs (columns :data:`STATE_COLUMNS`). Block ``k`` holds
+    the particles ``block_starts[k] <= a < block_starts[k+1]`` and writes
+    only to particles below ``block_starts[k+2]`` (the caller checks it),
+    into its own rows of ``buffer`` (``(2N, 4)``; the rows of block ``k``
+    start at :func:`block_buffer_starts`'s ``k``-th), so no two threads
+    write the same number. Then each particle's rate is its own
+    block's sum plus the previous block's, in that order: the same bits for
+    any thread count. One parallel region per evaluation (waking the
+    workers is the costly part of a short one)."""
     n = x.shape[0]
-    for a in numba.prange(n):
+    for a in range(n):
         state[a, 0] = x[a]
         state[a, 1] = y[a]
         state[a, 2] = vx[a]
@@ -390,34 +401,236 @@ def rates(
         state[a, 5] = mass[a]
         state[a, 6] = p_over_rho2[a]
         state[a, 7] = 0.0
-        out[a, 0] = 0.0
-        out[a, 1] = 0.0
-        out[a, 2] = 0.0
-        out[a, 3] = 0.0
     n_blocks = block_starts.shape[0] - 1
-    for colour in range(2):
-        n_this = (n_blocks - colour + 1) // 2
-        for m in numba.prange(n_this):
-            k = 2 * m + colour
-            _particle_block(
-                block_starts[k],
-                block_starts[k + 1],
-                offsets,
-                j,
-                state,
-                h,
-                normalisation,
-                support2,
-                model,
-                viscous_coefficient,
-                out,
-                max_run,
-            )
+    base = block_buffer_starts(block_starts, n)
+    for k in numba.prange(n_blocks):
+        lo = block_starts[k]
+        rows = buffer[base[k] : base[k + 1]]
+        rows[:, :] = 0.0
+        _particle_block(
+            lo,
+            block_starts[k + 1],
+            offsets,
+            j,
+            state,
+            h,
+            normalisation,
+            support2,
+            model,
+            viscous_coefficient,
+            rows,
+            max_run,
+        )
     drho = np.empty(n)
     ax = np.empty(n)
     ay = np.empty(n)
-    for a in numba.prange(n):
-        drho[a] = out[a, 0]
-        ax[a] = out[a, 1]
-        ay[a] = out[a, 2]
+    for k in range(n_blocks):
+        lo, hi = block_starts[k], block_starts[k + 1]
+        own = base[k]
+        for a in range(lo, hi):
+            drho[a] = buffer[own + a - lo, 0]
+            ax[a] = buffer[own + a - lo, 1]
+            ay[a] = buffer[own + a - lo, 2]
+        if k > 0:  # what the block before wrote into this one
+            before = base[k - 1] - block_starts[k - 1]
+            for a in range(lo, hi):
+                drho[a] += buffer[before + a, 0]
+                ax[a] += buffer[before + a, 1]
+                ay[a] += buffer[before + a, 2]
     return drho, ax, ay
+
+
+@numba.njit(cache=True, nogil=True)
+def block_buffer_starts(block_starts: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - compiled
+    """First row of each block's buffer in :func:`rates`: block ``k`` covers
+    the particles from its start to the end of block ``k+1`` (or of the
+    last); at most ``2N`` rows in all."""
+    n_blocks = block_starts.shape[0] - 1
+    base = np.zeros(n_blocks + 1, dtype=np.int64)
+    for k in range(n_blocks):
+        end = block_starts[min(k + 2, n_blocks)]
+        base[k + 1] = base[k] + end - block_starts[k]
+    return base
+
+
+# -- the equation of state, per particle -------------------------------------------------
+
+#: EOS codes of :func:`pressure_over_density2` (others: computed by NumPy)
+EOS_TAIT7, EOS_TAIT1, EOS_LINEAR = 1, 2, 3
+
+
+@numba.njit(cache=True, nogil=True)
+def pressure_over_density2(
+    rho: np.ndarray, code: int, stiffness: float, reference_density: float, out: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """``out = P(rho) / rho^2`` for the EOS of :mod:`sphref.eos` with code
+    ``code``, written as there (no fused multiply-adds), so the same bits:
+    Tait ``stiffness ((rho/rho_ref)^gamma - 1)`` with the power by repeated
+    squaring for gamma 7, linear ``c^2 rho`` (``stiffness`` = ``c^2``)."""
+    for a in range(rho.shape[0]):
+        r = rho[a]
+        if code == EOS_LINEAR:
+            p = stiffness * r
+        else:
+            ratio = r / reference_density
+            if code == EOS_TAIT7:
+                ratio2 = ratio * ratio
+                powered = ratio2 * ratio2 * ratio2 * ratio
+            else:
+                powered = ratio
+            p = stiffness * (powered - 1.0)
+        out[a] = p / (r * r)
+
+
+# -- the leap-frog's array work (sphref.integrator's updates) ----------------------------
+# No fast-math here: each value is computed as NumPy computes it (a multiply,
+# then an add), so these give the bits of sphref.integrator.
+
+#: fixed blocks of the reductions (the order of a sum does not depend on the threads)
+REDUCTION_BLOCKS = 16
+
+
+@numba.njit(cache=True, nogil=True)
+def half_kick(value: np.ndarray, rate: np.ndarray, half_dt: float) -> np.ndarray:  # pragma: no cover
+    """``value + half_dt * rate`` as a new array."""
+    out = np.empty_like(value)
+    for k in range(value.shape[0]):
+        out[k] = value[k] + half_dt * rate[k]
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def add_scaled(value: np.ndarray, rate: np.ndarray, factor: float) -> None:  # pragma: no cover
+    """``value += factor * rate`` in place."""
+    for k in range(value.shape[0]):
+        value[k] = value[k] + factor * rate[k]
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _larger(top: float, value: float) -> float:  # pragma: no cover - compiled
+    """``max(top, value)`` for a ``value`` that is not NaN (the callers count
+    the NaNs apart)."""
+    return value if value > top else top
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _non_finite(value: float) -> int:  # pragma: no cover - compiled
+    """1 for NaN or +-inf, else 0 (``value - value`` is NaN exactly then)."""
+    return 0 if value - value == 0.0 else 1
+
+
+@numba.njit(cache=True, nogil=True)
+def max_squared_norm(u: np.ndarray, v: np.ndarray) -> float:  # pragma: no cover - compiled
+    """``max_k (u_k^2 + v_k^2)``; NaN if any term is NaN (as ``np.max``), 0
+    when empty. A maximum does not depend on the order: exact."""
+    n = u.shape[0]
+    if n == 0:
+        return 0.0
+    n_blocks = min(REDUCTION_BLOCKS, n)
+    block_max = np.empty(n_blocks)
+    block_nans = np.zeros(n_blocks, dtype=np.int64)
+    for m in range(n_blocks):
+        top = -np.inf
+        nans = 0
+        for k in range(n * m // n_blocks, n * (m + 1) // n_blocks):
+            s = u[k] * u[k] + v[k] * v[k]
+            nans += s != s
+            top = _larger(top, s)
+        block_max[m] = top
+        block_nans[m] = nans
+    if block_nans.sum() > 0:
+        return np.nan
+    return float(block_max.max())
+
+
+@numba.njit(cache=True, nogil=True)
+def max_squared_displacement(
+    x: np.ndarray, y: np.ndarray, x_built: np.ndarray, y_built: np.ndarray
+) -> float:  # pragma: no cover - compiled
+    """``max_k ((x_k - x_built_k)^2 + (y_k - y_built_k)^2)``, as
+    :meth:`sphref.neighbours.NeighbourList.needs_rebuild` computes it (NaN if
+    any is NaN)."""
+    n = x.shape[0]
+    if n == 0:
+        return 0.0
+    n_blocks = min(REDUCTION_BLOCKS, n)
+    block_max = np.empty(n_blocks)
+    block_nans = np.zeros(n_blocks, dtype=np.int64)
+    for m in range(n_blocks):
+        top = -np.inf
+        nans = 0
+        for k in range(n * m // n_blocks, n * (m + 1) // n_blocks):
+            ddx = x[k] - x_built[k]
+            ddy = y[k] - y_built[k]
+            s = ddx * ddx + ddy * ddy
+            nans += s != s
+            top = _larger(top, s)
+        block_max[m] = top
+        block_nans[m] = nans
+    if block_nans.sum() > 0:
+        return np.nan
+    return float(block_max.max())
+
+
+@numba.njit(cache=True, nogil=True)
+def state_summary(
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    mass: np.ndarray,
+    is_boundary: np.ndarray,
+) -> np.ndarray:  # pragma: no cover - compiled
+    """One pass over the state for the blow-up check: ``[non-finite values,
+    max |value| over x, y, vx, vy, rho, min and max fluid rho, min x, max x,
+    min y, max y, fluid sum m |v|^2]`` (the sum in fixed blocks; the extremes
+    over the finite values)."""
+    n = x.shape[0]
+    n_blocks = max(1, min(REDUCTION_BLOCKS, n))
+    part = np.zeros((n_blocks, 9))
+    for m in range(n_blocks):
+        bad = 0
+        biggest = 0.0
+        rho_lo, rho_hi = np.inf, -np.inf
+        x_lo, x_hi, y_lo, y_hi = np.inf, -np.inf, np.inf, -np.inf
+        energy = 0.0
+        for k in range(n * m // n_blocks, n * (m + 1) // n_blocks):
+            xk, yk, vxk, vyk, rhok = x[k], y[k], vx[k], vy[k], rho[k]
+            bad += _non_finite(xk) + _non_finite(yk) + _non_finite(vxk) + _non_finite(vyk) + _non_finite(rhok)
+            biggest = _larger(biggest, abs(xk))
+            biggest = _larger(biggest, abs(yk))
+            biggest = _larger(biggest, abs(vxk))
+            biggest = _larger(biggest, abs(vyk))
+            biggest = _larger(biggest, abs(rhok))
+            x_lo = -_larger(-x_lo, -xk)
+            x_hi = _larger(x_hi, xk)
+            y_lo = -_larger(-y_lo, -yk)
+            y_hi = _larger(y_hi, yk)
+            fluid = 0.0 if is_boundary[k] else 1.0
+            rho_lo = rho_lo if is_boundary[k] else -_larger(-rho_lo, -rhok)
+            rho_hi = rho_hi if is_boundary[k] else _larger(rho_hi, rhok)
+            energy += fluid * (mass[k] * (vxk * vxk + vyk * vyk))
+        part[m, 0] = bad
+        part[m, 1] = biggest
+        part[m, 2] = rho_lo
+        part[m, 3] = rho_hi
+        part[m, 4] = x_lo
+        part[m, 5] = x_hi
+        part[m, 6] = y_lo
+        part[m, 7] = y_hi
+        part[m, 8] = energy
+    out = np.empty(9)
+    out[0] = part[:, 0].sum()
+    out[1] = part[:, 1].max()
+    out[2] = part[:, 2].min()
+    out[3] = part[:, 3].max()
+    out[4] = part[:, 4].min()
+    out[5] = part[:, 5].max()
+    out[6] = part[:, 6].min()
+    out[7] = part[:, 7].max()
+    energy = 0.0
+    for m in range(n_blocks):
+        energy += part[m, 8]
+    out[8] = energy
+    return out

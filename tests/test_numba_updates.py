@@ -1,0 +1,202 @@
+"""The Numba backend's compiled step work against the NumPy it replaces:
+the leap-frog's updates (:class:`NumbaUpdates`, the same bits as
+:mod:`sphref.integrator`), the compiled equation of state (the same bits as
+:mod:`sphref.eos`), the neighbour list's displacement test, and the
+blow-up check's one-pass proof (``clearly_sound``), which must never clear
+a state that :meth:`Simulation.check` stops.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from _solver_helpers import physics, vortex_state
+
+from sphref import boundaries, eos, integrator, layouts, neighbours, solver
+
+numba_backend = pytest.importorskip("sphref.backends.numba_backend")
+numba_kernels = pytest.importorskip("sphref.backends.numba_kernels")
+
+
+def _arrays(n: int, seed: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.normal(size=n) * 10.0 ** rng.integers(-8, 8, size=n), rng.normal(size=n)
+
+
+def _rhs() -> object:
+    return numba_backend.NumbaRightHandSide(0.1, eos.make("tait", 5.0), None, threads=2)
+
+
+@pytest.mark.parametrize("n", [0, 1, 7, 1000, 65_537])
+def test_updates_give_the_bits_of_the_integrator(n):
+    updates = _rhs().updates
+    value, rate = _arrays(n)
+    dt = 0.0123456789
+    assert np.array_equal(updates.half_kick(value, rate, dt), integrator.half_kick(value, rate, dt))
+    for name in ("drift", "kick_in_place"):
+        mine, theirs = value.copy(), value.copy()
+        getattr(updates, name)(mine, rate, dt)
+        getattr(integrator, name)(theirs, rate, dt)
+        assert np.array_equal(mine, theirs), name
+    assert updates.max_squared_norm(value, rate) == integrator.max_squared_norm(value, rate)
+
+
+def test_max_squared_norm_is_nan_where_numpys_is():
+    updates = _rhs().updates
+    value, rate = _arrays(1000)
+    for place in (0, 500, 999):
+        bad = value.copy()
+        bad[place] = np.nan
+        assert np.isnan(updates.max_squared_norm(bad, rate))
+    bad = value.copy()
+    bad[10] = np.inf
+    assert updates.max_squared_norm(bad, rate) == np.inf == integrator.max_squared_norm(bad, rate)
+
+
+@pytest.mark.parametrize("key", eos.KEYS)
+def test_the_compiled_eos_gives_the_bits_of_numpys(key):
+    law = eos.make(key, 7.3, reference_density=1.1)
+    rho = np.random.default_rng(5).uniform(0.5, 2.0, size=10_001)
+    code, stiffness, reference_density = numba_backend._eos_code(law)
+    assert code != 0
+    got = np.empty_like(rho)
+    numba_kernels.pressure_over_density2(rho, code, stiffness, reference_density, got)
+    assert np.array_equal(got, law.pressure(rho) / (rho * rho))
+
+
+def test_an_eos_without_a_compiled_form_is_evaluated_by_numpy():
+    law = eos.Tait(5.0, 3.0)
+    assert numba_backend._eos_code(law)[0] == 0
+    layout = layouts.square(2.0, 0.2)
+    p = vortex_state(layout)
+    cell = neighbours.NeighbourList(3 * 0.26, 0.0)
+    cell.build(p.x, p.y)
+    rhs = numba_backend.NumbaRightHandSide(0.26, law, None)
+    reference = numba_backend.NumbaRightHandSide(0.26, law, None)
+    reference._eos = (0, 0.0, 1.0)
+    for got, want in zip(
+        rhs.evaluate(p.x, p.y, p.vx, p.vy, p.rho * 1.01, p.mass, cell.i, cell.j),
+        reference.evaluate(p.x, p.y, p.vx, p.vy, p.rho * 1.01, p.mass, cell.i, cell.j),
+        strict=True,
+    ):
+        assert np.array_equal(got, want)
+
+
+def test_needs_rebuild_decides_as_the_kd_tree_list_does():
+    rng = np.random.default_rng(11)
+    x, y = rng.uniform(0, 3, size=(2, 400))
+    skin = 0.1
+    lists = [neighbours.NeighbourList(0.3, skin), numba_backend.CellListNeighbours(0.3, skin)]
+    for nl in lists:
+        nl.build(x, y)
+    for move in (0.0, 0.0499, 0.05, 0.0501, np.nan):
+        moved = x.copy()
+        moved[123] += move
+        decisions = {nl.needs_rebuild(moved, y) for nl in lists}
+        assert len(decisions) == 1, move
+
+
+def _simulations(limits):
+    """The same state on the NumPy and the Numba backend (fluid in a wall)."""
+    sims = []
+    for backend in ("numpy", "numba"):
+        p = vortex_state(layouts.square(2.4, 0.2))
+        sims.append(
+            solver.Simulation(
+                p, physics(0.2), walls=[boundaries.Wall(p.boundary)], limits=limits, backend=backend
+            )
+        )
+    return sims
+
+
+def _kinetic_energy(p):
+    fluid = ~p.is_boundary
+    return 0.5 * float(np.sum(p.mass[fluid] * (p.vx[fluid] ** 2 + p.vy[fluid] ** 2)))
+
+
+LIMITS = solver.Limits(density_band=(0.9, 1.1), domain=(-2.0, 2.0, -2.0, 2.0), max_kinetic_energy=1.0)
+
+
+def _spoil(p, spoil):
+    """Change state ``p`` in place as ``spoil`` says; returns the limits to check against."""
+    fluid = np.flatnonzero(~p.is_boundary)
+    wall = np.flatnonzero(p.is_boundary)
+    ke = _kinetic_energy(p)
+    limits = LIMITS
+    if spoil == "nan x":
+        p.x[fluid[3]] = np.nan
+    elif spoil == "inf vy":
+        p.vy[wall[4]] = -np.inf
+    elif spoil == "huge rho":
+        p.rho[fluid[5]] = 1e305
+    elif spoil == "sum overflows":
+        p.x[:] = 1e306
+        limits = solver.Limits(density_band=LIMITS.density_band)
+    elif spoil == "fluid density low":
+        p.rho[fluid[0]] = 0.85
+    elif spoil == "boundary density low":
+        p.rho[wall[0]] = 0.85
+    elif spoil == "fluid density high":
+        p.rho[fluid[-1]] = 1.1 + 1e-12
+    elif spoil == "outside the domain":
+        p.y[wall[7]] = -2.0 - 1e-12
+    elif spoil == "at the domain's edge":
+        p.y[wall[7]] = -2.0
+    elif spoil == "energy above":
+        limits = solver.Limits(max_kinetic_energy=ke * (1 - 1e-15))
+    elif spoil == "energy at the bound":
+        limits = solver.Limits(max_kinetic_energy=ke)
+    elif spoil == "energy just below":
+        limits = solver.Limits(max_kinetic_energy=ke * (1 + 1e-15))
+    return limits
+
+
+SPOILS = [
+    "nothing",
+    "nan x",
+    "inf vy",
+    "huge rho",
+    "sum overflows",
+    "fluid density low",
+    "boundary density low",
+    "fluid density high",
+    "outside the domain",
+    "at the domain's edge",
+    "energy above",
+    "energy at the bound",
+    "energy just below",
+]
+
+
+#: the spoils that leave the state sound
+SOUND = (
+    "nothing",
+    "boundary density low",
+    "at the domain's edge",
+    "energy at the bound",
+    "energy just below",
+)
+
+
+@pytest.mark.parametrize("spoil", SPOILS)
+def test_the_one_pass_check_never_clears_a_state_the_check_stops(spoil):
+    stops = []
+    for sim in _simulations(LIMITS):
+        sim.limits = _spoil(sim.particles, spoil)
+        stops.append(sim.check())
+    reference, compiled = stops
+    assert (reference is None) == (compiled is None)
+    if reference is not None:
+        assert compiled is not None and compiled.what == reference.what
+    if spoil in SOUND:
+        assert reference is None
+    else:
+        assert reference is not None
+
+
+def test_the_one_pass_check_clears_a_sound_state_by_itself():
+    """On a sound state the proof holds, so the check ends without NumPy."""
+    sim = _simulations(LIMITS)[1]
+    assert sim.updates.clearly_sound(sim.particles, LIMITS)
+    sim.particles.rho[np.flatnonzero(~sim.particles.is_boundary)[2]] = 2.0
+    assert not sim.updates.clearly_sound(sim.particles, LIMITS)
