@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from _solver_helpers import SMALL_LAMB_OSEEN_ARGS
 
-from sphref import cli, reproduce, solver
+from sphref import checkpoint, cli, reproduce, solver
 from sphref.output import RunNotFinished, RunRecord, RunWriter
 from sphref.scenes import lamb_oseen, run_scene
 from sphref.study.cell import Cell
@@ -116,6 +116,40 @@ def test_run_case_reruns_errors_and_other_configs_and_reuses_whole_results(tmp_p
         log=logged.append,
     )
     assert finer.ok and finer.t == 0.1 and len(logged) == 4
+
+
+def test_run_case_with_periodic_checkpoints_resumes_a_killed_run(tmp_path, monkeypatch):
+    """A run_case run that checkpoints every step and dies at step 30 (as if
+    killed: status.json left at "running") continues from its last
+    checkpoint, and ends with the bytes of a run never stopped."""
+    whole = run_case(lamb_oseen.LambOseen(), SMALL, tmp_path / "whole", log=lambda _: None)
+    assert whole.ok
+    run_dir = tmp_path / "case"
+    real_step = solver.Simulation.step
+
+    def dies(self: solver.Simulation, dt: float) -> None:
+        if self.step_count == 30:
+            raise SystemExit("killed")
+        real_step(self, dt)
+
+    monkeypatch.setattr(solver.Simulation, "step", dies)
+    with pytest.raises(SystemExit):
+        run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=lambda _: None, checkpoint_every=1e-9)
+    (run_dir / "status.json").write_text(json.dumps({"status": "running"}))  # what a kill leaves
+    assert (run_dir / "checkpoint.npz").is_file()
+    monkeypatch.setattr(solver.Simulation, "step", real_step)
+    started: list[int] = []
+    real_restore = checkpoint.restore
+
+    def restore(sim: solver.Simulation, saved: dict) -> None:
+        real_restore(sim, saved)
+        started.append(sim.step_count)
+
+    monkeypatch.setattr(checkpoint, "restore", restore)
+    resumed = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=lambda _: None, checkpoint_every=1e-9)
+    assert resumed.ok and started == [30]
+    for name in ("timeseries.csv", "snapshots.npz"):
+        assert (run_dir / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
 
 
 def test_reproduce_does_not_cache_a_failed_cell(tmp_path, monkeypatch):

@@ -111,12 +111,15 @@ def run_case(
     *,
     progress: bool = False,
     log: Callable[[str], None] = print,
+    checkpoint_every: float | None = None,
 ) -> RunRecord:
     """Run ``scene`` with ``params`` into ``run_dir`` and read it back.
 
     A finished run (``ok`` or ``blew-up``) with the same parameters already in
     ``run_dir`` is reused; an interrupted one resumes from its checkpoint;
     anything else (an error, other parameters) runs again.
+    ``checkpoint_every``: wall-clock seconds between checkpoints (``None``:
+    only on Ctrl-C), so that a run killed outright resumes from the last.
     A blow-up, or any error raised by the run, becomes the record's
     ``status`` (shown in the tables), never an exception.
     """
@@ -142,6 +145,7 @@ def run_case(
             overwrite=True,
             resume=_resumable(run_dir, params),
             backend=_runs_backend,
+            checkpoint_every=checkpoint_every,
         )
     except Exception as error:  # reported in the table, never hidden
         status = {

@@ -715,6 +715,11 @@ def reading_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
 # ---------------------------------------------------------------------------
 
 
+#: wall seconds between the checkpoints of an nr = 526 run (hours long): a run
+#: killed outright loses at most this much (one checkpoint: ~0.3 GB, seconds)
+NR526_CHECKPOINT_SECONDS = 600.0
+
+
 def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int = 10) -> float:
     """Measured seconds per particle-step at ``probe_dx`` (after one warm-up
     step), extrapolated to 526 rings and t = 14."""
@@ -784,7 +789,13 @@ def _nr526_cell(term: str) -> Callable[[Path, str], dict[str, Any]]:
             flush=True,
         )
         params = vortex_pair.Params(viscous_term=term, snapshot_interval=7.0)
-        out = run_case(vortex_pair.VortexPair(), params, cell_dir / term, progress=True)
+        out = run_case(
+            vortex_pair.VortexPair(),
+            params,
+            cell_dir / term,
+            progress=True,
+            checkpoint_every=NR526_CHECKPOINT_SECONDS,
+        )
         row = {
             "term": f"{term} ({paper.PAPER_NAMES[term]})",
             **_error_row(out, _reference()),
