@@ -50,6 +50,15 @@ SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8
 #: benchmarks/STUDY_RESULTS.md). Used only to tell the user what to expect.
 SECONDS_PER_PARTICLE_STEP = 1.5e-6
 
+#: The same by backend: the numpy figure over each backend's measured speed-up
+#: (benchmarks/SOLVER_RESULTS.md: reference 2.3 times slower; numba 5.7 to 7.5
+#: times faster from 16641 to 251001 particles, the smallest taken)
+SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
+    "numpy": SECONDS_PER_PARTICLE_STEP,
+    "reference": SECONDS_PER_PARTICLE_STEP * 2.3,
+    "numba": SECONDS_PER_PARTICLE_STEP / 5.7,
+}
+
 #: A run longer than this (estimated) says its estimated time when it starts.
 ANNOUNCE_SECONDS = 60.0
 
@@ -124,9 +133,12 @@ def estimate(
     duration: float,
     output_interval: float,
     snapshot_interval: float,
+    backend: str = "numpy",
 ) -> Estimate:
     """The :class:`Estimate` of a run (formulas in the module docstring); all
-    inputs are positive finite numbers except ``nu`` (>= 0) and ``duration`` (>= 0)."""
+    inputs are positive finite numbers except ``nu`` (>= 0) and ``duration`` (>= 0).
+    ``backend``: whose speed the run time assumes
+    (:data:`SECONDS_PER_PARTICLE_STEP_BY_BACKEND`; the numpy one for another)."""
     reach_in_dx = _ratio(kernel.SUPPORT_RADIUS_IN_H * h + skin, dx)
     neighbours = math.pi * reach_in_dx * reach_in_dx if math.isfinite(reach_in_dx) else math.inf
     pairs = 0.5 * particles * neighbours
@@ -137,7 +149,8 @@ def estimate(
     output_rows = _ratio(duration, output_interval) + 1.0
     snapshots = _ratio(duration, snapshot_interval) + 1.0
     memory = pairs * BYTES_PER_PAIR + snapshots * particles * SNAPSHOT_BYTES_PER_PARTICLE
-    seconds = particles * steps * SECONDS_PER_PARTICLE_STEP
+    rate = SECONDS_PER_PARTICLE_STEP_BY_BACKEND.get(backend, SECONDS_PER_PARTICLE_STEP)
+    seconds = particles * steps * rate
     return Estimate(
         particles=particles,
         pairs=pairs,

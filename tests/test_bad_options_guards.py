@@ -4,6 +4,7 @@ input checks and its chunked pair search."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tracemalloc
 
@@ -39,6 +40,10 @@ def test_run_time_is_announced_only_above_a_minute():
     line = guards.announcement(long)
     assert line is not None and line.startswith("estimated run time ") and "particles" in line
     assert long.seconds == pytest.approx(1e6 * long.steps * guards.SECONDS_PER_PARTICLE_STEP)
+    for backend, rate in guards.SECONDS_PER_PARTICLE_STEP_BY_BACKEND.items():
+        faster = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, backend=backend, **base)
+        assert faster.seconds == pytest.approx(1e6 * long.steps * rate)
+        assert dataclasses.replace(faster, seconds=long.seconds) == long  # only the run time differs
 
 
 def test_refusal_names_the_memory_limit_given():

@@ -198,9 +198,9 @@ class Scene(Generic[ParamsT]):
         """Initial particle spacing of ``params`` (override when ``dx`` is derived)."""
         return float(params.dx)
 
-    def estimate(self, params: ParamsT) -> guards.Estimate | None:
-        """The run's cost estimate (:func:`sphref.guards.estimate`), or ``None``
-        if the scene gives no particle estimate."""
+    def estimate(self, params: ParamsT, backend: str = "numpy") -> guards.Estimate | None:
+        """The run's cost estimate (:func:`sphref.guards.estimate`, its run time
+        for ``backend``), or ``None`` if the scene gives no particle estimate."""
         particles = self.estimated_particles(params)
         if particles is None:
             return None
@@ -217,6 +217,7 @@ class Scene(Generic[ParamsT]):
             duration=max(0.0, params.end_time - float(getattr(params, "start_time", 0.0))),
             output_interval=params.output_interval,
             snapshot_interval=params.snapshot_interval,
+            backend=backend,
         )
 
     def refuse_if_too_big(self, params: ParamsT) -> None:
@@ -541,7 +542,7 @@ def run_scene(
         after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
         config = json.loads((path / "config.json").read_text())
     stops, rows, snapshots = run_times(params, setup.start_time)
-    est = scene.estimate(params)
+    est = scene.estimate(params, backend)
     line = None if est is None or saved is not None else guards.announcement(est)
     if line is not None:
         (log or (lambda text: print(text, file=sys.stderr, flush=True)))(f"{scene.name}: {line}")
