@@ -93,21 +93,27 @@ def exp_block(x: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - com
 # -- the cell-list neighbour search ---------------------------------------------------
 
 
+#: cells per reach: cells of side ``reach / CELLS_PER_REACH`` (a hair more),
+#: searched ``CELLS_PER_REACH`` cells each way. With 2, the 5 x 5 cells hold
+#: 6.25 reach^2 of candidates against 9 reach^2 for 3 x 3 cells of side reach.
+CELLS_PER_REACH = 2
+
+
 @numba.njit(cache=True, nogil=True)
 def _cells(
-    x: np.ndarray, y: np.ndarray, reach: float
+    x: np.ndarray, y: np.ndarray, side: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, float, float]:  # pragma: no cover - compiled
-    """Bin the particles into square cells of side ``reach``: per particle its
+    """Bin the particles into square cells of side ``side``: per particle its
     cell, the particles sorted by cell (ascending index within a cell: a
     counting sort), and each cell's start in that order."""
     n = x.shape[0]
     x0, y0 = x.min(), y.min()
-    nx = int((x.max() - x0) / reach) + 1
-    ny = int((y.max() - y0) / reach) + 1
+    nx = int((x.max() - x0) / side) + 1
+    ny = int((y.max() - y0) / side) + 1
     cell = np.empty(n, dtype=np.int64)
     for p in range(n):
-        cx = min(int((x[p] - x0) / reach), nx - 1)
-        cy = min(int((y[p] - y0) / reach), ny - 1)
+        cx = min(int((x[p] - x0) / side), nx - 1)
+        cy = min(int((y[p] - y0) / side), ny - 1)
         cell[p] = cy * nx + cx
     start = np.zeros(nx * ny + 1, dtype=np.int64)
     for p in range(n):
@@ -139,26 +145,31 @@ def _partners(
     out: np.ndarray,
     write: bool,
 ) -> int:  # pragma: no cover - compiled
-    """Partners ``b > a`` of ``a`` within ``reach`` in the 3 x 3 cells around
-    it (not both in ``drop_both``); written ascending into ``out`` when
-    ``write``. Returns their number. The test is the one of
-    :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <= reach^2``.
+    """Partners ``b > a`` of ``a`` within ``reach`` in the cells around it
+    (:data:`CELLS_PER_REACH` each way; not both in ``drop_both``); written
+    ascending into ``out`` when ``write``. Returns their number. The test is
+    the one of :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <=
+    reach^2``.
 
-    The three cells of a row are consecutive in the cell order, so each row
-    is one contiguous range of the cell-sorted coordinates."""
+    The cells of a row are consecutive in the cell order, so each row is one
+    contiguous range of the cell-sorted coordinates. The index test comes
+    first: it leaves out half the candidates before their distance."""
     cx = cell[a] % nx
     cy = cell[a] // nx
     xa, ya = x[a], y[a]
     drop_a = drop_both[a]
     count = 0
-    for qy in range(max(cy - 1, 0), min(cy + 2, ny)):
+    span = CELLS_PER_REACH
+    for qy in range(max(cy - span, 0), min(cy + span + 1, ny)):
         row = qy * nx
-        for s in range(start[row + max(cx - 1, 0)], start[row + min(cx + 1, nx - 1) + 1]):
+        for s in range(start[row + max(cx - span, 0)], start[row + min(cx + span, nx - 1) + 1]):
+            b = order[s]
+            if b <= a:
+                continue
             ddx = xa - sorted_x[s]
             ddy = ya - sorted_y[s]
             if ddx * ddx + ddy * ddy <= reach2:
-                b = order[s]
-                if b <= a or (drop_a and drop_both[b]):
+                if drop_a and drop_both[b]:
                     continue
                 if write:
                     # insertion into the ascending run written so far
@@ -183,7 +194,9 @@ def half_list(
     only its own run: no two threads write the same place, and the result
     does not depend on the thread count."""
     n = x.shape[0]
-    cell, order, start, nx, ny, _, _ = _cells(x, y, reach)
+    # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
+    # most CELLS_PER_REACH cells away, whatever the rounding of the division
+    cell, order, start, nx, ny, _, _ = _cells(x, y, reach / CELLS_PER_REACH * (1.0 + 1e-12))
     sorted_x = x[order]
     sorted_y = y[order]
     reach2 = reach * reach
@@ -296,7 +309,7 @@ def _particle_block(
         for a in range(c0, c1):
             xa, ya = state[a, 0], state[a, 1]
             for k in range(offsets[a] - first, offsets[a + 1] - first):
-                b = j[first + k]
+                b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
                 ddx = xa - state[b, 0]
                 ddy = ya - state[b, 1]
                 dxs[k] = ddx
@@ -312,7 +325,7 @@ def _particle_block(
                 w = ws[k]
                 if w == 0.0:
                     continue  # in the skin, beyond 3h: W = F = H = 0
-                b = j[first + k]
+                b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
                 ddx, ddy, r2 = dxs[k], dys[k], r2s[k]
                 dvx = vxa - state[b, 2]
                 dvy = vya - state[b, 3]
