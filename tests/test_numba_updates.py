@@ -8,6 +8,8 @@ a state that :meth:`Simulation.check` stops.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from _solver_helpers import physics, vortex_state
@@ -200,3 +202,33 @@ def test_the_one_pass_check_clears_a_sound_state_by_itself():
     assert sim.updates.clearly_sound(sim.particles, LIMITS)
     sim.particles.rho[np.flatnonzero(~sim.particles.is_boundary)[2]] = 2.0
     assert not sim.updates.clearly_sound(sim.particles, LIMITS)
+
+
+def test_idle_workers_spin_only_when_a_free_core_waits_for_each():
+    policy = numba_backend.wait_policy
+    assert policy(2, 2.0) == "ACTIVE" and policy(2, 1.5) == "ACTIVE"
+    assert policy(2, 1.4) == "PASSIVE" and policy(2, 0.0) == "PASSIVE"
+    assert policy(1, 2.0) == "PASSIVE"  # no worker
+    assert policy(2, None) == "PASSIVE"  # unknown: sleep, the safe choice
+    assert policy(4, 3.6) == "ACTIVE" and policy(4, 3.4) == "PASSIVE"
+    idle = numba_backend.idle_cores(0.02)
+    assert idle is None or 0.0 <= idle <= (os.cpu_count() or 1) + 1e-9
+
+
+def test_the_users_wait_policy_is_kept(monkeypatch):
+    for variable, value in (("OMP_WAIT_POLICY", "PASSIVE"), ("GOMP_SPINCOUNT", "1000")):
+        monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
+        monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
+        monkeypatch.setenv(variable, value)
+        monkeypatch.setattr(numba_backend, "idle_cores", lambda *a: 2.0)
+        numba_backend._choose_wait_policy(2)
+        assert os.environ.get("OMP_WAIT_POLICY") == (value if variable == "OMP_WAIT_POLICY" else None)
+
+
+def test_without_the_users_choice_the_policy_follows_the_idle_cores(monkeypatch):
+    for idle, want in ((2.0, "ACTIVE"), (0.5, "PASSIVE")):
+        monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
+        monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
+        monkeypatch.setattr(numba_backend, "idle_cores", lambda *a, idle=idle: idle)
+        numba_backend._choose_wait_policy(2)
+        assert os.environ["OMP_WAIT_POLICY"] == want

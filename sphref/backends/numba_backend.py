@@ -34,6 +34,11 @@ region per evaluation: waking the worker threads is the costly part of a
 short one. The leap-frog's array updates (:class:`NumbaUpdates`) are
 compiled serial loops, the same bits as :mod:`sphref.integrator`.
 
+Waiting workers spin (``OMP_WAIT_POLICY=ACTIVE``) when the machine has a
+free core for each of them when the backend is first made, else they sleep
+(:func:`wait_policy`); ``OMP_WAIT_POLICY`` or ``GOMP_SPINCOUNT`` set by the
+user is kept. No result depends on it.
+
 Cost: about 10 ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
 memory: the half list (8 bytes per pair: 32-bit indices) and a few arrays
 per particle.
@@ -71,15 +76,57 @@ def default_threads() -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
-def _prefer_sleeping_workers() -> None:
-    """Ask OpenMP (Numba's usual thread pool) to let idle workers sleep
-    rather than spin, unless the user chose otherwise (``OMP_WAIT_POLICY``).
-    On a shared machine a spinning worker takes the core from the thread
-    doing the work: measured at load 4, one evaluation at 16641 particles took
-    59 ms with spinning workers, 14 ms with sleeping ones (12 ms on one
-    thread). Read when the pool starts (the first parallel call), so it is
-    set before that; it changes no result."""
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+#: seconds over which :func:`idle_cores` samples the machine
+IDLE_SAMPLE_SECONDS = 0.1
+
+
+def idle_cores(seconds: float = IDLE_SAMPLE_SECONDS) -> float | None:
+    """Cores the machine left idle over the next ``seconds`` (from the
+    ``cpu`` line of ``/proc/stat``), or ``None`` where that cannot be read."""
+    import time
+
+    def sample() -> tuple[int, int]:
+        with open("/proc/stat") as f:
+            fields = [int(v) for v in f.readline().split()[1:]]
+        return fields[3] + fields[4], sum(fields)  # idle + iowait, all
+
+    try:
+        idle0, total0 = sample()
+        time.sleep(seconds)
+        idle1, total1 = sample()
+    except (OSError, ValueError, IndexError):
+        return None
+    if total1 <= total0:
+        return None
+    return (idle1 - idle0) / (total1 - total0) * (os.cpu_count() or 1)
+
+
+def wait_policy(threads: int, idle: float | None) -> str:
+    """OpenMP's wait policy for ``threads`` threads with ``idle`` cores free:
+    ``ACTIVE`` (idle workers spin) when a free core waits for every worker
+    (``idle >= threads - 0.5``), else ``PASSIVE`` (they sleep).
+
+    Measured on 2 cores (benchmarks/SOLVER_RESULTS.md): with the machine
+    otherwise idle, a step at 64009 particles took 15.9 ms with spinning
+    workers and 22.1 ms with sleeping ones (medians of 4 runs, the same CPU
+    time: waking a sleeping worker is what costs); at load 4, one evaluation
+    at 16641 particles took 59 ms with spinning workers and 14 ms with
+    sleeping ones (a spinning worker takes the core from a thread that
+    works)."""
+    if threads <= 1 or idle is None:
+        return "PASSIVE"
+    return "ACTIVE" if idle >= threads - 0.5 else "PASSIVE"
+
+
+def _choose_wait_policy(threads: int) -> None:
+    """Set ``OMP_WAIT_POLICY`` by :func:`wait_policy` for the machine as it is
+    now, once per process and before Numba's thread pool starts (it reads the
+    variable then), unless the user set it or ``GOMP_SPINCOUNT``. It changes
+    no result, only how long a step waits."""
+    if "OMP_WAIT_POLICY" in os.environ or "GOMP_SPINCOUNT" in os.environ:
+        return
+    policy = wait_policy(threads, idle_cores() if threads > 1 else None)
+    os.environ["OMP_WAIT_POLICY"] = policy
 
 
 def _use_threads(threads: int) -> None:
@@ -101,8 +148,8 @@ class CellListNeighbours(NeighbourList):
 
     def __init__(self, *args: Any, threads: int = 1, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
-        _prefer_sleeping_workers()
         self.threads = threads
+        _choose_wait_policy(threads)
         self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
 
     def needs_rebuild(self, x: FloatArray, y: FloatArray) -> bool:
@@ -244,11 +291,11 @@ class NumbaRightHandSide:
     def __init__(
         self, h: float, eos: EquationOfState, viscous: ViscousTerm | None, *, threads: int | None = None
     ) -> None:
-        _prefer_sleeping_workers()
         self.h = float(h)
         self.eos = eos
         self.viscous = viscous
         self.threads = default_threads() if threads is None else int(threads)
+        _choose_wait_policy(self.threads)
         self._model, self._coefficient = _viscous_code(viscous)
         self._eos = _eos_code(eos)
         self._p_over_rho2 = np.empty(0)
