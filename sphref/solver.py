@@ -223,16 +223,12 @@ class Simulation:
         """Advance by ``dt`` with the kick-drift-kick leap-frog of :mod:`sphref.integrator`."""
         t0 = time.perf_counter()
         p = self.particles
-        kick, drift = self.updates.half_kick, self.updates.drift
-        vx_half = kick(p.vx, self.ax, dt)  # v_half = v_n + dt/2 a_n
-        vy_half = kick(p.vy, self.ay, dt)
-        rho_half = kick(p.rho, self.drho, dt)
-        drift(p.x, vx_half, dt)  # r_{n+1} = r_n + dt v_half
-        drift(p.y, vy_half, dt)
-        # the prediction v*, rho* at the end of the step, for the new rates
-        vx_pred = kick(vx_half, self.ax, dt)
-        vy_pred = kick(vy_half, self.ay, dt)
-        rho_pred = kick(rho_half, self.drho, dt)
+        # v_half = v_n + dt/2 a_n, r_{n+1} = r_n + dt v_half (eq. 7), and the
+        # prediction v* = v_half + dt/2 a_n at the end of the step, for the new
+        # rates (rho likewise)
+        halves, (vx_pred, vy_pred, rho_pred) = self.updates.kick_drift_predict(
+            p.x, p.y, p.vx, p.vy, p.rho, self.ax, self.ay, self.drho, dt
+        )
         self.t += dt
         for m in self._moving_motions:
             m.impose(p, self.t, velocity_arrays=(vx_pred, vy_pred))
@@ -240,9 +236,7 @@ class Simulation:
         self._evaluate(vx_pred, vy_pred, rho_pred)
         t0 = time.perf_counter()
         # v_{n+1} = v_half + dt/2 a_{n+1}, rho likewise
-        p.vx = self.updates.kick_in_place(vx_half, self.ax, dt)
-        p.vy = self.updates.kick_in_place(vy_half, self.ay, dt)
-        p.rho = self.updates.kick_in_place(rho_half, self.drho, dt)
+        p.vx, p.vy, p.rho = self.updates.final_kick(halves, (self.ax, self.ay, self.drho), dt)
         for m in self._moving_motions:
             m.impose(p, self.t)
         self.step_count += 1

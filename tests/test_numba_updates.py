@@ -34,13 +34,19 @@ def test_updates_give_the_bits_of_the_integrator(n):
     updates = _rhs().updates
     value, rate = _arrays(n)
     dt = 0.0123456789
-    assert np.array_equal(updates.half_kick(value, rate, dt), integrator.half_kick(value, rate, dt))
-    for name in ("drift", "kick_in_place"):
-        mine, theirs = value.copy(), value.copy()
-        getattr(updates, name)(mine, rate, dt)
-        getattr(integrator, name)(theirs, rate, dt)
-        assert np.array_equal(mine, theirs), name
     assert updates.max_squared_norm(value, rate) == integrator.max_squared_norm(value, rate)
+    rng = np.random.default_rng(n)
+    fields = [rng.normal(size=n) for _ in range(8)]  # x, y, vx, vy, rho, ax, ay, drho
+    mine_xy, theirs_xy = [f.copy() for f in fields[:2]], [f.copy() for f in fields[:2]]
+    mine = updates.kick_drift_predict(*mine_xy, *fields[2:], dt)
+    theirs = integrator.kick_drift_predict(*theirs_xy, *fields[2:], dt)
+    for got, want in zip(mine_xy + [*mine[0], *mine[1]], theirs_xy + [*theirs[0], *theirs[1]], strict=True):
+        assert np.array_equal(got, want)
+    rates = tuple(fields[5:])
+    final_mine = updates.final_kick(mine[0], rates, dt)
+    final_theirs = integrator.final_kick(theirs[0], rates, dt)
+    for got, want in zip(final_mine, final_theirs, strict=True):
+        assert np.array_equal(got, want)
 
 
 def test_max_squared_norm_is_nan_where_numpys_is():

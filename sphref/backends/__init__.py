@@ -152,13 +152,27 @@ class ArrayUpdates(Protocol):
     :meth:`sphref.solver.Simulation.check`'s tests can fire (the check then
     ends there; otherwise it runs as written)."""
 
-    def half_kick(self, value: FloatArray, rate: FloatArray, dt: float) -> FloatArray: ...
-
-    def drift(self, position: FloatArray, velocity: FloatArray, dt: float) -> None: ...
-
-    def kick_in_place(self, value_half: FloatArray, rate: FloatArray, dt: float) -> FloatArray: ...
-
     def max_squared_norm(self, u: FloatArray, v: FloatArray) -> float: ...
+
+    def kick_drift_predict(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        vx: FloatArray,
+        vy: FloatArray,
+        rho: FloatArray,
+        ax: FloatArray,
+        ay: FloatArray,
+        drho: FloatArray,
+        dt: float,
+    ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray]]: ...
+
+    def final_kick(
+        self,
+        halves: tuple[FloatArray, FloatArray, FloatArray],
+        rates: tuple[FloatArray, FloatArray, FloatArray],
+        dt: float,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]: ...
 
 
 def updates(rhs: RightHandSideBackend) -> ArrayUpdates:

@@ -216,23 +216,40 @@ class NumbaUpdates:
         """Worker threads: those of the right-hand side."""
         return self._rhs.threads
 
-    def half_kick(self, value: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
-        """``value + dt/2 rate`` as a new array."""
-        out: FloatArray = numba_kernels.half_kick(value, rate, 0.5 * dt)
-        return out
-
-    def drift(self, position: FloatArray, velocity: FloatArray, dt: float) -> None:
-        """``position += dt velocity``."""
-        numba_kernels.add_scaled(position, velocity, dt)
-
-    def kick_in_place(self, value_half: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
-        """``value_half += dt/2 rate``; returns ``value_half``."""
-        numba_kernels.add_scaled(value_half, rate, 0.5 * dt)
-        return value_half
-
     def max_squared_norm(self, u: FloatArray, v: FloatArray) -> float:
         """``max (u^2 + v^2)``."""
         return float(numba_kernels.max_squared_norm(u, v))
+
+    def kick_drift_predict(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        vx: FloatArray,
+        vy: FloatArray,
+        rho: FloatArray,
+        ax: FloatArray,
+        ay: FloatArray,
+        drho: FloatArray,
+        dt: float,
+    ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+        """:func:`sphref.integrator.kick_drift_predict` in one compiled pass
+        (halves and predictions are rows of two new ``(3, N)`` arrays)."""
+        n = x.shape[0]
+        halves = np.empty((3, n))
+        predicted = np.empty((3, n))
+        numba_kernels.kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, halves, predicted)
+        return (halves[0], halves[1], halves[2]), (predicted[0], predicted[1], predicted[2])
+
+    def final_kick(
+        self,
+        halves: tuple[FloatArray, FloatArray, FloatArray],
+        rates: tuple[FloatArray, FloatArray, FloatArray],
+        dt: float,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:func:`sphref.integrator.final_kick` in one compiled pass."""
+        vx, vy, rho = halves
+        numba_kernels.final_kick(vx, vy, rho, *rates, 0.5 * dt)
+        return vx, vy, rho
 
     def clearly_sound(self, particles: Particles, limits: Limits) -> bool:
         """``True`` only if none of :meth:`sphref.solver.Simulation.check`'s

@@ -504,19 +504,52 @@ REDUCTION_BLOCKS = 16
 
 
 @numba.njit(cache=True, nogil=True)
-def half_kick(value: np.ndarray, rate: np.ndarray, half_dt: float) -> np.ndarray:  # pragma: no cover
-    """``value + half_dt * rate`` as a new array."""
-    out = np.empty_like(value)
-    for k in range(value.shape[0]):
-        out[k] = value[k] + half_dt * rate[k]
-    return out
+def kick_drift_predict(
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+    drho: np.ndarray,
+    half_dt: float,
+    dt: float,
+    halves: np.ndarray,
+    predicted: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """:func:`sphref.integrator.kick_drift_predict` in one pass: ``halves``
+    and ``predicted`` (``(3, N)``: rows vx, vy, rho) written, ``x``, ``y``
+    drifted in place; each value as NumPy computes it."""
+    for k in range(x.shape[0]):
+        vx_half = vx[k] + half_dt * ax[k]
+        vy_half = vy[k] + half_dt * ay[k]
+        rho_half = rho[k] + half_dt * drho[k]
+        x[k] = x[k] + dt * vx_half
+        y[k] = y[k] + dt * vy_half
+        halves[0, k] = vx_half
+        halves[1, k] = vy_half
+        halves[2, k] = rho_half
+        predicted[0, k] = vx_half + half_dt * ax[k]
+        predicted[1, k] = vy_half + half_dt * ay[k]
+        predicted[2, k] = rho_half + half_dt * drho[k]
 
 
 @numba.njit(cache=True, nogil=True)
-def add_scaled(value: np.ndarray, rate: np.ndarray, factor: float) -> None:  # pragma: no cover
-    """``value += factor * rate`` in place."""
-    for k in range(value.shape[0]):
-        value[k] = value[k] + factor * rate[k]
+def final_kick(
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+    drho: np.ndarray,
+    half_dt: float,
+) -> None:  # pragma: no cover - compiled
+    """:func:`sphref.integrator.final_kick` in one pass, in place."""
+    for k in range(vx.shape[0]):
+        vx[k] = vx[k] + half_dt * ax[k]
+        vy[k] = vy[k] + half_dt * ay[k]
+        rho[k] = rho[k] + half_dt * drho[k]
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
