@@ -10,7 +10,7 @@ What it does:
   (:class:`sphref.neighbours.NeighbourList`'s contract: pairs ``i < j``
   within ``radius + skin``, sorted by ``(i, j)``, boundary-boundary pairs
   dropped, the same rebuild rule) built by binning the particles into cells
-  of half the side ``radius + skin`` and testing the 5 x 5 cells around each
+  whose side is half ``radius + skin`` and testing the 5 x 5 cells around each
   particle, in parallel (:func:`sphref.backends.numba_kernels.half_list`);
 - :class:`NumbaRightHandSide`: one pass over the half list; per particle
   ``a``, the kernel values of its pairs in a SIMD loop (a polynomial
