@@ -566,27 +566,29 @@ def _non_finite(value: float) -> int:  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def max_squared_norm(u: np.ndarray, v: np.ndarray) -> float:  # pragma: no cover - compiled
-    """``max_k (u_k^2 + v_k^2)``; NaN if any term is NaN (as ``np.max``), 0
-    when empty. A maximum does not depend on the order: exact."""
-    n = u.shape[0]
-    if n == 0:
-        return 0.0
-    n_blocks = min(REDUCTION_BLOCKS, n)
-    block_max = np.empty(n_blocks)
-    block_nans = np.zeros(n_blocks, dtype=np.int64)
-    for m in range(n_blocks):
-        top = -np.inf
-        nans = 0
-        for k in range(n * m // n_blocks, n * (m + 1) // n_blocks):
-            s = u[k] * u[k] + v[k] * v[k]
-            nans += s != s
-            top = _larger(top, s)
-        block_max[m] = top
-        block_nans[m] = nans
-    if block_nans.sum() > 0:
+def _max_squared(
+    u: np.ndarray, v: np.ndarray, u0: np.ndarray, v0: np.ndarray, relative: bool
+) -> float:  # pragma: no cover - compiled
+    """``max_k (du_k^2 + dv_k^2)`` with ``du = u - u0`` if ``relative``, else
+    ``u`` (``dv`` likewise); NaN if any term is NaN (as ``np.max``), 0 when
+    empty. A maximum does not depend on the order: exact."""
+    top = -np.inf
+    nans = 0
+    for k in range(u.shape[0]):
+        du = u[k] - u0[k] if relative else u[k]
+        dv = v[k] - v0[k] if relative else v[k]
+        s = du * du + dv * dv
+        nans += s != s
+        top = _larger(top, s)
+    if nans > 0:
         return np.nan
-    return float(block_max.max())
+    return top if u.shape[0] > 0 else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def max_squared_norm(u: np.ndarray, v: np.ndarray) -> float:  # pragma: no cover - compiled
+    """``max_k (u_k^2 + v_k^2)``, as :func:`sphref.integrator.max_squared_norm`."""
+    return _max_squared(u, v, u, v, False)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -594,28 +596,8 @@ def max_squared_displacement(
     x: np.ndarray, y: np.ndarray, x_built: np.ndarray, y_built: np.ndarray
 ) -> float:  # pragma: no cover - compiled
     """``max_k ((x_k - x_built_k)^2 + (y_k - y_built_k)^2)``, as
-    :meth:`sphref.neighbours.NeighbourList.needs_rebuild` computes it (NaN if
-    any is NaN)."""
-    n = x.shape[0]
-    if n == 0:
-        return 0.0
-    n_blocks = min(REDUCTION_BLOCKS, n)
-    block_max = np.empty(n_blocks)
-    block_nans = np.zeros(n_blocks, dtype=np.int64)
-    for m in range(n_blocks):
-        top = -np.inf
-        nans = 0
-        for k in range(n * m // n_blocks, n * (m + 1) // n_blocks):
-            ddx = x[k] - x_built[k]
-            ddy = y[k] - y_built[k]
-            s = ddx * ddx + ddy * ddy
-            nans += s != s
-            top = _larger(top, s)
-        block_max[m] = top
-        block_nans[m] = nans
-    if block_nans.sum() > 0:
-        return np.nan
-    return float(block_max.max())
+    :meth:`sphref.neighbours.NeighbourList.needs_rebuild` computes it."""
+    return _max_squared(x, y, x_built, y_built, True)
 
 
 @numba.njit(cache=True, nogil=True)
