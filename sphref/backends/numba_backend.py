@@ -39,7 +39,8 @@ free core for each of them when the backend is first made, else they sleep
 (:func:`wait_policy`); ``OMP_WAIT_POLICY`` or ``GOMP_SPINCOUNT`` set by the
 user is kept. No result depends on it.
 
-Cost: about 10 ns of CPU per pair per step (benchmarks/SOLVER_RESULTS.md);
+Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
+thread (benchmarks/SOLVER_RESULTS.md);
 memory: the half list (8 bytes per pair: 32-bit indices) and a few arrays
 per particle.
 The first call in a fresh install compiles the loops (seconds, cached on
