@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import lambertw
 
 from ._types import ArrayLike, FloatArray
 from ._validate import finite_scalar, nonnegative_array, nonnegative_scalar, positive_scalar
@@ -41,9 +40,24 @@ __all__ = [
 
 
 def _radius_of_max_speed() -> float:
-    """``x* = r*/s`` solving ``(1 + 2 x^2) exp(-x^2) = 1`` exactly via Lambert W."""
-    u = -2.0 * lambertw(-0.5 * math.exp(-0.5), k=-1).real
-    return math.sqrt((u - 1.0) / 2.0)
+    """``x* = r*/s`` solving ``(1 + 2 x^2) exp(-x^2) = 1``.
+
+    With ``u = x^2`` this is ``exp(u) = 1 + 2u``, whose positive root is
+    ``-W_{-1}(-exp(-1/2)/2) - 1/2`` (Lambert W). Newton's method on
+    ``f(u) = exp(u) - 1 - 2u`` from ``u = 1.5`` (right of the root, where
+    ``f`` is convex and increasing) falls monotonically onto it; it stops
+    when a step no longer shrinks, at the double nearest the root or one
+    ulp from it. (Computed here rather than with ``scipy.special.lambertw``,
+    so that importing this module does not load SciPy.)"""
+    u = 1.5
+    step = math.inf
+    while True:
+        new_step = (math.exp(u) - 1.0 - 2.0 * u) / (math.exp(u) - 2.0)
+        if not abs(new_step) < abs(step):
+            break
+        u -= new_step
+        step = new_step
+    return math.sqrt(u)
 
 
 #: Radius of the speed maximum in units of the core size ``s`` (1.1209064...).

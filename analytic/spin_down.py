@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import j1, jn_zeros, jv
 
 from ._types import ArrayLike, FloatArray
 from ._validate import finite_array, finite_scalar, positive_scalar
@@ -42,14 +41,16 @@ _J1_BOUND = 0.6
 # Terms are summed in blocks to bound memory (broadcast shape x block).
 _BLOCK = 256
 
-_zeros_cache: FloatArray = jn_zeros(1, _BLOCK)
+_zeros_cache: FloatArray = np.empty(0)
 
 
 def bessel_zeros(count: int) -> FloatArray:
     """The first ``count`` positive zeros ``l_n`` of ``J1`` (cached, grown on demand)."""
     global _zeros_cache
     if count > _zeros_cache.size:
-        _zeros_cache = jn_zeros(1, max(count, 2 * _zeros_cache.size))
+        from scipy.special import jn_zeros  # on first use: importing this module does not load SciPy
+
+        _zeros_cache = jn_zeros(1, max(count, 2 * _zeros_cache.size, _BLOCK))
     return _zeros_cache[:count]
 
 
@@ -69,6 +70,8 @@ def _terms_needed(scale: float, tau_min: float, tol: float) -> int:
     tail is below the geometric sum
     ``scale B p_{N+1} exp(-l_{N+1}^2 tau) / (1 - exp(-2 pi l_{N+1} tau))``.
     """
+    from scipy.special import jv
+
     n_checked = 0
     while True:
         zeros = bessel_zeros(n_checked + _BLOCK)
@@ -123,6 +126,8 @@ def tangential_velocity(
     tau = nu * t_arr / radius**2  # dimensionless time
     if scale == 0.0:
         return np.zeros(r_arr.shape)
+    from scipy.special import j1, jv
+
     n_terms = _terms_needed(scale, float(tau.min()), tol)
     zeros = bessel_zeros(max(n_terms, 1))
     xi = (r_arr / radius)[..., None]

@@ -88,7 +88,9 @@ def run_case(
         return wrapper
 
     sim.neighbours.update = cpu_timed("neighbours", sim.neighbours.update)
-    sim.rhs.evaluate = cpu_timed("rhs", sim.rhs.evaluate)
+    for name in ("evaluate", "evaluate_neighbours"):  # the solver calls the second where a backend has it
+        if hasattr(sim.rhs, name):
+            setattr(sim.rhs, name, cpu_timed("rhs", getattr(sim.rhs, name)))
     builds0 = sim.neighbours.n_builds
     start, start_cpu = time.perf_counter(), time.process_time()
     result = sim.run(1e9, max_steps=steps)

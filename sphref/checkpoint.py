@@ -126,8 +126,7 @@ def restore(sim: Simulation, checkpoint: dict[str, Any]) -> None:
     sim.dt = float(meta["dt"])
     sim.dt_criterion = str(meta["dt_criterion"])
     nl = sim.neighbours
-    nl.i = np.array(arrays["neighbours_i"])
-    nl.j = np.array(arrays["neighbours_j"])
+    nl.set_pairs(np.array(arrays["neighbours_i"]), np.array(arrays["neighbours_j"]), p.n)
     nl.n_builds = int(meta["n_builds"])
     if meta["has_built"]:
         nl._x_built = np.array(arrays["neighbours_x_built"])

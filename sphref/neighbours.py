@@ -16,9 +16,10 @@ particle; a check costs O(N) per step.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from . import _checks
 from ._types import ArrayLike, BoolArray, FloatArray, IndexArray
@@ -31,6 +32,15 @@ _CANDIDATE_SLACK = 1.0 + 1e-9
 # thrown away, so a cheap build beats a balanced one (faster build + query
 # than the defaults). The pairs found do not depend on these.
 _TREE_OPTIONS = {"leafsize": 8, "balanced_tree": False, "compact_nodes": False}
+
+
+def kd_tree(points: FloatArray, **options: object) -> Any:
+    """``scipy.spatial.cKDTree(points, **options)``. SciPy is imported on the
+    first tree, not with this module: a run whose backend brings its own
+    neighbour search (the Numba cell list) never loads it."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points, **options)
 
 
 def pairs_within(
@@ -51,7 +61,7 @@ def pairs_within(
     empty = np.empty(0, dtype=np.intp)
     if x.size < 2:
         return empty, empty
-    tree = cKDTree(np.column_stack((x, y)))
+    tree = kd_tree(np.column_stack((x, y)))
     candidates = tree.query_pairs(radius * _CANDIDATE_SLACK, output_type="ndarray")
     if candidates.size == 0:
         return empty, empty
@@ -96,7 +106,14 @@ class NeighbourList:
 
     @property
     def n_pairs(self) -> int:
-        return int(self.i.size)
+        return int(self.j.size)
+
+    def set_pairs(self, i: IndexArray, j: IndexArray, n_particles: int) -> None:
+        """Make ``(i, j)`` the list, pairs of ``n_particles`` particles sorted
+        as :meth:`build` leaves them (a checkpoint's list, restored)."""
+        if i.shape != j.shape or i.ndim != 1:
+            raise ValueError(f"i and j must be 1-D arrays of equal length, got {i.shape} and {j.shape}")
+        self.i, self.j = i, j
 
     def needs_rebuild(self, x: FloatArray, y: FloatArray) -> bool:
         """True when never built, or some particle moved more than ``skin/2``."""
@@ -127,7 +144,7 @@ class NeighbourList:
         reach = self.radius + self.skin
         self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
         if n >= 2:
-            tree = cKDTree(np.column_stack((x, y)), **_TREE_OPTIONS)
+            tree = kd_tree(np.column_stack((x, y)), **_TREE_OPTIONS)
             candidates = tree.query_pairs(reach * _CANDIDATE_SLACK, output_type="ndarray")
             del tree
             self.i, self.j = _sorted_kept_pairs(candidates, x, y, reach, self.drop_both)

@@ -179,16 +179,8 @@ class Simulation:
         t0 = time.perf_counter()
         self.neighbours.update(p.x, p.y)
         t1 = time.perf_counter()
-        drho, ax, ay = self.rhs.evaluate(
-            p.x,
-            p.y,
-            vx,
-            vy,
-            rho,
-            p.mass,
-            self.neighbours.i,
-            self.neighbours.j,
-            uniform_mass=self._uniform_mass,
+        drho, ax, ay = backends.rates(
+            self.rhs, self.neighbours, p.x, p.y, vx, vy, rho, p.mass, uniform_mass=self._uniform_mass
         )
         if self._any_boundary:  # boundary particles are not integrated
             drho[self._boundary] = 0.0

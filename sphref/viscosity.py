@@ -45,7 +45,6 @@ from dataclasses import dataclass
 from typing import Iterator, Protocol
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from . import _checks, kernel, neighbours, pairs
 from ._types import ArrayLike, FloatArray, IndexArray
@@ -259,7 +258,7 @@ def half_pairs_in_chunks(
     if n < 2:
         return
     points = np.column_stack((x, y))
-    tree = cKDTree(points)
+    tree = neighbours.kd_tree(points)
     reach = radius * neighbours._CANDIDATE_SLACK  # the candidate radius pairs_within searches
     # candidates per particle (both orders, itself included): plans blocks of ~chunk candidates
     counts = np.asarray(tree.query_ball_point(points, reach, return_length=True), dtype=np.int64)

@@ -68,6 +68,21 @@ def test_cell_list_finds_the_pairs_of_the_kd_tree_in_the_same_order(skin_over_h,
     assert np.array_equal(cells.offsets, np.searchsorted(cells.i, np.arange(x.size + 1)))
 
 
+def test_cell_list_keeps_offsets_and_partners_and_takes_a_list_back():
+    """The list is ``offsets`` and ``j``; ``i`` is formed from them, and a
+    list given back as ``(i, j)`` (a checkpoint's) becomes the same list."""
+    layout, x, y, rng = jittered_cloud(n_side=20, seed=7)
+    cells = numba_backend.CellListNeighbours(kernel.support_radius(H), 0.2 * H)
+    cells.build(x, y)
+    again = numba_backend.CellListNeighbours(kernel.support_radius(H), 0.2 * H)
+    again.set_pairs(cells.i.astype(np.int64), cells.j, x.size)
+    assert again.n_pairs == cells.n_pairs == cells.j.size > 0
+    assert np.array_equal(again.offsets, cells.offsets) and np.array_equal(again.j, cells.j)
+    assert again.j.dtype == np.int32
+    with pytest.raises(AttributeError, match="set_pairs"):
+        again.i = cells.i
+
+
 def test_cell_list_of_pairs_exactly_at_the_reach_and_of_coincident_points():
     """Integer coordinates: a pair at exactly the reach is in (``<=``), as in
     :mod:`sphref.neighbours`; coincident points are a pair."""
@@ -94,9 +109,13 @@ def test_one_and_two_threads_give_identical_bits(model):
         nl.build(x, y)
         term = viscosity.make(model, 0.1)
         rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term, threads=threads)
-        _, starts, _ = rhs._blocks(nl.i, nl.j, n)
+        starts, _ = rhs._blocks(nl.offsets, nl.j, n)
         assert starts.size - 1 > 2  # several blocks, both colours in use
-        results.append((nl.i, nl.j, *rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)))
+        # the solver's way (offsets and j as the list keeps them) and the (i, j) way
+        rates = rhs.evaluate_neighbours(x, y, vx, vy, rho, mass, nl)
+        for got, want in zip(rates, rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j), strict=True):
+            assert np.array_equal(got, want)
+        results.append((nl.i, nl.j, *rates))
     for other in results[1:]:
         for got, want in zip(other, results[0], strict=True):
             assert np.array_equal(got, want)
@@ -115,7 +134,7 @@ def test_unordered_particles_merge_the_blocks_and_stay_right():
     nl.build(x, y)
     term = viscosity.make("morris", 0.1)
     rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term)
-    _, starts, _ = rhs._blocks(nl.i, nl.j, n)
+    starts, _ = rhs._blocks(rhs._offsets(nl.i, n), nl.j, n)
     assert starts.size - 1 <= 2
     got = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
     want = backends.right_hand_side("reference", H, eos.make("tait", 5.0), term).evaluate(
@@ -235,3 +254,26 @@ def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
         reproduce.main(["--quick", "--backend", "fortran", "--out", str(tmp_path / "r")])
     assert stop.value.code == 2 and "--backend" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+def test_a_numba_run_restored_from_its_checkpoint_goes_on_to_the_same_bits(tmp_path):
+    """The cell list is saved as ``(i, j)`` and restored with ``set_pairs``:
+    the resumed run rebuilds when the unbroken one does and ends on the same
+    bits (the rates' summation order comes from the restored list)."""
+    from sphref import checkpoint
+
+    whole = small_vortex_simulation(backend="numba", fixed_dt=0.005)
+    half = small_vortex_simulation(backend="numba", fixed_dt=0.005)
+    whole.run(1e9, max_steps=60)  # steps counted, not times: no step is shortened to land on one
+    half.run(1e9, max_steps=30)
+    checkpoint.save(tmp_path, half, {"snapshots": {}}, {})
+    resumed = small_vortex_simulation(backend="numba", fixed_dt=0.005)
+    restored = checkpoint.load(tmp_path)
+    checkpoint.restore(resumed, restored)
+    assert isinstance(resumed.neighbours, numba_backend.CellListNeighbours)
+    assert np.array_equal(resumed.neighbours.offsets, half.neighbours.offsets)
+    resumed.run(1e9, max_steps=60)
+    assert resumed.step_count == whole.step_count and resumed.neighbours.n_builds == whole.neighbours.n_builds
+    assert whole.neighbours.n_builds > half.neighbours.n_builds  # the list was rebuilt after the restore
+    for name in ("x", "y", "vx", "vy", "rho"):
+        assert np.array_equal(getattr(resumed.particles, name), getattr(whole.particles, name)), name

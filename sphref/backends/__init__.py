@@ -144,6 +144,31 @@ def neighbour_list(
     return NeighbourList(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)
 
 
+def rates(
+    rhs: RightHandSideBackend,
+    neighbours: NeighbourList,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    rho: FloatArray,
+    mass: FloatArray,
+    *,
+    uniform_mass: float | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(drho_dt, ax, ay)`` of backend ``rhs`` over the solver's list
+    ``neighbours``: through the backend's own ``evaluate_neighbours`` where it
+    has one (the Numba backend reads its cell list as it is kept, without
+    ``i``), else ``rhs.evaluate`` with the list's ``(i, j)``."""
+    own = getattr(rhs, "evaluate_neighbours", None)
+    if own is not None:
+        found: tuple[FloatArray, FloatArray, FloatArray] = own(
+            x, y, vx, vy, rho, mass, neighbours, uniform_mass=uniform_mass
+        )
+        return found
+    return rhs.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+
+
 class ArrayUpdates(Protocol):
     """The leap-frog's per-step array work (:mod:`sphref.integrator`'s
     functions of the same names): what a backend may bring compiled. Each

@@ -143,15 +143,35 @@ _MAX_PARTICLES = 2**31 - 1
 
 class CellListNeighbours(NeighbourList):
     """:class:`sphref.neighbours.NeighbourList` with the compiled cell-list
-    build; also keeps each particle's run start (``offsets``). Its ``i`` and
-    ``j`` are 32-bit (half the memory of the list; any NumPy indexing takes
-    them)."""
+    build. It keeps each particle's run start (``offsets``) and the partners
+    ``j`` (32-bit), not ``i``: 4 bytes per pair instead of 8 (the
+    right-hand side reads ``offsets``). :attr:`i` is formed when asked for."""
 
     def __init__(self, *args: Any, threads: int = 1, **kwargs: Any) -> None:
+        self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
         super().__init__(*args, **kwargs)
         self.threads = threads
         _choose_wait_policy(threads)
-        self.offsets: IndexArray = np.zeros(1, dtype=np.int64)
+
+    @property
+    def i(self) -> IndexArray:
+        """Each pair's first particle (int32), formed from ``offsets``: a new
+        array of the list's length on every call."""
+        return np.repeat(np.arange(self.offsets.size - 1, dtype=np.int32), np.diff(self.offsets))
+
+    @i.setter
+    def i(self, value: IndexArray) -> None:
+        # only NeighbourList.__init__ sets i (to an empty list); anything else goes through set_pairs
+        if np.asarray(value).size:
+            raise AttributeError("the cell list's i is formed from its offsets: set the list with set_pairs")
+
+    def set_pairs(self, i: IndexArray, j: IndexArray, n_particles: int) -> None:
+        """Make ``(i, j)`` the list (sorted as :meth:`build` leaves them): ``i``
+        becomes ``offsets``."""
+        if i.shape != j.shape or i.ndim != 1:
+            raise ValueError(f"i and j must be 1-D arrays of equal length, got {i.shape} and {j.shape}")
+        self.offsets = numba_kernels.offsets_of(np.ascontiguousarray(i), int(n_particles))
+        self.j = np.ascontiguousarray(j, dtype=np.int32)
 
     def needs_rebuild(self, x: FloatArray, y: FloatArray) -> bool:
         """:meth:`sphref.neighbours.NeighbourList.needs_rebuild`, the largest
@@ -178,11 +198,11 @@ class CellListNeighbours(NeighbourList):
         n = x.size
         if n >= _MAX_PARTICLES:
             raise ValueError(f"the numba neighbour list holds fewer than {_MAX_PARTICLES} particles, got {n}")
-        self.i = self.j = np.empty(0, dtype=np.intp)  # free the old list first (peak memory)
+        self.j = np.empty(0, dtype=np.int32)  # free the old list first (peak memory)
         if n >= 2:
             drop: BoolArray = np.zeros(n, dtype=bool) if self.drop_both is None else self.drop_both
             _use_threads(self.threads)
-            self.i, self.j, self.offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop)
+            self.j, self.offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop)
         else:
             self.offsets = np.zeros(n + 1, dtype=np.int64)
         self._x_built = x.copy()
@@ -320,7 +340,9 @@ class NumbaRightHandSide:
         #: the leap-frog's array work, compiled (the solver takes it)
         self.updates = NumbaUpdates(self)
         self._layout_key: tuple[Any, ...] | None = None
-        self._layout: tuple[IndexArray, IndexArray, int] | None = None
+        self._layout: tuple[IndexArray, int] | None = None
+        self._offsets_key: tuple[Any, ...] | None = None
+        self._offsets_of_i: IndexArray | None = None
         self._work: tuple[FloatArray, FloatArray] | None = None
 
     def neighbour_list(
@@ -336,19 +358,28 @@ class NumbaRightHandSide:
             radius, skin, drop_both=drop_both, always_rebuild=always_rebuild, threads=self.threads
         )
 
-    def _blocks(self, i: IndexArray, j: IndexArray, n: int) -> tuple[IndexArray, IndexArray, int]:
-        """``(offsets, block_starts, max_run)`` of a half list, computed once
-        per list (recognised by weak references, like the tuned backend)."""
+    def _offsets(self, i: IndexArray, n: int) -> IndexArray:
+        """The run starts of a half list given as ``(i, j)``, computed once per
+        ``i`` (recognised by a weak reference, like the tuned backend)."""
+        key = self._offsets_key
+        if key is not None and self._offsets_of_i is not None and key[0]() is i and key[1:] == (i.size, n):
+            return self._offsets_of_i
+        self._offsets_key = (weakref.ref(i), i.size, n)
+        self._offsets_of_i = numba_kernels.offsets_of(i, n)
+        return self._offsets_of_i
+
+    def _blocks(self, offsets: IndexArray, j: IndexArray, n: int) -> tuple[IndexArray, int]:
+        """``(block_starts, max_run)`` of a half list, computed once per list
+        (recognised by weak references to ``offsets`` and ``j``)."""
         key = self._layout_key
         if (
             key is not None
             and self._layout is not None
-            and key[0]() is i
+            and key[0]() is offsets
             and key[1]() is j
-            and key[2:] == (i.size, n)
+            and key[2:] == (j.size, n)
         ):
             return self._layout
-        offsets = numba_kernels.offsets_of(i, n)
         runs = np.diff(offsets)
         max_run = int(runs.max()) if n else 0
         # furthest partner of each block of particles; blocks merge pairwise until
@@ -368,8 +399,8 @@ class NumbaRightHandSide:
             if ok or n_blocks == 1:
                 break
             n_blocks //= 2
-        self._layout_key = (weakref.ref(i), weakref.ref(j), i.size, n)
-        self._layout = (offsets, starts, max_run)
+        self._layout_key = (weakref.ref(offsets), weakref.ref(j), j.size, n)
+        self._layout = (starts, max_run)
         return self._layout
 
     def evaluate(
@@ -388,13 +419,47 @@ class NumbaRightHandSide:
         """Return ``(drho_dt, ax, ay)`` for all particles. ``i, j``: sorted half
         pair list. ``uniform_mass`` is accepted for the shared interface (this
         backend always uses ``mass``)."""
+        n = np.shape(x)[0]
+        return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n) if n else np.zeros(1, np.int64), j)
+
+    def evaluate_neighbours(
+        self,
+        x: ArrayLike,
+        y: ArrayLike,
+        vx: ArrayLike,
+        vy: ArrayLike,
+        rho: ArrayLike,
+        mass: ArrayLike,
+        neighbours: NeighbourList,
+        *,
+        uniform_mass: float | None = None,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`evaluate` over the solver's neighbour list: a cell list's
+        ``offsets`` and ``j`` as they are (its ``i`` is never formed), any
+        other list's ``(i, j)``."""
+        if isinstance(neighbours, CellListNeighbours):
+            return self._rates(x, y, vx, vy, rho, mass, neighbours.offsets, neighbours.j)
+        return self.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+
+    def _rates(
+        self,
+        x: ArrayLike,
+        y: ArrayLike,
+        vx: ArrayLike,
+        vy: ArrayLike,
+        rho: ArrayLike,
+        mass: ArrayLike,
+        offsets: IndexArray,
+        j: IndexArray,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The rates of the half list given by its run starts ``offsets`` and partners ``j``."""
         xs, ys, vxs, vys, rhos, masses = (
             np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass)
         )
         n = xs.size
         if n == 0:
             return np.zeros(0), np.zeros(0), np.zeros(0)
-        offsets, starts, max_run = self._blocks(i, j, n)
+        starts, max_run = self._blocks(offsets, j, n)
         _use_threads(self.threads)
         if self._work is None or self._work[0].shape[0] != n:
             # work arrays, kept between calls (fresh ones cost page faults)

@@ -185,10 +185,11 @@ def _partners(
 @numba.njit(cache=True, parallel=True)
 def half_list(
     x: np.ndarray, y: np.ndarray, reach: float, drop_both: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """``(i, j, offsets)``: every pair ``i < j`` within ``reach``, sorted by
-    ``(i, j)`` (int32), and the start of each ``i``'s run (``offsets[n]`` =
-    pairs).
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """``(j, offsets)``: every pair ``i < j`` within ``reach``, sorted by
+    ``(i, j)``, as the partners ``j`` (int32) of each ``i`` in turn and the
+    start of each ``i``'s run (``offsets[n]`` = pairs): pair ``k`` has ``i = a``
+    for ``offsets[a] <= k < offsets[a + 1]``.
 
     Two passes over the particles (count, then fill), each particle writing
     only its own run: no two threads write the same place, and the result
@@ -209,15 +210,13 @@ def half_list(
     for a in range(n):
         counts[a + 1] += counts[a]
     offsets = counts
-    # 32-bit indices (the caller checks n < 2^31): half the memory of the list
-    i = np.empty(offsets[n], dtype=np.int32)
+    # 32-bit indices (the caller checks n < 2^31): half the memory of int64
     j = np.empty(offsets[n], dtype=np.int32)
     for a in numba.prange(n):
         lo = offsets[a]
         run = j[lo : offsets[a + 1]]
         _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, run, True)
-        i[lo : offsets[a + 1]] = a
-    return i, j, offsets
+    return j, offsets
 
 
 @numba.njit(cache=True, nogil=True)
@@ -239,12 +238,6 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
 
 #: particles whose pairs' kernel values are computed in one SIMD loop
 PARTICLES_PER_CHUNK = 64
-
-
-#: floating-point liberties of the pair loop: fused multiply-adds only (no
-#: reassociation: every sum keeps its order, so the bits do not depend on
-#: the thread count)
-_PAIR_LOOP_MATH = {"contract"}
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"contract"})

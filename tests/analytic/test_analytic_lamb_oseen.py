@@ -30,6 +30,19 @@ def test_max_speed_constants_match_direct_maximisation():
     assert (1 + 2 * x * x) * math.exp(-x * x) == pytest.approx(1.0, abs=1e-15)
 
 
+def test_radius_of_max_speed_is_the_lambert_w_root_to_one_ulp():
+    # x*^2 = u solves exp(u) = 1 + 2u, u = -W_{-1}(-exp(-1/2)/2) - 1/2; the
+    # module finds it by Newton's method (no SciPy at import). The double
+    # nearest the root is 1.1209064227785341 (50-digit Newton in decimal); the
+    # two computations may round to neighbouring doubles, never further apart.
+    from scipy.special import lambertw
+
+    u = -2.0 * lambertw(-0.5 * math.exp(-0.5), k=-1).real
+    closed_form = math.sqrt((u - 1.0) / 2.0)
+    assert abs(lo.RADIUS_OF_MAX_SPEED - closed_form) <= math.ulp(closed_form)
+    assert lo.RADIUS_OF_MAX_SPEED == 1.1209064227785341
+
+
 @pytest.mark.parametrize("t", [0.0, 1.0, 10.0])
 def test_max_speed_is_the_profile_maximum(t):
     speed, radius = lo.max_speed(t, q=0.5, r0=1.0, nu=0.1)
