@@ -3,8 +3,10 @@
 The Lamb–Oseen square of side D = 24.8 at dx = 0.2, 0.1, 0.05 (16641, 64009,
 251001 particles), Morris term, Tait with the scene's delta_rho, c = 5, for a
 fixed number of steps (neighbour rebuilds happen as they would in a run, so
-their cost is amortised as in production). Each case runs in its own
-subprocess so that its peak RSS is its own.
+their cost is amortised as in production), after ``--warmup`` untimed steps
+(the first calls load the compiled kernels: a one-time cost, measured by
+``benchmarks/numba_jit.py``). Each case runs in its own subprocess so that
+its peak RSS is its own (the peak includes the warm-up).
 
 Prints a table and, with ``--json PATH``, writes for each case:
 ``n_particles``, ``n_pairs``, ``steps``, ``particle_steps_per_s``,
@@ -23,11 +25,14 @@ runs with each backend in turn (back to back, so their ratio is measured
 under the same load) and the JSON gets ``ratios``. ``--threads`` sets the
 worker threads (default min(2, CPUs); results are bitwise the same for any
 count), ``--skin-over-h`` the neighbour skin (default the scene's 0.2). Each
-case reports the 1-minute load average at its end.
+case reports the 1-minute load average at its end. ``--repeat R`` runs every
+case R times, interleaved (case by case, backend by backend), and reports the
+run of median wall time (the JSON keeps every run's rate beside it): on a
+shared machine one run can be 20 % off.
 
-Cost: about 1.5 minutes per backend. Command::
+Cost: about 1.5 minutes per backend and repeat. Command::
 
-    python benchmarks/throughput.py --backend numpy numba --json benchmarks/throughput.json
+    python benchmarks/throughput.py --backend numpy numba --repeat 3 --json benchmarks/throughput.json
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ def run_case(
     skin_over_h: float | None = None,
     delta_rho: float | None = None,
     backend: str = "numpy",
+    warmup: int = 5,
 ) -> dict:
     from sphref.scenes import lamb_oseen
     from sphref.solver import Simulation
@@ -71,7 +77,11 @@ def run_case(
         threads=threads,
         backend=backend,
     )
-    for key in sim.timers:  # the start-up evaluation is not a step
+    # warm-up steps, not timed: the first calls of the compiled kernels load
+    # them (a one-time cost, benchmarks/numba_jit.py's) and fresh arrays fault
+    # their pages in; what follows is the steady step of a long run
+    sim.run(1e9, max_steps=warmup)
+    for key in sim.timers:  # neither the start-up evaluation nor the warm-up is timed
         sim.timers[key] = 0.0
     # CPU seconds (all threads of the process) of the two big phases, beside the
     # solver's wall-clock timers: on a shared machine these are the stable figures
@@ -93,10 +103,10 @@ def run_case(
             setattr(sim.rhs, name, cpu_timed("rhs", getattr(sim.rhs, name)))
     builds0 = sim.neighbours.n_builds
     start, start_cpu = time.perf_counter(), time.process_time()
-    result = sim.run(1e9, max_steps=steps)
+    result = sim.run(1e9, max_steps=warmup + steps)
     wall = time.perf_counter() - start
     cpu = time.process_time() - start_cpu
-    assert result.ok and result.steps == steps
+    assert result.ok and sim.step_count == warmup + steps
     n = sim.particles.n
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
     return {
@@ -104,6 +114,7 @@ def run_case(
         "n_particles": n,
         "n_pairs": sim.neighbours.n_pairs,
         "steps": steps,
+        "warmup_steps": warmup,
         "backend": backend,
         "threads": sim.rhs.threads,
         "skin_over_h": skin_over_h,
@@ -125,10 +136,34 @@ def run_case(
     }
 
 
+def _print_case(r: dict) -> None:
+    s = r["seconds_per_step"]
+    print(
+        f"{r['backend']:>9} N={r['n_particles']:7d} pairs={r['n_pairs']:8d} threads={r['threads']} "
+        f"{r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
+        f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.2f})  "
+        f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
+        f"update {s['update']:.4f}); CPU-s/step {r['cpu_seconds_per_step']['total']:.4f} "
+        f"(neighbours {r['cpu_seconds_per_step']['neighbours']:.4f}, "
+        f"rhs {r['cpu_seconds_per_step']['rhs']:.4f}) "
+        f"builds {r['neighbour_builds']}  "
+        f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = "
+        f"{r['rss_bytes_per_particle']:.0f} B/particle",
+        flush=True,
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON here")
     parser.add_argument("--steps", type=int, default=60, help="steps per case (default: 60)")
+    parser.add_argument("--warmup", type=int, default=5, help="untimed steps before them (default: 5)")
+    parser.add_argument(
+        "--repeat",
+        type=int,
+        default=1,
+        help="runs of each case, interleaved over cases and backends; the median is reported (default: 1)",
+    )
     parser.add_argument("--threads", type=int, help="right-hand-side threads (default: min(2, CPUs))")
     parser.add_argument("--skin-over-h", type=float, help="neighbour skin over h (default: the scene's, 0.2)")
     parser.add_argument(
@@ -145,7 +180,13 @@ def main(argv: list[str] | None = None) -> int:
         print(
             json.dumps(
                 run_case(
-                    args.case, args.steps, args.threads, args.skin_over_h, args.delta_rho, args.backend[0]
+                    args.case,
+                    args.steps,
+                    args.threads,
+                    args.skin_over_h,
+                    args.delta_rho,
+                    args.backend[0],
+                    args.warmup,
                 )
             )
         )
@@ -158,32 +199,35 @@ def main(argv: list[str] | None = None) -> int:
         extra += ["--skin-over-h", str(args.skin_over_h)]
     if args.delta_rho is not None:
         extra += ["--delta-rho", str(args.delta_rho)]
+    extra += ["--warmup", str(args.warmup)]
+    runs: dict[tuple[str, float], list[dict]] = {(b, dx): [] for b in args.backend for dx in CASES}
+    for _ in range(args.repeat):
+        for dx in CASES:
+            for backend in args.backend:
+                child = subprocess.run(
+                    [sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)]
+                    + ["--backend", backend]
+                    + extra,
+                    capture_output=True,
+                    text=True,
+                    check=True,
+                )
+                r = json.loads(child.stdout.strip().splitlines()[-1])
+                runs[backend, dx].append(r)
+                _print_case(r)
     for dx in CASES:
         for backend in args.backend:
-            child = subprocess.run(
-                [sys.executable, __file__, "--case", str(dx), "--steps", str(args.steps)]
-                + ["--backend", backend]
-                + extra,
-                capture_output=True,
-                text=True,
-                check=True,
-            )
-            results[backend].append(json.loads(child.stdout.strip().splitlines()[-1]))
-            r = results[backend][-1]
-            s = r["seconds_per_step"]
-            print(
-                f"{backend:>9} N={r['n_particles']:7d} pairs={r['n_pairs']:8d} threads={r['threads']} "
-                f"{r['particle_steps_per_s'] / 1e6:6.3f} M p-steps/s "
-                f"({r['particle_steps_per_cpu_s'] / 1e6:.3f} per CPU-s, load {r['load_average_1min']:.2f})  "
-                f"s/step total {s['total']:.4f} (neighbours {s['neighbours']:.4f}, rhs {s['rhs']:.4f}, "
-                f"update {s['update']:.4f}); CPU-s/step {r['cpu_seconds_per_step']['total']:.4f} "
-                f"(neighbours {r['cpu_seconds_per_step']['neighbours']:.4f}, "
-                f"rhs {r['cpu_seconds_per_step']['rhs']:.4f}) "
-                f"builds {r['neighbour_builds']}  "
-                f"peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB = "
-                f"{r['rss_bytes_per_particle']:.0f} B/particle",
-                flush=True,
-            )
+            rows = sorted(runs[backend, dx], key=lambda r: r["wall_seconds"])
+            median = dict(rows[(len(rows) - 1) // 2])  # the lower median for an even count
+            median["repeats_particle_steps_per_s"] = [r["particle_steps_per_s"] for r in runs[backend, dx]]
+            median["repeats_load_average_1min"] = [r["load_average_1min"] for r in runs[backend, dx]]
+            results[backend].append(median)
+    if args.repeat > 1:
+        print(f"medians of {args.repeat} runs:")
+        for backend in args.backend:
+            for r in results[backend]:
+                _print_case(r)
+
     summary: dict = {"cases": [r for backend in args.backend for r in results[backend]], "backends": {}}
     for backend, rows in results.items():
         per_particle = [r["seconds_per_step"]["total"] / r["n_particles"] for r in rows]

@@ -336,7 +336,6 @@ class NumbaRightHandSide:
         _choose_wait_policy(self.threads)
         self._model, self._coefficient = _viscous_code(viscous)
         self._eos = _eos_code(eos)
-        self._p_over_rho2 = np.empty(0)
         #: the leap-frog's array work, compiled (the solver takes it)
         self.updates = NumbaUpdates(self)
         self._layout_key: tuple[Any, ...] | None = None
@@ -464,13 +463,9 @@ class NumbaRightHandSide:
         if self._work is None or self._work[0].shape[0] != n:
             # work arrays, kept between calls (fresh ones cost page faults)
             self._work = (np.empty((n, len(numba_kernels.STATE_COLUMNS))), np.empty((2 * n, 4)))
-            self._p_over_rho2 = np.empty(n)
-        p_over_rho2 = self._p_over_rho2
         code, stiffness, reference_density = self._eos
-        if code:
-            numba_kernels.pressure_over_density2(rhos, code, stiffness, reference_density, p_over_rho2)
-        else:
-            p_over_rho2[:] = self.eos.pressure(rhos) / (rhos * rhos)
+        # the compiled EOS is evaluated inside the loop; any other EOS's values go in
+        p_over_rho2 = np.empty(0) if code else self.eos.pressure(rhos) / (rhos * rhos)
         h = self.h
         drho, ax, ay = numba_kernels.rates(
             starts,
@@ -483,6 +478,9 @@ class NumbaRightHandSide:
             rhos,
             masses,
             p_over_rho2,
+            code,
+            stiffness,
+            reference_density,
             h,
             kernel.normalisation(h),
             kernel.support_radius(h) ** 2,

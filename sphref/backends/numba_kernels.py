@@ -376,6 +376,9 @@ def rates(
     rho: np.ndarray,
     mass: np.ndarray,
     p_over_rho2: np.ndarray,
+    eos_code: int,
+    stiffness: float,
+    reference_density: float,
     h: float,
     normalisation: float,
     support2: float,
@@ -388,28 +391,35 @@ def rates(
     """``(d rho/dt, ax, ay)`` over the half list, block by block in parallel.
 
     ``state`` (``(N, 8)``) is a work array, first filled with the
-    per-particle inputs (columns :data:`STATE_COLUMNS`). Block ``k`` holds
+    per-particle inputs (columns :data:`STATE_COLUMNS`; ``P / rho^2`` from
+    the EOS of ``eos_code`` as :func:`pressure_over_density2` computes it,
+    or, for code 0, from ``p_over_rho2``). Block ``k`` holds
     the particles ``block_starts[k] <= a < block_starts[k+1]`` and writes
     only to particles below ``block_starts[k+2]`` (the caller checks it),
     into its own rows of ``buffer`` (``(2N, 4)``; the rows of block ``k``
     start at :func:`block_buffer_starts`'s ``k``-th), so no two threads
     write the same number. Then each particle's rate is its own
     block's sum plus the previous block's, in that order: the same bits for
-    any thread count. One parallel region per evaluation (waking the
-    workers is the costly part of a short one)."""
+    any thread count. Three parallel loops over the blocks: the state rows,
+    the pairs, the sums."""
     n = x.shape[0]
-    for a in range(n):
-        state[a, 0] = x[a]
-        state[a, 1] = y[a]
-        state[a, 2] = vx[a]
-        state[a, 3] = vy[a]
-        state[a, 4] = rho[a]
-        state[a, 5] = mass[a]
-        state[a, 6] = p_over_rho2[a]
-        state[a, 7] = 0.0
     n_blocks = block_starts.shape[0] - 1
+    for k in numba.prange(n_blocks):  # the state rows, block by block
+        for a in range(block_starts[k], block_starts[k + 1]):
+            state[a, 0] = x[a]
+            state[a, 1] = y[a]
+            state[a, 2] = vx[a]
+            state[a, 3] = vy[a]
+            state[a, 4] = rho[a]
+            state[a, 5] = mass[a]
+            state[a, 6] = (
+                p_over_rho2[a]
+                if eos_code == 0
+                else _pressure_over_density2(rho[a], eos_code, stiffness, reference_density)
+            )
+            state[a, 7] = 0.0
     base = block_buffer_starts(block_starts, n)
-    for k in numba.prange(n_blocks):
+    for k in numba.prange(n_blocks):  # the pair loop, block by block
         lo = block_starts[k]
         rows = buffer[base[k] : base[k + 1]]
         rows[:, :] = 0.0
@@ -430,7 +440,7 @@ def rates(
     drho = np.empty(n)
     ax = np.empty(n)
     ay = np.empty(n)
-    for k in range(n_blocks):
+    for k in numba.prange(n_blocks):  # each particle's two parts, added in a fixed order
         lo, hi = block_starts[k], block_starts[k + 1]
         own = base[k]
         for a in range(lo, hi):
@@ -474,18 +484,25 @@ def pressure_over_density2(
     Tait ``stiffness ((rho/rho_ref)^gamma - 1)`` with the power by repeated
     squaring for gamma 7, linear ``c^2 rho`` (``stiffness`` = ``c^2``)."""
     for a in range(rho.shape[0]):
-        r = rho[a]
-        if code == EOS_LINEAR:
-            p = stiffness * r
+        out[a] = _pressure_over_density2(rho[a], code, stiffness, reference_density)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _pressure_over_density2(
+    r: float, code: int, stiffness: float, reference_density: float
+) -> float:  # pragma: no cover - compiled
+    """:func:`pressure_over_density2` of one density ``r``."""
+    if code == EOS_LINEAR:
+        p = stiffness * r
+    else:
+        ratio = r / reference_density
+        if code == EOS_TAIT7:
+            ratio2 = ratio * ratio
+            powered = ratio2 * ratio2 * ratio2 * ratio
         else:
-            ratio = r / reference_density
-            if code == EOS_TAIT7:
-                ratio2 = ratio * ratio
-                powered = ratio2 * ratio2 * ratio2 * ratio
-            else:
-                powered = ratio
-            p = stiffness * (powered - 1.0)
-        out[a] = p / (r * r)
+            powered = ratio
+        p = stiffness * (powered - 1.0)
+    return p / (r * r)
 
 
 # -- the leap-frog's array work (sphref.integrator's updates) ----------------------------
