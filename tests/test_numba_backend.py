@@ -256,6 +256,28 @@ def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
     assert not (tmp_path / "r").exists()
 
 
+def test_the_study_estimates_a_run_with_the_backend_it_runs_on():
+    """The printed plan uses the cost model of the runs' backend: numba's
+    measured figure, not numpy's (which overstated a numba nr = 526 run 9x)."""
+    from sphref.scenes import lamb_oseen
+    from sphref.study import runs
+
+    params = lamb_oseen.Params(dx=0.1)
+    numpy_s = runs.estimated_seconds(64009, params)
+    with runs.backend_for_runs("numba"):
+        numba_s = runs.estimated_seconds(64009, params)
+    steps = runs.estimated_steps(params)
+    per_step = runs.SECONDS_PER_STEP
+    assert numpy_s == pytest.approx(
+        steps * (per_step + 64009 * runs.SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"])
+    )
+    assert numba_s == pytest.approx(
+        steps * (per_step + 64009 * runs.SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numba"])
+    )
+    assert numba_s < numpy_s / 2
+    assert runs.estimated_seconds(64009, params, backend="numba") == numba_s
+
+
 def test_a_numba_run_restored_from_its_checkpoint_goes_on_to_the_same_bits(tmp_path):
     """The cell list is saved as ``(i, j)`` and restored with ``set_pairs``:
     the resumed run rebuilds when the unbroken one does and ends on the same

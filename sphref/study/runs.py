@@ -40,9 +40,17 @@ SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
     "numpy": 1.32e-6,
     # numpy / reference wall time: 1.9-2.6 from 16641 to 64009 particles (benchmarks/SOLVER_RESULTS.md)
     "reference": 1.32e-6 * 2.3,
+    # the nr = 526 MVT run: 14840 steps of 870857 particles in 5107 s of
+    # running (two threads, load ~2); the nr = 44 rigid-rotation runs on one
+    # thread beside it gave 4.7e-7 (benchmarks/STUDY_RESULTS.md)
+    "numba": 4.0e-7,
 }
 #: the numpy backend's (the default), kept under its old name
 SECONDS_PER_PARTICLE_STEP = SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"]
+#: wall seconds between the checkpoints of a study run: one killed outright
+#: (a session's end, a lost machine) loses at most this much; a shorter run
+#: never writes one, and checkpoints change no result (tests/test_status.py)
+CHECKPOINT_SECONDS = 600.0
 #: extra cost of MLS density re-initialisation every 10 steps (25.3 s against
 #: 16.2 s for the same vortex-pair run; benchmarks/STUDY_RESULTS.md)
 REINIT_EVERY_10_FACTOR = 1.56
@@ -79,10 +87,12 @@ def estimated_steps(params: CommonParams) -> float:
     return duration / (params.cfl * params.h_over_dx * params.dx / params.sound_speed)
 
 
-def estimated_seconds(n_particles: int, params: CommonParams, *, backend: str = "numpy") -> float:
+def estimated_seconds(n_particles: int, params: CommonParams, *, backend: str | None = None) -> float:
     """Estimated wall time of a run of ``n_particles`` particles for ``params``
-    with ``backend`` (the measured cost model of :data:`SECONDS_PER_STEP`);
-    MLS density re-initialisation adds its measured share."""
+    with ``backend`` (default: the one :func:`run_case` uses now; the
+    measured cost model of :data:`SECONDS_PER_STEP`); MLS density
+    re-initialisation adds its measured share."""
+    backend = _runs_backend if backend is None else backend
     if backend not in SECONDS_PER_PARTICLE_STEP_BY_BACKEND:
         raise ValueError(
             f"backend must be one of {', '.join(SECONDS_PER_PARTICLE_STEP_BY_BACKEND)}, got {backend!r}"
@@ -111,15 +121,16 @@ def run_case(
     *,
     progress: bool = False,
     log: Callable[[str], None] = print,
-    checkpoint_every: float | None = None,
+    checkpoint_every: float | None = CHECKPOINT_SECONDS,
 ) -> RunRecord:
     """Run ``scene`` with ``params`` into ``run_dir`` and read it back.
 
     A finished run (``ok`` or ``blew-up``) with the same parameters already in
     ``run_dir`` is reused; an interrupted one resumes from its checkpoint;
     anything else (an error, other parameters) runs again.
-    ``checkpoint_every``: wall-clock seconds between checkpoints (``None``:
-    only on Ctrl-C), so that a run killed outright resumes from the last.
+    ``checkpoint_every``: wall-clock seconds between checkpoints (default
+    :data:`CHECKPOINT_SECONDS`; ``None``: only on Ctrl-C), so that a run
+    killed outright resumes from the last.
     A blow-up, or any error raised by the run, becomes the record's
     ``status`` (shown in the tables), never an exception.
     """

@@ -715,11 +715,6 @@ def reading_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
 # ---------------------------------------------------------------------------
 
 
-#: wall seconds between the checkpoints of an nr = 526 run (hours long): a run
-#: killed outright loses at most this much (one checkpoint: ~0.3 GB, seconds)
-NR526_CHECKPOINT_SECONDS = 600.0
-
-
 def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int = 10) -> float:
     """Measured seconds per particle-step at ``probe_dx`` (after one warm-up
     step), extrapolated to 526 rings and t = 14."""
@@ -794,7 +789,6 @@ def _nr526_cell(term: str) -> Callable[[Path, str], dict[str, Any]]:
             params,
             cell_dir / term,
             progress=True,
-            checkpoint_every=NR526_CHECKPOINT_SECONDS,
         )
         row = {
             "term": f"{term} ({paper.PAPER_NAMES[term]})",
