@@ -271,7 +271,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"sphref reproduce: error: {error}", file=sys.stderr)
         return 2
     try:
-        reproduce(args.out, args.mode, only=args.only, cells=cells, backend=args.backend)
+        # the cells are made again inside the backend's block: their estimates are that backend's
+        reproduce(args.out, args.mode, only=args.only, backend=args.backend)
     except KeyboardInterrupt as stopped:  # Ctrl-C: the run stopped at a step boundary, checkpointed
         where = f": {stopped}" if str(stopped) else ""
         print(
