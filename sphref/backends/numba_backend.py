@@ -16,8 +16,9 @@ What it does:
   ``a``, the kernel values of its pairs in a SIMD loop (a polynomial
   ``exp``, :mod:`sphref.backends.numba_kernels`), then the continuity,
   pressure and viscous pair terms, ``a``'s sums in registers and ``b``'s
-  added pair by pair. The EOS's pressure is evaluated per particle by
-  :mod:`sphref.eos` (so both families, and any other, work unchanged). The
+  added pair by pair. The EOS's ``P / rho^2`` is computed per particle as
+  :mod:`sphref.eos` computes it (Tait with gamma 7 or 1, linear: compiled,
+  the same bits; any other EOS: by :mod:`sphref.eos` itself). The
   kernel is the Gaussian of :mod:`sphref.kernel` (``F = -(2/h^2) W``, ``H =
   (4/h^4) W``), written into the loop.
 
@@ -29,10 +30,11 @@ does not, e.g. an unordered cloud, the blocks are merged until it holds,
 down to one), into a buffer of its own; the blocks run in parallel, then
 each particle's rate is its block's sum plus the previous block's, in that
 order. No two threads ever write the same number, and each rate is summed
-in the same order whatever the number of threads. No atomics. One parallel
-region per evaluation: waking the worker threads is the costly part of a
-short one. The leap-frog's array updates (:class:`NumbaUpdates`) are
-compiled serial loops, the same bits as :mod:`sphref.integrator`.
+in the same order whatever the number of threads. No atomics. Three
+parallel loops over the blocks per evaluation: the per-particle state rows,
+the pairs, the two parts' sums. The leap-frog's array updates
+(:class:`NumbaUpdates`) are compiled loops, the same bits as
+:mod:`sphref.integrator`.
 
 Waiting workers spin (``OMP_WAIT_POLICY=ACTIVE``) when the machine has a
 free core for each of them when the backend is first made, else they sleep
@@ -41,8 +43,10 @@ user is kept. No result depends on it.
 
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
-memory: the half list (8 bytes per pair: 32-bit indices) and a few arrays
-per particle.
+memory: the half list as partners and run starts (4 bytes per pair, 8 per
+particle), about 330 bytes per particle of other arrays, and a fixed
+~160 MiB for the runtime (Python, NumPy, Numba and LLVM, the loaded kernels;
+``benchmarks/memory.py``).
 The first call in a fresh install compiles the loops (seconds, cached on
 disk for later processes).
 """
