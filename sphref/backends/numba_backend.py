@@ -44,7 +44,7 @@ user is kept. No result depends on it.
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
 memory: the half list as partners and run starts (4 bytes per pair, 8 per
-particle), about 330 bytes per particle of other arrays, and a fixed
+particle), about 320 bytes per particle of other arrays, and a fixed
 ~160 MiB for the runtime (Python, NumPy, Numba and LLVM, the loaded kernels;
 ``benchmarks/memory.py``).
 The first call in a fresh install compiles the loops (seconds, cached on
