@@ -14,7 +14,9 @@ bits as one never stopped:
   pairs but sum them in another order, changing the last bits;
 - the writer's state (:meth:`sphref.output.RunWriter.state`): the time
   series' text so far, its rows, the snapshots so far;
-- the run's ``config.json`` contents, which a resume must match.
+- the run's ``config.json`` contents, which a resume must match;
+- the run's wall time and the solver's timers so far (they change no
+  result: the resumed run's ``status.json`` counts the whole run).
 
 It is written to ``checkpoint.tmp.npz`` and renamed over ``checkpoint.npz``
 (a kill mid-write leaves the previous checkpoint whole). Cost: O(N + pairs)
@@ -45,9 +47,16 @@ _RATES = ("drho", "ax", "ay")
 
 
 def save(
-    out_dir: str | os.PathLike[str], sim: Simulation, writer_state: dict[str, Any], config: dict[str, Any]
+    out_dir: str | os.PathLike[str],
+    sim: Simulation,
+    writer_state: dict[str, Any],
+    config: dict[str, Any],
+    *,
+    wall_seconds: float = 0.0,
 ) -> Path:
-    """Write the checkpoint of ``sim`` (and the writer's state) into ``out_dir``."""
+    """Write the checkpoint of ``sim`` (and the writer's state) into
+    ``out_dir``; ``wall_seconds``: the run's wall time so far, kept with the
+    solver's timers so that a resumed run reports the time of the whole run."""
     arrays: dict[str, NDArray[Any]] = {}
     p = sim.particles
     for name in _PARTICLE_FIELDS:
@@ -74,6 +83,8 @@ def save(
         "dt": sim.dt,
         "dt_criterion": sim.dt_criterion,
         "n_builds": nl.n_builds,
+        "wall_seconds": float(wall_seconds),
+        "timers": {k: float(v) for k, v in sim.timers.items()},
         "has_built": has_built,
         "writer": {k: v for k, v in writer_state.items() if k != "snapshots"},
         "snapshot_keys": sorted(snapshots),
@@ -128,6 +139,7 @@ def restore(sim: Simulation, checkpoint: dict[str, Any]) -> None:
     nl = sim.neighbours
     nl.set_pairs(np.array(arrays["neighbours_i"]), np.array(arrays["neighbours_j"]), p.n)
     nl.n_builds = int(meta["n_builds"])
+    sim.timers.update(meta.get("timers", {}))  # (a checkpoint written before they were kept: from zero)
     if meta["has_built"]:
         nl._x_built = np.array(arrays["neighbours_x_built"])
         nl._y_built = np.array(arrays["neighbours_y_built"])

@@ -87,6 +87,11 @@ def test_ctrl_c_stops_cleanly_and_resume_is_byte_identical(tmp_path, uninterrupt
     assert cli.main(["run", "lamb-oseen", "--resume", str(out), "--no-progress"]) == 0
     assert "done" in capsys.readouterr().out
     _same_bytes(out, uninterrupted)
+    # the resumed run's times are the whole run's: the part before the stop is kept
+    finished = json.loads((out / "status.json").read_text())
+    assert finished["wall_seconds"] > status["wall_seconds"] > 0
+    for name, seconds in status["timers_seconds"].items():
+        assert finished["timers_seconds"][name] > seconds > 0, name
     assert RunRecord.load(out).ok
     assert not (out / "checkpoint.npz").exists()  # a finished run needs none
 

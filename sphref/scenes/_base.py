@@ -556,13 +556,17 @@ def run_scene(
         label=f"{scene.name}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
         resume=None if saved is None else checkpoint.writer_state(saved),
     )
+    before = 0.0  # wall seconds of the run before this resume
     if saved is not None:
         checkpoint.restore(sim, saved)
         stops = stops[stops > sim.t + 1e-12]
+        before = float(saved["meta"].get("wall_seconds", 0.0))
     last_checkpoint = time.monotonic()
+    started = time.perf_counter()
 
     def save_checkpoint(s: Simulation) -> None:
-        checkpoint.save(path, s, writer.state(s.t), wanted)
+        wall = before + time.perf_counter() - started
+        checkpoint.save(path, s, writer.state(s.t), wanted, wall_seconds=wall)
 
     def maybe_checkpoint(s: Simulation) -> None:
         nonlocal last_checkpoint
@@ -570,7 +574,6 @@ def run_scene(
             save_checkpoint(s)
             last_checkpoint = time.monotonic()
 
-    started = time.perf_counter()
     try:
         with interrupt.stop_at_step_boundary() as stop:
             result = sim.run(
@@ -583,13 +586,16 @@ def run_scene(
                 stop=stop,
             )
     except BaseException as error:  # an error, or a second Ctrl-C mid-step: say so in status.json
-        so_far = RunResult(sim.t, sim.step_count, None, time.perf_counter() - started, dict(sim.timers))
+        so_far = RunResult(
+            sim.t, sim.step_count, None, before + time.perf_counter() - started, dict(sim.timers)
+        )
         kind = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
         try:
             writer.finish(so_far, status=kind, reason=f"{type(error).__name__}: {error}".rstrip(": "))
         except Exception:  # the original error is the one to report
             writer.close()
         raise
+    result = dataclasses.replace(result, wall_seconds=before + result.wall_seconds)  # the whole run's
     if result.interrupted:
         save_checkpoint(sim)
         writer.finish(
