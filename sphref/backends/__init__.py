@@ -16,6 +16,12 @@ docs/equations.md#wcsph-equations), chosen by name::
   equations compiled with Numba, with its own cell-list neighbour search
   (:func:`neighbour_list`).
 
+The solver asks a backend for three things beside ``evaluate``, each with a
+plain default: its neighbour list (:func:`neighbour_list`), the rates over
+that list (:func:`rates`: a backend's ``evaluate_neighbours`` may read the
+list in its own form, e.g. the Numba cell list's run starts instead of
+``i``) and the leap-frog's array work (:func:`updates`).
+
 A backend is registered in :data:`_FACTORIES` by name with a function
 ``make(h, eos, viscous, threads) -> object with evaluate(...)``; an optional
 backend imports its dependencies inside that function, so that a missing
