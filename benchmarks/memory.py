@@ -13,7 +13,11 @@ size (``VmRSS``/``VmHWM`` of ``/proc/self/status``, Linux) at four points:
 - ``peak``: the high-water mark over ``--steps`` steps of the N-particle run.
 
 and reports ``peak / N`` (what ``throughput.py`` calls bytes per particle)
-and ``(peak - fixed) / N``, the part that grows with the particles.
+and ``(peak - fixed) / N``, the part that grows with the particles. The
+resident set also counts the pages of shared libraries the process has
+touched (``RssFile``: for Numba, mostly LLVM's ``libllvmlite.so``), which
+are clean, shared with every other process using them and constant once
+loaded; ``private / N`` is the peak less them, ``(peak - RssFile) / N``.
 
 Cost: about 1 minute. Command::
 
@@ -32,14 +36,20 @@ CASES = (0.2, 0.1, 0.05)
 WARM_DX = 0.4
 
 
-def _rss_mib() -> tuple[float, float]:
-    """``(VmRSS, VmHWM)`` of this process in MiB."""
+def _status_mib(*names: str) -> tuple[float, ...]:
+    """Fields of ``/proc/self/status`` (``VmRSS``, ``VmHWM``, ``RssFile``...) in MiB."""
     fields = {}
     with open("/proc/self/status") as f:
         for line in f:
             name, _, value = line.partition(":")
             fields[name] = value.split()
-    return int(fields["VmRSS"][0]) / 1024, int(fields["VmHWM"][0]) / 1024
+    return tuple(int(fields[name][0]) / 1024 for name in names)
+
+
+def _rss_mib() -> tuple[float, float]:
+    """``(VmRSS, VmHWM)`` of this process in MiB."""
+    rss, peak = _status_mib("VmRSS", "VmHWM")
+    return rss, peak
 
 
 def _simulation(dx: float, backend: str):  # type: ignore[no-untyped-def]
@@ -76,6 +86,7 @@ def measure(dx: float, backend: str, steps: int) -> dict:
     built = _rss_mib()[0]
     sim.run(1e9, max_steps=steps)
     peak = _rss_mib()[1]
+    (shared_files,) = _status_mib("RssFile")
     n = sim.particles.n
     mib = 2**20
     return {
@@ -89,6 +100,8 @@ def measure(dx: float, backend: str, steps: int) -> dict:
         "peak_mib": peak,
         "peak_bytes_per_particle": peak * mib / n,
         "growing_bytes_per_particle": (peak - fixed) * mib / n,
+        "shared_file_mib": shared_files,
+        "private_peak_bytes_per_particle": (peak - shared_files) * mib / n,
     }
 
 
@@ -107,9 +120,9 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     print(
         "| backend | N | pairs | imports MiB | fixed MiB | built MiB | peak MiB | peak / N (B) "
-        "| (peak - fixed) / N (B) |"
+        "| (peak - fixed) / N (B) | RssFile MiB | private / N (B) |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for backend in args.backend:
         for dx in CASES:
             child = subprocess.run(
@@ -133,7 +146,8 @@ def main(argv: list[str] | None = None) -> int:
                 f"| {backend} | {r['n_particles']} | {r['n_pairs']} | {r['imports_mib']:.0f} "
                 f"| {r['fixed_mib']:.0f} "
                 f"| {r['built_mib']:.0f} | {r['peak_mib']:.0f} | {r['peak_bytes_per_particle']:.0f} "
-                f"| {r['growing_bytes_per_particle']:.0f} |",
+                f"| {r['growing_bytes_per_particle']:.0f} | {r['shared_file_mib']:.0f} "
+                f"| {r['private_peak_bytes_per_particle']:.0f} |",
                 flush=True,
             )
     if args.json:
