@@ -72,6 +72,27 @@ def test_the_compiled_eos_gives_the_bits_of_numpys(key):
     assert np.array_equal(got, law.pressure(rho) / (rho * rho))
 
 
+@pytest.mark.parametrize("key", eos.KEYS)
+def test_the_eos_inside_the_pair_loop_gives_the_rates_of_numpys_values(key):
+    """The right-hand side computes P / rho^2 inside its state fill; the rates
+    are those it gives with NumPy's values passed in (code 0), to the bit."""
+    law = eos.make(key, 5.0, reference_density=1.1)
+    assert numba_backend._eos_code(law)[0] != 0
+    p = vortex_state(layouts.square(2.0, 0.2))
+    cell = neighbours.NeighbourList(3 * 0.26, 0.0)
+    cell.build(p.x, p.y)
+    rhs = numba_backend.NumbaRightHandSide(0.26, law, None)
+    with_numpy = numba_backend.NumbaRightHandSide(0.26, law, None)
+    with_numpy._eos = (0, 0.0, 1.0)  # NumPy's P(rho) / rho^2 goes in
+    rho = p.rho * 1.01
+    for got, want in zip(
+        rhs.evaluate(p.x, p.y, p.vx, p.vy, rho, p.mass, cell.i, cell.j),
+        with_numpy.evaluate(p.x, p.y, p.vx, p.vy, rho, p.mass, cell.i, cell.j),
+        strict=True,
+    ):
+        assert np.array_equal(got, want)
+
+
 def test_an_eos_without_a_compiled_form_is_evaluated_by_numpy():
     law = eos.Tait(5.0, 3.0)
     assert numba_backend._eos_code(law)[0] == 0
