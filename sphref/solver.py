@@ -20,6 +20,7 @@ few O(N) updates. Example::
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -27,8 +28,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import backends, diagnostics, kernel
-from ._types import FloatArray
+from . import backends, diagnostics, heap, kernel
+from ._types import FloatArray, IndexArray
 from .boundaries import Wall, bind_all
 from .eos import EquationOfState
 from .integrator import CFL, time_step
@@ -137,6 +138,7 @@ class Simulation:
         threads: int | None = None,
         backend: str = backends.DEFAULT,
     ) -> None:
+        heap.release_freed_memory()
         self.particles = particles
         self.physics = physics
         self.limits = limits
@@ -148,7 +150,6 @@ class Simulation:
         self._moving_motions = [m for m in self.motions if m.needs_update]
         self._boundary = particles.boundary
         self._any_boundary = self._boundary.size > 0
-        self._fluid = particles.fluid
         skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
         self.backend = backend
         self.rhs = backends.right_hand_side(backend, physics.h, physics.eos, physics.viscous, threads=threads)
@@ -170,7 +171,16 @@ class Simulation:
         self.timers = {"neighbours": 0.0, "rhs": 0.0, "update": 0.0}
         for m in self._moving_motions:
             m.impose(particles, self.t)
+        # d rho/dt, ax, ay: written in place by every evaluation
+        self.drho, self.ax, self.ay = (np.empty(particles.n) for _ in range(3))
         self._evaluate(particles.vx, particles.vy, particles.rho)
+        heap.release_freed_memory()  # END
+
+    @functools.cached_property
+    def _fluid(self) -> IndexArray:
+        """Indices of the fluid particles, made when first asked for (a
+        backend whose ``clearly_sound`` passes never needs them)."""
+        return self.particles.fluid
 
     # -- one step -------------------------------------------------------------
 
@@ -179,8 +189,19 @@ class Simulation:
         t0 = time.perf_counter()
         self.neighbours.update(p.x, p.y)
         t1 = time.perf_counter()
+        # the new rates overwrite the old ones, which the step no longer needs:
+        # one set of rate arrays alive, not two (peak memory)
         drho, ax, ay = backends.rates(
-            self.rhs, self.neighbours, p.x, p.y, vx, vy, rho, p.mass, uniform_mass=self._uniform_mass
+            self.rhs,
+            self.neighbours,
+            p.x,
+            p.y,
+            vx,
+            vy,
+            rho,
+            p.mass,
+            uniform_mass=self._uniform_mass,
+            out=(self.drho, self.ax, self.ay),
         )
         if self._any_boundary:  # boundary particles are not integrated
             drho[self._boundary] = 0.0
@@ -221,6 +242,9 @@ class Simulation:
         halves, (vx_pred, vy_pred, rho_pred) = self.updates.kick_drift_predict(
             p.x, p.y, p.vx, p.vy, p.rho, self.ax, self.ay, self.drho, dt
         )
+        # v_n is not needed again: the particles carry the half-step values
+        # until the final kick, so v_n's arrays are freed now (peak memory)
+        p.vx, p.vy, p.rho = halves
         self.t += dt
         for m in self._moving_motions:
             m.impose(p, self.t, velocity_arrays=(vx_pred, vy_pred))

@@ -155,6 +155,41 @@ def test_short_runs_of_both_backends_agree():
         assert np.max(np.abs(np.asarray(a) - np.asarray(b))) <= 1e-12 * scale
 
 
+@pytest.mark.parametrize("backend", backends.BACKENDS)
+def test_rates_into_given_arrays_are_the_rates_to_the_bit(backend):
+    """``backends.rates(..., out=...)`` writes into the arrays it is given
+    and returns them (the solver keeps one set of rate arrays for a whole
+    run); the values are those of a call that makes new ones."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    x, y, vx, vy, rho, mass, i, j = _state(seed=6)
+    rhs = backends.right_hand_side(backend, H, eos.make("tait", 5.0), viscosity.make("morris", 0.1))
+    nl = backends.neighbour_list(rhs, kernel.support_radius(H), 0.4 * H)
+    nl.build(x, y)
+    fresh = backends.rates(rhs, nl, x, y, vx, vy, rho, mass)
+    out = tuple(np.full(x.size, np.nan) for _ in range(3))
+    given = backends.rates(rhs, nl, x, y, vx, vy, rho, mass, out=out)
+    assert all(g is o for g, o in zip(given, out, strict=True))
+    for g, f in zip(given, fresh, strict=True):
+        assert np.array_equal(g, f)
+
+
+def test_numba_rates_refuse_out_arrays_of_the_wrong_kind():
+    numba_backend = pytest.importorskip("sphref.backends.numba_backend")
+    x, y, vx, vy, rho, mass, i, j = _state(seed=6)
+    rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), None)
+    nl = rhs.neighbour_list(kernel.support_radius(H), 0.4 * H)
+    nl.build(x, y)
+    n = x.size
+    for bad in (
+        (np.empty(n), np.empty(n), np.empty(n - 1)),
+        (np.empty(n), np.empty(n, dtype=np.float32), np.empty(n)),
+        (np.empty(n), np.empty(2 * n)[::2], np.empty(n)),
+    ):
+        with pytest.raises(ValueError, match=f"out must be three C-contiguous float64 arrays of length {n}"):
+            rhs.evaluate_neighbours(x, y, vx, vy, rho, mass, nl, out=bad)
+
+
 def test_simulation_with_the_reference_backend_runs():
     sim = small_vortex_simulation(backend="reference")
     assert sim.backend == "reference" and isinstance(sim.rhs, equations.RightHandSide)

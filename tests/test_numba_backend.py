@@ -96,6 +96,17 @@ def test_cell_list_of_pairs_exactly_at_the_reach_and_of_coincident_points():
     assert np.array_equal(cells.i, tree.i) and np.array_equal(cells.j, tree.j)
 
 
+def _assert_block_reach(starts, ends, offsets, j):
+    """Each block's buffer reaches its furthest partner and no further than
+    the block after next begins (so a particle sums two parts at most)."""
+    n_blocks = starts.size - 1
+    for k in range(n_blocks):
+        lo, hi = starts[k], starts[k + 1]
+        furthest = int(j[offsets[lo] : offsets[hi]].max()) + 1 if offsets[hi] > offsets[lo] else hi
+        assert ends[k] == max(hi, furthest)
+        assert ends[k] <= starts[min(k + 2, n_blocks)]
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_one_and_two_threads_give_identical_bits(model):
     layout, x, y, rng = jittered_cloud(n_side=40, seed=3)
@@ -109,8 +120,9 @@ def test_one_and_two_threads_give_identical_bits(model):
         nl.build(x, y)
         term = viscosity.make(model, 0.1)
         rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term, threads=threads)
-        starts, _ = rhs._blocks(nl.offsets, nl.j, n)
+        starts, ends, _ = rhs._blocks(nl.offsets, nl.j, n)
         assert starts.size - 1 > 2  # several blocks, both colours in use
+        _assert_block_reach(starts, ends, nl.offsets, nl.j)
         # the solver's way (offsets and j as the list keeps them) and the (i, j) way
         rates = rhs.evaluate_neighbours(x, y, vx, vy, rho, mass, nl)
         for got, want in zip(rates, rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j), strict=True):
@@ -134,8 +146,10 @@ def test_unordered_particles_merge_the_blocks_and_stay_right():
     nl.build(x, y)
     term = viscosity.make("morris", 0.1)
     rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term)
-    starts, _ = rhs._blocks(rhs._offsets(nl.i, n), nl.j, n)
+    offsets = rhs._offsets(nl.i, n)
+    starts, ends, _ = rhs._blocks(offsets, nl.j, n)
     assert starts.size - 1 <= 2
+    _assert_block_reach(starts, ends, offsets, nl.j)
     got = rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j)
     want = backends.right_hand_side("reference", H, eos.make("tait", 5.0), term).evaluate(
         x, y, vx, vy, rho, mass, nl.i, nl.j

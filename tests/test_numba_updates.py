@@ -37,10 +37,14 @@ def test_updates_give_the_bits_of_the_integrator(n):
     assert updates.max_squared_norm(value, rate) == integrator.max_squared_norm(value, rate)
     rng = np.random.default_rng(n)
     fields = [rng.normal(size=n) for _ in range(8)]  # x, y, vx, vy, rho, ax, ay, drho
-    mine_xy, theirs_xy = [f.copy() for f in fields[:2]], [f.copy() for f in fields[:2]]
-    mine = updates.kick_drift_predict(*mine_xy, *fields[2:], dt)
-    theirs = integrator.kick_drift_predict(*theirs_xy, *fields[2:], dt)
-    for got, want in zip(mine_xy + [*mine[0], *mine[1]], theirs_xy + [*theirs[0], *theirs[1]], strict=True):
+    # the compiled step updates x, y, vx, vy, rho in place: each side gets its own copies
+    mine_state, theirs_state = [f.copy() for f in fields[:5]], [f.copy() for f in fields[:5]]
+    mine = updates.kick_drift_predict(*mine_state, *fields[5:], dt)
+    theirs = integrator.kick_drift_predict(*theirs_state, *fields[5:], dt)
+    assert all(half is given for half, given in zip(mine[0], mine_state[2:], strict=True))
+    got_all = mine_state[:2] + [*mine[0], *mine[1]]
+    want_all = theirs_state[:2] + [*theirs[0], *theirs[1]]
+    for got, want in zip(got_all, want_all, strict=True):
         assert np.array_equal(got, want)
     rates = tuple(fields[5:])
     final_mine = updates.final_kick(mine[0], rates, dt)

@@ -161,24 +161,39 @@ def rates(
     mass: FloatArray,
     *,
     uniform_mass: float | None = None,
+    out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(drho_dt, ax, ay)`` of backend ``rhs`` over the solver's list
     ``neighbours``: through the backend's own ``evaluate_neighbours`` where it
     has one (the Numba backend reads its cell list as it is kept, without
-    ``i``), else ``rhs.evaluate`` with the list's ``(i, j)``."""
+    ``i``), else ``rhs.evaluate`` with the list's ``(i, j)``.
+
+    ``out``: three float64 arrays of length N to hold the rates (returned).
+    A backend's ``evaluate_neighbours`` takes ``out`` and writes into them
+    directly, so no second set of rate arrays is made; ``rhs.evaluate``'s
+    results are copied in."""
     own = getattr(rhs, "evaluate_neighbours", None)
     if own is not None:
         found: tuple[FloatArray, FloatArray, FloatArray] = own(
-            x, y, vx, vy, rho, mass, neighbours, uniform_mass=uniform_mass
+            x, y, vx, vy, rho, mass, neighbours, uniform_mass=uniform_mass, out=out
         )
         return found
-    return rhs.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+    rates = rhs.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+    if out is None:
+        return rates
+    for target, value in zip(out, rates, strict=True):
+        target[...] = value
+    return out
 
 
 class ArrayUpdates(Protocol):
     """The leap-frog's per-step array work (:mod:`sphref.integrator`'s
     functions of the same names): what a backend may bring compiled. Each
-    gives the same bits as :mod:`sphref.integrator`. A backend's may also have
+    gives the same bits as :mod:`sphref.integrator`; a backend's
+    ``kick_drift_predict`` may return ``vx``, ``vy``, ``rho`` themselves as
+    the halves, updated in place like ``x`` and ``y``, and predictions that
+    its next call overwrites (the Numba backend's do: no arrays made per
+    step). A backend's may also have
     ``clearly_sound(particles, limits) -> bool``: ``True`` only when none of
     :meth:`sphref.solver.Simulation.check`'s tests can fire (the check then
     ends there; otherwise it runs as written)."""

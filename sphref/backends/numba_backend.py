@@ -27,7 +27,8 @@ Determinism, for any thread count: the particles are cut into
 ``k`` writes only to particles of blocks ``k`` and ``k+1`` (checked: every
 partner ``b`` of the block lies below the start of block ``k+2``; where it
 does not, e.g. an unordered cloud, the blocks are merged until it holds,
-down to one), into a buffer of its own; the blocks run in parallel, then
+down to one), into a buffer of its own that reaches as far as its furthest
+partner; the blocks run in parallel, then
 each particle's rate is its block's sum plus the previous block's, in that
 order. No two threads ever write the same number, and each rate is summed
 in the same order whatever the number of threads. No atomics. Three
@@ -44,9 +45,13 @@ user is kept. No result depends on it.
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
 memory: the half list as partners and run starts (4 bytes per pair, 8 per
-particle), about 320 bytes per particle of other arrays, and a fixed
-~160 MiB for the runtime (Python, NumPy, Numba and LLVM, the loaded kernels;
-``benchmarks/memory.py``).
+particle); per particle 56 bytes of state rows, 24 of the pair loop's
+buffer (plus the bands one block writes into the next, ~15 % at 16 blocks
+of a lattice), 24 of predictions and 16 of the positions at the last build;
+the solver's particles and rates add 73. Nothing of size N is made per step
+(the leap-frog updates in place; the rates go into the solver's arrays).
+On top, a fixed ~160 MiB for the runtime (Python, NumPy, Numba and LLVM,
+the loaded kernels; ``benchmarks/memory.py``).
 The first call in a fresh install compiles the loops (seconds, cached on
 disk for later processes).
 """
@@ -74,6 +79,10 @@ if TYPE_CHECKING:  # the solver is built on the backends: its types only
 #: Blocks of particles the pair loop is cut into (fixed: the result does not
 #: depend on the thread count); merged pairwise when partners reach too far.
 N_BLOCKS = 16
+
+#: the pair loop's buffer is made 1/BUFFER_ROOM larger than a list needs,
+#: so the next lists (a few rows more or fewer) fit in it
+BUFFER_ROOM = 64
 
 
 def default_threads() -> int:
@@ -202,7 +211,10 @@ class CellListNeighbours(NeighbourList):
         n = x.size
         if n >= _MAX_PARTICLES:
             raise ValueError(f"the numba neighbour list holds fewer than {_MAX_PARTICLES} particles, got {n}")
-        self.j = np.empty(0, dtype=np.int32)  # free the old list first (peak memory)
+        # free the old list first (peak memory); needs_rebuild is True until the end
+        self.j = np.empty(0, dtype=np.int32)
+        self.offsets = np.zeros(1, dtype=np.int64)
+        self._x_built = self._y_built = None
         if n >= 2:
             drop: BoolArray = np.zeros(n, dtype=bool) if self.drop_both is None else self.drop_both
             _use_threads(self.threads)
@@ -235,6 +247,7 @@ class NumbaUpdates:
 
     def __init__(self, rhs: "NumbaRightHandSide") -> None:
         self._rhs = rhs  # its thread count is the one used
+        self._predicted: FloatArray = np.empty((3, 0))
 
     @property
     def threads(self) -> int:
@@ -257,13 +270,17 @@ class NumbaUpdates:
         drho: FloatArray,
         dt: float,
     ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-        """:func:`sphref.integrator.kick_drift_predict` in one compiled pass
-        (halves and predictions are rows of two new ``(3, N)`` arrays)."""
+        """:func:`sphref.integrator.kick_drift_predict` in one compiled pass,
+        in place: the halves are ``vx``, ``vy``, ``rho`` themselves, updated
+        (the step does not need ``v_n`` again), and the predictions are rows
+        of a ``(3, N)`` array kept for the next call, which overwrites them.
+        No array of ``N`` is made per step (peak memory)."""
         n = x.shape[0]
-        halves = np.empty((3, n))
-        predicted = np.empty((3, n))
-        numba_kernels.kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, halves, predicted)
-        return (halves[0], halves[1], halves[2]), (predicted[0], predicted[1], predicted[2])
+        if self._predicted.shape[1] != n:
+            self._predicted = np.empty((3, n))
+        predicted = self._predicted
+        numba_kernels.kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, predicted)
+        return (vx, vy, rho), (predicted[0], predicted[1], predicted[2])
 
     def final_kick(
         self,
@@ -343,7 +360,7 @@ class NumbaRightHandSide:
         #: the leap-frog's array work, compiled (the solver takes it)
         self.updates = NumbaUpdates(self)
         self._layout_key: tuple[Any, ...] | None = None
-        self._layout: tuple[IndexArray, int] | None = None
+        self._layout: tuple[IndexArray, IndexArray, int] | None = None
         self._offsets_key: tuple[Any, ...] | None = None
         self._offsets_of_i: IndexArray | None = None
         self._work: tuple[FloatArray, FloatArray] | None = None
@@ -371,9 +388,11 @@ class NumbaRightHandSide:
         self._offsets_of_i = numba_kernels.offsets_of(i, n)
         return self._offsets_of_i
 
-    def _blocks(self, offsets: IndexArray, j: IndexArray, n: int) -> tuple[IndexArray, int]:
-        """``(block_starts, max_run)`` of a half list, computed once per list
-        (recognised by weak references to ``offsets`` and ``j``)."""
+    def _blocks(self, offsets: IndexArray, j: IndexArray, n: int) -> tuple[IndexArray, IndexArray, int]:
+        """``(block_starts, block_ends, max_run)`` of a half list, computed
+        once per list (recognised by weak references to ``offsets`` and
+        ``j``): block ``k``'s particles start at ``block_starts[k]`` and its
+        pairs write to particles below ``block_ends[k]``."""
         key = self._layout_key
         if (
             key is not None
@@ -383,27 +402,18 @@ class NumbaRightHandSide:
             and key[2:] == (j.size, n)
         ):
             return self._layout
-        runs = np.diff(offsets)
-        max_run = int(runs.max()) if n else 0
-        # furthest partner of each block of particles; blocks merge pairwise until
-        # every block's partners stay below the start of the block after next
-        last_partner = np.full(n, -1, dtype=np.int64)
-        has = runs > 0
-        last_partner[has] = j[offsets[1:][has] - 1]  # j ascends within a run
+        max_run = int(numba_kernels.longest_run(offsets))
+        # blocks merge pairwise until every block's partners stay below the
+        # start of the block after next
         n_blocks = N_BLOCKS if n >= 64 * N_BLOCKS else 1
         while True:
             starts = np.array([n * k // n_blocks for k in range(n_blocks + 1)], dtype=np.int64)
-            ok = True
-            for k in range(n_blocks - 2):
-                lo, hi = starts[k], starts[k + 1]
-                if hi > lo and last_partner[lo:hi].max() >= starts[k + 2]:
-                    ok = False
-                    break
-            if ok or n_blocks == 1:
+            ends = numba_kernels.block_ends(offsets, np.ascontiguousarray(j), starts)
+            if n_blocks == 1 or bool(np.all(ends[:-2] <= starts[2:-1])):
                 break
             n_blocks //= 2
         self._layout_key = (weakref.ref(offsets), weakref.ref(j), j.size, n)
-        self._layout = (starts, max_run)
+        self._layout = (starts, ends, max_run)
         return self._layout
 
     def evaluate(
@@ -436,13 +446,18 @@ class NumbaRightHandSide:
         neighbours: NeighbourList,
         *,
         uniform_mass: float | None = None,
+        out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """:meth:`evaluate` over the solver's neighbour list: a cell list's
         ``offsets`` and ``j`` as they are (its ``i`` is never formed), any
-        other list's ``(i, j)``."""
+        other list's ``(i, j)``. ``out``: three arrays to write the rates
+        into (and return) instead of new ones."""
+        n = np.shape(x)[0]
         if isinstance(neighbours, CellListNeighbours):
-            return self._rates(x, y, vx, vy, rho, mass, neighbours.offsets, neighbours.j)
-        return self.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+            offsets = neighbours.offsets
+        else:
+            offsets = self._offsets(neighbours.i, n) if n else np.zeros(1, np.int64)
+        return self._rates(x, y, vx, vy, rho, mass, offsets, neighbours.j, out)
 
     def _rates(
         self,
@@ -454,25 +469,40 @@ class NumbaRightHandSide:
         mass: ArrayLike,
         offsets: IndexArray,
         j: IndexArray,
+        out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """The rates of the half list given by its run starts ``offsets`` and partners ``j``."""
+        """The rates of the half list given by its run starts ``offsets`` and
+        partners ``j``, into ``out`` (three float64 arrays of length N) or
+        new arrays."""
         xs, ys, vxs, vys, rhos, masses = (
             np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass)
         )
         n = xs.size
+        if out is None:
+            out = (np.empty(n), np.empty(n), np.empty(n))
+        elif any(a.shape != (n,) or a.dtype != np.float64 or not a.flags.c_contiguous for a in out):
+            raise ValueError(f"out must be three C-contiguous float64 arrays of length {n}")
         if n == 0:
-            return np.zeros(0), np.zeros(0), np.zeros(0)
-        starts, max_run = self._blocks(offsets, j, n)
+            return out
+        starts, ends, max_run = self._blocks(offsets, j, n)
+        rows = int((ends - starts[:-1]).sum())
         _use_threads(self.threads)
-        if self._work is None or self._work[0].shape[0] != n:
-            # work arrays, kept between calls (fresh ones cost page faults)
-            self._work = (np.empty((n, len(numba_kernels.STATE_COLUMNS))), np.empty((2 * n, 4)))
+        # work arrays, kept between calls (fresh ones cost page faults); the
+        # buffer's rows change a little with each neighbour build, so it keeps
+        # some room
+        state, buffer = self._work if self._work is not None else (np.empty((0, 0)), np.empty((0, 3)))
+        if state.shape[0] != n:
+            state = np.empty((n, len(numba_kernels.STATE_COLUMNS)))
+        if buffer.shape[0] < rows:
+            buffer = np.empty((rows + rows // BUFFER_ROOM, 3))
+        self._work = (state, buffer)
         code, stiffness, reference_density = self._eos
         # the compiled EOS is evaluated inside the loop; any other EOS's values go in
         p_over_rho2 = np.empty(0) if code else self.eos.pressure(rhos) / (rhos * rhos)
         h = self.h
-        drho, ax, ay = numba_kernels.rates(
+        numba_kernels.rates(
             starts,
+            ends,
             offsets,
             np.ascontiguousarray(j),
             xs,
@@ -491,6 +521,8 @@ class NumbaRightHandSide:
             self._model,
             self._coefficient,
             max(max_run, 1),
-            *self._work,
+            state,
+            buffer,
+            *out,
         )
-        return drho, ax, ay
+        return out

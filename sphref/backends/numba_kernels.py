@@ -102,30 +102,38 @@ CELLS_PER_REACH = 2
 @numba.njit(cache=True, nogil=True)
 def _cells(
     x: np.ndarray, y: np.ndarray, side: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, float, float]:  # pragma: no cover - compiled
-    """Bin the particles into square cells of side ``side``: per particle its
-    cell, the particles sorted by cell (ascending index within a cell: a
-    counting sort), and each cell's start in that order."""
+) -> tuple[np.ndarray, np.ndarray, int, int, float, float]:  # pragma: no cover - compiled
+    """Bin the particles into square cells of side ``side``: the particles
+    sorted by cell (ascending index within a cell: a counting sort), each
+    cell's start in that order (both 32-bit: the caller checks ``n <
+    2^31``), the grid's size and origin. :func:`_cell_of` gives a particle's cell."""
     n = x.shape[0]
     x0, y0 = x.min(), y.min()
     nx = int((x.max() - x0) / side) + 1
     ny = int((y.max() - y0) / side) + 1
     cell = np.empty(n, dtype=np.int64)
     for p in range(n):
-        cx = min(int((x[p] - x0) / side), nx - 1)
-        cy = min(int((y[p] - y0) / side), ny - 1)
+        cx, cy = _cell_of(x[p], y[p], x0, y0, side, nx, ny)
         cell[p] = cy * nx + cx
-    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    start = np.zeros(nx * ny + 1, dtype=np.int32)  # < n < 2^31
     for p in range(n):
         start[cell[p] + 1] += 1
     for c in range(nx * ny):
         start[c + 1] += start[c]
     fill = start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
+    order = np.empty(n, dtype=np.int32)
     for p in range(n):
         order[fill[cell[p]]] = p
         fill[cell[p]] += 1
-    return cell, order, start, nx, ny, x0, y0
+    return order, start, nx, ny, x0, y0
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _cell_of(
+    xp: float, yp: float, x0: float, y0: float, side: float, nx: int, ny: int
+) -> tuple[int, int]:  # pragma: no cover - compiled
+    """Column and row of the cell holding the point ``(xp, yp)``."""
+    return min(int((xp - x0) / side), nx - 1), min(int((yp - y0) / side), ny - 1)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -135,13 +143,13 @@ def _partners(
     y: np.ndarray,
     reach2: float,
     drop_both: np.ndarray,
-    cell: np.ndarray,
     order: np.ndarray,
     start: np.ndarray,
     nx: int,
     ny: int,
-    sorted_x: np.ndarray,
-    sorted_y: np.ndarray,
+    x0: float,
+    y0: float,
+    side: float,
     out: np.ndarray,
     write: bool,
 ) -> int:  # pragma: no cover - compiled
@@ -152,11 +160,12 @@ def _partners(
     reach^2``.
 
     The cells of a row are consecutive in the cell order, so each row is one
-    contiguous range of the cell-sorted coordinates. The index test comes
-    first: it leaves out half the candidates before their distance."""
-    cx = cell[a] % nx
-    cy = cell[a] // nx
+    contiguous range of ``order``. The index test comes first: it leaves out
+    half the candidates before their distance. (A cell-sorted copy of the
+    coordinates made the build ~9 % faster and its peak 16 bytes per
+    particle larger.)"""
     xa, ya = x[a], y[a]
+    cx, cy = _cell_of(xa, ya, x0, y0, side, nx, ny)
     drop_a = drop_both[a]
     count = 0
     span = CELLS_PER_REACH
@@ -166,8 +175,8 @@ def _partners(
             b = order[s]
             if b <= a:
                 continue
-            ddx = xa - sorted_x[s]
-            ddy = ya - sorted_y[s]
+            ddx = xa - x[b]
+            ddy = ya - y[b]
             if ddx * ddx + ddy * ddy <= reach2:
                 if drop_a and drop_both[b]:
                     continue
@@ -197,15 +206,14 @@ def half_list(
     n = x.shape[0]
     # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
     # most CELLS_PER_REACH cells away, whatever the rounding of the division
-    cell, order, start, nx, ny, _, _ = _cells(x, y, reach / CELLS_PER_REACH * (1.0 + 1e-12))
-    sorted_x = x[order]
-    sorted_y = y[order]
+    side = reach / CELLS_PER_REACH * (1.0 + 1e-12)
+    order, start, nx, ny, x0, y0 = _cells(x, y, side)
     reach2 = reach * reach
     counts = np.zeros(n + 1, dtype=np.int64)
     scratch = np.empty(0, dtype=np.int32)
     for a in numba.prange(n):
         counts[a + 1] = _partners(
-            a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, scratch, False
+            a, x, y, reach2, drop_both, order, start, nx, ny, x0, y0, side, scratch, False
         )
     for a in range(n):
         counts[a + 1] += counts[a]
@@ -215,7 +223,7 @@ def half_list(
     for a in numba.prange(n):
         lo = offsets[a]
         run = j[lo : offsets[a + 1]]
-        _partners(a, x, y, reach2, drop_both, cell, order, start, nx, ny, sorted_x, sorted_y, run, True)
+        _partners(a, x, y, reach2, drop_both, order, start, nx, ny, x0, y0, side, run, True)
     return j, offsets
 
 
@@ -233,8 +241,8 @@ def offsets_of(i: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - compi
 # -- the right-hand side ---------------------------------------------------------------
 
 #: columns of the per-particle state array the pair loop gathers from (one
-#: 64-byte row per particle: a partner costs one cache line)
-STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "unused")
+#: row per particle: a partner's values are read from one place)
+STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2")
 
 #: particles whose pairs' kernel values are computed in one SIMD loop
 PARTICLES_PER_CHUNK = 64
@@ -367,6 +375,7 @@ def _particle_block(
 @numba.njit(cache=True, parallel=True)
 def rates(
     block_starts: np.ndarray,
+    block_ends: np.ndarray,
     offsets: np.ndarray,
     j: np.ndarray,
     x: np.ndarray,
@@ -387,22 +396,25 @@ def rates(
     max_run: int,
     state: np.ndarray,
     buffer: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """``(d rho/dt, ax, ay)`` over the half list, block by block in parallel.
+    drho: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """``(d rho/dt, ax, ay)`` over the half list, block by block in
+    parallel, into ``drho``, ``ax``, ``ay``.
 
-    ``state`` (``(N, 8)``) is a work array, first filled with the
+    ``state`` (``(N, 7)``) is a work array, first filled with the
     per-particle inputs (columns :data:`STATE_COLUMNS`; ``P / rho^2`` from
     the EOS of ``eos_code`` as :func:`pressure_over_density2` computes it,
-    or, for code 0, from ``p_over_rho2``). Block ``k`` holds
-    the particles ``block_starts[k] <= a < block_starts[k+1]`` and writes
-    only to particles below ``block_starts[k+2]`` (the caller checks it),
-    into its own rows of ``buffer`` (``(2N, 4)``; the rows of block ``k``
-    start at :func:`block_buffer_starts`'s ``k``-th), so no two threads
-    write the same number. Then each particle's rate is its own
-    block's sum plus the previous block's, in that order: the same bits for
-    any thread count. Three parallel loops over the blocks: the state rows,
-    the pairs, the sums."""
-    n = x.shape[0]
+    or, for code 0, from ``p_over_rho2``). Block ``k`` holds the particles
+    ``block_starts[k] <= a < block_starts[k+1]`` and writes only to
+    particles below ``block_ends[k]`` (its furthest partner; the caller
+    checks that it is not past ``block_starts[k+2]``), into its own rows of
+    ``buffer`` (``(rows, 3)``, rows from :func:`block_buffer_starts`), so no
+    two threads write the same number. Then each particle's rate is its own
+    block's sum plus what the previous block wrote to it, in that order: the
+    same bits for any thread count. Three parallel loops over the blocks:
+    the state rows, the pairs, the sums."""
     n_blocks = block_starts.shape[0] - 1
     for k in numba.prange(n_blocks):  # the state rows, block by block
         for a in range(block_starts[k], block_starts[k + 1]):
@@ -417,8 +429,7 @@ def rates(
                 if eos_code == 0
                 else _pressure_over_density2(rho[a], eos_code, stiffness, reference_density)
             )
-            state[a, 7] = 0.0
-    base = block_buffer_starts(block_starts, n)
+    base = block_buffer_starts(block_starts, block_ends)
     for k in numba.prange(n_blocks):  # the pair loop, block by block
         lo = block_starts[k]
         rows = buffer[base[k] : base[k + 1]]
@@ -437,9 +448,6 @@ def rates(
             rows,
             max_run,
         )
-    drho = np.empty(n)
-    ax = np.empty(n)
-    ay = np.empty(n)
     for k in numba.prange(n_blocks):  # each particle's two parts, added in a fixed order
         lo, hi = block_starts[k], block_starts[k + 1]
         own = base[k]
@@ -449,23 +457,48 @@ def rates(
             ay[a] = buffer[own + a - lo, 2]
         if k > 0:  # what the block before wrote into this one
             before = base[k - 1] - block_starts[k - 1]
-            for a in range(lo, hi):
+            for a in range(lo, block_ends[k - 1]):
                 drho[a] += buffer[before + a, 0]
                 ax[a] += buffer[before + a, 1]
                 ay[a] += buffer[before + a, 2]
-    return drho, ax, ay
 
 
 @numba.njit(cache=True, nogil=True)
-def block_buffer_starts(block_starts: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - compiled
+def block_ends(
+    offsets: np.ndarray, j: np.ndarray, block_starts: np.ndarray
+) -> np.ndarray:  # pragma: no cover - compiled
+    """One past the furthest particle each block's pairs reach: its own end,
+    or its last partner + 1 if that is further (``j`` ascends within a
+    particle's run, so the run's last entry is its furthest partner)."""
+    n_blocks = block_starts.shape[0] - 1
+    ends: np.ndarray = block_starts[1:].copy()
+    for k in range(n_blocks):
+        for a in range(block_starts[k], block_starts[k + 1]):
+            if offsets[a + 1] > offsets[a]:
+                ends[k] = max(ends[k], j[offsets[a + 1] - 1] + 1)
+    return ends
+
+
+@numba.njit(cache=True, nogil=True)
+def longest_run(offsets: np.ndarray) -> int:  # pragma: no cover - compiled
+    """The most partners any particle has in the half list of run starts ``offsets``."""
+    longest = 0
+    for a in range(offsets.shape[0] - 1):
+        longest = max(longest, offsets[a + 1] - offsets[a])
+    return longest
+
+
+@numba.njit(cache=True, nogil=True)
+def block_buffer_starts(
+    block_starts: np.ndarray, block_ends: np.ndarray
+) -> np.ndarray:  # pragma: no cover - compiled
     """First row of each block's buffer in :func:`rates`: block ``k`` covers
-    the particles from its start to the end of block ``k+1`` (or of the
-    last); at most ``2N`` rows in all."""
+    the particles from its start to ``block_ends[k]`` (its own and those of
+    the next block its partners reach); ``base[-1]`` rows in all."""
     n_blocks = block_starts.shape[0] - 1
     base = np.zeros(n_blocks + 1, dtype=np.int64)
     for k in range(n_blocks):
-        end = block_starts[min(k + 2, n_blocks)]
-        base[k + 1] = base[k] + end - block_starts[k]
+        base[k + 1] = base[k] + block_ends[k] - block_starts[k]
     return base
 
 
@@ -525,21 +558,21 @@ def kick_drift_predict(
     drho: np.ndarray,
     half_dt: float,
     dt: float,
-    halves: np.ndarray,
     predicted: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    """:func:`sphref.integrator.kick_drift_predict` in one pass: ``halves``
-    and ``predicted`` (``(3, N)``: rows vx, vy, rho) written, ``x``, ``y``
-    drifted in place; each value as NumPy computes it."""
+    """:func:`sphref.integrator.kick_drift_predict` in one pass, in place:
+    ``vx``, ``vy``, ``rho`` become the half-step values, ``x``, ``y`` are
+    drifted, and ``predicted`` (``(3, N)``: rows vx*, vy*, rho*) is
+    written; each value as NumPy computes it."""
     for k in range(x.shape[0]):
         vx_half = vx[k] + half_dt * ax[k]
         vy_half = vy[k] + half_dt * ay[k]
         rho_half = rho[k] + half_dt * drho[k]
         x[k] = x[k] + dt * vx_half
         y[k] = y[k] + dt * vy_half
-        halves[0, k] = vx_half
-        halves[1, k] = vy_half
-        halves[2, k] = rho_half
+        vx[k] = vx_half
+        vy[k] = vy_half
+        rho[k] = rho_half
         predicted[0, k] = vx_half + half_dt * ax[k]
         predicted[1, k] = vy_half + half_dt * ay[k]
         predicted[2, k] = rho_half + half_dt * drho[k]
