@@ -121,6 +121,10 @@ class Simulation:
     ``"numba"``, compiled, with its own cell-list neighbour search).
     ``threads``: worker threads of the right-hand side (default
     ``min(2, cpu count)``; the results do not depend on it, to the bit).
+
+    A step may update the particles' arrays (``x``, ``y``, and with the
+    Numba backend ``vx``, ``vy``, ``rho``) and the rates ``drho``, ``ax``,
+    ``ay`` in place: copy what is to be kept from one step to the next.
     """
 
     def __init__(
