@@ -76,6 +76,13 @@ def pairs_within(
     return sort_pairs(i, j, x.size)
 
 
+def check_pairs(i: IndexArray, j: IndexArray) -> None:
+    """Raise ``ValueError`` unless ``i`` and ``j`` are 1-D arrays of equal
+    length (a pair list's two halves)."""
+    if i.shape != j.shape or i.ndim != 1:
+        raise ValueError(f"i and j must be 1-D arrays of equal length, got {i.shape} and {j.shape}")
+
+
 class NeighbourList:
     """Half pair list (``i < j``, sorted) within ``radius + skin``, reused
     across steps.
@@ -111,8 +118,7 @@ class NeighbourList:
     def set_pairs(self, i: IndexArray, j: IndexArray, n_particles: int) -> None:
         """Make ``(i, j)`` the list, pairs of ``n_particles`` particles sorted
         as :meth:`build` leaves them (a checkpoint's list, restored)."""
-        if i.shape != j.shape or i.ndim != 1:
-            raise ValueError(f"i and j must be 1-D arrays of equal length, got {i.shape} and {j.shape}")
+        check_pairs(i, j)
         self.i, self.j = i, j
 
     def needs_rebuild(self, x: FloatArray, y: FloatArray) -> bool:

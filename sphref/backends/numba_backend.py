@@ -68,7 +68,7 @@ import numpy as np
 from .. import kernel
 from .._types import ArrayLike, BoolArray, FloatArray, IndexArray
 from ..eos import EquationOfState, Linear, Tait
-from ..neighbours import NeighbourList
+from ..neighbours import NeighbourList, check_pairs
 from ..particles import Particles
 from ..viscosity import Cleary, Monaghan, Morris, Takeda, ViscousTerm
 from . import numba_kernels
@@ -181,8 +181,7 @@ class CellListNeighbours(NeighbourList):
     def set_pairs(self, i: IndexArray, j: IndexArray, n_particles: int) -> None:
         """Make ``(i, j)`` the list (sorted as :meth:`build` leaves them): ``i``
         becomes ``offsets``."""
-        if i.shape != j.shape or i.ndim != 1:
-            raise ValueError(f"i and j must be 1-D arrays of equal length, got {i.shape} and {j.shape}")
+        check_pairs(i, j)
         self.offsets = numba_kernels.offsets_of(np.ascontiguousarray(i), int(n_particles))
         self.j = np.ascontiguousarray(j, dtype=np.int32)
 
