@@ -111,3 +111,17 @@ def test_bad_radius(radius):
 def test_mismatched_coordinates():
     with pytest.raises(ValueError, match="x and y"):
         neighbours.pairs_within(np.zeros(3), np.zeros(4), 1.0)
+
+
+def test_set_pairs_refuses_halves_of_different_shapes():
+    lists = [neighbours.NeighbourList(1.0, 0.1)]
+    try:
+        from sphref.backends import numba_backend
+    except ImportError:
+        pass
+    else:
+        lists.append(numba_backend.CellListNeighbours(1.0, 0.1))
+    for nl in lists:
+        for i, j in ((np.arange(3), np.arange(4)), (np.zeros((2, 2), int), np.zeros((2, 2), int))):
+            with pytest.raises(ValueError, match="i and j must be 1-D arrays of equal length"):
+                nl.set_pairs(i, j, 5)
