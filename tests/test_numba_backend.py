@@ -203,8 +203,9 @@ def test_200_steps_of_lamb_oseen_on_both_backends_stay_together():
     vortex's turnover time, ~20 s, and its diffusion time r0^2/nu = 10 s)
     nothing amplifies them much: a linear growth gives ~200 * 1e-15 = 2e-13
     of each field's scale. Bound: 1e-11 of each field's scale (max |field|),
-    fifty times that. Measured: 9.3e-15 (vy), the same as the NumPy backend
-    against the plain reference over the same 200 steps (9.8e-15)."""
+    fifty times that. Measured: 1.0e-14 (vx; 8.8e-15 vy), about what the
+    NumPy backend gives against the plain reference over the same 200 steps
+    (9.8e-15)."""
     from sphref import scenes
     from sphref.scenes import simulation
 
