@@ -10,7 +10,8 @@ it. :func:`release_freed_memory` asks glibc to return those pages
 (``malloc_trim(0)``). It changes no value and no result; elsewhere than
 glibc (macOS, musl) it does nothing.
 
-Cost: about a millisecond per 100 MiB of heap; called once per simulation.
+Cost: about a millisecond per 100 MiB of heap; a simulation calls it twice
+when it is made (before its arrays and after its first neighbour build).
 """
 
 from __future__ import annotations

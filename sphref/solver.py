@@ -142,6 +142,8 @@ class Simulation:
         threads: int | None = None,
         backend: str = backends.DEFAULT,
     ) -> None:
+        # the scene's set-up has just freed its temporaries: hand them back to
+        # the system before the run's arrays are made (peak memory)
         heap.release_freed_memory()
         self.particles = particles
         self.physics = physics
@@ -178,7 +180,7 @@ class Simulation:
         # d rho/dt, ax, ay: written in place by every evaluation
         self.drho, self.ax, self.ay = (np.empty(particles.n) for _ in range(3))
         self._evaluate(particles.vx, particles.vy, particles.rho)
-        heap.release_freed_memory()  # END
+        heap.release_freed_memory()  # and the first neighbour build's temporaries
 
     @functools.cached_property
     def _fluid(self) -> IndexArray:
@@ -195,7 +197,7 @@ class Simulation:
         t1 = time.perf_counter()
         # the new rates overwrite the old ones, which the step no longer needs:
         # one set of rate arrays alive, not two (peak memory)
-        drho, ax, ay = backends.rates(
+        backends.rates(
             self.rhs,
             self.neighbours,
             p.x,
@@ -208,10 +210,8 @@ class Simulation:
             out=(self.drho, self.ax, self.ay),
         )
         if self._any_boundary:  # boundary particles are not integrated
-            drho[self._boundary] = 0.0
-            ax[self._boundary] = 0.0
-            ay[self._boundary] = 0.0
-        self.drho, self.ax, self.ay = drho, ax, ay
+            for rate in (self.drho, self.ax, self.ay):
+                rate[self._boundary] = 0.0
         t2 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["rhs"] += t2 - t1
