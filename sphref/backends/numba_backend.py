@@ -362,7 +362,8 @@ class NumbaRightHandSide:
         self._layout: tuple[IndexArray, IndexArray, int] | None = None
         self._offsets_key: tuple[Any, ...] | None = None
         self._offsets_of_i: IndexArray | None = None
-        self._work: tuple[FloatArray, FloatArray] | None = None
+        #: the pair loop's work arrays: state rows and buffer (made to size in _rates)
+        self._work: tuple[FloatArray, FloatArray] = (np.empty((0, 0)), np.empty((0, 3)))
 
     def neighbour_list(
         self,
@@ -489,7 +490,7 @@ class NumbaRightHandSide:
         # work arrays, kept between calls (fresh ones cost page faults); the
         # buffer's rows change a little with each neighbour build, so it keeps
         # some room
-        state, buffer = self._work if self._work is not None else (np.empty((0, 0)), np.empty((0, 3)))
+        state, buffer = self._work
         if state.shape[0] != n:
             state = np.empty((n, len(numba_kernels.STATE_COLUMNS)))
         if buffer.shape[0] < rows:
