@@ -148,9 +148,11 @@ def reproduce(
     todo = [c for c in selected if not (c.name in results and results[c.name].get("mode") == mode)]
     total = sum((c.estimate_s or {}).get(mode, 0.0) for c in todo)
     if todo:
+        reused = sum(len(runs_whole(out / "cells" / c.name)) for c in todo)
         log(
             f"[plan] {len(todo)} cell(s) to run, estimated {total / 60:.0f} min in all "
             "(the measured cost model at load 1-2; a busier machine takes longer)"
+            + (f"; {reused} whole run(s) from before are reused, so it takes less" if reused else "")
         )
     for cell in selected:
         if cell.name in results and results[cell.name].get("mode") == mode:
@@ -201,21 +203,33 @@ class CellsFailed(RuntimeError):
         self.names = names
 
 
-def runs_not_whole(cell_dir: Path) -> list[str]:
-    """The run folders under ``cell_dir`` whose ``status.json`` is not a whole
-    result (``ok`` or ``blew-up``): ``error``, ``running`` (killed) or
-    ``interrupted``, as ``folder: status``."""
+def _run_statuses(cell_dir: Path) -> list[tuple[str, str, bool]]:
+    """Each run folder under ``cell_dir`` as ``(folder, status, whole)``: whole
+    when its ``status.json`` says ``ok`` or ``blew-up`` (a result to keep)."""
     from .output import WHOLE_STATUSES
 
     found = []
     for status_file in sorted(cell_dir.rglob("status.json")):
         try:
-            status = json.loads(status_file.read_text()).get("status")
+            status = str(json.loads(status_file.read_text()).get("status"))
         except (OSError, ValueError):
             status = "unreadable"
-        if status not in (*WHOLE_STATUSES, "blow-up"):
-            found.append(f"{status_file.parent.relative_to(cell_dir)}: {status}")
+        whole = status in (*WHOLE_STATUSES, "blow-up")
+        found.append((str(status_file.parent.relative_to(cell_dir)), status, whole))
     return found
+
+
+def runs_not_whole(cell_dir: Path) -> list[str]:
+    """The run folders under ``cell_dir`` whose ``status.json`` is not a whole
+    result (``ok`` or ``blew-up``): ``error``, ``running`` (killed) or
+    ``interrupted``, as ``folder: status``."""
+    return [f"{folder}: {status}" for folder, status, whole in _run_statuses(cell_dir) if not whole]
+
+
+def runs_whole(cell_dir: Path) -> list[str]:
+    """The run folders under ``cell_dir`` that hold a whole result, which the
+    cell reuses instead of running again."""
+    return [folder for folder, _, whole in _run_statuses(cell_dir) if whole]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -183,6 +183,31 @@ def test_reproduce_does_not_cache_a_failed_cell(tmp_path, monkeypatch):
     assert logged[-1] == "[skip] case: already done"
 
 
+def test_reproduce_plan_counts_the_whole_runs_it_reuses(tmp_path):
+    """A cell rerun after one of its two runs was killed says in its plan that
+    the whole run is reused (the cell's estimate is for all of its runs)."""
+
+    def cell(folder: Path, mode: str) -> dict[str, str]:
+        for name, status in (("a", "ok"), ("b", "running")):
+            (folder / name).mkdir(exist_ok=True)
+            if not (folder / name / "status.json").exists():
+                (folder / name / "status.json").write_text(json.dumps({"status": status}))
+        return {"markdown": "two runs"}
+
+    cells = [Cell("case", "Test", cell, estimate_s={"quick": 600.0})]
+    logged: list[str] = []
+    with pytest.raises(reproduce.CellsFailed):
+        reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
+    assert "reused" not in logged[0]
+    assert reproduce.runs_whole(tmp_path / "cells" / "case") == ["a"]
+    assert reproduce.runs_not_whole(tmp_path / "cells" / "case") == ["b: running"]
+    logged.clear()
+    with pytest.raises(reproduce.CellsFailed):
+        reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
+    assert logged[0].startswith("[plan] 1 cell(s) to run, estimated 10 min")
+    assert logged[0].endswith("; 1 whole run(s) from before are reused, so it takes less")
+
+
 def test_redirected_progress_is_lines_not_carriage_returns(tmp_path):
     args = [a for a in SMALL_LAMB_OSEEN_ARGS if a != "--no-progress"]
     done = subprocess.run(
