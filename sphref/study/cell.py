@@ -23,7 +23,7 @@ class Cell:
     name: str
     section: str
     run: Callable[[Path, str], dict[str, Any]]
-    #: runs only when asked for by name with --only (the 870591-particle pair)
+    #: runs only when asked for by name with --only (the nr = 526 vortex pair, 870857 particles)
     opt_in: bool = False
     #: rough run time in seconds per mode, printed before the cell starts
     estimate_s: dict[str, float] | None = None
