@@ -54,6 +54,18 @@ def test_numba_equals_reference_to_round_off(model, eos_key):
         assert np.all(np.abs(g - w) <= (2 * count + 4 + 2 * EXP_ULPS) * EPS * s)
 
 
+def test_no_particles_give_empty_rates_over_pairs_and_over_a_neighbour_list():
+    rhs = backends.right_hand_side("numba", H, eos.make("tait", 5.0), viscosity.make("morris", 0.1))
+    empty, no_pairs = np.zeros(0), np.zeros(0, dtype=np.int64)
+    listed = neighbours.NeighbourList(kernel.support_radius(H), 0.0)
+    listed.set_pairs(no_pairs, no_pairs, 0)
+    for rates in (
+        rhs.evaluate(empty, empty, empty, empty, empty, empty, no_pairs, no_pairs),
+        rhs.evaluate_neighbours(empty, empty, empty, empty, empty, empty, listed),
+    ):
+        assert [r.shape for r in rates] == [(0,), (0,), (0,)]
+
+
 @pytest.mark.parametrize("skin_over_h", [0.0, 0.2, 0.5])
 @pytest.mark.parametrize("drop", [False, True])
 def test_cell_list_finds_the_pairs_of_the_kd_tree_in_the_same_order(skin_over_h, drop):

@@ -380,7 +380,10 @@ class NumbaRightHandSide:
 
     def _offsets(self, i: IndexArray, n: int) -> IndexArray:
         """The run starts of a half list given as ``(i, j)``, computed once per
-        ``i`` (recognised by a weak reference, like the tuned backend)."""
+        ``i`` (recognised by a weak reference, like the tuned backend); no
+        particles, no pairs: ``[0]``."""
+        if n == 0:
+            return np.zeros(1, np.int64)
         key = self._offsets_key
         if key is not None and self._offsets_of_i is not None and key[0]() is i and key[1:] == (i.size, n):
             return self._offsets_of_i
@@ -433,7 +436,7 @@ class NumbaRightHandSide:
         pair list. ``uniform_mass`` is accepted for the shared interface (this
         backend always uses ``mass``)."""
         n = np.shape(x)[0]
-        return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n) if n else np.zeros(1, np.int64), j)
+        return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n), j)
 
     def evaluate_neighbours(
         self,
@@ -456,7 +459,7 @@ class NumbaRightHandSide:
         if isinstance(neighbours, CellListNeighbours):
             offsets = neighbours.offsets
         else:
-            offsets = self._offsets(neighbours.i, n) if n else np.zeros(1, np.int64)
+            offsets = self._offsets(neighbours.i, n)
         return self._rates(x, y, vx, vy, rho, mass, offsets, neighbours.j, out)
 
     def _rates(
