@@ -42,7 +42,7 @@ def work():
     nl = numba_backend.CellListNeighbours(kernel.support_radius(h), 0.2 * h)
     nl.build(lay.x, lay.y)
     for model in viscosity.MODELS:
-        rhs = numba_backend.NumbaRightHandSide(h, eos.make("tait", 5.0), viscosity.make(model, 0.1))
+        rhs = numba_backend.NumbaBackend(h, eos.make("tait", 5.0), viscosity.make(model, 0.1))
         rhs.evaluate(lay.x, lay.y, vx, vy, rho, mass, nl.i, nl.j)
     return n
 

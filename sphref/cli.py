@@ -123,11 +123,11 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument(
             "--backend",
             choices=backends.BACKENDS,
-            default=backends.DEFAULT,
-            help="implementation of the right-hand side: numpy (tuned, the default), "
-            "reference (the plain transcription of the equations, slower) or numba (compiled, "
-            "pip install 'sphref[fast]'); they agree to round-off "
-            f"(default: {backends.DEFAULT})",
+            default=None,
+            help="implementation of the right-hand side: numba (compiled, pip install "
+            "'sphref[fast]'), numpy (whole arrays) or reference (the plain transcription of "
+            "the equations, slower); they agree to round-off (default: numba when Numba is "
+            "installed, else numpy)",
         )
     # `sphref reproduce ...` is handed to sphref.reproduce.main(argv) before parsing;
     # it is listed here so that `sphref --help` shows it
@@ -170,8 +170,10 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
             warnings.simplefilter("ignore", RuntimeWarning)
             setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
-        backends.require(args.backend)  # an optional backend's missing dependency, likewise
+        backend, backend_line = backends.chosen(args.backend)
+        backends.require(backend)  # an optional backend's missing dependency, likewise
         prepare_out_dir(out, overwrite=args.force or args.resume is not None)
+        print(f"{prog}: {backend_line}", file=sys.stderr)
         if args.paraview:
             from . import paraview
 
@@ -183,7 +185,7 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             setup=setup,
             progress=args.progress,
             overwrite=True,
-            backend=args.backend,
+            backend=backend,
             checkpoint_every=args.checkpoint_every,
             resume=args.resume is not None,
             paraview=args.paraview,

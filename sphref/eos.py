@@ -5,6 +5,9 @@
 - Linear (eq. 22): ``P = c^2 rho``. Always positive: it carries a background
   pressure ``c^2 rho_ref``, which suppresses the tensile instability.
 
+Each is a ``NamedTuple`` of its constants whose ``pressure`` is plain
+arithmetic: NumPy evaluates it on arrays, a compiled backend on one density.
+
 Start density: particles start at ``rho_0 = rho_ref + delta_rho``. With Tait and
 ``delta_rho = 0.02`` the start pressure is a positive background
 ``≈ 0.0212 c^2``; with ``delta_rho = 0`` the pressure goes negative in a vortex
@@ -13,33 +16,44 @@ core and the tensile instability can appear (the paper's Table III).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import numpy as np
+from typing import NamedTuple, TypeVar
 
 from . import _checks
-from ._types import ArrayLike, FloatArray
+from ._types import FloatArray
+
+#: a float (one particle, in a compiled loop) or an array of floats
+Real = TypeVar("Real", float, FloatArray)
 
 
-@dataclass(frozen=True)
-class Tait:
-    """Tait equation of state, the paper's eq. 8."""
-
+class _TaitConstants(NamedTuple):
     sound_speed: float
     gamma: float = 7.0
     reference_density: float = 1.0
-    key: str = "tait"
 
-    def __post_init__(self) -> None:
-        _checks.positive("sound_speed", self.sound_speed)
-        _checks.positive("gamma", self.gamma)
-        _checks.positive("reference_density", self.reference_density)
 
-    def pressure(self, density: ArrayLike) -> FloatArray:
+class Tait(_TaitConstants):
+    """Tait equation of state, the paper's eq. 8 (a ``NamedTuple`` of its
+    constants, checked when made: every backend evaluates :meth:`pressure`)."""
+
+    __slots__ = ()
+
+    def __new__(cls, sound_speed: float, gamma: float = 7.0, reference_density: float = 1.0) -> Tait:
+        return super().__new__(
+            cls,
+            _checks.positive("sound_speed", sound_speed),
+            _checks.positive("gamma", gamma),
+            _checks.positive("reference_density", reference_density),
+        )
+
+    @property
+    def key(self) -> str:
+        return "tait"
+
+    def pressure(self, density: Real) -> Real:
         """``P = (rho_ref c^2 / gamma) ((rho/rho_ref)^gamma - 1)``."""
         rho_ref = self.reference_density
         stiffness = rho_ref * self.sound_speed**2 / self.gamma
-        ratio = np.asarray(density, dtype=np.float64) / rho_ref
+        ratio = density / rho_ref
         if self.gamma == 7.0:
             # repeated squaring: identical to ratio**7 in exact arithmetic,
             # about 5x cheaper than a general power in the hot path
@@ -52,21 +66,30 @@ class Tait:
         return stiffness * (powered - 1.0)
 
 
-@dataclass(frozen=True)
-class Linear:
-    """Linear equation of state ``P = c^2 rho``, the paper's eq. 22."""
-
+class _LinearConstants(NamedTuple):
     sound_speed: float
     reference_density: float = 1.0
-    key: str = "linear"
 
-    def __post_init__(self) -> None:
-        _checks.positive("sound_speed", self.sound_speed)
-        _checks.positive("reference_density", self.reference_density)
 
-    def pressure(self, density: ArrayLike) -> FloatArray:
+class Linear(_LinearConstants):
+    """Linear equation of state ``P = c^2 rho``, the paper's eq. 22."""
+
+    __slots__ = ()
+
+    def __new__(cls, sound_speed: float, reference_density: float = 1.0) -> Linear:
+        return super().__new__(
+            cls,
+            _checks.positive("sound_speed", sound_speed),
+            _checks.positive("reference_density", reference_density),
+        )
+
+    @property
+    def key(self) -> str:
+        return "linear"
+
+    def pressure(self, density: Real) -> Real:
         """``P = c^2 rho``."""
-        return self.sound_speed**2 * np.asarray(density, dtype=np.float64)
+        return self.sound_speed**2 * density
 
 
 EquationOfState = Tait | Linear

@@ -21,11 +21,13 @@ symmetric continuity value). :func:`rates` is that, in a dozen lines; the
 sums are ``np.bincount`` over the pair list in its fixed order, so the same
 inputs give the same bits.
 
-This is the reference the faster backends are checked against
-(:mod:`sphref.backends`; ``Simulation(..., backend="reference")`` runs it).
-Cost: whole-array NumPy over the pair list, about 30 pair-length
-temporaries (250 bytes per pair: ~0.35 GB for 1.4 M pairs), about three times
-the CPU time of the tuned NumPy backend.
+Every backend runs these same pair functions (:mod:`sphref.backends`:
+NumPy on arrays of pairs, Numba compiled for one pair at a time); :func:`rates`
+is the plain whole-array transcription the others are checked against
+(``Simulation(..., backend="reference")`` runs it). Cost of :func:`rates`:
+whole-array NumPy over the pair list, about 30 pair-length temporaries
+(250 bytes per pair: ~0.35 GB for 1.4 M pairs), about three times the CPU
+time of the NumPy backend.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import pairs
-from ._types import ArrayLike, FloatArray, IndexArray
+from ._types import FloatArray, IndexArray
 from .eos import EquationOfState
 from .pairs import PairData
 from .viscosity import ViscousTerm
@@ -58,12 +60,15 @@ def pressure_pair(
 
 
 def viscous_pair(term: ViscousTerm, pair: PairData) -> tuple[FloatArray, FloatArray]:
-    """``G_ab`` of the viscous term (``Pi_a = sum_b m_b G_ab``)."""
-    if term.divides_by_r2:
-        # a coincident pair (r = 0, possible in a neighbour list) then
-        # contributes exactly zero instead of 0/0
-        pair = pairs.avoiding_zero_r2(pair)
+    """``G_ab`` of the viscous term (``Pi_a = sum_b m_b G_ab``): the term's
+    own ``pair_term`` (a compiled backend compiles that same method)."""
     return term.pair_term(pair)
+
+
+def p_over_rho2(law: EquationOfState, rho: FloatArray) -> FloatArray:
+    """``P_a / rho_a^2`` per particle, the pressure term's per-particle factor
+    (``P`` from the equation of state ``law``)."""
+    return law.pressure(rho) / (rho * rho)
 
 
 def rates(
@@ -88,10 +93,10 @@ def rates(
     n = x.size
     pair = pairs.gather(x, y, vx, vy, rho, i, j, h)
     m_a, m_b = mass[i], mass[j]
-    p_over_rho2 = eos.pressure(rho) / (rho * rho)
+    p = p_over_rho2(eos, rho)
 
     rate = continuity_pair(pair)
-    gx, gy = pressure_pair(pair, p_over_rho2[i], p_over_rho2[j])
+    gx, gy = pressure_pair(pair, p[i], p[j])
     if viscous is not None:
         vgx, vgy = viscous_pair(viscous, pair)
         gx, gy = gx + vgx, gy + vgy
@@ -102,36 +107,3 @@ def rates(
     ax = np.bincount(i, m_b * gx, n) - np.bincount(j, m_a * gx, n)
     ay = np.bincount(i, m_b * gy, n) - np.bincount(j, m_a * gy, n)
     return drho, ax, ay  # type: ignore[return-value]  # NumPy's stub types bincount intp even with weights
-
-
-class RightHandSide:
-    """The rates of :func:`rates` for fixed ``h``, EOS and viscous term
-    (``None``: inviscid), behind the interface every backend shares."""
-
-    def __init__(self, h: float, eos: EquationOfState, viscous: ViscousTerm | None) -> None:
-        self.h = float(h)
-        self.eos = eos
-        self.viscous = viscous
-        self.threads = 1  # one thread: whole-array NumPy
-
-    def evaluate(
-        self,
-        x: ArrayLike,
-        y: ArrayLike,
-        vx: ArrayLike,
-        vy: ArrayLike,
-        rho: ArrayLike,
-        mass: ArrayLike,
-        i: IndexArray,
-        j: IndexArray,
-        *,
-        uniform_mass: float | None = None,
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Return ``(drho_dt, ax, ay)`` for all particles.
-
-        ``i, j``: half pair list. ``uniform_mass`` is accepted for the shared
-        interface (a backend may use it to skip per-pair masses); this one
-        always uses ``mass``.
-        """
-        xs, ys, vxs, vys, rhos, masses = (np.asarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass))
-        return rates(xs, ys, vxs, vys, rhos, masses, i, j, self.h, self.eos, self.viscous)

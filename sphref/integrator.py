@@ -20,13 +20,11 @@ velocities and densities predicted to the end of the step::
 Positions are second order exactly as in velocity Verlet; the prediction
 ``v* - v_{n+1} = O(dt^2)`` perturbs each step by ``O(dt^3)``, so the scheme
 stays second order globally (tests/test_solver_integrator.py measures it).
-:func:`half_kick`, :func:`drift` and :func:`kick_in_place` are these
-updates; :func:`kick_drift_predict` (the first three lines) and
-:func:`final_kick` (the last) put them in the order above for
-:meth:`sphref.solver.Simulation.step`, and :func:`max_squared_norm` gives
-the step criteria their largest ``|a|`` and ``|v|``. Cost: a few O(N) array
-updates per step. A backend may bring compiled versions of these (``updates``,
-see :func:`sphref.backends.updates`) that give the same bits.
+The updates of one value are :mod:`sphref.leapfrog`'s formulas; the backend
+applies them to the arrays (:meth:`sphref.backends.Backend.kick_drift_predict`,
+the first three lines, and :meth:`~sphref.backends.Backend.final_kick`, the
+last), in :meth:`sphref.solver.Simulation.step`'s order. Cost: a few O(N)
+array updates per step.
 """
 
 from __future__ import annotations
@@ -34,8 +32,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from ._types import FloatArray
 
 #: Courant factor of the step criteria.
 CFL = 0.125
@@ -65,63 +61,3 @@ def time_step(
     )
     k = int(np.argmin(limits))
     return cfl * limits[k], CRITERIA[k]
-
-
-# -- the leap-frog's updates -------------------------------------------------------
-
-
-def half_kick(value: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
-    """``value + dt/2 rate`` as a new array (``v_half``, ``rho_half``, ``v*``, ``rho*``)."""
-    return value + (0.5 * dt) * rate
-
-
-def drift(position: FloatArray, velocity: FloatArray, dt: float) -> None:
-    """``r_{n+1} = r_n + dt v_half`` (eq. 7), in place."""
-    position += dt * velocity
-
-
-def kick_in_place(value_half: FloatArray, rate: FloatArray, dt: float) -> FloatArray:
-    """``v_{n+1} = v_half + dt/2 a_{n+1}`` (or ``rho``), in place; returns ``value_half``."""
-    value_half += (0.5 * dt) * rate
-    return value_half
-
-
-def max_squared_norm(u: FloatArray, v: FloatArray) -> float:
-    """``max_k (u_k^2 + v_k^2)`` (0 for empty arrays): the largest squared
-    acceleration or speed of the step criteria."""
-    return float(np.max(u * u + v * v)) if u.size else 0.0
-
-
-def kick_drift_predict(
-    x: FloatArray,
-    y: FloatArray,
-    vx: FloatArray,
-    vy: FloatArray,
-    rho: FloatArray,
-    ax: FloatArray,
-    ay: FloatArray,
-    drho: FloatArray,
-    dt: float,
-) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-    """The step up to the new rates: ``v_half = v_n + dt/2 a_n`` (and
-    ``rho_half``), ``r_{n+1} = r_n + dt v_half`` (``x``, ``y`` in place), the
-    prediction ``v* = v_half + dt/2 a_n`` (and ``rho*``). Returns
-    ``((vx_half, vy_half, rho_half), (vx*, vy*, rho*))``, new arrays."""
-    vx_half = half_kick(vx, ax, dt)
-    vy_half = half_kick(vy, ay, dt)
-    rho_half = half_kick(rho, drho, dt)
-    drift(x, vx_half, dt)
-    drift(y, vy_half, dt)
-    predicted = (half_kick(vx_half, ax, dt), half_kick(vy_half, ay, dt), half_kick(rho_half, drho, dt))
-    return (vx_half, vy_half, rho_half), predicted
-
-
-def final_kick(
-    halves: tuple[FloatArray, FloatArray, FloatArray],
-    rates: tuple[FloatArray, FloatArray, FloatArray],
-    dt: float,
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``v_{n+1} = v_half + dt/2 a_{n+1}`` (and ``rho``), in the arrays of
-    ``halves`` (``(vx, vy, rho)`` halves; ``rates``: ``(ax, ay, drho)``)."""
-    vx, vy, rho = (kick_in_place(value, rate, dt) for value, rate in zip(halves, rates, strict=True))
-    return vx, vy, rho

@@ -10,9 +10,9 @@ radial functions of ``r^2 = |r_ab|^2``, with ``r_ab = r_a - r_b``:
 
 - the value ``W_ab`` (:func:`value_from_r2`);
 - the gradient factor ``F_ab`` with ``grad_a W_ab = F_ab r_ab``
-  (:func:`gradient_factor_from_r2`; ``F = W'(r) / r``);
+  (:func:`gradient_factor`; ``F = W'(r) / r``);
 - the Hessian factor ``H_ab`` with ``hess W_ab = H_ab r_ab r_ab^T + F_ab I``
-  (:func:`hessian_factor_from_r2`; ``H = (W'' - W'/r) / r^2``), so that
+  (:func:`hessian_factor`; ``H = (W'' - W'/r) / r^2``), so that
   ``lap W_ab = H_ab r^2 + 2 F_ab`` in 2D.
 
 Changing these three functions changes the kernel of the whole solver. For
@@ -27,17 +27,33 @@ The kernel jumps by ``W(3h) ≈ 1.2e-4 W(0)`` at the cut, which is why the
 Takeda term keeps an error that does not vanish with ``h/dx``
 (docs/equations.md#viscous-terms).
 
-The ``*_from_r2`` functions are the pair-loop forms: no square root, and an
-optional ``out=`` array to write into (the same operations in the same
-order, so the same bits, with or without it). The factors take the kernel
-value ``w`` when the caller has it (the Gaussian's factors are multiples of
-it; a kernel whose factors are not would ignore it). Cost: one ``exp`` and
-three multiplies per pair for ``W``, one multiply per factor.
+Each of these is plain arithmetic on ``r^2``, ``W`` and ``h``, so the one
+function serves every backend: NumPy evaluates it on arrays of pairs, Numba
+compiles the same function as scalar code for its pair loop
+(:mod:`sphref.backends`). The ``*_from_r2`` functions and :func:`value`,
+:func:`gradient`, :func:`laplacian`, :func:`hessian` are conveniences on
+arrays built from them.
+
+The exponential is :func:`exp`: NumPy's ``exp`` on arrays. A compiled pair
+loop evaluates it by :func:`series_exp` instead, the kernel's own compiled
+evaluation: ``exp(x) = (exp(x/16))^16`` with ``exp(x/16)`` from its Taylor
+series of degree :data:`EXP_DEGREE` about ``x/16 = EXP_CENTRE``, plain
+multiplies and adds that a compiler turns into SIMD code (a scalar
+``exp`` call costs about four times NumPy's vectorised one). For the ``x``
+in ``[-9, 0]`` of the support, ``|x/16 - EXP_CENTRE| <= 0.29``, so the
+truncation is below ``1e-18`` and the error is the rounding of the series
+times 16 from the squarings, about ``1e-14`` relative at worst
+(``tests/test_kernel.py`` measures it against ``numpy.exp`` over the whole
+support).
+
+Cost: one ``exp`` and three multiplies per pair for ``W``, one multiply per
+factor.
 """
 
 from __future__ import annotations
 
 import math
+from typing import TypeVar
 
 import numpy as np
 
@@ -47,6 +63,23 @@ from ._types import ArrayLike, FloatArray
 SUPPORT_RADIUS_IN_H = 3.0
 
 _TRUNCATED_MASS = 1.0 - math.exp(-(SUPPORT_RADIUS_IN_H**2))
+
+#: The exponent ``-(r/h)^2`` is clamped at this value: beyond the support the
+#: kernel is multiplied by 0, and the clamp keeps :func:`series_exp` (valid
+#: on about ``[-10, 0]``) finite there. Inside the support the exponent is at
+#: least ``-SUPPORT_RADIUS_IN_H^2 = -9``, so the clamp never changes ``W``.
+EXPONENT_FLOOR = -16.0
+
+#: centre of the series of ``exp(x/16)`` in :func:`series_exp`: the middle of ``[-9/16, 0]``
+EXP_CENTRE = -9.0 / 32.0
+#: degree of that series
+EXP_DEGREE = 13
+#: its coefficients ``exp(EXP_CENTRE) / k!``, highest degree first (for Horner)
+EXP_COEFFICIENTS = tuple(math.exp(EXP_CENTRE) / math.factorial(k) for k in range(EXP_DEGREE, -1, -1))
+_C = EXP_COEFFICIENTS
+
+#: a float or an array of floats: the kernel's formulas take either
+Real = TypeVar("Real", float, FloatArray)
 
 
 def normalisation(h: float) -> float:
@@ -59,42 +92,68 @@ def support_radius(h: float) -> float:
     return SUPPORT_RADIUS_IN_H * h
 
 
-def value_from_r2(r2: ArrayLike, h: float, *, out: FloatArray | None = None) -> FloatArray:
-    """Kernel value ``W`` from the squared distance ``r2``, zero for ``r > 3h``.
+def exp(x: Real) -> Real:
+    """The kernel's exponential: NumPy's ``exp``. A compiled backend
+    evaluates it by :func:`series_exp` (see the module docstring)."""
+    return np.exp(x)  # type: ignore[no-any-return]  # NumPy's stub returns Any for a TypeVar
 
-    ``out``: an array of ``r2``'s shape to write into (not ``r2`` itself).
+
+def series_exp(x: Real) -> Real:
+    """``exp(x)`` for ``x`` in about ``[-10, 0]``: ``(exp(x/16))^16`` with
+    ``exp(x/16)`` from its Taylor series about :data:`EXP_CENTRE`, degree
+    :data:`EXP_DEGREE`, by Horner (the kernel's compiled evaluation)."""
+    t = x * (1.0 / 16.0) - EXP_CENTRE
+    p = _C[0] * t + _C[1]
+    p = p * t + _C[2]
+    p = p * t + _C[3]
+    p = p * t + _C[4]
+    p = p * t + _C[5]
+    p = p * t + _C[6]
+    p = p * t + _C[7]
+    p = p * t + _C[8]
+    p = p * t + _C[9]
+    p = p * t + _C[10]
+    p = p * t + _C[11]
+    p = p * t + _C[12]
+    p = p * t + _C[13]
+    p = p * p  # ^2
+    p = p * p  # ^4
+    p = p * p  # ^8
+    return p * p  # ^16
+
+
+def value_from_r2(r2: Real, h: float) -> Real:
+    """Kernel value ``W`` from the squared distance ``r2``, zero for ``r > 3h``
+    (``r = 3h`` is inside)::
+
+        W = exp(-r^2/h^2) / (pi h^2 (1 - exp(-9)))
     """
-    r2 = np.asarray(r2, dtype=np.float64)
-    w: FloatArray = np.multiply(r2, -1.0 / (h * h), out=np.empty_like(r2) if out is None else out)  # -(r/h)^2
-    np.exp(w, out=w)
-    w *= normalisation(h)
-    w *= r2 <= support_radius(h) ** 2  # outside the support W = 0 (r = 3h is inside)
-    return w
+    inside = r2 <= support_radius(h) ** 2
+    exponent = np.maximum(r2 * (-1.0 / (h * h)), EXPONENT_FLOOR)  # -(r/h)^2
+    return exp(exponent) * normalisation(h) * inside  # type: ignore[no-any-return]
 
 
-def gradient_factor_from_r2(
-    r2: FloatArray, h: float, *, w: FloatArray | None = None, out: FloatArray | None = None
-) -> FloatArray:
-    """``F_ab`` with ``grad_a W_ab = F_ab r_ab``; Gaussian: ``F = -(2/h^2) W``.
-
-    ``w``: ``value_from_r2(r2, h)`` if already computed.
-    """
-    if w is None:
-        w = value_from_r2(r2, h)
-    return np.multiply(w, -2.0 / (h * h), out=out)
+def gradient_factor(r2: Real, w: Real, h: float) -> Real:
+    """``F_ab`` with ``grad_a W_ab = F_ab r_ab``, from ``r^2`` and ``W_ab``;
+    Gaussian: ``F = -(2/h^2) W``."""
+    return w * (-2.0 / (h * h))
 
 
-def hessian_factor_from_r2(
-    r2: FloatArray, h: float, *, w: FloatArray | None = None, out: FloatArray | None = None
-) -> FloatArray:
-    """``H_ab`` with ``hess W_ab = H_ab r_ab r_ab^T + F_ab I``; Gaussian: ``H = (4/h^4) W``.
-
-    ``w``: ``value_from_r2(r2, h)`` if already computed.
-    """
-    if w is None:
-        w = value_from_r2(r2, h)
+def hessian_factor(r2: Real, w: Real, h: float) -> Real:
+    """``H_ab`` with ``hess W_ab = H_ab r_ab r_ab^T + F_ab I``, from ``r^2`` and
+    ``W_ab``; Gaussian: ``H = (4/h^4) W``."""
     inv_h2 = 1.0 / (h * h)
-    return np.multiply(w, 4.0 * inv_h2 * inv_h2, out=out)
+    return w * (4.0 * inv_h2 * inv_h2)
+
+
+def gradient_factor_from_r2(r2: FloatArray, h: float, *, w: FloatArray | None = None) -> FloatArray:
+    """:func:`gradient_factor` for arrays; ``w``: ``value_from_r2(r2, h)`` if already computed."""
+    return gradient_factor(r2, value_from_r2(r2, h) if w is None else w, h)
+
+
+def hessian_factor_from_r2(r2: FloatArray, h: float, *, w: FloatArray | None = None) -> FloatArray:
+    """:func:`hessian_factor` for arrays; ``w``: ``value_from_r2(r2, h)`` if already computed."""
+    return hessian_factor(r2, value_from_r2(r2, h) if w is None else w, h)
 
 
 def value(r: ArrayLike, h: float) -> FloatArray:

@@ -11,17 +11,23 @@ floating point), which is what makes every pair term exactly antisymmetric,
 ``G_ba = -G_ab`` (docs/equations.md#notation).
 
 :func:`gather` builds :class:`PairData` for index arrays ``(i, j)`` with
-fancy indexing: about ten pair-length arrays, 80 bytes per pair.
+fancy indexing: about ten pair-length arrays, 80 bytes per pair. The same
+:class:`PairData` holds one pair's numbers in a compiled pair loop (a
+``NamedTuple`` of floats, which Numba compiles as a plain struct), so every
+pair formula reads the same fields on every backend.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 
 from . import kernel
 from ._types import ArrayLike, FloatArray, IndexArray
+
+#: a float (one pair, in a compiled loop) or an array of floats (pairs, NumPy)
+Real = TypeVar("Real", float, FloatArray)
 
 #: Pairs per chunk where a pair loop works through a long pair list chunk by
 #: chunk (the oracle :func:`sphref.viscosity.acceleration`, the tuned
@@ -29,19 +35,20 @@ from ._types import ArrayLike, FloatArray, IndexArray
 #: megabytes, within the processor caches, however many pairs there are.
 CHUNK = 50_000
 
-#: Stands in for ``r^2 = 0`` in the terms that divide by ``r^2``: at a
-#: coincident pair ``v_ab . r_ab = 0`` and ``r_ab = 0`` too, so the pair
-#: contributes exactly zero instead of ``0/0``.
+#: Stands in for ``r^2 = 0`` in the terms that divide by ``r^2`` (as
+#: ``max(r^2, TINY_R2)``): at a coincident pair ``v_ab . r_ab = 0`` and
+#: ``r_ab = 0`` too, so the pair contributes exactly zero instead of ``0/0``.
 TINY_R2 = 1e-300
 
 
-@dataclass
-class PairData:
-    """Per-pair quantities for a set of pairs ``(a, b)``.
+class PairData(NamedTuple):
+    """Per-pair quantities for a set of pairs ``(a, b)`` (arrays) or for one
+    pair (floats, in a compiled loop).
 
     ``dx, dy``: ``r_ab``; ``dvx, dvy``: ``v_ab``; ``r2 = |r_ab|^2``;
     ``w = W_ab``; ``grad_factor = F_ab``; ``hess_factor = H_ab``;
-    ``rho_a, rho_b``: the two densities.
+    ``rho_a, rho_b``: the two densities. (Typed as arrays: a compiled loop
+    fills the same fields with floats.)
     """
 
     dx: FloatArray
@@ -56,6 +63,39 @@ class PairData:
     rho_b: FloatArray
 
 
+def squared_length(dx: Real, dy: Real) -> Real:
+    """``r^2 = dx^2 + dy^2`` of a separation ``(dx, dy)``."""
+    return dx * dx + dy * dy
+
+
+def with_kernel(
+    dx: FloatArray,
+    dy: FloatArray,
+    dvx: FloatArray,
+    dvy: FloatArray,
+    r2: FloatArray,
+    w: FloatArray,
+    rho_a: FloatArray,
+    rho_b: FloatArray,
+    h: float,
+) -> PairData:
+    """:class:`PairData` from a pair's separation, velocity difference, ``r^2``,
+    kernel value ``w`` and densities: the kernel factors added
+    (:func:`sphref.kernel.gradient_factor`, :func:`sphref.kernel.hessian_factor`)."""
+    return PairData(
+        dx,
+        dy,
+        dvx,
+        dvy,
+        r2,
+        w,
+        kernel.gradient_factor(r2, w, h),
+        kernel.hessian_factor(r2, w, h),
+        rho_a,
+        rho_b,
+    )
+
+
 def from_separations(
     dx: ArrayLike, dy: ArrayLike, dvx: ArrayLike, dvy: ArrayLike, rho_a: ArrayLike, rho_b: ArrayLike, h: float
 ) -> PairData:
@@ -64,20 +104,8 @@ def from_separations(
     dx, dy, dvx, dvy, rho_a, rho_b = (
         np.asarray(v, dtype=np.float64) for v in (dx, dy, dvx, dvy, rho_a, rho_b)
     )
-    r2 = dx * dx + dy * dy
-    w = kernel.value_from_r2(r2, h)
-    return PairData(
-        dx=dx,
-        dy=dy,
-        dvx=dvx,
-        dvy=dvy,
-        r2=r2,
-        w=w,
-        grad_factor=kernel.gradient_factor_from_r2(r2, h, w=w),
-        hess_factor=kernel.hessian_factor_from_r2(r2, h, w=w),
-        rho_a=rho_a,
-        rho_b=rho_b,
-    )
+    r2 = squared_length(dx, dy)
+    return with_kernel(dx, dy, dvx, dvy, r2, kernel.value_from_r2(r2, h), rho_a, rho_b, h)
 
 
 def gather(
@@ -93,23 +121,3 @@ def gather(
     """:class:`PairData` of the pairs ``(a, b) = (i[k], j[k])`` from the
     per-particle arrays ``x, y, vx, vy, rho``."""
     return from_separations(x[i] - x[j], y[i] - y[j], vx[i] - vx[j], vy[i] - vy[j], rho[i], rho[j], h)
-
-
-def avoiding_zero_r2(pair: PairData) -> PairData:
-    """The same pairs with ``r^2 = 0`` replaced by :data:`TINY_R2` (for the
-    terms that divide by ``r^2``; nothing else changes: ``W``, ``F``, ``H``
-    are those of ``r = 0``)."""
-    if np.all(pair.r2 > 0.0):
-        return pair
-    return PairData(
-        pair.dx,
-        pair.dy,
-        pair.dvx,
-        pair.dvy,
-        np.maximum(pair.r2, TINY_R2),
-        pair.w,
-        pair.grad_factor,
-        pair.hess_factor,
-        pair.rho_a,
-        pair.rho_b,
-    )

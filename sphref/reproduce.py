@@ -256,9 +256,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--backend",
         choices=backends.BACKENDS,
-        default=backends.DEFAULT,
-        help="right-hand side of the runs: numpy (default), reference or numba (compiled, "
-        "pip install 'sphref[fast]'); they agree to round-off",
+        default=None,
+        help="right-hand side of the runs: numba (compiled, pip install 'sphref[fast]'), numpy "
+        "or reference; they agree to round-off (default: numba when Numba is installed, else numpy)",
     )
     parser.set_defaults(mode="quick")
     return parser
@@ -280,13 +280,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         select(cells, args.mode, args.only)
-        backends.require(args.backend)
+        backend, backend_line = backends.chosen(args.backend)
+        backends.require(backend)
     except (ValueError, ImportError) as error:
         print(f"sphref reproduce: error: {error}", file=sys.stderr)
         return 2
     try:
         # the cells are made again inside the backend's block: their estimates are that backend's
-        reproduce(args.out, args.mode, only=args.only, backend=args.backend)
+        print(f"sphref reproduce: {backend_line}", file=sys.stderr)
+        reproduce(args.out, args.mode, only=args.only, backend=backend)
     except KeyboardInterrupt as stopped:  # Ctrl-C: the run stopped at a step boundary, checkpointed
         where = f": {stopped}" if str(stopped) else ""
         print(

@@ -140,7 +140,7 @@ class Simulation:
         always_rebuild: bool = False,
         start_time: float = 0.0,
         threads: int | None = None,
-        backend: str = backends.DEFAULT,
+        backend: str = "numpy",
     ) -> None:
         # the scene's set-up has just freed its temporaries: hand them back to
         # the system before the run's arrays are made (peak memory)
@@ -158,13 +158,11 @@ class Simulation:
         self._any_boundary = self._boundary.size > 0
         skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
         self.backend = backend
-        self.rhs = backends.right_hand_side(backend, physics.h, physics.eos, physics.viscous, threads=threads)
-        # the leap-frog's array updates: the backend's compiled ones where it has
-        # them (the same bits), else those of sphref.integrator
-        self.updates = backends.updates(self.rhs)
-        # the backend's own neighbour search where it has one (same pairs)
-        self.neighbours: NeighbourList = backends.neighbour_list(
-            self.rhs,
+        #: the backend: neighbours, rates and the leap-frog's array work
+        self.rhs: backends.Backend = backends.make(
+            backend, physics.h, physics.eos, physics.viscous, threads=threads
+        )
+        self.neighbours: NeighbourList = self.rhs.neighbour_list(
             kernel.support_radius(physics.h),
             skin,
             drop_both=particles.is_boundary if self._any_boundary else None,
@@ -197,8 +195,7 @@ class Simulation:
         t1 = time.perf_counter()
         # the new rates overwrite the old ones, which the step no longer needs:
         # one set of rate arrays alive, not two (peak memory)
-        backends.rates(
-            self.rhs,
+        self.rhs.rates(
             self.neighbours,
             p.x,
             p.y,
@@ -231,8 +228,8 @@ class Simulation:
         if self.fixed_dt is not None:
             return float(self.fixed_dt), "fixed"
         p = self.particles
-        a_max = math.sqrt(self.updates.max_squared_norm(self.ax, self.ay))
-        v_max = math.sqrt(self.updates.max_squared_norm(p.vx, p.vy))
+        a_max = math.sqrt(self.rhs.max_squared_norm(self.ax, self.ay))
+        v_max = math.sqrt(self.rhs.max_squared_norm(p.vx, p.vy))
         ph = self.physics
         return time_step(ph.h, ph.sound_speed, ph.nu, a_max, v_max, cfl=self.cfl)
 
@@ -243,7 +240,7 @@ class Simulation:
         # v_half = v_n + dt/2 a_n, r_{n+1} = r_n + dt v_half (eq. 7), and the
         # prediction v* = v_half + dt/2 a_n at the end of the step, for the new
         # rates (rho likewise)
-        halves, (vx_pred, vy_pred, rho_pred) = self.updates.kick_drift_predict(
+        halves, (vx_pred, vy_pred, rho_pred) = self.rhs.kick_drift_predict(
             p.x, p.y, p.vx, p.vy, p.rho, self.ax, self.ay, self.drho, dt
         )
         # v_n is not needed again: the particles carry the half-step values
@@ -256,7 +253,7 @@ class Simulation:
         self._evaluate(vx_pred, vy_pred, rho_pred)
         t0 = time.perf_counter()
         # v_{n+1} = v_half + dt/2 a_{n+1}, rho likewise
-        p.vx, p.vy, p.rho = self.updates.final_kick(halves, (self.ax, self.ay, self.drho), dt)
+        p.vx, p.vy, p.rho = self.rhs.final_kick(halves, (self.ax, self.ay, self.drho), dt)
         for m in self._moving_motions:
             m.impose(p, self.t)
         self.step_count += 1
@@ -268,9 +265,8 @@ class Simulation:
         """The first blow-up condition the current state meets, or ``None``."""
         p = self.particles
         lim = self.limits
-        clear = getattr(self.updates, "clearly_sound", None)
-        if clear is not None and clear(p, lim):
-            # a backend's one-pass proof that none of the tests below can fire
+        if self.rhs.clearly_sound(p, lim):
+            # the backend's one-pass proof that none of the tests below can fire
             return None
 
         def stop(what: str) -> BlowUp:

@@ -9,14 +9,18 @@ with ``G_ab`` built from the pair's separation ``r_ab = r_a - r_b``, velocity
 difference ``v_ab = v_a - v_b``, the kernel's radial factors and the two
 densities (:class:`sphref.pairs.PairData`). That antisymmetry is what
 conserves linear momentum (``sum_a m_a Pi_a = 0``), and it lets the solver
-visit each unordered pair once. Each class therefore exposes one method,
-:meth:`pair_term`, returning the x and y parts of ``G_ab`` for arrays of
-pairs; :func:`acceleration` sums it into ``Pi_a``.
+visit each unordered pair once. Each term is therefore a small
+``NamedTuple`` of its constants with one method, ``pair_term``, whose body
+is the formula: the x and y parts of ``G_ab``, plain arithmetic that NumPy
+runs on arrays of pairs and Numba compiles for one pair, so every backend
+runs this same code (:mod:`sphref.backends`). :func:`acceleration` sums it
+into ``Pi_a``; :data:`TERMS` is the table of terms by key.
 
 The kernel enters only through ``F_ab`` (``grad_a W_ab = F_ab r_ab``) and,
 for Takeda, ``H_ab`` (``hess W_ab = H_ab r_ab r_ab^T + F_ab I``), see
 :mod:`sphref.kernel`. In particular ``r_ab . grad_a W_ab / r^2 = F_ab``
-exactly, so no ``eta^2`` regulariser is needed. The docstrings give the
+exactly, so no ``eta^2`` regulariser is needed (the terms that divide by
+``r^2`` use ``max(r^2, TINY_R2)``, so that a coincident pair adds zero). The docstrings give the
 closed forms for the Gaussian (``F = -(2/h^2) W``, ``H = (4/h^4) W``).
 Derivations of the continuum limits are in ``notebooks/viscous_terms.py``.
 
@@ -41,14 +45,13 @@ chunk: memory O(N + chunk) however many pairs there are.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Iterator, Protocol
+from typing import Callable, Iterator, NamedTuple, Protocol
 
 import numpy as np
 
 from . import _checks, kernel, neighbours, pairs
 from ._types import ArrayLike, FloatArray, IndexArray
-from .pairs import PairData
+from .pairs import TINY_R2, PairData
 
 #: Cleary's fitted constant, kept as an option (likely a 3D value;
 #: docs/equations.md#viscous-terms).
@@ -56,16 +59,13 @@ CLEARY_FITTED_XI = 4.9633
 
 
 class ViscousTerm(Protocol):
-    """What the solver needs of a viscous term."""
+    """What the solver needs of a viscous term: a ``NamedTuple`` of its
+    constants (so that a compiled backend can carry it into its pair loop)
+    with these members."""
 
     @property
     def key(self) -> str:
         """The term's key, one of :data:`MODELS`."""
-        ...
-
-    @property
-    def divides_by_r2(self) -> bool:
-        """True when ``G_ab`` divides by ``r^2`` (pairs at ``r = 0`` need care)."""
         ...
 
     @property
@@ -74,7 +74,9 @@ class ViscousTerm(Protocol):
         ...
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
-        """x and y parts of ``G_ab``, with ``Pi_a = sum_b m_b G_ab``."""
+        """x and y parts of ``G_ab``, with ``Pi_a = sum_b m_b G_ab``: plain
+        arithmetic on the fields of ``pair`` and of the term, for arrays of
+        pairs (NumPy) and for one pair (compiled)."""
         ...
 
 
@@ -83,8 +85,14 @@ def v_dot_r(pair: PairData) -> FloatArray:
     return pair.dvx * pair.dx + pair.dvy * pair.dy
 
 
-@dataclass(frozen=True)
-class Monaghan:
+def safe_r2(pair: PairData) -> FloatArray:
+    """``max(r^2, TINY_R2)``: the ``r^2`` the terms that divide by it use, so
+    that a coincident pair (``r = 0``, possible in a neighbour list)
+    contributes exactly zero instead of ``0/0``."""
+    return np.maximum(pair.r2, TINY_R2)
+
+
+class Monaghan(NamedTuple):
     """Monaghan–Cleary–Gingold viscous term, MCGVT (the paper's eqs. 10–13).
 
     Artificial-viscosity form ``Pi_ab = -(alpha h c / rho_ab) v_ab.r_ab / r^2``
@@ -99,18 +107,19 @@ class Monaghan:
     """
 
     kinematic_viscosity: float
-    key: str = "monaghan"
-    divides_by_r2: bool = True
+
+    @property
+    def key(self) -> str:
+        return "monaghan"
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
         # eqs. 10-13: G_ab = (8 nu / rho_ab) (v_ab . r_ab / r^2) F_ab r_ab = 16 nu (...) / (rho_a + rho_b)
         coefficient = 16.0 * self.kinematic_viscosity
-        scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (pair.r2 * (pair.rho_a + pair.rho_b))
+        scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (safe_r2(pair) * (pair.rho_a + pair.rho_b))
         return scalar * pair.dx, scalar * pair.dy
 
 
-@dataclass(frozen=True)
-class Cleary:
+class Cleary(NamedTuple):
     """Cleary's viscous term, CVT (the paper's eqs. 15–16).
 
     ::
@@ -128,8 +137,10 @@ class Cleary:
     dynamic_viscosity: float
     xi: float = 4.0
     reference_density: float = 1.0
-    key: str = "cleary"
-    divides_by_r2: bool = True
+
+    @property
+    def key(self) -> str:
+        return "cleary"
 
     @property
     def kinematic_viscosity(self) -> float:
@@ -139,12 +150,11 @@ class Cleary:
         # eqs. 15-16, constant mu: G_ab = 2 xi mu (v_ab . r_ab / r^2) F_ab r_ab / (rho_a rho_b)
         # (rho_a * rho_b first: symmetric in (a, b) to the bit, so G_ba = -G_ab exactly)
         coefficient = 2.0 * self.xi * self.dynamic_viscosity
-        scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (pair.r2 * (pair.rho_a * pair.rho_b))
+        scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (safe_r2(pair) * (pair.rho_a * pair.rho_b))
         return scalar * pair.dx, scalar * pair.dy
 
 
-@dataclass(frozen=True)
-class Morris:
+class Morris(NamedTuple):
     """Morris' viscous term, MVT (the paper's eqs. 17–18).
 
     ::
@@ -159,8 +169,10 @@ class Morris:
 
     dynamic_viscosity: float
     reference_density: float = 1.0
-    key: str = "morris"
-    divides_by_r2: bool = False
+
+    @property
+    def key(self) -> str:
+        return "morris"
 
     @property
     def kinematic_viscosity(self) -> float:
@@ -172,10 +184,8 @@ class Morris:
         return scalar * pair.dvx, scalar * pair.dvy
 
 
-@dataclass(frozen=True)
-class Takeda:
-    """Takeda's viscous term, TVT (the paper's eqs. 20–21), or with
-    ``shear_only=True`` its ``lap v`` part alone (eq. 25).
+class Takeda(NamedTuple):
+    """Takeda's viscous term, TVT (the paper's eqs. 20–21).
 
     ``(mu / rho_a) [lap v + (1/3) grad div v]_a`` from second kernel
     derivatives, written on differences so that it is antisymmetric::
@@ -184,46 +194,103 @@ class Takeda:
 
     With ``hess W = H r r^T + F I`` and ``lap W = H r^2 + 2 F``::
 
-        full:  G_ab = -(mu / (rho_a rho_b)) [(H_ab r^2 + (7/3) F_ab) v_ab + (H_ab / 3) (v_ab.r_ab) r_ab]
-        shear: G_ab = -(mu / (rho_a rho_b)) (H_ab r^2 + 2 F_ab) v_ab
+        G_ab = -(mu / (rho_a rho_b)) [(H_ab r^2 + (7/3) F_ab) v_ab + (H_ab / 3) (v_ab.r_ab) r_ab]
 
     and with the Gaussian (``H = 4 W/h^4``, ``F = -2 W/h^2``)::
 
-        full:  -(mu/(rho_a rho_b)) W_ab [(4/h^4)(r^2 v_ab + (v_ab.r_ab) r_ab / 3) - (14 / (3 h^2)) v_ab]
-        shear: -(mu/(rho_a rho_b)) (4 W_ab / h^2) (r^2/h^2 - 1) v_ab
+        -(mu/(rho_a rho_b)) W_ab [(4/h^4)(r^2 v_ab + (v_ab.r_ab) r_ab / 3) - (14 / (3 h^2)) v_ab]
 
     The kernel's cut at ``3h`` leaves a consistency error (about -2 % on
     ``lap v`` for ``h = 1.33 dx``) that does not vanish as ``h/dx`` grows.
     """
 
     dynamic_viscosity: float
-    shear_only: bool = False
     reference_density: float = 1.0
-    key: str = "takeda"
-    divides_by_r2: bool = False
+
+    @property
+    def key(self) -> str:
+        return "takeda"
 
     @property
     def kinematic_viscosity(self) -> float:
         return self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
-        prefactor = -self.dynamic_viscosity / (pair.rho_a * pair.rho_b)
-        if self.shear_only:
-            # eq. 25: G_ab = -(mu / (rho_a rho_b)) lap W_ab v_ab,  lap W = H r^2 + 2 F
-            scalar = prefactor * (pair.hess_factor * pair.r2 + 2.0 * pair.grad_factor)
-            return scalar * pair.dvx, scalar * pair.dvy
         # eqs. 20-21: G_ab = -(mu / (rho_a rho_b)) [(H r^2 + (7/3) F) v_ab + (H/3) (v_ab . r_ab) r_ab]
+        prefactor = -self.dynamic_viscosity / (pair.rho_a * pair.rho_b)
         along_v = prefactor * (pair.hess_factor * pair.r2 + (7.0 / 3.0) * pair.grad_factor)
         along_r = prefactor * (pair.hess_factor / 3.0) * v_dot_r(pair)
         return along_v * pair.dvx + along_r * pair.dx, along_v * pair.dvy + along_r * pair.dy
 
 
-#: The keys of the five terms, as accepted by :func:`make` and :func:`acceleration`.
-MODELS = ("monaghan", "cleary", "morris", "takeda", "takeda-shear")
+class TakedaShear(NamedTuple):
+    """The shear part of Takeda's term alone, ``(mu / rho_a) lap v`` (the
+    paper's eq. 25)::
+
+        G_ab = -(mu / (rho_a rho_b)) (H_ab r^2 + 2 F_ab) v_ab           (lap W = H r^2 + 2 F)
+             = -(mu/(rho_a rho_b)) (4 W_ab / h^2) (r^2/h^2 - 1) v_ab    (Gaussian)
+    """
+
+    dynamic_viscosity: float
+    reference_density: float = 1.0
+
+    @property
+    def key(self) -> str:
+        return "takeda-shear"
+
+    @property
+    def kinematic_viscosity(self) -> float:
+        return self.dynamic_viscosity / self.reference_density
+
+    def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
+        # eq. 25: G_ab = -(mu / (rho_a rho_b)) lap W_ab v_ab,  lap W = H r^2 + 2 F
+        prefactor = -self.dynamic_viscosity / (pair.rho_a * pair.rho_b)
+        scalar = prefactor * (pair.hess_factor * pair.r2 + 2.0 * pair.grad_factor)
+        return scalar * pair.dvx, scalar * pair.dvy
+
+
+def _same_term(self: tuple[float, ...], other: object) -> bool:
+    return type(self) is type(other) and tuple.__eq__(self, other)
+
+
+def _other_term(self: tuple[float, ...], other: object) -> bool:
+    return not _same_term(self, other)
+
+
+def _term_hash(self: tuple[float, ...]) -> int:
+    return hash((type(self).__name__, tuple(self)))
+
+
+def _distinct_by_type(*classes: type) -> None:
+    """Make terms of different classes unequal (a ``NamedTuple`` compares as
+    a tuple: ``Morris(0.1) == Takeda(0.1)`` would be true)."""
+    for cls in classes:
+        for name, method in (("__eq__", _same_term), ("__ne__", _other_term), ("__hash__", _term_hash)):
+            setattr(cls, name, method)
+
+
+_distinct_by_type(Monaghan, Cleary, Morris, Takeda, TakedaShear)
+
+
+#: The table of terms: key -> ``make(mu, xi, rho_ref)``, the term for constant
+#: dynamic viscosity ``mu`` (``xi``: Cleary's constant; ``rho_ref``: the
+#: reference density, ``nu = mu / rho_ref``). A new term is a class above and
+#: a row here; every backend then runs it (docs/equations.md#viscous-terms).
+TERMS: dict[str, Callable[[float, float, float], ViscousTerm]] = {
+    "monaghan": lambda mu, xi, rho_ref: Monaghan(mu / rho_ref),
+    "cleary": lambda mu, xi, rho_ref: Cleary(mu, xi, rho_ref),
+    "morris": lambda mu, xi, rho_ref: Morris(mu, rho_ref),
+    "takeda": lambda mu, xi, rho_ref: Takeda(mu, rho_ref),
+    "takeda-shear": lambda mu, xi, rho_ref: TakedaShear(mu, rho_ref),
+}
+
+#: The keys of the terms, as accepted by :func:`make` and :func:`acceleration`.
+MODELS = tuple(TERMS)
 
 
 def make(model: str, mu: float, *, xi: float = 4.0, rho_ref: float = 1.0) -> ViscousTerm:
-    """The viscous term ``model`` for constant dynamic viscosity ``mu``.
+    """The viscous term ``model`` (a key of :data:`TERMS`) for constant
+    dynamic viscosity ``mu``.
 
     ``monaghan`` uses the kinematic viscosity ``nu = mu / rho_ref``; ``cleary``
     uses ``xi``; every term reports ``kinematic_viscosity = mu / rho_ref``.
@@ -233,15 +300,7 @@ def make(model: str, mu: float, *, xi: float = 4.0, rho_ref: float = 1.0) -> Vis
     mu = _checks.non_negative("mu", mu)
     xi = _checks.positive("xi", xi)
     rho_ref = _checks.positive("rho_ref", rho_ref)
-    if model == "monaghan":
-        return Monaghan(mu / rho_ref)
-    if model == "cleary":
-        return Cleary(mu, xi, rho_ref)
-    if model == "morris":
-        return Morris(mu, rho_ref)
-    if model == "takeda":
-        return Takeda(mu, reference_density=rho_ref)
-    return Takeda(mu, shear_only=True, reference_density=rho_ref, key="takeda-shear")
+    return TERMS[model](mu, xi, rho_ref)
 
 
 def half_pairs_in_chunks(

@@ -18,12 +18,15 @@ values; for the accelerations: ``|pressure G| + |viscous G|``).
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 import pytest
 from _solver_helpers import jittered_cloud, small_vortex_simulation
 
 from sphref import backends, eos, equations, kernel, neighbours, pairs, solver, viscosity
-from sphref.backends.numpy_tuned import TunedRightHandSide
+from sphref.backends.numpy_tuned import NumpyBackend
+from sphref.backends.reference import ReferenceBackend
 from sphref.viscosity import MODELS
 
 EPS = np.finfo(np.float64).eps
@@ -78,7 +81,7 @@ def test_tuned_equals_reference_to_round_off(model, eos_key, uniform, chunk):
     tuned = (
         backends.right_hand_side("numpy", H, state_eos, term)
         if chunk is None
-        else TunedRightHandSide(H, state_eos, term, chunk=chunk)
+        else NumpyBackend(H, state_eos, term, chunk=chunk)
     )
     reference = backends.right_hand_side("reference", H, state_eos, term)
     kw = {"uniform_mass": 0.0102} if uniform else {}
@@ -157,18 +160,18 @@ def test_short_runs_of_both_backends_agree():
 
 @pytest.mark.parametrize("backend", backends.BACKENDS)
 def test_rates_into_given_arrays_are_the_rates_to_the_bit(backend):
-    """``backends.rates(..., out=...)`` writes into the arrays it is given
+    """``Backend.rates(..., out=...)`` writes into the arrays it is given
     and returns them (the solver keeps one set of rate arrays for a whole
     run); the values are those of a call that makes new ones."""
     if backend == "numba":
         pytest.importorskip("numba")
     x, y, vx, vy, rho, mass, i, j = _state(seed=6)
     rhs = backends.right_hand_side(backend, H, eos.make("tait", 5.0), viscosity.make("morris", 0.1))
-    nl = backends.neighbour_list(rhs, kernel.support_radius(H), 0.4 * H)
+    nl = rhs.neighbour_list(kernel.support_radius(H), 0.4 * H)
     nl.build(x, y)
-    fresh = backends.rates(rhs, nl, x, y, vx, vy, rho, mass)
+    fresh = rhs.rates(nl, x, y, vx, vy, rho, mass)
     out = tuple(np.full(x.size, np.nan) for _ in range(3))
-    given = backends.rates(rhs, nl, x, y, vx, vy, rho, mass, out=out)
+    given = rhs.rates(nl, x, y, vx, vy, rho, mass, out=out)
     assert all(g is o for g, o in zip(given, out, strict=True))
     for g, f in zip(given, fresh, strict=True):
         assert np.array_equal(g, f)
@@ -177,7 +180,7 @@ def test_rates_into_given_arrays_are_the_rates_to_the_bit(backend):
 def test_numba_rates_refuse_out_arrays_of_the_wrong_kind():
     numba_backend = pytest.importorskip("sphref.backends.numba_backend")
     x, y, vx, vy, rho, mass, i, j = _state(seed=6)
-    rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), None)
+    rhs = numba_backend.NumbaBackend(H, eos.make("tait", 5.0), None)
     nl = rhs.neighbour_list(kernel.support_radius(H), 0.4 * H)
     nl.build(x, y)
     n = x.size
@@ -187,20 +190,39 @@ def test_numba_rates_refuse_out_arrays_of_the_wrong_kind():
         (np.empty(n), np.empty(2 * n)[::2], np.empty(n)),
     ):
         with pytest.raises(ValueError, match=f"out must be three C-contiguous float64 arrays of length {n}"):
-            rhs.evaluate_neighbours(x, y, vx, vy, rho, mass, nl, out=bad)
+            rhs.rates(nl, x, y, vx, vy, rho, mass, out=bad)
 
 
 def test_simulation_with_the_reference_backend_runs():
     sim = small_vortex_simulation(backend="reference")
-    assert sim.backend == "reference" and isinstance(sim.rhs, equations.RightHandSide)
+    assert sim.backend == "reference" and isinstance(sim.rhs, ReferenceBackend)
     result = sim.run(0.02)
     assert result.ok and sim.step_count > 0 and np.all(np.isfinite(sim.particles.vx))
 
 
-def test_default_backend_is_the_tuned_one():
+def test_default_backend_of_the_library_is_numpy_and_of_the_entry_points_numba_where_installed():
     sim = small_vortex_simulation()
-    assert backends.DEFAULT == "numpy" and isinstance(sim.rhs, TunedRightHandSide)
+    assert backends.DEFAULT == "numpy" and isinstance(sim.rhs, NumpyBackend)
     assert backends.BACKENDS == ("numpy", "reference", "numba")
+    has_numba = importlib.util.find_spec("numba") is not None
+    assert backends.default() == ("numba" if has_numba else "numpy")
+    name, line = backends.chosen(None)
+    assert name == backends.default() and line.startswith(f"backend {name} (the default") and "\n" not in line
+    assert backends.chosen("reference") == ("reference", "backend reference")
+
+
+@pytest.mark.parametrize("backend", backends.BACKENDS)
+def test_every_backend_is_a_whole_backend(backend):
+    """Each backend is a :class:`sphref.backends.Backend`: the stepper calls
+    its methods and nothing else (no attribute is probed for)."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    rhs = backends.make(backend, H, eos.make("tait", 5.0), None)
+    assert isinstance(rhs, backends.Backend) and rhs.name == backend
+    for method in ("neighbour_list", "evaluate", "rates", "max_squared_norm", "kick_drift_predict"):
+        assert callable(getattr(rhs, method))
+    for method in ("final_kick", "clearly_sound"):
+        assert callable(getattr(rhs, method))
 
 
 def test_unknown_backend_names_the_argument_and_the_choices():
@@ -211,14 +233,12 @@ def test_unknown_backend_names_the_argument_and_the_choices():
 
 
 def test_an_optional_backend_that_cannot_be_imported_gives_one_line(monkeypatch):
-    def missing(h, eos_, viscous, threads):
-        import sphref_no_such_module  # noqa: F401
-
-    monkeypatch.setitem(backends._FACTORIES, "optional", missing)
+    monkeypatch.setitem(backends._MODULES, "optional", ("sphref_no_such_module", "Backend", "fast"))
     with pytest.raises(ImportError) as error:
         backends.right_hand_side("optional", H, eos.make("tait", 5.0), None)
     message = str(error.value)
     assert "'optional'" in message and "sphref_no_such_module" in message and "\n" not in message
+    assert "pip install 'sphref[fast]'" in message
 
 
 def test_physics_reads_c_and_nu_from_the_eos_and_the_term():
@@ -229,24 +249,3 @@ def test_physics_reads_c_and_nu_from_the_eos_and_the_term():
     assert solver.Physics(0.1, eos.make("tait", 7.0), None).nu == 0.0
     for model in MODELS:
         assert viscosity.make(model, 0.3, rho_ref=2.0).kinematic_viscosity == 0.15
-
-
-@pytest.mark.parametrize("model", MODELS)
-def test_in_place_terms_give_the_bits_of_pair_term(model):
-    """The tuned backend's in-place viscous terms repeat the operations of
-    ``pair_term`` in its order: identical bits (so the two backends' pair
-    values agree exactly and only the sums' order differs)."""
-    from sphref.backends import numpy_tuned
-
-    rng = np.random.default_rng(8)
-    m = 700
-    dx, dy = rng.uniform(-0.4, 0.4, (2, m))
-    dx[:3] = dy[:3] = 0.0  # coincident pairs, made safe as the backends do
-    pair = pairs.from_separations(dx, dy, *rng.normal(size=(2, m)), *rng.uniform(0.8, 1.2, (2, m)), H)
-    term = viscosity.make(model, 0.1, xi=viscosity.CLEARY_FITTED_XI, rho_ref=1.3)
-    if term.divides_by_r2:
-        pair = pairs.avoiding_zero_r2(pair)
-    want = term.pair_term(pair)
-    got = numpy_tuned.viscous_into(term, pair, (np.empty(m), np.empty(m)))
-    assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
-    assert np.all(np.isfinite(want[0]))

@@ -178,16 +178,36 @@ def test_radial_factors_are_the_gaussian_closed_forms(h):
     assert np.all(np.abs(kernel.laplacian(r, h) - closed) <= 8 * EPS * scale)
 
 
-def test_out_forms_give_the_same_bits_as_the_allocating_ones():
+#: the series exponential's worst error over the support, measured on the
+#: grid below as 14 units in the last place (2^-52 relative); the bound keeps
+#: a factor of 2 for other compilers' operation orders
+SERIES_EXP_ULPS = 32
+
+
+def test_the_series_exponential_is_within_a_few_ulp_of_numpys_over_the_whole_support():
+    """:func:`sphref.kernel.series_exp`, the kernel's compiled evaluation of
+    ``exp``, against ``numpy.exp`` on every exponent the kernel meets
+    (``-(r/h)^2`` for ``0 <= r <= 3.2 h``, the support and the skin), evaluated
+    by NumPy here and compiled in ``tests/test_numba_backend.py``."""
+    x = np.linspace(-(3.2**2), 0.0, 200_001)
+    assert np.max(np.abs(kernel.series_exp(x) / np.exp(x) - 1.0)) <= SERIES_EXP_ULPS * EPS
+    # and past the skin, down to the clamp: finite and positive (multiplied by 0 there)
+    beyond = np.linspace(kernel.EXPONENT_FLOOR, -(3.2**2), 1001)
+    assert np.all(np.isfinite(kernel.series_exp(beyond))) and np.all(kernel.series_exp(beyond) > 0)
+
+
+def test_the_kernel_factors_are_the_same_functions_on_arrays_and_on_one_value():
+    """Each formula serves arrays and single floats (a compiled loop calls it
+    on one pair): the same bits either way."""
     h = 0.37
-    r2 = np.random.default_rng(4).uniform(0.0, (3.2 * h) ** 2, 5000)
-    buffers = np.empty((3, r2.size))
+    r2 = np.random.default_rng(4).uniform(0.0, (3.2 * h) ** 2, 500)
     w = kernel.value_from_r2(r2, h)
-    assert np.array_equal(kernel.value_from_r2(r2, h, out=buffers[0]), w)
-    assert np.array_equal(
-        kernel.gradient_factor_from_r2(r2, h, w=w, out=buffers[1]), kernel.gradient_factor_from_r2(r2, h)
-    )
-    assert np.array_equal(
-        kernel.hessian_factor_from_r2(r2, h, w=w, out=buffers[2]), kernel.hessian_factor_from_r2(r2, h)
-    )
-    assert np.shares_memory(kernel.value_from_r2(r2, h, out=buffers[0]), buffers[0])
+    f = kernel.gradient_factor(r2, w, h)
+    hf = kernel.hessian_factor(r2, w, h)
+    for k in range(r2.size):
+        one = float(r2[k])
+        assert float(kernel.value_from_r2(one, h)) == w[k]
+        assert kernel.gradient_factor(one, float(w[k]), h) == f[k]
+        assert kernel.hessian_factor(one, float(w[k]), h) == hf[k]
+    assert np.array_equal(kernel.gradient_factor_from_r2(r2, h), f)
+    assert np.array_equal(kernel.hessian_factor_from_r2(r2, h, w=w), hf)

@@ -20,6 +20,7 @@ import pytest
 from _solver_helpers import SMALL_LAMB_OSEEN_ARGS, jittered_cloud, small_vortex_simulation
 from test_backends import _scales
 from test_backends import _state as backend_state
+from test_kernel import SERIES_EXP_ULPS
 
 from sphref import backends, boundaries, cli, eos, kernel, neighbours, solver, viscosity
 from sphref.viscosity import MODELS
@@ -29,15 +30,19 @@ numba_kernels = pytest.importorskip("sphref.backends.numba_kernels")
 
 EPS = np.finfo(np.float64).eps
 H = 0.133
-#: measured worst case of the polynomial exponential on [-10.24, 0] is 14 ulp
-EXP_ULPS = 32
+#: the kernel's compiled exponential (sphref.kernel.series_exp): its worst
+#: case on [-10.24, 0] is 14 ulp (tests/test_kernel.py)
+EXP_ULPS = SERIES_EXP_ULPS
 
 
-def test_the_exponential_is_within_a_few_ulp_of_numpys():
+def test_the_compiled_exponential_is_within_a_few_ulp_of_numpys():
+    """``kernel.exp`` as the compiled loops evaluate it (the series, with the
+    loop's fused multiply-adds) against ``numpy.exp`` over the support."""
     x = np.linspace(-(3.2**2), 0.0, 200_001)
     out = np.empty_like(x)
     numba_kernels.exp_block(x, out)
     assert np.max(np.abs(out / np.exp(x) - 1.0)) <= EXP_ULPS * EPS
+    assert not np.array_equal(out, np.exp(x))  # the series, not a call of exp
 
 
 @pytest.mark.parametrize("model", MODELS + (None,))
@@ -61,7 +66,7 @@ def test_no_particles_give_empty_rates_over_pairs_and_over_a_neighbour_list():
     listed.set_pairs(no_pairs, no_pairs, 0)
     for rates in (
         rhs.evaluate(empty, empty, empty, empty, empty, empty, no_pairs, no_pairs),
-        rhs.evaluate_neighbours(empty, empty, empty, empty, empty, empty, listed),
+        rhs.rates(listed, empty, empty, empty, empty, empty, empty),
     ):
         assert [r.shape for r in rates] == [(0,), (0,), (0,)]
 
@@ -131,12 +136,12 @@ def test_one_and_two_threads_give_identical_bits(model):
         nl = numba_backend.CellListNeighbours(3 * H, 0.2 * H, drop_both=layout.is_boundary, threads=threads)
         nl.build(x, y)
         term = viscosity.make(model, 0.1)
-        rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term, threads=threads)
+        rhs = numba_backend.NumbaBackend(H, eos.make("tait", 5.0), term, threads=threads)
         starts, ends, _ = rhs._blocks(nl.offsets, nl.j, n)
         assert starts.size - 1 > 2  # several blocks, both colours in use
         _assert_block_reach(starts, ends, nl.offsets, nl.j)
         # the solver's way (offsets and j as the list keeps them) and the (i, j) way
-        rates = rhs.evaluate_neighbours(x, y, vx, vy, rho, mass, nl)
+        rates = rhs.rates(nl, x, y, vx, vy, rho, mass)
         for got, want in zip(rates, rhs.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j), strict=True):
             assert np.array_equal(got, want)
         results.append((nl.i, nl.j, *rates))
@@ -157,7 +162,7 @@ def test_unordered_particles_merge_the_blocks_and_stay_right():
     nl = neighbours.NeighbourList(3 * H, 0.0)
     nl.build(x, y)
     term = viscosity.make("morris", 0.1)
-    rhs = numba_backend.NumbaRightHandSide(H, eos.make("tait", 5.0), term)
+    rhs = numba_backend.NumbaBackend(H, eos.make("tait", 5.0), term)
     offsets = rhs._offsets(nl.i, n)
     starts, ends, _ = rhs._blocks(offsets, nl.j, n)
     assert starts.size - 1 <= 2
@@ -180,7 +185,7 @@ def test_numba_passes_the_oracle_cases():
 
 def test_simulation_uses_the_cell_list_and_runs():
     sim = small_vortex_simulation(backend="numba")
-    assert isinstance(sim.rhs, numba_backend.NumbaRightHandSide)
+    assert isinstance(sim.rhs, numba_backend.NumbaBackend)
     assert isinstance(sim.neighbours, numba_backend.CellListNeighbours)
     assert sim.run(0.02).ok and sim.step_count > 0
 

@@ -1,20 +1,21 @@
 """The Numba backend's compiled step work against the NumPy it replaces:
-the leap-frog's updates (:class:`NumbaUpdates`, the same bits as
-:mod:`sphref.integrator`), the compiled equation of state (the same bits as
-:mod:`sphref.eos`), the neighbour list's displacement test, and the
-blow-up check's one-pass proof (``clearly_sound``), which must never clear
-a state that :meth:`Simulation.check` stops.
+the leap-frog's updates (the same bits as the NumPy backends', both from
+:mod:`sphref.leapfrog`), the equation of state compiled from
+:mod:`sphref.eos` (the same bits), the neighbour list's displacement test, and
+the blow-up check's one-pass proof (``clearly_sound``), which must never
+clear a state that :meth:`Simulation.check` stops.
 """
 
 from __future__ import annotations
 
 import os
 
+import numba
 import numpy as np
 import pytest
 from _solver_helpers import physics, vortex_state
 
-from sphref import boundaries, eos, integrator, layouts, neighbours, solver
+from sphref import backends, boundaries, eos, equations, layouts, neighbours, solver
 
 numba_backend = pytest.importorskip("sphref.backends.numba_backend")
 numba_kernels = pytest.importorskip("sphref.backends.numba_kernels")
@@ -25,22 +26,26 @@ def _arrays(n: int, seed: int = 3) -> tuple[np.ndarray, np.ndarray]:
     return rng.normal(size=n) * 10.0 ** rng.integers(-8, 8, size=n), rng.normal(size=n)
 
 
-def _rhs() -> object:
-    return numba_backend.NumbaRightHandSide(0.1, eos.make("tait", 5.0), None, threads=2)
+def _rhs() -> backends.Backend:
+    return numba_backend.NumbaBackend(0.1, eos.make("tait", 5.0), None, threads=2)
+
+
+def _numpy() -> backends.Backend:
+    return backends.make("numpy", 0.1, eos.make("tait", 5.0), None)
 
 
 @pytest.mark.parametrize("n", [0, 1, 7, 1000, 65_537])
-def test_updates_give_the_bits_of_the_integrator(n):
-    updates = _rhs().updates
+def test_updates_give_the_bits_of_the_numpy_backend(n):
+    updates, numpy_updates = _rhs(), _numpy()
     value, rate = _arrays(n)
     dt = 0.0123456789
-    assert updates.max_squared_norm(value, rate) == integrator.max_squared_norm(value, rate)
+    assert updates.max_squared_norm(value, rate) == numpy_updates.max_squared_norm(value, rate)
     rng = np.random.default_rng(n)
     fields = [rng.normal(size=n) for _ in range(8)]  # x, y, vx, vy, rho, ax, ay, drho
     # the compiled step updates x, y, vx, vy, rho in place: each side gets its own copies
     mine_state, theirs_state = [f.copy() for f in fields[:5]], [f.copy() for f in fields[:5]]
     mine = updates.kick_drift_predict(*mine_state, *fields[5:], dt)
-    theirs = integrator.kick_drift_predict(*theirs_state, *fields[5:], dt)
+    theirs = numpy_updates.kick_drift_predict(*theirs_state, *fields[5:], dt)
     assert all(half is given for half, given in zip(mine[0], mine_state[2:], strict=True))
     got_all = mine_state[:2] + [*mine[0], *mine[1]]
     want_all = theirs_state[:2] + [*theirs[0], *theirs[1]]
@@ -48,13 +53,13 @@ def test_updates_give_the_bits_of_the_integrator(n):
         assert np.array_equal(got, want)
     rates = tuple(fields[5:])
     final_mine = updates.final_kick(mine[0], rates, dt)
-    final_theirs = integrator.final_kick(theirs[0], rates, dt)
+    final_theirs = numpy_updates.final_kick(theirs[0], rates, dt)
     for got, want in zip(final_mine, final_theirs, strict=True):
         assert np.array_equal(got, want)
 
 
 def test_max_squared_norm_is_nan_where_numpys_is():
-    updates = _rhs().updates
+    updates = _rhs()
     value, rate = _arrays(1000)
     for place in (0, 500, 999):
         bad = value.copy()
@@ -62,57 +67,26 @@ def test_max_squared_norm_is_nan_where_numpys_is():
         assert np.isnan(updates.max_squared_norm(bad, rate))
     bad = value.copy()
     bad[10] = np.inf
-    assert updates.max_squared_norm(bad, rate) == np.inf == integrator.max_squared_norm(bad, rate)
+    assert updates.max_squared_norm(bad, rate) == np.inf == _numpy().max_squared_norm(bad, rate)
 
 
-@pytest.mark.parametrize("key", eos.KEYS)
-def test_the_compiled_eos_gives_the_bits_of_numpys(key):
-    law = eos.make(key, 7.3, reference_density=1.1)
+@numba.njit
+def _compiled_p_over_rho2(law, rho, out):
+    for k in range(rho.shape[0]):
+        out[k] = equations.p_over_rho2(law, rho[k])
+
+
+@pytest.mark.parametrize(
+    "law", [*(eos.make(key, 7.3, reference_density=1.1) for key in eos.KEYS), eos.Tait(5.0, 3.0)]
+)
+def test_the_compiled_eos_is_the_eos_modules_own_and_gives_its_bits(law):
+    """``equations.p_over_rho2`` compiled for one density (as the state fill
+    calls it), for every EOS key and a Tait gamma with no special case: the
+    bits of NumPy's whole-array evaluation of the same function."""
     rho = np.random.default_rng(5).uniform(0.5, 2.0, size=10_001)
-    code, stiffness, reference_density = numba_backend._eos_code(law)
-    assert code != 0
     got = np.empty_like(rho)
-    numba_kernels.pressure_over_density2(rho, code, stiffness, reference_density, got)
-    assert np.array_equal(got, law.pressure(rho) / (rho * rho))
-
-
-@pytest.mark.parametrize("key", eos.KEYS)
-def test_the_eos_inside_the_pair_loop_gives_the_rates_of_numpys_values(key):
-    """The right-hand side computes P / rho^2 inside its state fill; the rates
-    are those it gives with NumPy's values passed in (code 0), to the bit."""
-    law = eos.make(key, 5.0, reference_density=1.1)
-    assert numba_backend._eos_code(law)[0] != 0
-    p = vortex_state(layouts.square(2.0, 0.2))
-    cell = neighbours.NeighbourList(3 * 0.26, 0.0)
-    cell.build(p.x, p.y)
-    rhs = numba_backend.NumbaRightHandSide(0.26, law, None)
-    with_numpy = numba_backend.NumbaRightHandSide(0.26, law, None)
-    with_numpy._eos = (0, 0.0, 1.0)  # NumPy's P(rho) / rho^2 goes in
-    rho = p.rho * 1.01
-    for got, want in zip(
-        rhs.evaluate(p.x, p.y, p.vx, p.vy, rho, p.mass, cell.i, cell.j),
-        with_numpy.evaluate(p.x, p.y, p.vx, p.vy, rho, p.mass, cell.i, cell.j),
-        strict=True,
-    ):
-        assert np.array_equal(got, want)
-
-
-def test_an_eos_without_a_compiled_form_is_evaluated_by_numpy():
-    law = eos.Tait(5.0, 3.0)
-    assert numba_backend._eos_code(law)[0] == 0
-    layout = layouts.square(2.0, 0.2)
-    p = vortex_state(layout)
-    cell = neighbours.NeighbourList(3 * 0.26, 0.0)
-    cell.build(p.x, p.y)
-    rhs = numba_backend.NumbaRightHandSide(0.26, law, None)
-    reference = numba_backend.NumbaRightHandSide(0.26, law, None)
-    reference._eos = (0, 0.0, 1.0)
-    for got, want in zip(
-        rhs.evaluate(p.x, p.y, p.vx, p.vy, p.rho * 1.01, p.mass, cell.i, cell.j),
-        reference.evaluate(p.x, p.y, p.vx, p.vy, p.rho * 1.01, p.mass, cell.i, cell.j),
-        strict=True,
-    ):
-        assert np.array_equal(got, want)
+    _compiled_p_over_rho2(law, rho, got)
+    assert np.array_equal(got, equations.p_over_rho2(law, rho))
 
 
 def test_needs_rebuild_decides_as_the_kd_tree_list_does():
@@ -230,9 +204,9 @@ def test_the_one_pass_check_never_clears_a_state_the_check_stops(spoil):
 def test_the_one_pass_check_clears_a_sound_state_by_itself():
     """On a sound state the proof holds, so the check ends without NumPy."""
     sim = _simulations(LIMITS)[1]
-    assert sim.updates.clearly_sound(sim.particles, LIMITS)
+    assert sim.rhs.clearly_sound(sim.particles, LIMITS)
     sim.particles.rho[np.flatnonzero(~sim.particles.is_boundary)[2]] = 2.0
-    assert not sim.updates.clearly_sound(sim.particles, LIMITS)
+    assert not sim.rhs.clearly_sound(sim.particles, LIMITS)
 
 
 def test_idle_workers_spin_only_when_a_free_core_waits_for_each():

@@ -11,7 +11,7 @@ import pytest
 from _solver_helpers import jittered_cloud
 
 from sphref import backends, eos, kernel, neighbours, viscosity
-from sphref.backends.numpy_tuned import TunedRightHandSide
+from sphref.backends.numpy_tuned import NumpyBackend
 from sphref.viscosity import MODELS
 
 
@@ -35,7 +35,7 @@ def _rhs(backend, h, state_eos, term, chunk=None):
     """The backend's right-hand side; the tuned one with a given chunk size
     (smaller than the list, so that the chunk seams are exercised)."""
     if backend == "numpy" and chunk is not None:
-        return TunedRightHandSide(h, state_eos, term, chunk=chunk)
+        return NumpyBackend(h, state_eos, term, chunk=chunk)
     return backends.right_hand_side(backend, h, state_eos, term)
 
 

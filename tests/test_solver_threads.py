@@ -10,7 +10,7 @@ from _solver_helpers import jittered_cloud, small_vortex_simulation
 
 from sphref import eos, kernel, neighbours, viscosity
 from sphref.backends import numpy_tuned
-from sphref.backends.numpy_tuned import TunedRightHandSide
+from sphref.backends.numpy_tuned import NumpyBackend
 from sphref.viscosity import MODELS
 
 
@@ -36,7 +36,7 @@ def test_one_and_two_threads_give_identical_bits(model, uniform):
     chunk = nl.n_pairs // 7 + 3
     results = []
     for threads in (1, 2, 2, 1):
-        rhs = TunedRightHandSide(h, eos.make("tait", 5.0), term, chunk=chunk, threads=threads)
+        rhs = NumpyBackend(h, eos.make("tait", 5.0), term, chunk=chunk, threads=threads)
         results.append(
             rhs.evaluate(
                 x, y, vx, vy, rho, mass, nl.i, nl.j, uniform_mass=float(mass[0]) if uniform else None
@@ -55,7 +55,7 @@ def test_blocks_do_not_depend_on_threads_and_cover_the_list_once():
     nl.build(x, y)
     cuts = []
     for threads in (1, 2, 3):
-        rhs = TunedRightHandSide(h, eos.make("tait", 5.0), None, chunk=1000, threads=threads)
+        rhs = NumpyBackend(h, eos.make("tait", 5.0), None, chunk=1000, threads=threads)
         blocks = rhs._chunk_bounds(nl.i, nl.j, x.size)
         cuts.append([(c.start, c.stop) for block in blocks for c in block])
     assert cuts[0] == cuts[1] == cuts[2]
@@ -73,8 +73,8 @@ def test_threaded_rhs_matches_direct_single_block_sum_to_round_off():
     nl = neighbours.NeighbourList(kernel.support_radius(h), 0.2 * h)
     nl.build(x, y)
     term = viscosity.make("morris", 0.1)
-    one = TunedRightHandSide(h, eos.make("tait", 5.0), term, chunk=nl.n_pairs, threads=1)
-    cut = TunedRightHandSide(h, eos.make("tait", 5.0), term, chunk=977, threads=2)
+    one = NumpyBackend(h, eos.make("tait", 5.0), term, chunk=nl.n_pairs, threads=1)
+    cut = NumpyBackend(h, eos.make("tait", 5.0), term, chunk=977, threads=2)
     for a, b in zip(
         one.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j, uniform_mass=0.0102),
         cut.evaluate(x, y, vx, vy, rho, mass, nl.i, nl.j, uniform_mass=0.0102),
@@ -97,7 +97,7 @@ def test_solver_trajectory_is_the_same_for_one_and_two_threads():
 
 def test_threads_must_be_positive():
     with pytest.raises(ValueError, match="threads"):
-        TunedRightHandSide(0.1, eos.make("tait", 5.0), None, threads=0)
+        NumpyBackend(0.1, eos.make("tait", 5.0), None, threads=0)
 
 
 def test_a_new_pair_list_of_the_same_length_is_not_mistaken_for_the_old_one():
@@ -115,8 +115,8 @@ def test_a_new_pair_list_of_the_same_length_is_not_mistaken_for_the_old_one():
     i2, j2 = i2[order], j2[order]
     mass = np.full(x.size, 0.01)
     args = (x, y, vx, vy, rho, mass)
-    rhs = TunedRightHandSide(h, eos.make("tait", 5.0), None, chunk=1000, threads=2)
+    rhs = NumpyBackend(h, eos.make("tait", 5.0), None, chunk=1000, threads=2)
     for ii, jj in ((i, j), (i2.copy(), j2.copy()), (i.copy(), j.copy())):
-        fresh = TunedRightHandSide(h, eos.make("tait", 5.0), None, chunk=1000, threads=1)
+        fresh = NumpyBackend(h, eos.make("tait", 5.0), None, chunk=1000, threads=1)
         for got, want in zip(rhs.evaluate(*args, ii, jj), fresh.evaluate(*args, ii, jj), strict=True):
             assert np.array_equal(got, want)

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from sphref import diagnostics, eos, layouts, particles, techniques, viscosity
+from sphref.backends.reference import ReferenceBackend
 from sphref.boundaries import Wall
-from sphref.equations import RightHandSide
 from sphref.scenes import vortex_pair as vp
 from sphref.scenes._base import run_scene
 from sphref.solver import Physics, Simulation
@@ -148,7 +148,7 @@ def test_reinitialisation_keeps_a_linear_density_and_refreshes_the_right_hand_si
     techniques.reinitialise_density(sim)
     np.testing.assert_allclose(p.rho[p.fluid], before[p.fluid], rtol=1e-12)
     np.testing.assert_array_equal(p.rho[p.boundary], before[p.boundary])
-    rhs = RightHandSide(sim.physics.h, sim.physics.eos, sim.physics.viscous)
+    rhs = ReferenceBackend(sim.physics.h, sim.physics.eos, sim.physics.viscous)
     drho, ax, ay = rhs.evaluate(p.x, p.y, p.vx, p.vy, p.rho, p.mass, sim.neighbours.i, sim.neighbours.j)
     f = p.fluid
     np.testing.assert_allclose(sim.ax[f], ax[f], rtol=1e-12, atol=1e-12 * np.max(np.abs(ax)))

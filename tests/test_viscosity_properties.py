@@ -176,7 +176,6 @@ class _OneSidedMorris:
 
     dynamic_viscosity: float
     key: str = "one-sided"
-    divides_by_r2: bool = False
 
     def pair_term(self, pair):
         scalar = 2.0 * self.dynamic_viscosity * pair.grad_factor / (pair.rho_a * pair.rho_a)

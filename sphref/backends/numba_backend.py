@@ -1,7 +1,7 @@
 """The Numba backend (``backend="numba"``, ``pip install 'sphref[fast]'``):
-the same equations as :mod:`sphref.equations` (the paper's eqs. 5-6 plus a
-viscous term, docs/equations.md#wcsph-equations) compiled, with its own
-cell-list neighbour search. Checked against the reference by
+the physics layer's own functions (the paper's eqs. 5-6 plus a viscous term,
+docs/equations.md#wcsph-equations) compiled as scalar code into a pair loop,
+with its own cell-list neighbour search. Checked against the reference by
 ``tests/test_numba_backend.py`` and by the oracle cases (docs/oracle.md).
 
 What it does:
@@ -12,15 +12,14 @@ What it does:
   dropped, the same rebuild rule) built by binning the particles into cells
   whose side is half ``radius + skin`` and testing the 5 x 5 cells around each
   particle, in parallel (:func:`sphref.backends.numba_kernels.half_list`);
-- :class:`NumbaRightHandSide`: one pass over the half list; per particle
-  ``a``, the kernel values of its pairs in a SIMD loop (a polynomial
-  ``exp``, :mod:`sphref.backends.numba_kernels`), then the continuity,
-  pressure and viscous pair terms, ``a``'s sums in registers and ``b``'s
-  added pair by pair. The EOS's ``P / rho^2`` is computed per particle as
-  :mod:`sphref.eos` computes it (Tait with gamma 7 or 1, linear: compiled,
-  the same bits; any other EOS: by :mod:`sphref.eos` itself). The
-  kernel is the Gaussian of :mod:`sphref.kernel` (``F = -(2/h^2) W``, ``H =
-  (4/h^4) W``), written into the loop.
+- :class:`NumbaBackend`: one pass over the half list; per particle ``a``,
+  the kernel values of its pairs in a SIMD loop (:func:`sphref.kernel.value_from_r2`
+  with the kernel's compiled ``exp``), then the continuity, pressure and
+  viscous pair terms (:mod:`sphref.equations`, the term's own ``pair_term``),
+  ``a``'s sums in registers and ``b``'s added pair by pair. The EOS's ``P /
+  rho^2`` is computed per particle by :func:`sphref.equations.p_over_rho2`.
+  Any viscous term and EOS of the physics layer's form runs here
+  (:mod:`sphref.backends.numba_kernels` says how).
 
 Determinism, for any thread count: the particles are cut into
 :data:`N_BLOCKS` contiguous blocks, a function of the pair list only. Block
@@ -33,9 +32,8 @@ each particle's rate is its block's sum plus the previous block's, in that
 order. No two threads ever write the same number, and each rate is summed
 in the same order whatever the number of threads. No atomics. Three
 parallel loops over the blocks per evaluation: the per-particle state rows,
-the pairs, the two parts' sums. The leap-frog's array updates
-(:class:`NumbaUpdates`) are compiled loops, the same bits as
-:mod:`sphref.integrator`.
+the pairs, the two parts' sums. The leap-frog's array updates are compiled
+loops of :mod:`sphref.leapfrog`'s updates, the same bits as the NumPy backends'.
 
 Waiting workers spin (``OMP_WAIT_POLICY=ACTIVE``) when the machine has a
 free core for each of them when the backend is first made, else they sleep
@@ -60,21 +58,18 @@ from __future__ import annotations
 
 import os
 import weakref
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numba
 import numpy as np
 
-from .. import kernel
 from .._types import ArrayLike, BoolArray, FloatArray, IndexArray
-from ..eos import EquationOfState, Linear, Tait
+from ..eos import EquationOfState
 from ..neighbours import NeighbourList, check_pairs
 from ..particles import Particles
-from ..viscosity import Cleary, Monaghan, Morris, Takeda, ViscousTerm
+from ..viscosity import ViscousTerm
 from . import numba_kernels
-
-if TYPE_CHECKING:  # the solver is built on the backends: its types only
-    from ..solver import Limits
+from .base import Backend, Bounds, Rates
 
 #: Blocks of particles the pair loop is cut into (fixed: the result does not
 #: depend on the thread count); merged pairwise when partners reach too far.
@@ -83,11 +78,6 @@ N_BLOCKS = 16
 #: the pair loop's buffer is made 1/BUFFER_ROOM larger than a list needs,
 #: so the next lists (a few rows more or fewer) fit in it
 BUFFER_ROOM = 64
-
-
-def default_threads() -> int:
-    """Threads by default: ``min(2, cpu count)``."""
-    return max(1, min(2, os.cpu_count() or 1))
 
 
 #: seconds over which :func:`idle_cores` samples the machine
@@ -225,33 +215,50 @@ class CellListNeighbours(NeighbourList):
         self.n_builds += 1
 
 
-def _eos_code(eos: EquationOfState) -> tuple[int, float, float]:
-    """``(code, stiffness, reference density)`` of the compiled
-    :func:`numba_kernels.pressure_over_density2` for ``eos`` (code 0: none,
-    NumPy evaluates it). The constants are computed as :mod:`sphref.eos` does."""
-    if type(eos) is Linear:
-        return numba_kernels.EOS_LINEAR, eos.sound_speed**2, eos.reference_density
-    if type(eos) is Tait and eos.gamma in (7.0, 1.0):
-        code = numba_kernels.EOS_TAIT7 if eos.gamma == 7.0 else numba_kernels.EOS_TAIT1
-        stiffness = eos.reference_density * eos.sound_speed**2 / eos.gamma
-        return code, stiffness, eos.reference_density
-    return 0, 0.0, 1.0
+def _from_sphref(*objects: object) -> bool:
+    """True when every object's class is one of :mod:`sphref`'s own (those go
+    in the on-disk compile cache; see :mod:`sphref.backends.numba_kernels`)."""
+    return all(o is None or type(o).__module__.startswith("sphref.") for o in objects)
 
 
-class NumbaUpdates:
-    """The leap-frog's array work (:class:`sphref.backends.ArrayUpdates`)
-    compiled, in parallel: the same bits as :mod:`sphref.integrator`, and
-    :meth:`clearly_sound`, a one-pass test that the blow-up check cannot
-    fire."""
+_loops: dict[bool, tuple[Any, Any, Any]] = {}
 
-    def __init__(self, rhs: "NumbaRightHandSide") -> None:
-        self._rhs = rhs  # its thread count is the one used
+
+def _physics_loops(cache: bool) -> tuple[Any, Any, Any]:
+    """The compiled loops that hold physics (one set per process, cached on
+    disk or not)."""
+    if cache not in _loops:
+        _loops[cache] = numba_kernels.physics_loops(numba_kernels.PHYSICS_STAMP, cache)
+    return _loops[cache]
+
+
+class NumbaBackend(Backend):
+    """The compiled backend: rates ``d rho/dt`` (eq. 5) and ``d v/dt`` (eq. 6 plus ``Pi_a``) of every
+    particle from a sorted half pair list (see the module docstring).
+
+    Pairs farther apart than ``3h`` (the skin) contribute nothing; boundary
+    particles get rates like any other (the solver discards them).
+    ``threads``: worker threads (default :func:`default_threads`); the
+    result is the same to the bit for any number.
+    """
+
+    name = "numba"
+
+    def __init__(
+        self, h: float, eos: EquationOfState, viscous: ViscousTerm | None, *, threads: int | None = None
+    ) -> None:
+        super().__init__(h, eos, viscous, threads=threads)
+        _choose_wait_policy(self.threads)
+        self._compiled_rates, self._kick_drift_predict, self._final_kick = _physics_loops(
+            _from_sphref(eos, viscous)
+        )
         self._predicted: FloatArray = np.empty((3, 0))
-
-    @property
-    def threads(self) -> int:
-        """Worker threads: those of the right-hand side."""
-        return self._rhs.threads
+        self._layout_key: tuple[Any, ...] | None = None
+        self._layout: tuple[IndexArray, IndexArray, int] | None = None
+        self._offsets_key: tuple[Any, ...] | None = None
+        self._offsets_of_i: IndexArray | None = None
+        #: the pair loop's work arrays: state rows and buffer (made to size in _rates)
+        self._work: tuple[FloatArray, FloatArray] = (np.empty((0, 0)), np.empty((0, 3)))
 
     def max_squared_norm(self, u: FloatArray, v: FloatArray) -> float:
         """``max (u^2 + v^2)``."""
@@ -268,8 +275,8 @@ class NumbaUpdates:
         ay: FloatArray,
         drho: FloatArray,
         dt: float,
-    ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-        """:func:`sphref.integrator.kick_drift_predict` in one compiled pass,
+    ) -> tuple[Rates, Rates]:
+        """:meth:`Backend.kick_drift_predict` in one compiled pass,
         in place: the halves are ``vx``, ``vy``, ``rho`` themselves, updated
         (the step does not need ``v_n`` again), and the predictions are rows
         of a ``(3, N)`` array kept for the next call, which overwrites them.
@@ -278,7 +285,7 @@ class NumbaUpdates:
         if self._predicted.shape[1] != n:
             self._predicted = np.empty((3, n))
         predicted = self._predicted
-        numba_kernels.kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, predicted)
+        self._kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, predicted)
         return (vx, vy, rho), (predicted[0], predicted[1], predicted[2])
 
     def final_kick(
@@ -287,12 +294,12 @@ class NumbaUpdates:
         rates: tuple[FloatArray, FloatArray, FloatArray],
         dt: float,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """:func:`sphref.integrator.final_kick` in one compiled pass."""
+        """:meth:`Backend.final_kick` in one compiled pass."""
         vx, vy, rho = halves
-        numba_kernels.final_kick(vx, vy, rho, *rates, 0.5 * dt)
+        self._final_kick(vx, vy, rho, *rates, 0.5 * dt)
         return vx, vy, rho
 
-    def clearly_sound(self, particles: Particles, limits: Limits) -> bool:
+    def clearly_sound(self, particles: Particles, limits: Bounds) -> bool:
         """``True`` only if none of :meth:`sphref.solver.Simulation.check`'s
         tests can fire: every value finite and at most ``1e300 / N`` in size
         (so no sum of ``N`` of them overflows), the fluid density within the
@@ -319,51 +326,6 @@ class NumbaUpdates:
             if not energy * (1.0 + 4.0 * n * np.finfo(np.float64).eps) < limits.max_kinetic_energy:
                 return False
         return True
-
-
-def _viscous_code(term: ViscousTerm | None) -> tuple[int, float]:
-    """The compiled loop's code of ``term`` and its coefficient."""
-    if term is None:
-        return 0, 0.0
-    if type(term) is Monaghan:
-        return 1, 16.0 * term.kinematic_viscosity
-    if type(term) is Cleary:
-        return 2, 2.0 * term.xi * term.dynamic_viscosity
-    if type(term) is Morris:
-        return 3, 2.0 * term.dynamic_viscosity
-    if type(term) is Takeda:
-        return (5 if term.shear_only else 4), term.dynamic_viscosity
-    raise ValueError(f"the numba backend has no compiled form of the viscous term {term!r}")
-
-
-class NumbaRightHandSide:
-    """Rates ``d rho/dt`` (eq. 5) and ``d v/dt`` (eq. 6 plus ``Pi_a``) of every
-    particle from a sorted half pair list (see the module docstring).
-
-    Pairs farther apart than ``3h`` (the skin) contribute nothing; boundary
-    particles get rates like any other (the solver discards them).
-    ``threads``: worker threads (default :func:`default_threads`); the
-    result is the same to the bit for any number.
-    """
-
-    def __init__(
-        self, h: float, eos: EquationOfState, viscous: ViscousTerm | None, *, threads: int | None = None
-    ) -> None:
-        self.h = float(h)
-        self.eos = eos
-        self.viscous = viscous
-        self.threads = default_threads() if threads is None else int(threads)
-        _choose_wait_policy(self.threads)
-        self._model, self._coefficient = _viscous_code(viscous)
-        self._eos = _eos_code(eos)
-        #: the leap-frog's array work, compiled (the solver takes it)
-        self.updates = NumbaUpdates(self)
-        self._layout_key: tuple[Any, ...] | None = None
-        self._layout: tuple[IndexArray, IndexArray, int] | None = None
-        self._offsets_key: tuple[Any, ...] | None = None
-        self._offsets_of_i: IndexArray | None = None
-        #: the pair loop's work arrays: state rows and buffer (made to size in _rates)
-        self._work: tuple[FloatArray, FloatArray] = (np.empty((0, 0)), np.empty((0, 3)))
 
     def neighbour_list(
         self,
@@ -431,26 +393,26 @@ class NumbaRightHandSide:
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    ) -> Rates:
         """Return ``(drho_dt, ax, ay)`` for all particles. ``i, j``: sorted half
         pair list. ``uniform_mass`` is accepted for the shared interface (this
         backend always uses ``mass``)."""
         n = np.shape(x)[0]
         return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n), j)
 
-    def evaluate_neighbours(
+    def rates(
         self,
-        x: ArrayLike,
-        y: ArrayLike,
-        vx: ArrayLike,
-        vy: ArrayLike,
-        rho: ArrayLike,
-        mass: ArrayLike,
         neighbours: NeighbourList,
+        x: FloatArray,
+        y: FloatArray,
+        vx: FloatArray,
+        vy: FloatArray,
+        rho: FloatArray,
+        mass: FloatArray,
         *,
         uniform_mass: float | None = None,
-        out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        out: Rates | None = None,
+    ) -> Rates:
         """:meth:`evaluate` over the solver's neighbour list: a cell list's
         ``offsets`` and ``j`` as they are (its ``i`` is never formed), any
         other list's ``(i, j)``. ``out``: three arrays to write the rates
@@ -499,11 +461,7 @@ class NumbaRightHandSide:
         if buffer.shape[0] < rows:
             buffer = np.empty((rows + rows // BUFFER_ROOM, 3))
         self._work = (state, buffer)
-        code, stiffness, reference_density = self._eos
-        # the compiled EOS is evaluated inside the loop; any other EOS's values go in
-        p_over_rho2 = np.empty(0) if code else self.eos.pressure(rhos) / (rhos * rhos)
-        h = self.h
-        numba_kernels.rates(
+        self._compiled_rates(
             starts,
             ends,
             offsets,
@@ -514,15 +472,9 @@ class NumbaRightHandSide:
             vys,
             rhos,
             masses,
-            p_over_rho2,
-            code,
-            stiffness,
-            reference_density,
-            h,
-            kernel.normalisation(h),
-            kernel.support_radius(h) ** 2,
-            self._model,
-            self._coefficient,
+            self.eos,
+            self.viscous,
+            self.h,
             max(max_run, 1),
             state,
             buffer,

@@ -1,93 +1,137 @@
 """The compiled loops of the Numba backend (:mod:`sphref.backends.numba_backend`):
-the cell-list neighbour search and the right-hand side over a half pair list.
+the cell-list neighbour search, the right-hand side over a half pair list
+and the leap-frog's array work.
 
 Imported only when the ``numba`` backend is chosen (``pip install
-'sphref[fast]'``). Every function is compiled on first use and cached on
-disk (``cache=True``): the first call of a fresh install compiles (seconds),
-later processes load the cached machine code.
+'sphref[fast]'``).
 
-The kernel's exponential. A scalar ``math.exp`` in a compiled loop costs
-about four times NumPy's SIMD ``exp`` per value (no vector maths library),
-and it dominated a plain pair loop. Here the Gaussian's
-``exp(-r^2/h^2)`` is computed for a particle's whole block of pairs in one
-loop of plain multiplies and adds, which the compiler turns into SIMD code:
-``exp(x) = (exp(x/16))^16`` with ``exp(x/16)`` from its Taylor series of
-degree :data:`EXP_DEGREE` about ``x/16 = EXP_CENTRE`` (for the ``x`` in
-``[-9, 0]`` the kernel uses, ``|x/16 - EXP_CENTRE| <= 0.29``: truncation
-below ``1e-18``), then four squarings. Relative error: a few units in the
-last place of the series, times 16 from the squarings, about ``1e-14`` at
-worst (measured by ``tests/test_numba_backend.py`` against ``np.exp``); the
-oracle's float64 bound is ``1e-12`` of the per-particle scale
-(docs/oracle.md#tolerance-model).
+**The physics is the physics layer's own.** No formula is written here: the
+pair loop calls :func:`sphref.pairs.with_kernel`,
+:func:`sphref.kernel.value_from_r2`, :func:`sphref.equations.continuity_pair`,
+:func:`sphref.equations.pressure_pair`, :func:`sphref.equations.viscous_pair`
+and :func:`sphref.equations.p_over_rho2`, and the updates call
+:mod:`sphref.leapfrog`, each compiled as scalar code from the same Python
+function that NumPy runs on arrays (:func:`compile_physics` registers them
+with Numba). A viscous term and an EOS are ``NamedTuple`` s of constants;
+Numba carries them into the loop as plain structs and compiles their
+``pair_term`` / ``pressure`` methods for their types, so a new term runs here
+with no change to this file. The kernel's ``exp`` is compiled as
+:func:`sphref.kernel.series_exp`, the kernel's own compiled evaluation (a
+polynomial the compiler vectorises; its error against ``numpy.exp`` is
+measured by ``tests/test_kernel.py``).
+
+**Compile cache.** Every function is compiled on first use. The loops whose
+machine code holds physics are made by :func:`physics_loops` with the hash
+of the physics layer's source files (:data:`PHYSICS_STAMP`) in their
+closure, so that Numba's on-disk cache, keyed by this file, is still
+invalidated when a formula changes. Their cache holds the terms and EOS of
+:mod:`sphref` only: a term defined elsewhere (a test, a notebook, a user's
+module) is compiled in every process (seconds) and never written to the
+cache, whose index every process reads.
 
 Thread safety and determinism: see :mod:`sphref.backends.numba_backend`.
 """
 
 from __future__ import annotations
 
-import math
+import hashlib
+from pathlib import Path
+from typing import Any, Callable
 
 import numba
 import numpy as np
+from numba import types
+from numba.extending import overload, overload_method, register_jitable
 
-#: centre of the series of exp(x/16), the middle of [-9/16, 0]
-EXP_CENTRE = -9.0 / 32.0
-#: degree of the series
-EXP_DEGREE = 13
-#: the series' coefficients exp(c) / k!, highest degree first (for Horner)
-_EXP_COEFFICIENTS = np.array([math.exp(EXP_CENTRE) / math.factorial(k) for k in range(EXP_DEGREE, -1, -1)])
+from .. import eos as eos_module
+from .. import equations, kernel, leapfrog, pairs, viscosity
 
-#: viscous term codes of the compiled loop (``None``: inviscid)
-MODEL_CODES = {None: 0, "monaghan": 1, "cleary": 2, "morris": 3, "takeda": 4, "takeda-shear": 5}
+# -- the physics layer, compiled ---------------------------------------------------------
 
+#: the physics functions the loops call, compiled from their Python source
+#: (inlined into the loop: the loop's floating-point options apply to them)
+PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
+    kernel.normalisation,
+    kernel.support_radius,
+    kernel.series_exp,
+    kernel.value_from_r2,
+    kernel.gradient_factor,
+    kernel.hessian_factor,
+    pairs.squared_length,
+    pairs.with_kernel,
+    viscosity.v_dot_r,
+    viscosity.safe_r2,
+    equations.continuity_pair,
+    equations.pressure_pair,
+    equations.viscous_pair,
+    equations.p_over_rho2,
+    leapfrog.half_kick,
+    leapfrog.drift,
+)
 
-# the coefficients as plain module constants (compiled in as literals, so
-# that the loop around the polynomial is vectorised)
-_C0 = 1.2122002258110448e-10
-_C1 = 1.5758602935543583e-09
-_C2 = 1.89103235226523e-08
-_C3 = 2.080135587491753e-07
-_C4 = 2.0801355874917533e-06
-_C5 = 1.8721220287425778e-05
-_C6 = 0.00014976976229940622
-_C7 = 0.0010483883360958436
-_C8 = 0.006290330016575061
-_C9 = 0.03145165008287531
-_C10 = 0.12580660033150123
-_C11 = 0.3774198009945037
-_C12 = 0.7548396019890073
-_C13 = 0.7548396019890073
+#: the methods of the physics ``NamedTuple`` s the loops call (a viscous
+#: term's ``pair_term(pair)``, an EOS's ``pressure(density)``; one argument each)
+PHYSICS_METHODS = ("pair_term", "pressure")
 
+#: the source files of the physics the compiled loops hold
+PHYSICS_SOURCES = tuple(
+    Path(module.__file__)  # type: ignore[arg-type]  # every module here has a file
+    for module in (kernel, pairs, viscosity, equations, eos_module, leapfrog)
+)
 
-@numba.njit(cache=True, nogil=True, inline="always", fastmath={"contract"})
-def _gaussian_exp(x: float) -> float:  # pragma: no cover - compiled
-    """``exp(x)`` for ``x`` in about ``[-10, 0]`` (see the module docstring)."""
-    t = x * (1.0 / 16.0) - EXP_CENTRE
-    p = _C0
-    p = p * t + _C1
-    p = p * t + _C2
-    p = p * t + _C3
-    p = p * t + _C4
-    p = p * t + _C5
-    p = p * t + _C6
-    p = p * t + _C7
-    p = p * t + _C8
-    p = p * t + _C9
-    p = p * t + _C10
-    p = p * t + _C11
-    p = p * t + _C12
-    p = p * t + _C13
-    p = p * p
-    p = p * p
-    p = p * p
-    return p * p
+#: a hash of :data:`PHYSICS_SOURCES` (see the module docstring: the compile cache's key)
+PHYSICS_STAMP = hashlib.sha256(b"".join(path.read_bytes() for path in PHYSICS_SOURCES)).hexdigest()
+
+_compiled_methods: dict[Any, Any] = {}
 
 
-@numba.njit(cache=True, nogil=True)
+def _method_overload(name: str) -> None:
+    """Compile ``x.name(argument)`` for any ``NamedTuple`` ``x`` whose class
+    has a method ``name`` of one argument: the method's own Python source,
+    for that class."""
+
+    def typer(self: Any, argument: Any) -> Any:
+        method = getattr(getattr(self, "instance_class", None), name, None)
+        if method is None:
+            return None
+        compiled = _compiled_methods.get(method)
+        if compiled is None:
+            compiled = _compiled_methods[method] = numba.njit(inline="always")(method)
+
+        def call(self: Any, argument: Any) -> Any:  # pragma: no cover - compiled
+            return compiled(self, argument)
+
+        return call
+
+    overload_method(types.BaseNamedTuple, name, inline="always")(typer)
+
+
+def compile_physics() -> None:
+    """Register the physics layer with Numba: :data:`PHYSICS_FUNCTIONS` and
+    :data:`PHYSICS_METHODS` compile from their source, and ``kernel.exp`` as
+    ``kernel.series_exp``. Done once, at import."""
+    for function in PHYSICS_FUNCTIONS:
+        register_jitable(inline="always")(function)
+    for name in PHYSICS_METHODS:
+        _method_overload(name)
+
+    @overload(kernel.exp, inline="always")
+    def _exp(x: Any) -> Any:
+        def series(x: Any) -> Any:  # pragma: no cover - compiled
+            return kernel.series_exp(x)
+
+        return series
+
+
+compile_physics()
+
+
+@numba.njit(nogil=True, fastmath={"contract"})
 def exp_block(x: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - compiled
-    """``out[k] = exp(x[k])`` by :func:`_gaussian_exp` (for the accuracy test)."""
+    """``out[k] = kernel.exp(x[k])`` as the pair loop compiles it, with its
+    floating-point options (for the accuracy test)."""
     for k in range(x.shape[0]):
-        out[k] = _gaussian_exp(x[k])
+        out[k] = kernel.exp(x[k])
 
 
 # -- the cell-list neighbour search ---------------------------------------------------
@@ -247,29 +291,23 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2")
 #: particles whose pairs' kernel values are computed in one SIMD loop
 PARTICLES_PER_CHUNK = 64
 
-
-@numba.njit(cache=True, nogil=True, fastmath={"contract"})
-def _kernel_values(
-    r2s: np.ndarray, ws: np.ndarray, n_pairs: int, inv_h2: float, normalisation: float, support2: float
-) -> None:  # pragma: no cover - compiled
-    """``ws[k] = W(r2s[k])`` for the first ``n_pairs`` pairs, zero beyond
-    ``3h``: no branch, so the loop compiles to SIMD code (a function of its
-    own: inside the pair loop the compiler kept it scalar)."""
-    for k in range(n_pairs):
-        r2 = r2s[k]
-        inside = 1.0 if r2 <= support2 else 0.0
-        # beyond 3h the value is multiplied by 0; the clamp keeps it finite
-        exponent = max(-r2 * inv_h2, -16.0)
-        ws[k] = _gaussian_exp(exponent) * normalisation * inside
-
-
 #: floating-point liberties of the pair loop: fused multiply-adds only (no
 #: reassociation: every sum keeps its order, so the bits do not depend on
 #: the thread count)
 _PAIR_LOOP_MATH = {"contract"}
 
 
-@numba.njit(cache=True, nogil=True, fastmath=_PAIR_LOOP_MATH)
+@numba.njit(nogil=True, fastmath=_PAIR_LOOP_MATH)
+def _kernel_values(r2s: np.ndarray, ws: np.ndarray, n_pairs: int, h: float) -> None:  # pragma: no cover
+    """``ws[k] = W(r2s[k])`` for the first ``n_pairs`` pairs
+    (:func:`sphref.kernel.value_from_r2`, zero beyond ``3h``): no branch, so
+    the loop compiles to SIMD code (a function of its own: inside the pair
+    loop the compiler kept it scalar)."""
+    for k in range(n_pairs):
+        ws[k] = kernel.value_from_r2(r2s[k], h)
+
+
+@numba.njit(nogil=True, fastmath=_PAIR_LOOP_MATH)
 def _particle_block(
     lo: int,
     hi: int,
@@ -277,10 +315,7 @@ def _particle_block(
     j: np.ndarray,
     state: np.ndarray,
     h: float,
-    normalisation: float,
-    support2: float,
-    model: int,
-    viscous_coefficient: float,
+    term: Any,
     out: np.ndarray,
     max_run: int,
 ) -> None:  # pragma: no cover - compiled
@@ -292,12 +327,8 @@ def _particle_block(
     Chunk by chunk of :data:`PARTICLES_PER_CHUNK` particles: first the
     separations of all the chunk's pairs (a gather), then their kernel values
     in one loop without branches over contiguous buffers (SIMD), then the
-    pair terms and the sums. The pair terms are those of
-    :mod:`sphref.equations` and :mod:`sphref.viscosity`, with the Gaussian's
-    ``F = -(2/h^2) W`` and ``H = (4/h^4) W``."""
-    inv_h2 = 1.0 / (h * h)
-    grad_scale = -2.0 * inv_h2
-    hess_scale = 4.0 * inv_h2 * inv_h2
+    pair terms of :mod:`sphref.equations` (``term``: the viscous term, or
+    ``None``) and the sums."""
     size = PARTICLES_PER_CHUNK * max_run
     dxs = np.empty(size)
     dys = np.empty(size)
@@ -311,12 +342,12 @@ def _particle_block(
             xa, ya = state[a, 0], state[a, 1]
             for k in range(offsets[a] - first, offsets[a + 1] - first):
                 b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
-                ddx = xa - state[b, 0]
-                ddy = ya - state[b, 1]
-                dxs[k] = ddx
-                dys[k] = ddy
-                r2s[k] = ddx * ddx + ddy * ddy
-        _kernel_values(r2s, ws, n_pairs, inv_h2, normalisation, support2)
+                sep_x = xa - state[b, 0]
+                sep_y = ya - state[b, 1]
+                dxs[k] = sep_x
+                dys[k] = sep_y
+                r2s[k] = pairs.squared_length(sep_x, sep_y)
+        _kernel_values(r2s, ws, n_pairs, h)
         for a in range(c0, c1):
             vxa, vya, rhoa, ma, pa = state[a, 2], state[a, 3], state[a, 4], state[a, 5], state[a, 6]
             sum_rho = 0.0
@@ -327,39 +358,15 @@ def _particle_block(
                 if w == 0.0:
                     continue  # in the skin, beyond 3h: W = F = H = 0
                 b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
-                ddx, ddy, r2 = dxs[k], dys[k], r2s[k]
-                dvx = vxa - state[b, 2]
-                dvy = vya - state[b, 3]
-                grad = w * grad_scale
-                v_dot_r = dvx * ddx + dvy * ddy
-                rate = v_dot_r * grad  # continuity, symmetric (eq. 5)
-                scalar = -((pa + state[b, 6]) * grad)  # pressure, eq. 6
-                gx = scalar * ddx
-                gy = scalar * ddy
-                if model != 0:
-                    rhob = state[b, 4]
-                    if model == 1 or model == 2:  # monaghan (rho_a + rho_b), cleary (rho_a rho_b)
-                        density = rhoa + rhob if model == 1 else rhoa * rhob
-                        r2_safe = r2 if r2 > 0.0 else 1e-300
-                        s = viscous_coefficient * v_dot_r * grad / (r2_safe * density)
-                        gx += s * ddx
-                        gy += s * ddy
-                    elif model == 3:  # morris
-                        s = viscous_coefficient * grad / (rhoa * rhob)
-                        gx += s * dvx
-                        gy += s * dvy
-                    else:  # takeda (4) and its shear part (5)
-                        prefactor = -viscous_coefficient / (rhoa * rhob)
-                        hess = w * hess_scale
-                        if model == 5:
-                            s = prefactor * (hess * r2 + 2.0 * grad)
-                            gx += s * dvx
-                            gy += s * dvy
-                        else:
-                            along_v = prefactor * (hess * r2 + (7.0 / 3.0) * grad)
-                            along_r = prefactor * (hess / 3.0) * v_dot_r
-                            gx += along_v * dvx + along_r * ddx
-                            gy += along_v * dvy + along_r * ddy
+                pair = pairs.with_kernel(
+                    dxs[k], dys[k], vxa - state[b, 2], vya - state[b, 3], r2s[k], w, rhoa, state[b, 4], h
+                )
+                rate = equations.continuity_pair(pair)
+                gx, gy = equations.pressure_pair(pair, pa, state[b, 6])
+                if term is not None:
+                    vgx, vgy = equations.viscous_pair(term, pair)
+                    gx += vgx
+                    gy += vgy
                 mb = state[b, 5]
                 sum_rho += mb * rate
                 sum_x += mb * gx
@@ -370,97 +377,6 @@ def _particle_block(
             out[a - lo, 0] += sum_rho
             out[a - lo, 1] += sum_x
             out[a - lo, 2] += sum_y
-
-
-@numba.njit(cache=True, parallel=True)
-def rates(
-    block_starts: np.ndarray,
-    block_ends: np.ndarray,
-    offsets: np.ndarray,
-    j: np.ndarray,
-    x: np.ndarray,
-    y: np.ndarray,
-    vx: np.ndarray,
-    vy: np.ndarray,
-    rho: np.ndarray,
-    mass: np.ndarray,
-    p_over_rho2: np.ndarray,
-    eos_code: int,
-    stiffness: float,
-    reference_density: float,
-    h: float,
-    normalisation: float,
-    support2: float,
-    model: int,
-    viscous_coefficient: float,
-    max_run: int,
-    state: np.ndarray,
-    buffer: np.ndarray,
-    drho: np.ndarray,
-    ax: np.ndarray,
-    ay: np.ndarray,
-) -> None:  # pragma: no cover - compiled
-    """``(d rho/dt, ax, ay)`` over the half list, block by block in
-    parallel, into ``drho``, ``ax``, ``ay``.
-
-    ``state`` (``(N, 7)``) is a work array, first filled with the
-    per-particle inputs (columns :data:`STATE_COLUMNS`; ``P / rho^2`` from
-    the EOS of ``eos_code`` as :func:`pressure_over_density2` computes it,
-    or, for code 0, from ``p_over_rho2``). Block ``k`` holds the particles
-    ``block_starts[k] <= a < block_starts[k+1]`` and writes only to
-    particles below ``block_ends[k]`` (its furthest partner; the caller
-    checks that it is not past ``block_starts[k+2]``), into its own rows of
-    ``buffer`` (``(rows, 3)``, rows from :func:`block_buffer_starts`), so no
-    two threads write the same number. Then each particle's rate is its own
-    block's sum plus what the previous block wrote to it, in that order: the
-    same bits for any thread count. Three parallel loops over the blocks:
-    the state rows, the pairs, the sums."""
-    n_blocks = block_starts.shape[0] - 1
-    for k in numba.prange(n_blocks):  # the state rows, block by block
-        for a in range(block_starts[k], block_starts[k + 1]):
-            state[a, 0] = x[a]
-            state[a, 1] = y[a]
-            state[a, 2] = vx[a]
-            state[a, 3] = vy[a]
-            state[a, 4] = rho[a]
-            state[a, 5] = mass[a]
-            state[a, 6] = (
-                p_over_rho2[a]
-                if eos_code == 0
-                else _pressure_over_density2(rho[a], eos_code, stiffness, reference_density)
-            )
-    base = block_buffer_starts(block_starts, block_ends)
-    for k in numba.prange(n_blocks):  # the pair loop, block by block
-        lo = block_starts[k]
-        rows = buffer[base[k] : base[k + 1]]
-        rows[:, :] = 0.0
-        _particle_block(
-            lo,
-            block_starts[k + 1],
-            offsets,
-            j,
-            state,
-            h,
-            normalisation,
-            support2,
-            model,
-            viscous_coefficient,
-            rows,
-            max_run,
-        )
-    for k in numba.prange(n_blocks):  # each particle's two parts, added in a fixed order
-        lo, hi = block_starts[k], block_starts[k + 1]
-        own = base[k]
-        for a in range(lo, hi):
-            drho[a] = buffer[own + a - lo, 0]
-            ax[a] = buffer[own + a - lo, 1]
-            ay[a] = buffer[own + a - lo, 2]
-        if k > 0:  # what the block before wrote into this one
-            before = base[k - 1] - block_starts[k - 1]
-            for a in range(lo, block_ends[k - 1]):
-                drho[a] += buffer[before + a, 0]
-                ax[a] += buffer[before + a, 1]
-                ay[a] += buffer[before + a, 2]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -502,97 +418,141 @@ def block_buffer_starts(
     return base
 
 
-# -- the equation of state, per particle -------------------------------------------------
-
-#: EOS codes of :func:`pressure_over_density2` (others: computed by NumPy)
-EOS_TAIT7, EOS_TAIT1, EOS_LINEAR = 1, 2, 3
+# -- the loops that hold physics, made per physics stamp ---------------------------------
 
 
-@numba.njit(cache=True, nogil=True)
-def pressure_over_density2(
-    rho: np.ndarray, code: int, stiffness: float, reference_density: float, out: np.ndarray
-) -> None:  # pragma: no cover - compiled
-    """``out = P(rho) / rho^2`` for the EOS of :mod:`sphref.eos` with code
-    ``code``, written as there (no fused multiply-adds), so the same bits:
-    Tait ``stiffness ((rho/rho_ref)^gamma - 1)`` with the power by repeated
-    squaring for gamma 7, linear ``c^2 rho`` (``stiffness`` = ``c^2``)."""
-    for a in range(rho.shape[0]):
-        out[a] = _pressure_over_density2(rho[a], code, stiffness, reference_density)
+def physics_loops(stamp: str, cache: bool) -> tuple[Any, Any, Any]:
+    """``(rates, kick_drift_predict, final_kick)``, compiled with ``stamp``
+    (:data:`PHYSICS_STAMP`) in their closure, so that the on-disk cache
+    (``cache``) is keyed by the physics' source as well as this file's."""
+
+    @numba.njit(cache=cache, parallel=True)
+    def rates(
+        block_starts: np.ndarray,
+        block_ends: np.ndarray,
+        offsets: np.ndarray,
+        j: np.ndarray,
+        x: np.ndarray,
+        y: np.ndarray,
+        vx: np.ndarray,
+        vy: np.ndarray,
+        rho: np.ndarray,
+        mass: np.ndarray,
+        law: Any,
+        term: Any,
+        h: float,
+        max_run: int,
+        state: np.ndarray,
+        buffer: np.ndarray,
+        drho: np.ndarray,
+        ax: np.ndarray,
+        ay: np.ndarray,
+    ) -> None:  # pragma: no cover - compiled
+        """``(d rho/dt, ax, ay)`` over the half list, block by block in
+        parallel, into ``drho``, ``ax``, ``ay``; ``law``: the EOS, ``term``:
+        the viscous term or ``None``.
+
+        ``state`` (``(N, 7)``) is a work array, first filled with the
+        per-particle inputs (columns :data:`STATE_COLUMNS`; ``P / rho^2`` by
+        :func:`sphref.equations.p_over_rho2`). Block ``k`` holds the particles
+        ``block_starts[k] <= a < block_starts[k+1]`` and writes only to
+        particles below ``block_ends[k]`` (its furthest partner; the caller
+        checks that it is not past ``block_starts[k+2]``), into its own rows of
+        ``buffer`` (``(rows, 3)``, rows from :func:`block_buffer_starts`), so no
+        two threads write the same number. Then each particle's rate is its own
+        block's sum plus what the previous block wrote to it, in that order: the
+        same bits for any thread count. Three parallel loops over the blocks:
+        the state rows, the pairs, the sums."""
+        _ = stamp  # the physics' source hash: part of the compile cache's key
+        n_blocks = block_starts.shape[0] - 1
+        for k in numba.prange(n_blocks):  # the state rows, block by block
+            for a in range(block_starts[k], block_starts[k + 1]):
+                state[a, 0] = x[a]
+                state[a, 1] = y[a]
+                state[a, 2] = vx[a]
+                state[a, 3] = vy[a]
+                state[a, 4] = rho[a]
+                state[a, 5] = mass[a]
+                state[a, 6] = equations.p_over_rho2(law, rho[a])
+        base = block_buffer_starts(block_starts, block_ends)
+        for k in numba.prange(n_blocks):  # the pair loop, block by block
+            lo = block_starts[k]
+            rows = buffer[base[k] : base[k + 1]]
+            rows[:, :] = 0.0
+            _particle_block(lo, block_starts[k + 1], offsets, j, state, h, term, rows, max_run)
+        for k in numba.prange(n_blocks):  # each particle's two parts, added in a fixed order
+            lo, hi = block_starts[k], block_starts[k + 1]
+            own = base[k]
+            for a in range(lo, hi):
+                drho[a] = buffer[own + a - lo, 0]
+                ax[a] = buffer[own + a - lo, 1]
+                ay[a] = buffer[own + a - lo, 2]
+            if k > 0:  # what the block before wrote into this one
+                before = base[k - 1] - block_starts[k - 1]
+                for a in range(lo, block_ends[k - 1]):
+                    drho[a] += buffer[before + a, 0]
+                    ax[a] += buffer[before + a, 1]
+                    ay[a] += buffer[before + a, 2]
+
+    # No fast-math in the updates: each value is computed as NumPy computes it
+    # (a multiply, then an add), so these give the bits of the NumPy backends.
+
+    @numba.njit(cache=cache, nogil=True)
+    def kick_drift_predict(
+        x: np.ndarray,
+        y: np.ndarray,
+        vx: np.ndarray,
+        vy: np.ndarray,
+        rho: np.ndarray,
+        ax: np.ndarray,
+        ay: np.ndarray,
+        drho: np.ndarray,
+        half_dt: float,
+        dt: float,
+        predicted: np.ndarray,
+    ) -> None:  # pragma: no cover - compiled
+        """:meth:`sphref.backends.base.Backend.kick_drift_predict` in one pass,
+        in place: ``vx``, ``vy``, ``rho`` become the half-step values, ``x``,
+        ``y`` are drifted, and ``predicted`` (``(3, N)``: rows vx*, vy*, rho*)
+        is written, by :mod:`sphref.leapfrog`."""
+        _ = stamp
+        for k in range(x.shape[0]):
+            vx_half = leapfrog.half_kick(vx[k], ax[k], half_dt)
+            vy_half = leapfrog.half_kick(vy[k], ay[k], half_dt)
+            rho_half = leapfrog.half_kick(rho[k], drho[k], half_dt)
+            x[k] = leapfrog.drift(x[k], vx_half, dt)
+            y[k] = leapfrog.drift(y[k], vy_half, dt)
+            vx[k] = vx_half
+            vy[k] = vy_half
+            rho[k] = rho_half
+            predicted[0, k] = leapfrog.half_kick(vx_half, ax[k], half_dt)
+            predicted[1, k] = leapfrog.half_kick(vy_half, ay[k], half_dt)
+            predicted[2, k] = leapfrog.half_kick(rho_half, drho[k], half_dt)
+
+    @numba.njit(cache=cache, nogil=True)
+    def final_kick(
+        vx: np.ndarray,
+        vy: np.ndarray,
+        rho: np.ndarray,
+        ax: np.ndarray,
+        ay: np.ndarray,
+        drho: np.ndarray,
+        half_dt: float,
+    ) -> None:  # pragma: no cover - compiled
+        """:meth:`sphref.backends.base.Backend.final_kick` in one pass, in place."""
+        _ = stamp
+        for k in range(vx.shape[0]):
+            vx[k] = leapfrog.half_kick(vx[k], ax[k], half_dt)
+            vy[k] = leapfrog.half_kick(vy[k], ay[k], half_dt)
+            rho[k] = leapfrog.half_kick(rho[k], drho[k], half_dt)
+
+    return rates, kick_drift_predict, final_kick
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
-def _pressure_over_density2(
-    r: float, code: int, stiffness: float, reference_density: float
-) -> float:  # pragma: no cover - compiled
-    """:func:`pressure_over_density2` of one density ``r``."""
-    if code == EOS_LINEAR:
-        p = stiffness * r
-    else:
-        ratio = r / reference_density
-        if code == EOS_TAIT7:
-            ratio2 = ratio * ratio
-            powered = ratio2 * ratio2 * ratio2 * ratio
-        else:
-            powered = ratio
-        p = stiffness * (powered - 1.0)
-    return p / (r * r)
-
-
-# -- the leap-frog's array work (sphref.integrator's updates) ----------------------------
-# No fast-math here: each value is computed as NumPy computes it (a multiply,
-# then an add), so these give the bits of sphref.integrator.
+# -- the blow-up check's reductions ------------------------------------------------------
 
 #: fixed blocks of the reductions (the order of a sum does not depend on the threads)
 REDUCTION_BLOCKS = 16
-
-
-@numba.njit(cache=True, nogil=True)
-def kick_drift_predict(
-    x: np.ndarray,
-    y: np.ndarray,
-    vx: np.ndarray,
-    vy: np.ndarray,
-    rho: np.ndarray,
-    ax: np.ndarray,
-    ay: np.ndarray,
-    drho: np.ndarray,
-    half_dt: float,
-    dt: float,
-    predicted: np.ndarray,
-) -> None:  # pragma: no cover - compiled
-    """:func:`sphref.integrator.kick_drift_predict` in one pass, in place:
-    ``vx``, ``vy``, ``rho`` become the half-step values, ``x``, ``y`` are
-    drifted, and ``predicted`` (``(3, N)``: rows vx*, vy*, rho*) is
-    written; each value as NumPy computes it."""
-    for k in range(x.shape[0]):
-        vx_half = vx[k] + half_dt * ax[k]
-        vy_half = vy[k] + half_dt * ay[k]
-        rho_half = rho[k] + half_dt * drho[k]
-        x[k] = x[k] + dt * vx_half
-        y[k] = y[k] + dt * vy_half
-        vx[k] = vx_half
-        vy[k] = vy_half
-        rho[k] = rho_half
-        predicted[0, k] = vx_half + half_dt * ax[k]
-        predicted[1, k] = vy_half + half_dt * ay[k]
-        predicted[2, k] = rho_half + half_dt * drho[k]
-
-
-@numba.njit(cache=True, nogil=True)
-def final_kick(
-    vx: np.ndarray,
-    vy: np.ndarray,
-    rho: np.ndarray,
-    ax: np.ndarray,
-    ay: np.ndarray,
-    drho: np.ndarray,
-    half_dt: float,
-) -> None:  # pragma: no cover - compiled
-    """:func:`sphref.integrator.final_kick` in one pass, in place."""
-    for k in range(vx.shape[0]):
-        vx[k] = vx[k] + half_dt * ax[k]
-        vy[k] = vy[k] + half_dt * ay[k]
-        rho[k] = rho[k] + half_dt * drho[k]
 
 
 @numba.njit(cache=True, nogil=True, inline="always")

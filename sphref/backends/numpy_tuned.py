@@ -1,18 +1,17 @@
-"""The tuned NumPy right-hand side: the same equations as
-:mod:`sphref.equations` (the paper's eqs. 5-6 plus a viscous term,
-docs/equations.md#wcsph-equations), arranged for speed. Checked against the
-plain reference by ``tests/test_backends.py`` (round-off agreement).
+"""The NumPy backend (``backend="numpy"``): the physics layer's pair
+functions (:mod:`sphref.equations`, :mod:`sphref.viscosity`, :mod:`sphref.kernel`;
+the paper's eqs. 5-6 plus a viscous term, docs/equations.md#wcsph-equations)
+evaluated on arrays of pairs, with the loop arranged for speed. Checked
+against the reference by ``tests/test_backends.py`` (round-off agreement).
 
-What it does differently from :func:`sphref.equations.rates`:
+What the loop does differently from :func:`sphref.equations.rates` (the
+arithmetic of each pair is the same functions'):
 
-- the pair list is processed in chunks of :data:`sphref.pairs.CHUNK` pairs, so the
-  chunk's ~20 pair buffers stay in the CPU caches;
-- every chunk-sized array is a preallocated workspace buffer written with
-  ``out=`` (fresh chunk-sized arrays cost page faults), one workspace per
-  worker thread; the kernel quantities come from :mod:`sphref.kernel`'s
-  ``out=`` forms, and the viscous terms have in-place versions here
-  (:func:`viscous_into`) with the operations of their ``pair_term``, in its
-  order (the same bits);
+- the pair list is processed in chunks of :data:`sphref.pairs.CHUNK` pairs, so
+  the chunk's pair arrays stay in the CPU caches;
+- the gathers (``r_ab``, ``v_ab``, the ``b``-side densities, ``P/rho^2`` and
+  masses) write into preallocated per-thread buffers (fresh chunk-sized
+  arrays cost page faults);
 - the list is sorted by ``a``, so the ``a``-side sums are segment sums
   (``np.add.reduceat``) over runs of equal ``a`` and the ``a``-side values
   repeats of per-particle values (``np.repeat``, cheaper than a gather); the
@@ -23,34 +22,30 @@ What it does differently from :func:`sphref.equations.rates`:
 - with one mass for all particles the mass factor is applied per particle
   after the sums instead of per pair;
 - two worker threads each take one of :data:`N_BLOCKS` fixed blocks of
-  chunks (see :class:`TunedRightHandSide`): the same bits for any thread
-  count.
+  chunks (see :class:`NumpyBackend`): the same bits for any thread count.
 
 Cost: about 28 pairs per particle with ``h = 1.33 dx`` (half list, plus the
-neighbour skin); a few tens of ns of CPU per pair per step (Morris, Tait),
-about a third of the reference's, and less wall time with two threads
-(benchmarks/SOLVER_RESULTS.md, benchmarks/CORE_RESULTS.md).
+neighbour skin); a few tens of ns of CPU per pair per step, about a third
+of the reference's, and less wall time with two threads
+(benchmarks/SOLVER_RESULTS.md).
 """
 
 from __future__ import annotations
 
-import os
 import weakref
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, Callable, NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from .. import kernel
+from .. import equations, kernel, pairs
 from .._types import ArrayLike, FloatArray, IndexArray
 from ..eos import EquationOfState
-from ..pairs import CHUNK, TINY_R2, PairData
-from ..viscosity import Cleary, Monaghan, Morris, ViscousTerm
+from ..pairs import CHUNK
+from ..viscosity import ViscousTerm
+from .base import Backend, Rates
 
-#: a pair of per-pair arrays (x and y parts)
-_XY = tuple[FloatArray, FloatArray]
-#: rates ``(drho_dt, ax, ay)``
-_Rates = tuple[FloatArray, FloatArray, FloatArray]
+_Rates = Rates
 
 
 #: Blocks a pair list of more than one chunk is cut into, each summed into its
@@ -58,116 +53,12 @@ _Rates = tuple[FloatArray, FloatArray, FloatArray]
 N_BLOCKS = 2
 
 
-# -- in-place pair terms ---------------------------------------------------------
-# Each writes the quantity of the plain function or pair_term into preallocated
-# arrays, with the same operations in the same order (so the same bits).
-
-
-def continuity_into(pair: PairData, out: FloatArray, scratch: FloatArray) -> FloatArray:
-    """:func:`sphref.equations.continuity_pair` into ``out`` (``scratch``: a free buffer)."""
-    rate: FloatArray = np.multiply(pair.dvx, pair.dx, out=out)
-    rate += np.multiply(pair.dvy, pair.dy, out=scratch)
-    rate *= pair.grad_factor
-    return rate
-
-
-def pressure_into(pair: PairData, p_over_rho2_a: FloatArray, p_over_rho2_b: FloatArray, out: _XY) -> _XY:
-    """:func:`sphref.equations.pressure_pair` into ``out``; overwrites
-    ``p_over_rho2_a`` (a per-chunk buffer) with the pair scalar."""
-    scalar = np.add(p_over_rho2_a, p_over_rho2_b, out=p_over_rho2_a)
-    scalar *= pair.grad_factor
-    np.negative(scalar, out=scalar)
-    return np.multiply(scalar, pair.dx, out=out[0]), np.multiply(scalar, pair.dy, out=out[1])
-
-
-def _central_into(out: _XY, pair: PairData, coefficient: float, denominator_rho: FloatArray) -> _XY:
-    """``out = coefficient (v_ab . r_ab) F / (r^2 rho_term) r_ab`` for MCGVT and CVT, with
-    ``denominator_rho`` (in ``out[1]``) their density factor."""
-    out_x, out_y = out
-    denominator_rho *= pair.r2  # r2 * rho_term
-    v_dot_r = np.multiply(pair.dvx, pair.dx, out=out_x)
-    v_dot_r += pair.dvy * pair.dy  # one temporary: both buffers are in use here
-    v_dot_r *= coefficient  # coefficient * v_dot_r (commutative: same bits)
-    v_dot_r *= pair.grad_factor
-    v_dot_r /= denominator_rho
-    np.multiply(v_dot_r, pair.dy, out=out_y)
-    v_dot_r *= pair.dx
-    return out_x, out_y
-
-
-def _monaghan_into(term: Monaghan, pair: PairData, out: _XY) -> _XY:
-    return _central_into(
-        out, pair, 16.0 * term.kinematic_viscosity, np.add(pair.rho_a, pair.rho_b, out=out[1])
-    )
-
-
-def _cleary_into(term: Cleary, pair: PairData, out: _XY) -> _XY:
-    return _central_into(
-        out, pair, 2.0 * term.xi * term.dynamic_viscosity, np.multiply(pair.rho_a, pair.rho_b, out=out[1])
-    )
-
-
-def _morris_into(term: Morris, pair: PairData, out: _XY) -> _XY:
-    out_x, out_y = out
-    rho_ab = np.multiply(pair.rho_a, pair.rho_b, out=out_y)
-    scalar = np.multiply(pair.grad_factor, 2.0 * term.dynamic_viscosity, out=out_x)
-    scalar /= rho_ab
-    np.multiply(scalar, pair.dvy, out=out_y)
-    scalar *= pair.dvx
-    return out_x, out_y
-
-
-def _copy_into(term: ViscousTerm, pair: PairData, out: _XY) -> _XY:
-    gx, gy = term.pair_term(pair)
-    np.copyto(out[0], gx)
-    np.copyto(out[1], gy)
-    return out
-
-
-#: In-place versions of the viscous terms by type; any other term (and
-#: Takeda, which is not hot enough to repay one) runs its ``pair_term``.
-#: (Each function takes its own term class, found by ``type(term)``: hence ``Any``.)
-_IN_PLACE: dict[type, Callable[[Any, PairData, _XY], _XY]] = {
-    Monaghan: _monaghan_into,
-    Cleary: _cleary_into,
-    Morris: _morris_into,
-}
-
-
-def viscous_into(term: ViscousTerm, pair: PairData, out: _XY) -> _XY:
-    """``term.pair_term(pair)`` written into ``out`` (same bits)."""
-    return _IN_PLACE.get(type(term), _copy_into)(term, pair, out)
-
-
-def _needs_hessian(term: ViscousTerm | None) -> bool:
-    # only Takeda's terms use H_ab among the built-in ones; unknown terms get it
-    return term is not None and type(term) not in _IN_PLACE
-
-
 class _Workspace:
     """Preallocated per-chunk buffers: every hot-loop operation writes into
     one of these (``out=``), so no chunk-sized array is allocated per step
     (fresh chunk-sized arrays cost page faults). One per worker thread."""
 
-    FLOAT_NAMES = (
-        "scratch",
-        "dx",
-        "dy",
-        "dvx",
-        "dvy",
-        "r2",
-        "w",
-        "grad",
-        "hess",
-        "rho_b",
-        "p_b",
-        "rate",
-        "tmp",
-        "gx",
-        "gy",
-        "vgx",
-        "vgy",
-    )
+    FLOAT_NAMES = ("dx", "dy", "dvx", "dvy", "rho_b", "p_b", "m_b", "sum_rho", "sum_x", "sum_y")
 
     def __init__(self, size: int) -> None:
         self.size = size
@@ -195,12 +86,7 @@ class _Chunk(NamedTuple):
     b_hi: int
 
 
-def default_threads() -> int:
-    """Worker threads of :class:`TunedRightHandSide` by default: ``min(2, cpu count)``."""
-    return max(1, min(2, os.cpu_count() or 1))
-
-
-class TunedRightHandSide:
+class NumpyBackend(Backend):
     """Rates ``d rho/dt`` (eq. 5) and ``d v/dt`` (eq. 6 plus ``Pi_a``) of every
     particle, given a half pair list within (at least) the kernel support.
 
@@ -219,6 +105,8 @@ class TunedRightHandSide:
     workspaces are reused).
     """
 
+    name = "numpy"
+
     def __init__(
         self,
         h: float,
@@ -228,17 +116,10 @@ class TunedRightHandSide:
         chunk: int = CHUNK,
         threads: int | None = None,
     ) -> None:
-        self.h = float(h)
-        self.eos = eos
-        self.viscous = viscous
-        for name, value in (("chunk", chunk), ("threads", threads)):
-            if value is not None and (
-                isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1
-            ):
-                raise ValueError(f"{name} must be a whole number >= 1, got {value!r}")
+        super().__init__(h, eos, viscous, threads=threads)
+        if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
+            raise ValueError(f"chunk must be a whole number >= 1, got {chunk!r}")
         self.chunk = int(chunk)
-        self.threads = default_threads() if threads is None else int(threads)
-        self._hessian = _needs_hessian(viscous)
         self._bounds_key: tuple[Any, ...] | None = None
         self._blocks: list[list[_Chunk]] = []
         self._work: list[_Workspace | None] = [None] * N_BLOCKS
@@ -311,7 +192,7 @@ class TunedRightHandSide:
             np.ascontiguousarray(vy, dtype=np.float64),
             np.ascontiguousarray(rho, dtype=np.float64),
         )
-        p_over_rho2 = self.eos.pressure(rho) / (rho * rho)
+        p_over_rho2 = equations.p_over_rho2(self.eos, fields[4])
         masses = None if uniform_mass is not None else np.ascontiguousarray(mass, dtype=np.float64)
         blocks = self._chunk_bounds(i, j, n)
         jobs = [(k, chunks, fields, p_over_rho2, masses, j, n) for k, chunks in enumerate(blocks)]
@@ -356,67 +237,52 @@ class TunedRightHandSide:
         x, y, vx, vy, rho = fields
         h = self.h
         viscous = self.viscous
-        safe_r2 = viscous is not None and viscous.divides_by_r2
         size = max(c.stop - c.start for c in chunks)
         workspace = self._work[k]
         if workspace is None or workspace.size < size:
             workspace = self._work[k] = _Workspace(size)
-        take, sub, mul, repeat, reduceat = np.take, np.subtract, np.multiply, np.repeat, np.add.reduceat
+        take, sub, repeat, reduceat = np.take, np.subtract, np.repeat, np.add.reduceat
         for start, stop, a_particles, run_starts, run_lengths, b_lo, b_hi in chunks:
             b = j[start:stop]
             v = workspace.view(stop - start)
-            tmp = v["tmp"]
             dx, dy, dvx, dvy = v["dx"], v["dy"], v["dvx"], v["dvy"]
-            # mode="clip": the indices are valid, and "raise" buffers the output
+            # the pair differences r_ab, v_ab: a-side values repeated, b-side
+            # gathered (mode="clip": the indices are valid, and "raise" buffers the output)
             for field_values, diff in ((x, dx), (y, dy), (vx, dvx), (vy, dvy)):
                 take(field_values, b, out=diff, mode="clip")
                 sub(repeat(field_values[a_particles], run_lengths), diff, out=diff)
-            r2 = v["r2"]
-            mul(dx, dx, out=r2)
-            mul(dy, dy, out=tmp)
-            r2 += tmp
-            # the kernel quantities of sphref.kernel (zero beyond 3h: the skin's pairs)
-            w = kernel.value_from_r2(r2, h, out=v["w"])
-            grad_factor = kernel.gradient_factor_from_r2(r2, h, w=w, out=v["grad"])
-            hess_factor = kernel.hessian_factor_from_r2(r2, h, w=w, out=v["hess"]) if self._hessian else None
-            rho_a = repeat(rho[a_particles], run_lengths)
-            rho_b = take(rho, b, out=v["rho_b"], mode="clip")
-            pair = PairData(
+            # the physics layer's own functions on the chunk's arrays
+            r2 = pairs.squared_length(dx, dy)
+            pair = pairs.with_kernel(
                 dx,
                 dy,
                 dvx,
                 dvy,
                 r2,
-                w,
-                grad_factor,
-                hess_factor,  # type: ignore[arg-type]  # None only for terms that never read it
-                rho_a,
-                rho_b,
+                kernel.value_from_r2(r2, h),
+                repeat(rho[a_particles], run_lengths),
+                take(rho, b, out=v["rho_b"], mode="clip"),
+                h,
             )
-
-            rate = continuity_into(pair, v["rate"], v["scratch"])
-            gx, gy = pressure_into(
+            rate = equations.continuity_pair(pair)
+            gx, gy = equations.pressure_pair(
                 pair,
                 repeat(p_over_rho2[a_particles], run_lengths),
                 take(p_over_rho2, b, out=v["p_b"], mode="clip"),
-                (v["gx"], v["gy"]),
             )
             if viscous is not None:
-                if safe_r2:  # a coincident pair contributes exactly zero, not 0/0
-                    pair.r2 = np.maximum(r2, TINY_R2, out=tmp)
-                vgx, vgy = viscous_into(viscous, pair, (v["vgx"], v["vgy"]))
+                vgx, vgy = equations.viscous_pair(viscous, pair)
                 gx += vgx
                 gy += vgy
 
             local = v["local"]
             nb = b_hi - b_lo
             if mass is not None:
-                m_b = take(mass, b, out=tmp, mode="clip")
-                # scratch, vgx and vgy are free here (their terms are summed in)
+                m_b = take(mass, b, out=v["m_b"], mode="clip")
                 sums_a = (
-                    reduceat(mul(rate, m_b, out=v["scratch"]), run_starts),
-                    reduceat(mul(gx, m_b, out=v["vgx"]), run_starts),
-                    reduceat(mul(gy, m_b, out=v["vgy"]), run_starts),
+                    reduceat(np.multiply(rate, m_b, out=v["sum_rho"]), run_starts),
+                    reduceat(np.multiply(gx, m_b, out=v["sum_x"]), run_starts),
+                    reduceat(np.multiply(gy, m_b, out=v["sum_y"]), run_starts),
                 )
                 m_a = repeat(mass[a_particles], run_lengths)
                 rate *= m_a

@@ -56,7 +56,10 @@ def sweep_parser() -> argparse.ArgumentParser:
         "(--workers N processes with it; needs sphref[cluster])",
     )
     parser.add_argument(
-        "--backend", choices=backends.BACKENDS, default=backends.DEFAULT, help="right-hand side"
+        "--backend",
+        choices=backends.BACKENDS,
+        default=None,
+        help="right-hand side (default: numba when Numba is installed, else numpy)",
     )
     parser.set_defaults(mode=None)
     return parser
@@ -115,8 +118,14 @@ def sweep_main(argv: Sequence[str]) -> int:
         sweep_cases.check(sweep_cases.expand(sweep))
     except ValueError as error:
         return _fail(prog, str(error))
+    backend, backend_line = backends.chosen(args.backend)
+    try:
+        backends.require(backend)
+    except ImportError as error:
+        return _fail(prog, str(error))
+    print(f"{prog}: {backend_line}", file=sys.stderr)
     with engine.executor(workers, args.dask) as (pool, description):
-        rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=args.backend)
+        rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=backend)
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "blew-up", "error")}
     print(
         f"sphref sweep {sweep.name}: {counts['ok']} ok, {counts['blew-up']} blew up, "
