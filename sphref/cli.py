@@ -173,7 +173,7 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)  # an optional backend's missing dependency, likewise
         prepare_out_dir(out, overwrite=args.force or args.resume is not None)
-        print(f"{prog}: {backend_line}", file=sys.stderr)
+        print(f"{prog}: {backend_line}", flush=True)
         if args.paraview:
             from . import paraview
 

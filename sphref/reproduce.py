@@ -287,7 +287,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         # the cells are made again inside the backend's block: their estimates are that backend's
-        print(f"sphref reproduce: {backend_line}", file=sys.stderr)
+        print(f"sphref reproduce: {backend_line}", flush=True)
         reproduce(args.out, args.mode, only=args.only, backend=backend)
     except KeyboardInterrupt as stopped:  # Ctrl-C: the run stopped at a step boundary, checkpointed
         where = f": {stopped}" if str(stopped) else ""

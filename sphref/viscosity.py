@@ -296,7 +296,7 @@ def make(model: str, mu: float, *, xi: float = 4.0, rho_ref: float = 1.0) -> Vis
     uses ``xi``; every term reports ``kinematic_viscosity = mu / rho_ref``.
     Raises ``ValueError`` naming a bad argument.
     """
-    _checks.choice("model", model, MODELS)
+    _checks.choice("model", model, tuple(TERMS))
     mu = _checks.non_negative("mu", mu)
     xi = _checks.positive("xi", xi)
     rho_ref = _checks.positive("rho_ref", rho_ref)

@@ -3,6 +3,7 @@ and nothing written, blow-up status 1 with outputs kept, the Python API."""
 
 import csv
 import dataclasses
+import importlib.util
 import json
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import numpy as np
 import pytest
 from _solver_helpers import SMALL_LAMB_OSEEN_ARGS as SMALL
 
-from sphref import cli
+from sphref import backends, cli
 from sphref.scenes import lamb_oseen
 
 
@@ -99,13 +100,38 @@ def test_refuses_non_empty_out_dir_without_force(tmp_path):
 
 
 def test_python_api_matches_cli(tmp_path):
+    """The same inputs and backend give the same bits through the API and the
+    CLI. Their defaults differ on purpose: the library's is ``numpy``
+    whatever is installed, the CLI's is ``numba`` when Numba is installed."""
     params = lamb_oseen.Params(domain="square", domain_size=4.8, dx=0.2, end_time=0.1, output_interval=0.1)
-    result = lamb_oseen.run(params, tmp_path / "api")
+    result = lamb_oseen.run(params, tmp_path / "api")  # the library's default backend, numpy
     assert result.ok and result.t == 0.1
-    assert cli.main(["run", "lamb-oseen", *SMALL, "--end-time", "0.1", "--out", str(tmp_path / "cli")]) == 0
+    argv = [
+        "run",
+        "lamb-oseen",
+        *SMALL,
+        "--end-time",
+        "0.1",
+        "--backend",
+        "numpy",
+        "--out",
+        str(tmp_path / "cli"),
+    ]
+    assert cli.main(argv) == 0
     api = (tmp_path / "api" / "timeseries.csv").read_text().splitlines()
     via_cli = (tmp_path / "cli" / "timeseries.csv").read_text().splitlines()
     assert api == via_cli  # same inputs, same bits
+
+
+def test_the_cli_default_backend_is_numba_where_installed_recorded_and_printed_once(tmp_path, capsys):
+    out = tmp_path / "default"
+    assert cli.main(["run", "lamb-oseen", *SMALL, "--end-time", "0.1", "--out", str(out)]) == 0
+    expected = "numba" if importlib.util.find_spec("numba") is not None else "numpy"
+    assert json.loads((out / "config.json").read_text())["backend"] == expected
+    printed = capsys.readouterr().out.splitlines()
+    assert [line for line in printed if line.startswith("sphref run lamb-oseen: backend")] == [
+        f"sphref run lamb-oseen: {backends.chosen(None)[1]}"
+    ]
 
 
 def test_unknown_scene_is_a_usage_error():

@@ -1,12 +1,15 @@
-"""The package's layers import in one direction only:
+"""The package's layers import in one direction only, along a line:
 
-physics (kernel, eos, viscosity, pairs, neighbours, layouts, particles,
-boundaries) -> core (the right-hand side, backends, integrator, solver,
-diagnostics, output, techniques, guards, checkpoint, interrupt, progress,
-paraview) -> scenes -> study -> reproduce / oracle / sweep / cli; and
-``analytic`` (the reference solutions) never imports
-``sphref``. Each module's imports (also those inside functions) are read with
-``ast``, relative imports resolved, and checked against the layer table.
+physics (the kernel, EOS, viscous terms, pair formulas, neighbours, layouts,
+particles, boundaries, the leap-frog's formulas, diagnostics) -> backends
+(``sphref.backends``: neighbour lists, rates, updates) -> stepper (the
+time-step criteria) -> solver (the run loop, its guards, techniques,
+progress, interrupts) -> run (output, checkpoints, ParaView export) ->
+scenes -> study -> entry points (reproduce, oracle, sweep, cli); and
+``analytic`` (the reference solutions) never imports ``sphref``. A module
+may import its own layer and those before it. Each module's imports (also
+those inside functions) are read with ``ast``, relative imports resolved,
+and checked against the layer table.
 """
 
 from __future__ import annotations
@@ -19,47 +22,44 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "sphref"
 
-#: top layers a module may not import, by its own layer
-_ABOVE_PHYSICS = (
-    "sphref.equations",
-    "sphref.backends",
-    "sphref.integrator",
-    "sphref.solver",
-    "sphref.diagnostics",
-    "sphref.output",
-    "sphref.techniques",
-    "sphref.density_reinit",
-    "sphref.guards",
-    "sphref.checkpoint",
-    "sphref.interrupt",
-    "sphref.progress",
-    "sphref.paraview",
+#: the layers in order, each with its modules (a name covers its submodules)
+LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    (
+        "physics",
+        (
+            "sphref._checks",
+            "sphref._types",
+            "sphref.kernel",
+            "sphref.eos",
+            "sphref.viscosity",
+            "sphref.pairs",
+            "sphref.equations",
+            "sphref.leapfrog",
+            "sphref.neighbours",
+            "sphref.layouts",
+            "sphref.particles",
+            "sphref.boundaries",
+            "sphref.diagnostics",
+            "sphref.density_reinit",
+            "sphref.heap",
+        ),
+    ),
+    ("backends", ("sphref.backends",)),
+    ("stepper", ("sphref.integrator",)),
+    (
+        "solver",
+        ("sphref.solver", "sphref.guards", "sphref.techniques", "sphref.progress", "sphref.interrupt"),
+    ),
+    ("run", ("sphref.output", "sphref.checkpoint", "sphref.paraview")),
+    ("scenes", ("sphref.scenes",)),
+    ("study", ("sphref.study",)),
+    ("top", ("sphref.reproduce", "sphref.oracle", "sphref.sweep", "sphref.cli")),
 )
+ORDER = [name for name, _ in LAYERS]
 
-#: the building blocks a student reads first: the equations' ingredients
-PHYSICS = (
-    "sphref",
-    "sphref._checks",
-    "sphref.kernel",
-    "sphref.eos",
-    "sphref.viscosity",
-    "sphref.pairs",
-    "sphref.neighbours",
-    "sphref.layouts",
-    "sphref.particles",
-    "sphref.boundaries",
-)
 
-#: the entry points: the reproduction, the oracle kit (cases, checker) and the CLI
-_TOP = ("sphref.reproduce", "sphref.oracle", "sphref.sweep", "sphref.cli")
-
-FORBIDDEN = {
-    "physics": _ABOVE_PHYSICS + ("sphref.scenes", "sphref.study") + _TOP,
-    "core": ("sphref.scenes", "sphref.study") + _TOP,
-    "scenes": ("sphref.study",) + _TOP,
-    "study": _TOP,
-    "top": (),
-}
+def _in(module: str, names: tuple[str, ...]) -> bool:
+    return any(module == n or module.startswith(n + ".") for n in names)
 
 
 def _module_name(path: Path) -> str:
@@ -70,12 +70,20 @@ def _module_name(path: Path) -> str:
 
 
 def _layer(module: str) -> str:
-    parts = module.split(".")
-    if len(parts) >= 2 and parts[1] in ("scenes", "study"):
-        return parts[1]
-    if any(module == top or module.startswith(top + ".") for top in _TOP):
-        return "top"
-    return "physics" if module in PHYSICS else "core"
+    """The layer of a module of the package (the package itself: physics,
+    it imports nothing)."""
+    if module == "sphref":
+        return "physics"
+    for name, modules in LAYERS:
+        if _in(module, modules):
+            return name
+    raise AssertionError(f"{module} is in no layer of the table: add it to LAYERS")
+
+
+def _forbidden(layer: str) -> tuple[str, ...]:
+    """The modules of every layer after ``layer``."""
+    later = ORDER[ORDER.index(layer) + 1 :]
+    return tuple(m for name, modules in LAYERS if name in later for m in modules)
 
 
 def imports(path: Path) -> set[str]:
@@ -100,18 +108,16 @@ def imports(path: Path) -> set[str]:
 
 
 def _violations(path: Path, forbidden: tuple[str, ...]) -> list[str]:
-    return sorted(
-        name for name in imports(path) if any(name == f or name.startswith(f + ".") for f in forbidden)
-    )
+    return sorted(name for name in imports(path) if _in(name, forbidden))
 
 
 SPHREF_MODULES = sorted(PACKAGE.rglob("*.py"))
 
 
 @pytest.mark.parametrize("path", SPHREF_MODULES, ids=lambda p: _module_name(p))
-def test_sphref_module_imports_only_lower_layers(path: Path) -> None:
+def test_sphref_module_imports_only_its_layer_and_those_before(path: Path) -> None:
     layer = _layer(_module_name(path))
-    assert _violations(path, FORBIDDEN[layer]) == [], f"{_module_name(path)} ({layer} layer)"
+    assert _violations(path, _forbidden(layer)) == [], f"{_module_name(path)} ({layer} layer)"
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "analytic").rglob("*.py")), ids=lambda p: _module_name(p))
@@ -119,10 +125,32 @@ def test_analytic_never_imports_sphref(path: Path) -> None:
     assert _violations(path, ("sphref",)) == []
 
 
+def _reached(start: str) -> set[str]:
+    """Every module of the package that ``start`` imports, directly or through others."""
+    by_name = {_module_name(p): p for p in SPHREF_MODULES}
+    seen: set[str] = set()
+    todo = [start]
+    while todo:
+        module = todo.pop()
+        if module in seen or module not in by_name:
+            continue
+        seen.add(module)
+        todo.extend(n for n in imports(by_name[module]) if n.startswith("sphref"))
+    return seen - {start}
+
+
+def test_no_backend_reaches_the_stepper_or_the_solver() -> None:
+    for path in sorted((PACKAGE / "backends").glob("*.py")):
+        reached = _reached(_module_name(path))
+        assert not any(_in(m, ("sphref.integrator", "sphref.solver")) for m in reached), _module_name(path)
+
+
 def test_the_layer_table_covers_the_package() -> None:
     layers = {_layer(_module_name(path)) for path in SPHREF_MODULES}
-    assert layers == {"physics", "core", "scenes", "study", "top"}
+    assert layers == set(ORDER)
     # the checker sees relative imports: the study's scene imports resolve to sphref.scenes
     assert any(name.startswith("sphref.scenes") for name in imports(PACKAGE / "study" / "runs.py"))
-    # and a violation would be caught (a scene importing the study)
+    # and a violation would be caught (a scene importing the study; a backend importing the solver)
     assert _violations(PACKAGE / "study" / "runs.py", ("sphref.scenes",))
+    assert "sphref.solver" in _forbidden("backends") and "sphref.integrator" in _forbidden("backends")
+    assert _forbidden("top") == ()

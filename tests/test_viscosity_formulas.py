@@ -89,7 +89,10 @@ def test_pair_terms_are_antisymmetric_and_linear_in_v():
         assert np.array_equal(forward[0], -backward[0]) and np.array_equal(forward[1], -backward[1])
         doubled = term.pair_term(pairs.from_separations(dx, dy, 2 * dvx, 2 * dvy, rho_a, rho_b, 0.4))
         assert np.array_equal(doubled[0], 2 * forward[0]) and np.array_equal(doubled[1], 2 * forward[1])
-        # a coincident pair (r = 0) adds exactly zero, for the terms that divide by r^2 too
+        # a coincident pair (r = 0): finite for every term, and exactly zero for the
+        # central ones (their G_ab is along r_ab; they divide by max(r^2, TINY_R2))
         at_zero = term.pair_term(pairs.from_separations(0.0 * dx, 0.0 * dy, dvx, dvy, rho_a, rho_b, 0.4))
-        assert np.all(at_zero[0] == 0.0) and np.all(at_zero[1] == 0.0)
+        assert np.all(np.isfinite(at_zero[0])) and np.all(np.isfinite(at_zero[1]))
+        if model in ("monaghan", "cleary"):
+            assert np.all(at_zero[0] == 0.0) and np.all(at_zero[1] == 0.0)
         assert term.key == model

@@ -55,7 +55,7 @@ def term_scales(model, positions, velocities, masses, densities, mu, h, **kw):
     s = np.bincount(a, weights=masses[b] * np.hypot(gx, gy), minlength=n)
     norms = np.zeros(a.size)
     for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
-        unit = dataclasses.replace(pair, dvx=np.full(a.size, ux), dvy=np.full(a.size, uy))
+        unit = pair._replace(dvx=np.full(a.size, ux), dvy=np.full(a.size, uy))
         ex, ey = term.pair_term(unit)
         norms += ex * ex + ey * ey
     k = np.bincount(a, weights=masses[b] * np.sqrt(norms), minlength=n)

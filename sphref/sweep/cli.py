@@ -123,7 +123,7 @@ def sweep_main(argv: Sequence[str]) -> int:
         backends.require(backend)
     except ImportError as error:
         return _fail(prog, str(error))
-    print(f"{prog}: {backend_line}", file=sys.stderr)
+    print(f"{prog}: {backend_line}", flush=True)
     with engine.executor(workers, args.dask) as (pool, description):
         rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=backend)
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "blew-up", "error")}
