@@ -98,9 +98,7 @@ def run_case(
         return wrapper
 
     sim.neighbours.update = cpu_timed("neighbours", sim.neighbours.update)
-    for name in ("evaluate", "evaluate_neighbours"):  # the solver calls the second where a backend has it
-        if hasattr(sim.rhs, name):
-            setattr(sim.rhs, name, cpu_timed("rhs", getattr(sim.rhs, name)))
+    sim.rhs.rates = cpu_timed("rhs", sim.rhs.rates)  # the solver's one call of the backend's rates
     builds0 = sim.neighbours.n_builds
     start, start_cpu = time.perf_counter(), time.process_time()
     result = sim.run(1e9, max_steps=warmup + steps)
