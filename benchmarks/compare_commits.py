@@ -10,8 +10,10 @@ issue-22 refactor), back to back on the same machine, with each backend of
 Each commit is checked out as a ``git worktree`` under ``--worktrees``
 (default ``/tmp/sphref-bench-worktrees/<sha>``, outside the repository;
 reused by later runs, so that Numba's on-disk cache in each tree's
-``__pycache__`` survives). Note that ``HEAD`` is the committed tree:
-uncommitted edits in the working tree are not measured. Every measurement
+``__pycache__`` survives; each new ``HEAD`` gets a tree of its own, whose
+first warm-up compiles; remove old ones with ``git worktree remove PATH``).
+Note that ``HEAD`` is the committed tree: uncommitted edits in the working
+tree are not measured. Every measurement
 is a child process of the current venv's Python with ``PYTHONPATH`` set to
 that worktree (``NUMBA_CACHE_DIR`` removed, so each tree uses its own
 cache); the child fails loudly unless ``sphref.__file__`` lies in the
