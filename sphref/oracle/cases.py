@@ -43,10 +43,10 @@ import numpy as np
 from .. import kernel, layouts, neighbours
 from .._types import BoolArray, FloatArray
 from ..eos import KEYS as EOS_KEYS
-from ..viscosity import MODELS
+from ..viscosity import CLEARY_FITTED_XI, MODELS
 
 #: Version of the case set: bumped whenever a case, an input or an answer changes.
-CASE_SET_VERSION = 1
+CASE_SET_VERSION = 2
 
 #: No pair of any case except ``cut`` lies within this relative distance of the
 #: support radius: ``|r / 3h - 1| >= CUT_MARGIN``. Large enough for a float32
@@ -57,16 +57,47 @@ CUT_MARGIN = 1e-4
 #: The kinds of case.
 KINDS = ("viscous", "rhs")
 
-#: Smoothing length over spacing of the lattice-like cases (the paper's value).
-H_OVER_DX = 1.33
 #: Spacing of the lattice-like cases [m].
 DX = 0.1
-#: Dynamic viscosity of every case [kg/s in 2D]; with rho_ref = 1, nu = mu.
-MU = 0.1
-#: Sound speed of the rhs cases [m/s].
-SOUND_SPEED = 5.0
-#: Reference density [kg/m^2].
-RHO_REF = 1.0
+
+
+@dataclass(frozen=True)
+class Constants:
+    """The physical constants of one layout's cases.
+
+    ``mu``: dynamic viscosity [kg/s in 2D], ``nu = mu / rho_ref``;
+    ``rho_ref``: reference density of the EOS and of ``nu`` [kg/m^2] (the
+    densities lie within 3 % of ``1.02 rho_ref``); ``xi``: Cleary's constant;
+    ``sound_speed`` [m/s]; ``h_over_dx``: smoothing length over spacing
+    (``h = h_over_dx * DX``; the cut case has ``h = 1``).
+    """
+
+    mu: float
+    rho_ref: float
+    xi: float
+    sound_speed: float
+    h_over_dx: float
+
+
+#: The constants of each layout. They differ from layout to layout so that a
+#: code which mixes one up fails a row by far more than any tolerance:
+#: ``rho_ref`` is not 1 on six layouts (``mu`` used for ``nu``, or a dropped
+#: ``rho_ref``, is off by that factor), ``xi`` is Cleary's fitted 4.9633 on
+#: four and 4 on the others (a hard-coded ``xi`` is off by 24 % somewhere),
+#: the sound speed takes five values (a hard-coded ``c`` is wrong on most rhs
+#: cases), ``h`` is never 1 except on the cut case (``h`` for ``h^2`` is off by
+#: ``1/h``, 6 to 9) and ``h/dx`` takes five values (a hard-coded neighbour
+#: count or ``h/dx`` shows). The lattice keeps version 1's constants.
+CONSTANTS = {
+    "lattice": Constants(mu=0.1, rho_ref=1.0, xi=4.0, sound_speed=5.0, h_over_dx=1.33),
+    "rings": Constants(mu=0.05, rho_ref=2.5, xi=CLEARY_FITTED_XI, sound_speed=10.0, h_over_dx=1.2),
+    "cloud": Constants(mu=0.02, rho_ref=1000.0, xi=CLEARY_FITTED_XI, sound_speed=20.0, h_over_dx=1.33),
+    "walls": Constants(mu=0.3, rho_ref=0.8, xi=4.0, sound_speed=12.0, h_over_dx=1.5),
+    "near-cut": Constants(mu=0.1, rho_ref=1.6, xi=CLEARY_FITTED_XI, sound_speed=5.0, h_over_dx=1.33),
+    "near-zero": Constants(mu=0.07, rho_ref=3.0, xi=4.0, sound_speed=8.0, h_over_dx=1.1),
+    "large": Constants(mu=0.01, rho_ref=1.0, xi=4.0, sound_speed=5.0, h_over_dx=1.33),
+    "cut": Constants(mu=0.2, rho_ref=1.25, xi=CLEARY_FITTED_XI, sound_speed=3.0, h_over_dx=1.0),
+}
 
 
 @dataclass(frozen=True)
@@ -91,8 +122,8 @@ class Case:
     model: str | None
     eos: str | None = None
     xi: float = 4.0
-    rho_ref: float = RHO_REF
-    sound_speed: float = SOUND_SPEED
+    rho_ref: float = 1.0
+    sound_speed: float = 5.0
     respects_cut_margin: bool = True
     extra: dict[str, float] = field(default_factory=dict)
 
@@ -116,13 +147,25 @@ class _State:
     h: float
 
 
+def single(values: FloatArray) -> FloatArray:
+    """``values`` rounded to the nearest float32 numbers (kept as float64):
+    every per-particle input of a case is such a number, so a code that
+    reads the case in single precision gets exactly the same particles as
+    the reference (and ``r_a - r_b`` rounded once, to ``eps |r_ab|``, not
+    ``eps |r_a|``)."""
+    result: FloatArray = np.asarray(values, dtype=np.float32).astype(np.float64)
+    return result
+
+
 def _rng(seed: int) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(seed))
 
 
-def _unequal(rng: np.random.Generator, n: int, area: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Densities within 3 % of 1.02 and masses within 30 % of ``rho area``."""
-    rho = 1.02 + 0.03 * rng.uniform(-1.0, 1.0, n)
+def _unequal(
+    rng: np.random.Generator, n: int, area: FloatArray, rho_ref: float
+) -> tuple[FloatArray, FloatArray]:
+    """Densities within 3 % of ``1.02 rho_ref`` and masses within 30 % of ``rho area``."""
+    rho = rho_ref * (1.02 + 0.03 * rng.uniform(-1.0, 1.0, n))
     mass = rho * area * rng.uniform(0.7, 1.3, n)
     return mass, rho
 
@@ -132,38 +175,38 @@ def _random_velocity(rng: np.random.Generator, n: int) -> tuple[FloatArray, Floa
     return rng.normal(size=n), rng.normal(size=n)
 
 
-def _lattice(seed: int) -> _State:
+def _lattice(seed: int, k: Constants) -> _State:
     rng = _rng(seed)
     layout = layouts.square(2.0, DX, boundary_rows=0)
     n = layout.n_particles
     vx, vy = _random_velocity(rng, n)
     vx += -layout.y
     vy += layout.x
-    mass, rho = _unequal(rng, n, layout.area)
-    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+    mass, rho = _unequal(rng, n, layout.area, k.rho_ref)
+    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, k.h_over_dx * DX)
 
 
-def _rings(seed: int) -> _State:
+def _rings(seed: int, k: Constants) -> _State:
     rng = _rng(seed)
     layout = layouts.rings(12, DX)
     n = layout.n_particles
     vx, vy = _random_velocity(rng, n)
-    mass, rho = _unequal(rng, n, layout.area)
-    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+    mass, rho = _unequal(rng, n, layout.area, k.rho_ref)
+    return _State(layout.x, layout.y, vx, vy, mass, rho, layout.is_boundary, k.h_over_dx * DX)
 
 
-def _cloud(seed: int, side: float = 2.0) -> _State:
+def _cloud(seed: int, k: Constants, side: float = 2.0) -> _State:
     """Uniform random points (no lattice at all) at the lattice's mean density."""
     rng = _rng(seed)
     n = int(round((side / DX) ** 2))
     x = rng.uniform(-side / 2, side / 2, n)
     y = rng.uniform(-side / 2, side / 2, n)
     vx, vy = _random_velocity(rng, n)
-    mass, rho = _unequal(rng, n, np.full(n, DX * DX))
-    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), H_OVER_DX * DX)
+    mass, rho = _unequal(rng, n, np.full(n, DX * DX), k.rho_ref)
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), k.h_over_dx * DX)
 
 
-def _walls(seed: int) -> _State:
+def _walls(seed: int, k: Constants) -> _State:
     """A jittered lattice inside four boundary rows; the wall rotates
     (velocity ``Omega x r``), the fluid moves at random."""
     rng = _rng(seed)
@@ -176,49 +219,49 @@ def _walls(seed: int) -> _State:
     omega = 0.7
     vx = np.where(fluid, vx, -omega * y)
     vy = np.where(fluid, vy, omega * x)
-    mass, rho = _unequal(rng, n, layout.area)
-    return _State(x, y, vx, vy, mass, rho, layout.is_boundary, H_OVER_DX * DX)
+    mass, rho = _unequal(rng, n, layout.area, k.rho_ref)
+    return _State(x, y, vx, vy, mass, rho, layout.is_boundary, k.h_over_dx * DX)
 
 
-def _near_cut(seed: int) -> _State:
+def _near_cut(seed: int, k: Constants) -> _State:
     """Pairs at ``r = 3h (1 -+ 2 CUT_MARGIN)`` (just inside, just outside),
     among a few random particles."""
     rng = _rng(seed)
-    h = H_OVER_DX * DX
+    h = k.h_over_dx * DX
     support = kernel.support_radius(h)
     xs, ys = [], []
-    for k, factor in enumerate((1.0 - 2.0 * CUT_MARGIN, 1.0 + 2.0 * CUT_MARGIN) * 6):
+    for slot, factor in enumerate((1.0 - 2.0 * CUT_MARGIN, 1.0 + 2.0 * CUT_MARGIN) * 6):
         angle = rng.uniform(0.0, 2.0 * np.pi)
-        cx, cy = 2.0 * support * (k % 4), 2.0 * support * (k // 4)  # pairs far from each other
+        cx, cy = 2.0 * support * (slot % 4), 2.0 * support * (slot // 4)  # pairs far from each other
         xs += [cx, cx + factor * support * np.cos(angle)]
         ys += [cy, cy + factor * support * np.sin(angle)]
     x, y = np.array(xs), np.array(ys)
     n = x.size
     vx, vy = _random_velocity(rng, n)
-    mass, rho = _unequal(rng, n, np.full(n, DX * DX))
+    mass, rho = _unequal(rng, n, np.full(n, DX * DX), k.rho_ref)
     return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), h)
 
 
-def _near_zero(seed: int) -> _State:
+def _near_zero(seed: int, k: Constants) -> _State:
     """A jittered lattice with close pairs, ``r = 1e-2 h`` and ``1e-4 h``
     (the terms that divide by ``r^2`` are largest there)."""
     rng = _rng(seed)
     layout = layouts.square(1.2, DX, boundary_rows=0)
     n = layout.n_particles
-    h = H_OVER_DX * DX
+    h = k.h_over_dx * DX
     x = layout.x + 0.2 * DX * rng.uniform(-1.0, 1.0, n)
     y = layout.y + 0.2 * DX * rng.uniform(-1.0, 1.0, n)
-    for k, distance in enumerate((1e-2 * h, 1e-4 * h, 3e-3 * h)):
-        a, b = 2 * k * 7 + 3, 2 * k * 7 + 4
+    for slot, distance in enumerate((1e-2 * h, 1e-4 * h, 3e-3 * h)):
+        a, b = 2 * slot * 7 + 3, 2 * slot * 7 + 4
         angle = rng.uniform(0.0, 2.0 * np.pi)
         x[b] = x[a] + distance * np.cos(angle)
         y[b] = y[a] + distance * np.sin(angle)
     vx, vy = _random_velocity(rng, n)
-    mass, rho = _unequal(rng, n, layout.area)
+    mass, rho = _unequal(rng, n, layout.area, k.rho_ref)
     return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), h)
 
 
-def _large(seed: int) -> _State:
+def _large(seed: int, k: Constants) -> _State:
     """A jittered lattice of 317^2 = 100489 particles."""
     rng = _rng(seed)
     layout = layouts.square(31.6, DX, boundary_rows=0)
@@ -226,8 +269,8 @@ def _large(seed: int) -> _State:
     x = layout.x + 0.25 * DX * rng.uniform(-1.0, 1.0, n)
     y = layout.y + 0.25 * DX * rng.uniform(-1.0, 1.0, n)
     vx, vy = _random_velocity(rng, n)
-    mass, rho = _unequal(rng, n, layout.area)
-    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), H_OVER_DX * DX)
+    mass, rho = _unequal(rng, n, layout.area, k.rho_ref)
+    return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), k.h_over_dx * DX)
 
 
 def _cut() -> _State:
@@ -239,8 +282,9 @@ def _cut() -> _State:
     n = x.size
     rng = _rng(9)
     vx, vy = _random_velocity(rng, n)
-    rho = np.array([1.0, 1.25, 0.75, 1.0, 1.5, 1.0, 1.0, 1.25, 1.0, 0.5, 1.5])
-    mass = np.array([1.0, 0.5, 2.0, 1.0, 1.0, 1.0, 1.0, 1.5, 1.0, 1.0, 0.75])
+    rho_ref = CONSTANTS["cut"].rho_ref
+    rho = rho_ref * np.array([1.0, 1.25, 0.75, 1.0, 1.5, 1.0, 1.0, 1.25, 1.0, 0.5, 1.5])
+    mass = rho_ref * np.array([1.0, 0.5, 2.0, 1.0, 1.0, 1.0, 1.0, 1.5, 1.0, 1.0, 0.75])
     return _State(x, y, vx, vy, mass, rho, np.zeros(n, dtype=bool), 1.0)
 
 
@@ -259,11 +303,12 @@ def closest_to_cut(x: FloatArray, y: FloatArray, h: float) -> float:
 
 
 def keep_off_the_cut(x: FloatArray, y: FloatArray, h: float, seed: int) -> tuple[FloatArray, FloatArray]:
-    """``(x, y)`` with every pair at least :data:`CUT_MARGIN` (relative) from
-    ``3h``: the second particle of each offending pair is moved by a random
-    ``10 CUT_MARGIN 3h`` until none is left (a few rounds)."""
+    """``(x, y)`` rounded to float32 numbers (:func:`single`) with every pair
+    at least :data:`CUT_MARGIN` (relative) from ``3h``: the second particle
+    of each offending pair is moved by a random ``10 CUT_MARGIN 3h`` (and
+    rounded again) until none is left (a few rounds)."""
     rng = _rng(seed)
-    x, y = x.copy(), y.copy()
+    x, y = single(x), single(y)
     support = kernel.support_radius(h)
     for _ in range(100):
         i, j = neighbours.pairs_within(x, y, support * (1.0 + CUT_MARGIN))
@@ -273,8 +318,8 @@ def keep_off_the_cut(x: FloatArray, y: FloatArray, h: float, seed: int) -> tuple
             return x, y
         movers = np.unique(j[near])
         angle = rng.uniform(0.0, 2.0 * np.pi, movers.size)
-        x[movers] += 10.0 * CUT_MARGIN * support * np.cos(angle)
-        y[movers] += 10.0 * CUT_MARGIN * support * np.sin(angle)
+        x[movers] = single(x[movers] + 10.0 * CUT_MARGIN * support * np.cos(angle))
+        y[movers] = single(y[movers] + 10.0 * CUT_MARGIN * support * np.sin(angle))
     raise RuntimeError("keep_off_the_cut: pairs still within the margin after 100 rounds")
 
 
@@ -304,28 +349,34 @@ def _case(
     description, _, _ = _LAYOUTS.get(layout_key, ("", None, 0))
     if layout_key == "cut":
         description = "integer coordinates, h = 1: pairs at r = 3h exactly (in), 3.5, 4 (out), 1, 2 (in)"
+    k = CONSTANTS[layout_key]
     return Case(
         name=name,
         kind=kind,
         layout=layout_key,
         description=description,
-        positions=np.column_stack((state.x, state.y)),
-        velocities=np.column_stack((state.vx, state.vy)),
-        masses=state.mass.copy(),
-        densities=state.rho.copy(),
+        positions=single(np.column_stack((state.x, state.y))),
+        velocities=single(np.column_stack((state.vx, state.vy))),
+        masses=single(state.mass),
+        densities=single(state.rho),
         checked=~state.is_boundary,
         h=float(state.h),
-        mu=MU,
+        mu=k.mu,
         model=model,
         eos=eos,
+        xi=k.xi,
+        rho_ref=k.rho_ref,
+        sound_speed=k.sound_speed,
         respects_cut_margin=respects_margin,
     )
 
 
-def _states() -> dict[str, _State]:
+def _states(*, include_large: bool) -> dict[str, _State]:
     states = {}
     for key, (_, build, seed) in _LAYOUTS.items():
-        state = build(seed)
+        if key == "large" and not include_large:
+            continue
+        state = build(seed, CONSTANTS[key])
         if key != "near-cut":  # built off the cut by construction
             x, y = keep_off_the_cut(state.x, state.y, state.h, seed + 1000)
             state = _State(x, y, state.vx, state.vy, state.mass, state.rho, state.is_boundary, state.h)
@@ -342,7 +393,7 @@ def all_cases(*, include_large: bool = True) -> list[Case]:
     cloud; each term with Tait on the walls and near-zero layouts; Tait with
     Morris on the large one; Tait with Takeda on the cut.
     """
-    states = _states()
+    states = _states(include_large=include_large)
     small = ("lattice", "rings", "cloud", "walls", "near-cut", "near-zero")
     cases = []
     for layout_key in small:

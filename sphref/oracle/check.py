@@ -12,31 +12,48 @@ Three kinds of target:
   on the rhs cases (``model`` ``None``: inviscid);
 - a results file, an NPZ holding ``'<case>/<quantity>'`` arrays written by
   any program (C++, GPU, ...), checked on every case it holds an answer for
-  (``--require-all``: a missing case fails).
+  (``--require-all``: a missing case fails); a key that names no case and
+  quantity of the set is refused (:func:`unknown_key`).
 
-Each row: case, quantity, ``max_a e_a`` (error over the tolerance scale,
-:mod:`sphref.oracle.tolerance`), the bound, pass or fail. Cost: one call of
-the target per case, plus (without a case directory) building the cases.
+Each row (:class:`sphref.oracle.compare.Row`): case, quantity, ``max_a e_a``
+(error over the tolerance scale, :mod:`sphref.oracle.tolerance`), the bound,
+pass or fail, and for a failing row why (:func:`sphref.oracle.compare.describe`).
+
+Two ways to run a callable: in this process (:func:`check_viscous`,
+:func:`check_rhs`: for tests and notebooks; an exception or ``SystemExit``
+of the target is a failing row, but nothing limits its time), or in a
+worker process with a time limit per case (:func:`check_in_process`, what
+the command line does; :mod:`sphref.oracle.worker`). Cost: one call of the
+target per case.
 """
 
 from __future__ import annotations
 
+import difflib
+import fnmatch
 import hashlib
 import json
-from dataclasses import dataclass
+import math
+import os
+import tempfile
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator, Mapping, Protocol
+from typing import Any, Callable, Iterable, Iterator, Mapping, Protocol, Sequence
 
 import numpy as np
 
 from .._types import FloatArray
 from .cases import all_cases
+from .compare import Row, compare, describe, failed_row
 from .export import FORMAT, MANIFEST, case_arrays
 from .reference import QUANTITIES
-from .tolerance import CLASSES, max_error
+from .tolerance import CLASSES
+from .worker import TargetProcess, call_target
 
 #: a loaded case: its name and arrays (inputs, answers, scales)
 LoadedCase = tuple[str, Mapping[str, np.ndarray]]
+
+#: ``format`` of the ``--json`` file.
+JSON_FORMAT = "sphref-oracle-check"
 
 
 class ViscousCallable(Protocol):
@@ -59,32 +76,36 @@ class ViscousCallable(Protocol):
 RhsCallable = Callable[..., Any]
 
 
-@dataclass(frozen=True)
-class Row:
-    case: str
-    quantity: str
-    error: float
-    bound: float
-
-    @property
-    def passed(self) -> bool:
-        return bool(self.error <= self.bound)
-
-
-def load_cases(directory: Path) -> Iterator[LoadedCase]:
-    """The cases of an export, each file's SHA-256 checked against the
-    manifest first (``ValueError`` on a mismatch or a foreign manifest)."""
+def read_manifest(directory: Path) -> dict[str, Any]:
+    """The manifest of an export (``ValueError`` naming ``--cases``)."""
     manifest_path = directory / MANIFEST
     if not manifest_path.is_file():
         raise ValueError(f"--cases {directory}: no {MANIFEST} there (write one with sphref oracle export)")
-    manifest = json.loads(manifest_path.read_text())
-    if manifest.get("format") != FORMAT:
+    try:
+        manifest: dict[str, Any] = json.loads(manifest_path.read_text())
+    except (OSError, ValueError) as error:
+        raise ValueError(f"--cases {directory}: {MANIFEST} cannot be read ({error})") from None
+    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
         raise ValueError(f"--cases {directory}: {MANIFEST} is not a {FORMAT} manifest")
+    return manifest
+
+
+def load_cases(directory: Path, names: Iterable[str] | None = None) -> Iterator[LoadedCase]:
+    """The cases of an export (those in ``names`` when given), each file's
+    SHA-256 checked against the manifest first (``ValueError`` on a
+    mismatch, a missing file or a foreign manifest)."""
+    manifest = read_manifest(directory)
+    wanted = None if names is None else set(names)
     for entry in manifest["cases"]:
-        data = (directory / entry["file"]).read_bytes()
+        if wanted is not None and entry["name"] not in wanted:
+            continue
+        path = directory / entry["file"]
+        if not path.is_file():
+            raise ValueError(f"--cases {directory}: {entry['file']} is listed in {MANIFEST} but missing")
+        data = path.read_bytes()
         if hashlib.sha256(data).hexdigest() != entry["sha256"]:
             raise ValueError(f"--cases {directory}: {entry['file']} does not match its SHA-256 in {MANIFEST}")
-        with np.load(directory / entry["file"], allow_pickle=False) as npz:
+        with np.load(path, allow_pickle=False) as npz:
             yield entry["name"], {key: npz[key] for key in npz.files}
 
 
@@ -94,74 +115,126 @@ def built_cases(*, include_large: bool = True) -> Iterator[LoadedCase]:
         yield case.name, case_arrays(case)
 
 
+def select(names: Sequence[str], patterns: Sequence[str] | None) -> list[str]:
+    """The names matching any of the shell patterns (all without patterns;
+    ``ValueError`` naming ``--case`` for a pattern that matches none)."""
+    if not patterns:
+        return list(names)
+    for pattern in patterns:
+        if not any(fnmatch.fnmatchcase(name, pattern) for name in names):
+            raise ValueError(f"--case {pattern!r} matches no case of the set (names like {names[0]!r})")
+    return [name for name in names if any(fnmatch.fnmatchcase(name, p) for p in patterns)]
+
+
 def _rows(name: str, arrays: Mapping[str, np.ndarray], got: Mapping[str, Any], bound: float) -> list[Row]:
+    """The rows of one case: ``got`` maps each quantity to an answer, a
+    problem string, or nothing (missing)."""
     rows = []
+    n_checked = int(np.count_nonzero(arrays["checked"]))
     for quantity, scale in QUANTITIES[str(arrays["kind"])].items():
-        try:
-            error = max_error(got[quantity], arrays[quantity], arrays[scale], arrays["checked"])
-        except ValueError:  # wrong shape
-            error = float("inf")
-        rows.append(Row(name, quantity, error, bound))
+        answer = got.get(quantity)
+        if isinstance(answer, str):
+            rows.append(failed_row(name, quantity, bound, answer, n_checked))
+        else:
+            rows.append(compare(name, arrays, quantity, scale, answer, bound))
+    return rows
+
+
+def _problem_rows(name: str, arrays: Mapping[str, np.ndarray], problem: str, bound: float) -> list[Row]:
+    return _rows(name, arrays, dict.fromkeys(QUANTITIES[str(arrays["kind"])], problem), bound)
+
+
+def _check_here(fn: Callable[..., Any], kind: str, cases: Iterable[LoadedCase], bound: float) -> list[Row]:
+    rows = []
+    for name, a in cases:
+        if str(a["kind"]) != kind:
+            continue
+        answers = call_target(fn, kind, a)
+        if "raised" in answers:
+            rows += _problem_rows(name, a, str(answers["raised"]), bound)
+        else:
+            rows += _rows(name, a, answers, bound)
     return rows
 
 
 def check_viscous(fn: ViscousCallable, cases: Iterable[LoadedCase], bound: float) -> list[Row]:
-    """Rows of ``fn`` on the viscous cases."""
-    rows = []
-    for name, a in cases:
-        if str(a["kind"]) != "viscous":
-            continue
-        answer = fn(
-            str(a["model"]),
-            a["positions"],
-            a["velocities"],
-            a["masses"],
-            a["densities"],
-            float(a["mu"]),
-            float(a["h"]),
-            xi=float(a["xi"]),
-            rho_ref=float(a["rho_ref"]),
-        )
-        rows += _rows(name, a, {"acceleration": answer}, bound)
-    return rows
+    """Rows of ``fn`` on the viscous cases, run in this process."""
+    return _check_here(fn, "viscous", cases, bound)
 
 
 def check_rhs(fn: RhsCallable, cases: Iterable[LoadedCase], bound: float) -> list[Row]:
-    """Rows of ``fn`` on the rhs cases."""
+    """Rows of ``fn`` on the rhs cases, run in this process."""
+    return _check_here(fn, "rhs", cases, bound)
+
+
+def check_in_process(
+    target: TargetProcess, kind: str, directory: Path, names: Sequence[str], bound: float
+) -> list[Row]:
+    """Rows of a target run in a worker process (:mod:`sphref.oracle.worker`)
+    on the cases ``names`` of kind ``kind`` of the export ``directory``.
+    The files are checked against their hashes first."""
+    manifest = read_manifest(directory)
+    files = {entry["name"]: directory / entry["file"] for entry in manifest["cases"]}
     rows = []
-    for name, a in cases:
-        if str(a["kind"]) != "rhs":
-            continue
-        drho, accel = fn(
-            a["positions"],
-            a["velocities"],
-            a["masses"],
-            a["densities"],
-            h=float(a["h"]),
-            eos=str(a["eos"]),
-            sound_speed=float(a["sound_speed"]),
-            rho_ref=float(a["rho_ref"]),
-            model=str(a["model"]) or None,
-            mu=float(a["mu"]),
-            xi=float(a["xi"]),
-        )
-        rows += _rows(name, a, {"drho_dt": drho, "acceleration": accel}, bound)
+    try:
+        for name, a in load_cases(directory, names):
+            if str(a["kind"]) != kind:
+                continue
+            outcome = target.run(kind, files[name])
+            if isinstance(outcome, str):
+                rows += _problem_rows(name, a, outcome, bound)
+            else:
+                rows += _rows(name, a, outcome, bound)
+    finally:
+        target.stop()
     return rows
 
 
+def allowed_keys(cases: Iterable[tuple[str, str]]) -> list[str]:
+    """``'<case>/<quantity>'`` of every ``(name, kind)``."""
+    return [f"{name}/{quantity}" for name, kind in cases for quantity in QUANTITIES[kind]]
+
+
+def unknown_key(keys: Iterable[str], cases: Sequence[tuple[str, str]], option: str) -> str | None:
+    """The error for the first key of a results file that names no case and
+    quantity of ``cases`` (``(name, kind)``), or ``None``: one line naming
+    the key and what is allowed."""
+    allowed = allowed_keys(cases)
+    known = set(allowed)
+    kinds = dict(cases)
+    for key in keys:
+        if key in known:
+            continue
+        name, _, quantity = key.rpartition("/")
+        if name in kinds:
+            choices = ", ".join(repr(f"{name}/{q}") for q in QUANTITIES[kinds[name]])
+            return f"{option}: unknown key {key!r}; for case {name!r} the allowed keys are {choices}"
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        names = ", ".join(n for n, _ in cases)
+        quantities = "; ".join(f"{k}: {', '.join(q)}" for k, q in QUANTITIES.items())
+        return (
+            f"{option}: unknown key {key!r}{hint}; allowed: '<case>/<quantity>' with quantity by kind "
+            f"({quantities}) and case one of {names}"
+        )
+    return None
+
+
 def check_results(
-    results: Mapping[str, np.ndarray], cases: Iterable[LoadedCase], bound: float, *, require_all: bool = False
+    results: Mapping[str, Any], cases: Iterable[LoadedCase], bound: float, *, require_all: bool = False
 ) -> list[Row]:
     """Rows of a results file (``'<case>/<quantity>'`` arrays) on the cases it
-    answers (every case with ``require_all``: a missing answer fails)."""
+    answers (every case with ``require_all``: a missing answer fails). The
+    caller refuses unknown keys first (:func:`unknown_key`)."""
     rows = []
     for name, a in cases:
         quantities = QUANTITIES[str(a["kind"])]
-        keys = [f"{name}/{q}" for q in quantities]
-        if not any(k in results for k in keys) and not require_all:
+        keys = {q: f"{name}/{q}" for q in quantities}
+        if not any(k in results for k in keys.values()) and not require_all:
             continue
-        # a missing answer is NaN: it fails
-        got = {q: results.get(k, np.full(a[q].shape, np.nan)) for q, k in zip(quantities, keys, strict=True)}
+        got = {
+            q: results[k] if k in results else f"missing: the results file has no {k!r}" for q, k in keys.items()
+        }
         rows += _rows(name, a, got, bound)
     return rows
 
@@ -174,12 +247,49 @@ def bound_of(tolerance_class: str) -> float:
 
 
 def table(rows: list[Row]) -> str:
-    """The rows as aligned text, one per case and quantity, and a summary line."""
+    """The rows as aligned text, one per case and quantity (a failing row
+    is followed by an indented line saying what is wrong), and a summary line."""
     width = max([len(r.case) for r in rows] + [4])
     lines = [f"{'case':<{width}}  {'quantity':<12}  {'max err/S':>10}  {'bound':>8}  result"]
     for r in rows:
         verdict = "pass" if r.passed else "FAIL"
-        lines.append(f"{r.case:<{width}}  {r.quantity:<12}  {r.error:>10.3g}  {r.bound:>8.0e}  {verdict}")
+        error = f"{r.error:>10.3g}" if r.reason is None else f"{'-':>10}"
+        lines.append(f"{r.case:<{width}}  {r.quantity:<12}  {error}  {r.bound:>8.0e}  {verdict}")
+        if not r.passed:
+            lines.append(f"    {describe(r)}")
     failed = sum(not r.passed for r in rows)
     lines.append(f"{len(rows)} checks, {failed} failed")
     return "\n".join(lines)
+
+
+def report(rows: list[Row], meta: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``--json`` document: ``meta``, the counts and every row."""
+    failed = sum(not r.passed for r in rows)
+    return {
+        "format": JSON_FORMAT,
+        "version": 1,
+        **meta,
+        "checks": len(rows),
+        "failed": failed,
+        "passed": failed == 0 and bool(rows),
+        "rows": [{**r.as_json(), "diagnosis": describe(r) or None} for r in rows],
+    }
+
+
+def write_json(path: Path, document: Mapping[str, Any]) -> None:
+    """Write ``document`` to ``path`` atomically: a temporary file in the
+    same directory, renamed over ``path`` (a reader never sees half a file)."""
+    text = json.dumps(document, indent=2, allow_nan=False) + "\n"
+    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.replace(staging, path)
+    except BaseException:
+        Path(staging).unlink(missing_ok=True)
+        raise
+
+
+def finite(value: float) -> float | None:
+    """``value``, or ``None`` when it is not finite (for JSON)."""
+    return value if math.isfinite(value) else None

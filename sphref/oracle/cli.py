@@ -15,15 +15,20 @@ failed, 2 a bad option (one line on stderr, nothing written).
 from __future__ import annotations
 
 import argparse
-import importlib
+import json
+import math
+import shutil
 import sys
+import tempfile
+import zipfile
 from pathlib import Path
-from typing import Any, Callable, NoReturn, Sequence
+from typing import Any, NoReturn, Sequence
 
 import numpy as np
 
 from .. import backends
 from .tolerance import CLASSES
+from .worker import DEFAULT_TIMEOUT
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -67,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--backend", choices=backends.BACKENDS, help="one of sphref's own backends (rhs cases)"
     )
     check.add_argument(
-        "--cases", type=Path, metavar="DIR", help="an export to check against (default: build the cases now)"
+        "--cases", type=Path, metavar="DIR", help="an export to check against (default: the cases built once and kept, see --cache-dir)"
     )
     check.add_argument(
         "--class",
@@ -79,70 +84,182 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument(
         "--require-all", action="store_true", help="with --results: a case without an answer fails"
     )
+    check.add_argument(
+        "--case",
+        action="append",
+        metavar="GLOB",
+        help="check only the cases whose name matches this shell pattern (repeatable), e.g. 'viscous-*-morris'",
+    )
+    check.add_argument(
+        "--timeout",
+        type=_positive_seconds,
+        default=DEFAULT_TIMEOUT,
+        metavar="SECONDS",
+        help=f"time limit per case for a callable (and for its import), default {DEFAULT_TIMEOUT:g} s",
+    )
+    check.add_argument(
+        "--json", type=Path, metavar="FILE", help="also write every row and its diagnostics to FILE (JSON)"
+    )
+    check.add_argument(
+        "--cache-dir",
+        type=Path,
+        metavar="DIR",
+        help="where the built cases are kept between checks without --cases "
+        "(default $SPHREF_ORACLE_CACHE, else ~/.cache/sphref/oracle)",
+    )
+    check.add_argument(
+        "--no-cache", action="store_true", help="build the cases into a temporary directory, keep nothing"
+    )
     return parser
 
 
-def _import_target(option: str, spec: str) -> Callable[..., Any]:
-    module_name, _, attribute = spec.partition(":")
-    if not module_name or not attribute:
-        raise ValueError(f"{option} must be MODULE:CALLABLE, got {spec!r}")
+def _positive_seconds(text: str) -> float:
     try:
-        target = getattr(importlib.import_module(module_name), attribute)
-    except (ImportError, AttributeError) as error:
-        raise ValueError(f"{option} {spec!r} cannot be loaded: {error}") from None
-    if not callable(target):
-        raise ValueError(f"{option} {spec!r} is not callable")
-    return target  # type: ignore[no-any-return]  # getattr of a user module is Any
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds > 0, got {text!r}") from None
+    if not (value > 0.0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be a number of seconds > 0, got {text!r}")
+    return value
+
+
+def _error(message: str) -> int:
+    print(f"sphref oracle check: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _case_directory(args: argparse.Namespace) -> tuple[Path, bool]:
+    """The export to check against and whether it is the cache (``ValueError``
+    for a bad ``--cases``/``--cache-dir``)."""
+    from . import cache, check
+
+    if args.cases is not None:
+        check.read_manifest(args.cases)
+        return args.cases, False
+    root = args.cache_dir
+    if args.no_cache:
+        root = Path(tempfile.mkdtemp(prefix="sphref-oracle-"))
+    try:
+        return cache.cached_export(root), not args.no_cache
+    except OSError as error:
+        where = root if root is not None else cache.default_root()
+        raise ValueError(f"--cache-dir {where}: cannot write the cases there ({error.strerror or error})") from None
+
+
+def _verified(directory: Path, from_cache: bool) -> Path:
+    """``directory`` after checking every file's hash; a cache that fails
+    the check is built again once (``ValueError`` for a user's export)."""
+    from . import cache, check
+
+    try:
+        for _ in check.load_cases(directory):
+            pass
+        return directory
+    except ValueError:
+        if not from_cache:
+            raise
+    cache.discard(directory)
+    rebuilt = cache.cached_export(directory.parent)
+    for _ in check.load_cases(rebuilt):
+        pass
+    return rebuilt
+
+
+def _read_results(path: Path) -> dict[str, Any]:
+    """The arrays of a results file; an array that cannot be read becomes the
+    reason it cannot (``ValueError`` for a file that is no NPZ)."""
+    if not path.is_file():
+        raise ValueError(f"--results {path}: no such file")
+    try:
+        npz = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, zipfile.BadZipFile) as error:
+        raise ValueError(f"--results {path}: not an NPZ archive ({error})") from None
+    if not isinstance(npz, np.lib.npyio.NpzFile):
+        raise ValueError(f"--results {path}: a single .npy array, not an NPZ archive of '<case>/<quantity>' arrays")
+    results: dict[str, Any] = {}
+    with npz:
+        for key in npz.files:
+            try:
+                results[key] = npz[key]
+            except (OSError, ValueError) as error:
+                results[key] = f"the results file's array {key!r} cannot be read ({error})"
+    if not results:
+        raise ValueError(f"--results {path}: the archive holds no arrays")
+    return results
 
 
 def _check(args: argparse.Namespace) -> int:
-    from . import check, targets
+    from . import check, worker
+    from .export import MANIFEST
 
     chosen = [args.target, args.rhs, args.results, args.backend]
     if sum(c is not None for c in chosen) != 1:
-        print(
-            "sphref oracle check: error: give exactly one of MODULE:CALLABLE, --rhs, --results, --backend",
-            file=sys.stderr,
-        )
-        return EXIT_USAGE
+        return _error("give exactly one of MODULE:CALLABLE, --rhs, --results, --backend")
     try:
         bound = check.bound_of(args.tolerance_class)
-        if args.cases is not None:
-            list(check.load_cases(args.cases))  # hashes first, before any target runs
-        viscous = _import_target("MODULE:CALLABLE", args.target) if args.target else None
-        rhs = _import_target("--rhs", args.rhs) if args.rhs else None
-        results = None
-        if args.results is not None:
-            if not args.results.is_file():
-                raise ValueError(f"--results {args.results}: no such file")
-            with np.load(args.results, allow_pickle=False) as npz:
-                results = {key: npz[key] for key in npz.files}
-        if args.backend is not None:
+        if args.json is not None and not args.json.parent.is_dir():
+            raise ValueError(f"--json {args.json}: the directory {args.json.parent} does not exist")
+        if args.json is not None and args.json.is_dir():
+            raise ValueError(f"--json {args.json}: is a directory, give a file name")
+        if args.target is not None:
+            spec, option, kind = args.target, "MODULE:CALLABLE", "viscous"
+        elif args.rhs is not None:
+            spec, option, kind = args.rhs, "--rhs", "rhs"
+        elif args.backend is not None:
             backends.require(args.backend)  # a missing dependency: one line
-            name = args.backend
-
-            def rhs(*a: Any, **k: Any) -> Any:
-                return targets.backend_rates(name, *a, **k)
-
+            spec, option, kind = "sphref.oracle.targets:backend_rates", "--backend", "rhs"
+        else:
+            spec, option, kind = None, "--results", "results"
+        module_attribute = worker.split_spec(option, spec) if spec is not None else None
+        results = _read_results(args.results) if args.results is not None else None
+        directory, from_cache = _case_directory(args)
+        directory = _verified(directory, from_cache)  # hashes first, before any target runs
+        manifest = json.loads((directory / MANIFEST).read_text())
+        entries = [(e["name"], e["kind"]) for e in manifest["cases"]]
+        names = check.select([n for n, _ in entries], args.case)
+        if results is not None:
+            problem = check.unknown_key(results, entries, f"--results {args.results}")
+            if problem is not None:
+                raise ValueError(problem)
+        target = None
+        if module_attribute is not None:
+            prefix = (args.backend,) if args.backend is not None else ()
+            target = worker.TargetProcess(*module_attribute, args.timeout, prefix)
+            try:
+                target.start()
+            except worker.TargetNotFound as error:
+                raise ValueError(f"{option} {spec!r} cannot be loaded: {error}") from None
     except (ValueError, ImportError) as error:
-        print(f"sphref oracle check: error: {error}", file=sys.stderr)
-        return EXIT_USAGE
+        return _error(str(error))
 
-    def cases() -> Any:
-        return check.load_cases(args.cases) if args.cases is not None else check.built_cases()
-
-    if viscous is not None:
-        rows = check.check_viscous(viscous, cases(), bound)
-    elif rhs is not None:
-        rows = check.check_rhs(rhs, cases(), bound)
+    try:
+        if target is not None:
+            rows = check.check_in_process(target, kind, directory, names, bound)
+        else:
+            assert results is not None
+            loaded = check.load_cases(directory, names)
+            rows = check.check_results(results, loaded, bound, require_all=args.require_all)
+    finally:
+        if args.no_cache and args.cases is None:  # the temporary root _case_directory made
+            shutil.rmtree(directory.parent, ignore_errors=True)
+    status = EXIT_OK if rows and all(r.passed for r in rows) else EXIT_FAILED
+    if rows:
+        print(check.table(rows))
     else:
-        assert results is not None
-        rows = check.check_results(results, cases(), bound, require_all=args.require_all)
-    if not rows:
-        print("sphref oracle check: error: no case was checked (no matching answers)", file=sys.stderr)
-        return EXIT_FAILED
-    print(check.table(rows))
-    return EXIT_OK if all(r.passed for r in rows) else EXIT_FAILED
+        print("sphref oracle check: no case was checked (no matching answers)", file=sys.stderr)
+    if args.json is not None:
+        meta = {
+            "target": spec if spec is not None else str(args.results),
+            "target_kind": {"viscous": "viscous callable", "rhs": "rhs callable"}.get(kind, "results file"),
+            "cases": str(directory),
+            "case_set_version": manifest.get("case_set_version"),
+            "class": args.tolerance_class,
+            "bound": bound,
+            "timeout_s": args.timeout if spec is not None else None,
+            "exit_status": status,
+        }
+        check.write_json(args.json, check.report(rows, meta))
+    return status
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,253 @@
+"""Running a ``MODULE:CALLABLE`` target in a separate process, one case at a
+time, with a time limit (docs/oracle.md#a-target-that-misbehaves).
+
+The checker must survive whatever the target does: raise, loop forever,
+call ``sys.exit(0)`` or ``os._exit``, print to stdout, crash the
+interpreter. So :class:`TargetProcess` starts a worker process (the
+``spawn`` start method: a fresh interpreter, nothing inherited but
+``sys.path``), which
+
+1. puts the checker's current directory first on ``sys.path`` (a user's
+   own ``mymodule.py`` is found without ``PYTHONPATH``), sends its standard
+   output to standard error (the checker's table stays clean), and imports
+   the target, reporting ``not-found`` (no such module or attribute: a bad
+   option), ``failed`` (the import raised: the exception's one-line
+   summary) or ``ready``;
+2. then, per request, loads one case file itself, calls the target, turns
+   each answer into a NumPy array and sends it back, or sends the
+   exception's summary. ``SystemExit`` and every other exception are caught.
+
+The checker waits for each answer at most ``timeout`` seconds (the import
+too); on a timeout, or when the worker process dies, it kills the process
+(``terminate``, then ``kill``), reports the case, and starts a fresh worker
+for the next one. Cost: one interpreter start and one import of the target
+per worker (about 0.3 s plus the target's own import), and a pickled copy
+of each answer.
+"""
+
+from __future__ import annotations
+
+import importlib
+import multiprocessing
+import os
+import sys
+from multiprocessing.connection import Connection
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .compare import summary
+
+#: The default time limit per case (and for the target's import) [s]. The
+#: slowest case for sphref's own plain NumPy code (the 10^5-particle Morris
+#: acceleration) takes about 5 s on one core of the machine the kit was
+#: written on; 60 s leaves room for a slower machine, a JIT compile on the
+#: first call, or a loaded one.
+DEFAULT_TIMEOUT = 60.0
+
+#: Seconds to wait for a terminated worker to go before killing it.
+_GRACE = 2.0
+
+
+class TargetNotFound(ValueError):
+    """The module or the attribute of ``MODULE:CALLABLE`` does not exist (a bad option)."""
+
+
+def split_spec(option: str, spec: str) -> tuple[str, str]:
+    """``(module, attribute)`` of ``MODULE:CALLABLE`` (``ValueError`` naming ``option``)."""
+    module_name, _, attribute = spec.partition(":")
+    if not module_name or not attribute or ":" in attribute:
+        raise ValueError(f"{option} must be MODULE:CALLABLE, got {spec!r}")
+    return module_name, attribute
+
+
+def _call_arguments(kind: str, a: Any) -> tuple[tuple[Any, ...], dict[str, Any]]:
+    if kind == "viscous":
+        args = (str(a["model"]), a["positions"], a["velocities"], a["masses"], a["densities"])
+        return (*args, float(a["mu"]), float(a["h"])), {"xi": float(a["xi"]), "rho_ref": float(a["rho_ref"])}
+    return (a["positions"], a["velocities"], a["masses"], a["densities"]), {
+        "h": float(a["h"]),
+        "eos": str(a["eos"]),
+        "sound_speed": float(a["sound_speed"]),
+        "rho_ref": float(a["rho_ref"]),
+        "model": str(a["model"]) or None,
+        "mu": float(a["mu"]),
+        "xi": float(a["xi"]),
+    }
+
+
+def _answers(kind: str, result: Any) -> dict[str, Any]:
+    """The target's return value as ``{quantity: array or problem string}``."""
+    if kind == "viscous":
+        raw = {"acceleration": result}
+    else:
+        if not isinstance(result, (tuple, list)) or len(result) != 2:
+            problem = f"the target returned {type(result).__name__}, not a pair (drho_dt, acceleration)"
+            return {"drho_dt": problem, "acceleration": problem}
+        raw = {"drho_dt": result[0], "acceleration": result[1]}
+    out: dict[str, Any] = {}
+    for quantity, value in raw.items():
+        try:
+            array = np.asarray(value)
+        except Exception as error:  # the target's object: anything it raises
+            out[quantity] = f"the answer is not an array: {summary(error)}"
+            continue
+        if array.dtype.kind not in "fiu":
+            out[quantity] = f"the answer is not an array of real numbers (dtype {array.dtype})"
+        else:
+            out[quantity] = np.array(array, dtype=np.float64)
+    return out
+
+
+def call_target(target: Any, kind: str, arrays: Any) -> dict[str, Any]:
+    """Call ``target`` on one case (``kind``: viscous or rhs); returns
+    ``{quantity: array or problem string}``, or ``{"raised": summary}``
+    when it raised (``SystemExit`` included)."""
+    args, kwargs = _call_arguments(kind, arrays)
+    try:
+        result = target(*args, **kwargs)
+    except (Exception, SystemExit) as error:
+        return {"raised": f"the target raised {summary(error)}"}
+    return _answers(kind, result)
+
+
+def serve(connection: Connection, module_name: str, attribute: str, cwd: str, prefix: tuple[Any, ...]) -> None:
+    """The worker process's main loop (see the module docstring)."""
+    if cwd not in sys.path:
+        sys.path.insert(0, cwd)
+    sys.stdout.flush()
+    os.dup2(2, 1)  # the target's prints (Python's and C's) go to stderr
+    sys.stdout = sys.stderr
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as error:
+        missing = error.name or ""
+        if module_name == missing or module_name.startswith(missing + "."):
+            connection.send(("not-found", f"no module named {missing!r}"))
+        else:
+            connection.send(("failed", f"importing {module_name} raised {summary(error)}"))
+        return
+    except (Exception, SystemExit) as error:
+        connection.send(("failed", f"importing {module_name} raised {summary(error)}"))
+        return
+    target = getattr(module, attribute, None)
+    if target is None or not callable(target):
+        what = "has no attribute" if target is None else "has a non-callable"
+        connection.send(("not-found", f"module {module_name} {what} {attribute!r}"))
+        return
+    connection.send(("ready", ""))
+    while True:
+        try:
+            request = connection.recv()
+        except EOFError:
+            return
+        if request is None:
+            return
+        kind, path = request
+        with np.load(path, allow_pickle=False) as npz:
+            arrays = {key: npz[key] for key in npz.files}
+
+        def bound_target(*args: Any, **kwargs: Any) -> Any:
+            return target(*prefix, *args, **kwargs)
+
+        connection.send(("answer", call_target(bound_target, kind, arrays)))
+
+
+class TargetProcess:
+    """A worker process running one target (see the module docstring).
+
+    ``prefix``: positional arguments put before the case's (``--backend``).
+    """
+
+    def __init__(self, module_name: str, attribute: str, timeout: float, prefix: tuple[Any, ...] = ()) -> None:
+        self.module_name, self.attribute = module_name, attribute
+        self.timeout = timeout
+        self.prefix = prefix
+        self._context = multiprocessing.get_context("spawn")
+        self._process: Any = None
+        self._connection: Connection | None = None
+        #: set when the import failed or timed out: every case gets this reason
+        self.import_problem: str | None = None
+
+    def start(self) -> None:
+        """Start a worker and import the target (``TargetNotFound`` for a
+        missing module or attribute; ``import_problem`` set when the import
+        raised or took longer than the time limit)."""
+        parent, child = self._context.Pipe()
+        self._process = self._context.Process(
+            target=serve,
+            args=(child, self.module_name, self.attribute, str(Path.cwd()), self.prefix),
+            daemon=True,
+        )
+        self._process.start()
+        child.close()
+        self._connection = parent
+        message = self._receive()
+        if message is None:
+            self.stop()
+            self.import_problem = self._last_problem
+            return
+        status, text = message
+        if status == "not-found":
+            self.stop()
+            raise TargetNotFound(text)
+        if status == "failed":
+            self.stop()
+            self.import_problem = text
+
+    _last_problem = ""
+
+    def _receive(self) -> Any:
+        assert self._connection is not None and self._process is not None
+        try:
+            if self._connection.poll(self.timeout):
+                return self._connection.recv()
+            self._last_problem = f"timed out after {self.timeout:g} s"
+        except (EOFError, OSError):
+            self._process.join(_GRACE)
+            code = self._process.exitcode
+            self._last_problem = f"the target ended the worker process (exit status {code})"
+        return None
+
+    def run(self, kind: str, path: Path) -> dict[str, Any] | str:
+        """The answers of one case file (``{quantity: array or problem}``), or
+        a problem string (timed out, the process died, the target raised)."""
+        if self.import_problem is not None:
+            return self.import_problem
+        if self._process is None or not self._process.is_alive():
+            self.start()
+            if self.import_problem is not None:
+                return self.import_problem
+        assert self._connection is not None
+        try:
+            self._connection.send((kind, str(path)))
+        except (BrokenPipeError, OSError):
+            pass  # the worker is gone: _receive says how
+        message = self._receive()
+        if message is None:
+            self.stop()
+            return self._last_problem
+        answers: dict[str, Any] = message[1]
+        if "raised" in answers:
+            return str(answers["raised"])
+        return answers
+
+    def stop(self) -> None:
+        """End the worker process (politely, then by force)."""
+        if self._connection is not None:
+            try:
+                self._connection.send(None)
+            except (BrokenPipeError, OSError):
+                pass
+            self._connection.close()
+            self._connection = None
+        if self._process is not None:
+            self._process.join(0.5)
+            if self._process.is_alive():
+                self._process.terminate()
+                self._process.join(_GRACE)
+            if self._process.is_alive():
+                self._process.kill()
+                self._process.join(_GRACE)
+            self._process = None
