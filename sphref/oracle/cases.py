@@ -87,14 +87,17 @@ class Constants:
 #: the sound speed takes five values (a hard-coded ``c`` is wrong on most rhs
 #: cases), ``h`` is never 1 except on the cut case (``h`` for ``h^2`` is off by
 #: ``1/h``, 6 to 9) and ``h/dx`` takes five values (a hard-coded neighbour
-#: count or ``h/dx`` shows). The lattice keeps version 1's constants.
+#: count or ``h/dx`` shows). On the layouts with rhs cases the viscous and
+#: pressure terms are of the same size (``nu |v| / h^2`` against
+#: ``c^2 (rho - rho_ref) / (rho_ref h)``), so an error in either shows in the
+#: full right-hand side too. The lattice keeps version 1's constants.
 CONSTANTS = {
     "lattice": Constants(mu=0.1, rho_ref=1.0, xi=4.0, sound_speed=5.0, h_over_dx=1.33),
     "rings": Constants(mu=0.05, rho_ref=2.5, xi=CLEARY_FITTED_XI, sound_speed=10.0, h_over_dx=1.2),
-    "cloud": Constants(mu=0.02, rho_ref=1000.0, xi=CLEARY_FITTED_XI, sound_speed=20.0, h_over_dx=1.33),
+    "cloud": Constants(mu=80.0, rho_ref=1000.0, xi=CLEARY_FITTED_XI, sound_speed=8.0, h_over_dx=1.33),
     "walls": Constants(mu=0.3, rho_ref=0.8, xi=4.0, sound_speed=12.0, h_over_dx=1.5),
     "near-cut": Constants(mu=0.1, rho_ref=1.6, xi=CLEARY_FITTED_XI, sound_speed=5.0, h_over_dx=1.33),
-    "near-zero": Constants(mu=0.07, rho_ref=3.0, xi=4.0, sound_speed=8.0, h_over_dx=1.1),
+    "near-zero": Constants(mu=0.07, rho_ref=3.0, xi=4.0, sound_speed=3.0, h_over_dx=1.1),
     "large": Constants(mu=0.01, rho_ref=1.0, xi=4.0, sound_speed=5.0, h_over_dx=1.33),
     "cut": Constants(mu=0.2, rho_ref=1.25, xi=CLEARY_FITTED_XI, sound_speed=3.0, h_over_dx=1.0),
 }
