@@ -116,9 +116,11 @@ def failed_row(case: str, quantity: str, bound: float, reason: str, n_checked: i
 
 
 def name_ratio(ratio: float, constants: Mapping[str, float]) -> str | None:
-    """A name for ``ratio`` when it is within :data:`NAMED` of a small
-    factor or of a factor a mixed-up constant gives (``constants``: ``h``,
-    ``mu``, ``rho_ref``, ``xi`` of the case); ``None`` otherwise (and for 1)."""
+    """A name for the ratio of a target that is ``ratio`` times the
+    reference: the small factor or the factor a mixed-up constant gives
+    (``constants``: ``h``, ``rho_ref``, ``xi`` of the case) within
+    :data:`NAMED` of it, else ``sign, and factor |ratio|`` or ``factor
+    ratio``; ``None`` for 1 (the error is not one of scale)."""
     if not math.isfinite(ratio) or ratio == 0.0:
         return None
 
@@ -146,7 +148,9 @@ def name_ratio(ratio: float, constants: Mapping[str, float]) -> str | None:
             return name
         if value != 1.0 and near(-value):
             return "sign and " + name
-    return None
+    if ratio < 0.0:
+        return f"sign, and factor {-ratio:.6g}"
+    return f"factor {ratio:.6g}"
 
 
 def _as_numbers(answer: Any) -> tuple[np.ndarray | None, str | None]:
@@ -257,7 +261,7 @@ def describe(row: Row) -> str:
         fit = f"target/reference {row.ratio:.6g}"
         if row.ratio_name:
             fit += f": {row.ratio_name}"
-        elif row.residual is not None:
+        elif row.residual is not None and row.residual > PROPORTIONAL:
             fit += f" (not a multiple: {row.residual:.2g} of the target unexplained)"
         parts.append(fit)
     w = row.worst
