@@ -43,7 +43,9 @@ import numpy as np
 TINY_ETA = 1e-30
 
 
-def _evaluate(equation: Any, positions: Any, velocities: Any, masses: Any, densities: Any, h: float, **extra: Any):
+def _evaluate(
+    equation: Any, positions: Any, velocities: Any, masses: Any, densities: Any, h: float, **extra: Any
+):
     from pysph.base.kernels import Gaussian
     from pysph.base.utils import get_particle_array
     from pysph.tools.sph_evaluator import SPHEvaluator
@@ -86,14 +88,18 @@ def laminar_viscosity(model, positions, velocities, masses, densities, mu, h, *,
 
 def laminar_viscosity_no_eta(model, positions, velocities, masses, densities, mu, h, *, xi, rho_ref):
     """PySPH's ``LaminarViscosity`` with ``eta`` = :data:`TINY_ETA`."""
-    return _laminar(model, positions, velocities, masses, densities, mu, h, xi=xi, rho_ref=rho_ref, eta=TINY_ETA)
+    return _laminar(
+        model, positions, velocities, masses, densities, mu, h, xi=xi, rho_ref=rho_ref, eta=TINY_ETA
+    )
 
 
 def cleary_artificial_viscosity(model, positions, velocities, masses, densities, mu, h, *, xi, rho_ref):
     """PySPH's ``ClearyArtificialViscosity`` (2D factor 16) with ``mu_a = mu``
     when ``rho_a = rho_ref`` (``c = 1``, ``alpha = 8 mu / (h rho_ref)``)."""
     if model != "cleary":
-        raise NotImplementedError(f"PySPH's ClearyArtificialViscosity is Cleary's term; this case is {model!r}")
+        raise NotImplementedError(
+            f"PySPH's ClearyArtificialViscosity is Cleary's term; this case is {model!r}"
+        )
     if not math.isclose(xi, 4.0):
         raise NotImplementedError(f"PySPH's 2D Cleary factor 16 is xi = 4; this case has xi = {xi}")
     from pysph.sph.wc.viscosity import ClearyArtificialViscosity
@@ -140,9 +146,18 @@ def _main() -> None:
     print("ClearyArtificialViscosity, two particles approaching:")
     print(check.table(check.check_viscous(cleary_artificial_viscosity, loaded, bound)))
     answer = cleary_artificial_viscosity(
-        "cleary", case.positions, case.velocities, case.masses, case.densities, case.mu, case.h, xi=4.0, rho_ref=1.0
+        "cleary",
+        case.positions,
+        case.velocities,
+        case.masses,
+        case.densities,
+        case.mu,
+        case.h,
+        xi=4.0,
+        rho_ref=1.0,
     )
-    print(f"acceleration of particle 0: PySPH {answer[0, 0]:+.6g}, sphref {loaded[0][1]['acceleration'][0, 0]:+.6g}")
+    want = loaded[0][1]["acceleration"]
+    print(f"acceleration of particle 0: PySPH {answer[0, 0]:+.6g}, sphref {want[0, 0]:+.6g}")
 
 
 if __name__ == "__main__":

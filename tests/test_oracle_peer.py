@@ -111,7 +111,9 @@ def peer_viscous(
         positions, velocities, densities, h, dtype, mistake
     )
     mu_used, nu_used, xi_used, _ = _constants(mu, xi, rho_ref, mistake, f)
-    gx, gy = _viscous_pairs(model, dx, dy, dvx, dvy, r, rho_a, rho_b, grad, hess, mu_used, nu_used, xi_used, f)
+    gx, gy = _viscous_pairs(
+        model, dx, dy, dvx, dvy, r, rho_a, rho_b, grad, hess, mu_used, nu_used, xi_used, f
+    )
     m = np.asarray(masses, dtype=dtype)
     n = m.size
     return np.column_stack((_sum(n, i, gx, m[j], dtype), _sum(n, i, gy, m[j], dtype)))
@@ -161,7 +163,9 @@ def peer_rates(
     gx, gy = s * dx, s * dy
     if model is not None:
         mu_used, nu_used, xi_used, _ = _constants(mu, xi, rho_ref, mistake, f)
-        vx, vy = _viscous_pairs(model, dx, dy, dvx, dvy, r, rho_a, rho_b, grad, hess, mu_used, nu_used, xi_used, f)
+        vx, vy = _viscous_pairs(
+            model, dx, dy, dvx, dvy, r, rho_a, rho_b, grad, hess, mu_used, nu_used, xi_used, f
+        )
         gx, gy = gx + vx, gy + vy
     drho = _sum(n, i, (dvx * dx + dvy * dy) * grad, m[j], dtype)
     return drho, np.column_stack((_sum(n, i, gx, m[j], dtype), _sum(n, i, gy, m[j], dtype)))

@@ -50,7 +50,7 @@ def _case(morris_cases, name):
 
 
 def test_the_kernel_normalisation_alone_is_a_named_factor(morris_cases):
-    (_, arrays), = _case(morris_cases, "viscous-lattice-morris")
+    ((_, arrays),) = _case(morris_cases, "viscous-lattice-morris")
     rho_ref = float(arrays["rho_ref"])
     equal = cases.Case(
         name="lattice-equal-densities-morris",
@@ -67,7 +67,9 @@ def test_the_kernel_normalisation_alone_is_a_named_factor(morris_cases):
         model="morris",
         rho_ref=rho_ref,
     )
-    (row,) = check.check_viscous(pysph_adapter.laminar_viscosity_no_eta, [(equal.name, export.case_arrays(equal))], FLOAT64)
+    (row,) = check.check_viscous(
+        pysph_adapter.laminar_viscosity_no_eta, [(equal.name, export.case_arrays(equal))], FLOAT64
+    )
     assert not row.passed
     assert row.ratio_name is not None and row.ratio_name.startswith("factor 1 - exp(-9)"), row
     assert row.residual is not None and row.residual < 1e-12
@@ -75,7 +77,9 @@ def test_the_kernel_normalisation_alone_is_a_named_factor(morris_cases):
 
 
 def test_the_density_weighting_is_a_ratio_near_rho_over_rho_ref_and_not_a_multiple(morris_cases):
-    chosen = [(n, a) for n, a in morris_cases if "cut" not in n and "near-zero" not in n and "near-cut" not in n]
+    chosen = [
+        (n, a) for n, a in morris_cases if "cut" not in n and "near-zero" not in n and "near-cut" not in n
+    ]
     rows = check.check_viscous(pysph_adapter.laminar_viscosity_no_eta, chosen, FLOAT64)
     assert len(rows) == 4
     for row, (_, arrays) in zip(rows, chosen, strict=True):
@@ -85,7 +89,7 @@ def test_the_density_weighting_is_a_ratio_near_rho_over_rho_ref_and_not_a_multip
 
 
 def test_eta_shows_at_the_closest_pair(morris_cases):
-    (name, arrays), = _case(morris_cases, "viscous-near-zero-morris")
+    ((name, arrays),) = _case(morris_cases, "viscous-near-zero-morris")
     (with_eta,) = check.check_viscous(pysph_adapter.laminar_viscosity, [(name, arrays)], FLOAT64)
     (without,) = check.check_viscous(pysph_adapter.laminar_viscosity_no_eta, [(name, arrays)], FLOAT64)
     x, y = arrays["positions"].T
@@ -96,12 +100,16 @@ def test_eta_shows_at_the_closest_pair(morris_cases):
 
 
 def test_r_equal_3h_is_outside_in_pysph(morris_cases):
-    (name, arrays), = _case(morris_cases, "viscous-cut-morris")
+    ((name, arrays),) = _case(morris_cases, "viscous-cut-morris")
     (row,) = check.check_viscous(pysph_adapter.laminar_viscosity_no_eta, [(name, arrays)], FLOAT64)
     case = next(c for c in cases.all_cases(include_large=False) if c.name == name)
     i, j = reference.half_list(case)
     r = np.hypot(*(case.positions[i] - case.positions[j]).T)
-    only_at_3h = [p for p in range(case.n_particles) if np.all(r[(i == p) | (j == p)] == 3.0 * case.h) and np.any((i == p) | (j == p))]
+    only_at_3h = [
+        p
+        for p in range(case.n_particles)
+        if np.all(r[(i == p) | (j == p)] == 3.0 * case.h) and np.any((i == p) | (j == p))
+    ]
     assert row.worst is not None and row.worst.index in only_at_3h and row.worst.target == 0.0, row
 
 
@@ -115,7 +123,15 @@ def test_cleary_artificial_viscosity_has_the_opposite_sign():
     assert math.isclose(row.ratio, -(1.0 - math.exp(-9.0)) / 1.01, rel_tol=1e-12)
     # the exact input and answers recorded in docs/oracle.md
     got = pysph_adapter.cleary_artificial_viscosity(
-        "cleary", case.positions, case.velocities, case.masses, case.densities, case.mu, case.h, xi=4.0, rho_ref=1.0
+        "cleary",
+        case.positions,
+        case.velocities,
+        case.masses,
+        case.densities,
+        case.mu,
+        case.h,
+        xi=4.0,
+        rho_ref=1.0,
     )
     want = arrays["acceleration"]
     assert want[0, 0] < 0.0 < got[0, 0] and got[1, 0] < 0.0 < want[1, 0]  # sphref decelerates both, PySPH not

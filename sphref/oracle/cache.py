@@ -33,6 +33,9 @@ from .. import __version__
 from .cases import CASE_SET_VERSION
 from .export import MANIFEST, export
 
+#: suffix of a cache without the ~10^5-particle cases (tests)
+_SMALL = "-small"
+
 
 def default_root() -> Path:
     """The cache root (see the module docstring)."""
@@ -61,7 +64,7 @@ def cached_export(root: Path | None = None, *, include_large: bool = True) -> Pa
     ``OSError`` when ``root`` cannot be created or written.
     """
     root = default_root() if root is None else root
-    suffix = "" if include_large else "-small"
+    suffix = "" if include_large else _SMALL
     directory = root / f"v{CASE_SET_VERSION}-{key()}{suffix}"
     if (directory / MANIFEST).is_file():
         return directory
@@ -80,6 +83,18 @@ def cached_export(root: Path | None = None, *, include_large: bool = True) -> Pa
     return directory
 
 
-def discard(directory: Path) -> None:
-    """Remove a cache directory whose files no longer match their hashes."""
-    shutil.rmtree(directory, ignore_errors=True)
+def verified(directory: Path) -> Path:
+    """A cache directory of :func:`cached_export` after checking every file
+    against its SHA-256; a damaged one is removed and built again, once."""
+    from .check import load_cases
+
+    try:
+        for _ in load_cases(directory):
+            pass
+        return directory
+    except ValueError:
+        shutil.rmtree(directory, ignore_errors=True)
+    rebuilt = cached_export(directory.parent, include_large=not directory.name.endswith(_SMALL))
+    for _ in load_cases(rebuilt):
+        pass
+    return rebuilt

@@ -233,7 +233,8 @@ def check_results(
         if not any(k in results for k in keys.values()) and not require_all:
             continue
         got = {
-            q: results[k] if k in results else f"missing: the results file has no {k!r}" for q, k in keys.items()
+            q: results[k] if k in results else f"missing: the results file has no {k!r}"
+            for q, k in keys.items()
         }
         rows += _rows(name, a, got, bound)
     return rows

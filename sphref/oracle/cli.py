@@ -72,7 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--backend", choices=backends.BACKENDS, help="one of sphref's own backends (rhs cases)"
     )
     check.add_argument(
-        "--cases", type=Path, metavar="DIR", help="an export to check against (default: the cases built once and kept, see --cache-dir)"
+        "--cases",
+        type=Path,
+        metavar="DIR",
+        help="an export to check against (default: the cases built once and kept, see --cache-dir)",
     )
     check.add_argument(
         "--class",
@@ -88,7 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--case",
         action="append",
         metavar="GLOB",
-        help="check only the cases whose name matches this shell pattern (repeatable), e.g. 'viscous-*-morris'",
+        help="check only the cases whose name matches this shell pattern (repeatable), "
+        "e.g. 'viscous-*-morris'",
     )
     check.add_argument(
         "--timeout",
@@ -143,26 +147,21 @@ def _case_directory(args: argparse.Namespace) -> tuple[Path, bool]:
         return cache.cached_export(root), not args.no_cache
     except OSError as error:
         where = root if root is not None else cache.default_root()
-        raise ValueError(f"--cache-dir {where}: cannot write the cases there ({error.strerror or error})") from None
+        raise ValueError(
+            f"--cache-dir {where}: cannot write the cases there ({error.strerror or error})"
+        ) from None
 
 
 def _verified(directory: Path, from_cache: bool) -> Path:
-    """``directory`` after checking every file's hash; a cache that fails
-    the check is built again once (``ValueError`` for a user's export)."""
+    """``directory`` after checking every file's hash (``ValueError`` for a
+    user's export; a damaged cache is built again once)."""
     from . import cache, check
 
-    try:
-        for _ in check.load_cases(directory):
-            pass
-        return directory
-    except ValueError:
-        if not from_cache:
-            raise
-    cache.discard(directory)
-    rebuilt = cache.cached_export(directory.parent)
-    for _ in check.load_cases(rebuilt):
+    if from_cache:
+        return cache.verified(directory)
+    for _ in check.load_cases(directory):
         pass
-    return rebuilt
+    return directory
 
 
 def _read_results(path: Path) -> dict[str, Any]:
@@ -175,7 +174,9 @@ def _read_results(path: Path) -> dict[str, Any]:
     except (OSError, ValueError, zipfile.BadZipFile) as error:
         raise ValueError(f"--results {path}: not an NPZ archive ({error})") from None
     if not isinstance(npz, np.lib.npyio.NpzFile):
-        raise ValueError(f"--results {path}: a single .npy array, not an NPZ archive of '<case>/<quantity>' arrays")
+        raise ValueError(
+            f"--results {path}: a single .npy array, not an NPZ archive of '<case>/<quantity>' arrays"
+        )
     results: dict[str, Any] = {}
     with npz:
         for key in npz.files:
@@ -265,7 +266,10 @@ def _check(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """``sphref oracle ...``; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    try:
+        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    except SystemExit as stop:  # a bad option (one line on stderr, status 2) or --help (0)
+        return stop.code if isinstance(stop.code, int) else EXIT_USAGE
     if args.command == "export":
         from .export import check_out_dir, export
 

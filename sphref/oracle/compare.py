@@ -159,7 +159,10 @@ def _as_numbers(answer: Any) -> tuple[np.ndarray | None, str | None]:
     except Exception as error:  # any object: what it raises is its own
         return None, f"the answer is not an array: {summary(error)}"
     if array.dtype.kind not in "fiu":
-        return None, f"the answer is not an array of real numbers (dtype {array.dtype}, {type(answer).__name__})"
+        return (
+            None,
+            f"the answer is not an array of real numbers (dtype {array.dtype}, {type(answer).__name__})",
+        )
     return array.astype(np.float64), None
 
 
@@ -192,7 +195,11 @@ def compare(
     if got.shape != reference.shape:
         hint = " (transposed?)" if got.shape == reference.shape[::-1] and got.ndim == 2 else ""
         return failed_row(
-            case, quantity, bound, f"wrong shape: got {got.shape}, the case needs {reference.shape}{hint}", n_checked
+            case,
+            quantity,
+            bound,
+            f"wrong shape: got {got.shape}, the case needs {reference.shape}{hint}",
+            n_checked,
         )
     finite = np.isfinite(got) if got.ndim == 1 else np.isfinite(got).all(axis=1)
     bad = np.flatnonzero(checked & ~finite)

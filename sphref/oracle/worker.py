@@ -112,7 +112,9 @@ def call_target(target: Any, kind: str, arrays: Any) -> dict[str, Any]:
     return _answers(kind, result)
 
 
-def serve(connection: Connection, module_name: str, attribute: str, cwd: str, prefix: tuple[Any, ...]) -> None:
+def serve(
+    connection: Connection, module_name: str, attribute: str, cwd: str, prefix: tuple[Any, ...]
+) -> None:
     """The worker process's main loop (see the module docstring)."""
     if cwd not in sys.path:
         sys.path.insert(0, cwd)
@@ -160,7 +162,9 @@ class TargetProcess:
     ``prefix``: positional arguments put before the case's (``--backend``).
     """
 
-    def __init__(self, module_name: str, attribute: str, timeout: float, prefix: tuple[Any, ...] = ()) -> None:
+    def __init__(
+        self, module_name: str, attribute: str, timeout: float, prefix: tuple[Any, ...] = ()
+    ) -> None:
         self.module_name, self.attribute = module_name, attribute
         self.timeout = timeout
         self.prefix = prefix
@@ -170,10 +174,10 @@ class TargetProcess:
         #: set when the import failed or timed out: every case gets this reason
         self.import_problem: str | None = None
 
-    def start(self) -> None:
-        """Start a worker and import the target (``TargetNotFound`` for a
-        missing module or attribute; ``import_problem`` set when the import
-        raised or took longer than the time limit)."""
+    def start(self) -> str | None:
+        """Start a worker and import the target; returns ``import_problem``,
+        set when the import raised or took longer than the time limit
+        (``TargetNotFound`` for a missing module or attribute)."""
         parent, child = self._context.Pipe()
         self._process = self._context.Process(
             target=serve,
@@ -187,7 +191,7 @@ class TargetProcess:
         if message is None:
             self.stop()
             self.import_problem = self._last_problem
-            return
+            return self.import_problem
         status, text = message
         if status == "not-found":
             self.stop()
@@ -195,6 +199,7 @@ class TargetProcess:
         if status == "failed":
             self.stop()
             self.import_problem = text
+        return self.import_problem
 
     _last_problem = ""
 
@@ -216,9 +221,9 @@ class TargetProcess:
         if self.import_problem is not None:
             return self.import_problem
         if self._process is None or not self._process.is_alive():
-            self.start()
-            if self.import_problem is not None:
-                return self.import_problem
+            problem = self.start()
+            if problem is not None:
+                return problem
         assert self._connection is not None
         try:
             self._connection.send((kind, str(path)))
