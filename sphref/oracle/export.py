@@ -8,7 +8,8 @@ SHA-256; ``DIR/<case>.npz`` holds the case's inputs and reference answers.
 The files are written bit-for-bit the same by every export: the NPZ
 archives are assembled here with a fixed timestamp (``numpy.savez`` stamps
 the current time), arrays in a fixed order, and the manifest's JSON with
-sorted keys. Cost: a few seconds (the reference answers), ~20 MB on disk.
+sorted keys. Cost: 10 to 25 s (the reference answers, most of it the 10^5-particle cases),
+~25 MB on disk.
 """
 
 from __future__ import annotations
@@ -38,8 +39,11 @@ _FIXED_TIME = (1980, 1, 1, 0, 0, 0)
 FIELDS = {
     "positions": ("particle positions (x, y), shape (N, 2)", "m"),
     "velocities": ("particle velocities (vx, vy), shape (N, 2)", "m/s"),
-    "masses": ("particle masses, shape (N,) (2D: per unit depth)", "kg/m"),
-    "densities": ("particle densities, shape (N,) (2D: per unit area)", "kg/m^2"),
+    "masses": (
+        "particle masses, shape (N,) (2D: density per unit area times the area a particle stands for)",
+        "kg",
+    ),
+    "densities": ("particle densities, shape (N,) (2D: mass per unit area)", "kg/m^2"),
     "checked": ("particles whose answers are compared (the fluid ones), bool (N,)", "-"),
     "h": ("smoothing length; the kernel is zero beyond 3h", "m"),
     "mu": ("constant dynamic viscosity (nu = mu / rho_ref)", "kg/s"),
@@ -47,8 +51,12 @@ FIELDS = {
     "rho_ref": ("reference density of the EOS and of nu", "kg/m^2"),
     "sound_speed": ("sound speed c of the EOS (rhs cases)", "m/s"),
     "kind": ("'viscous' (Pi_a of one term) or 'rhs' (d rho/dt and d v/dt)", "-"),
-    "model": ("viscous term key ('' for none: inviscid)", "-"),
-    "eos": ("EOS key: tait (gamma 7), tait-gamma1, linear ('' for viscous cases)", "-"),
+    "model": ("viscous term key; in the .npz '' for none (inviscid), in manifest.json null", "-"),
+    "eos": (
+        "EOS key: tait (gamma 7), tait-gamma1, linear; "
+        "for viscous cases '' in the .npz, null in manifest.json",
+        "-",
+    ),
     "acceleration": ("answer: Pi_a (viscous) or d v_a/dt (rhs), shape (N, 2)", "m/s^2"),
     "drho_dt": ("answer: d rho_a/dt (rhs cases), shape (N,)", "kg/(m^2 s)"),
     "scale_acceleration": ("tolerance scale S_a = sum_b m_b |G_ab| of the acceleration, (N,)", "m/s^2"),
@@ -120,6 +128,12 @@ def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
                 "description": case.description,
                 "model": case.model,
                 "eos": case.eos,
+                "h": case.h,
+                "mu": case.mu,
+                "nu": case.mu / case.rho_ref,
+                "rho_ref": case.rho_ref,
+                "xi": case.xi,
+                "sound_speed": case.sound_speed,
                 "n_particles": case.n_particles,
                 "n_checked": int(np.count_nonzero(case.checked)),
                 "respects_cut_margin": case.respects_cut_margin,
@@ -136,6 +150,10 @@ def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
         },
         "sums": "over every pair 0 < r <= 3h of all particles (boundary particles included); "
         "answers are compared on the checked particles",
+        "inputs": "every per-particle input is a float32 number stored as float64 "
+        "(exact in single precision)",
+        "units": "2D: lengths m, densities kg/m^2 (per unit area), masses kg, mu kg/s; per unit depth of "
+        "a slab the same numbers read kg/m^3, kg/m and Pa s",
         "tolerance": {
             "error": "max over checked a of max_component |got_a - reference_a| / scale_a",
             "classes": CLASSES,
