@@ -20,21 +20,25 @@ cancels (a lattice at rest, a uniform pressure).
 
 Classes:
 
-- ``float64``: bound ``1e-12`` (about 4500 ``eps``). With at most ~60 pairs
-  per particle the reordering costs at most ``124 eps``; a different
-  ``exp``, another association of a term's products, or coordinates shifted
-  before subtracting (``r`` off by ``eps |x| / r``, up to ~1000 ``eps`` on the
-  large case) stay below ``1e-12``. A wrong term is far above it: a 1 %
+- ``float64``: bound ``1e-12`` (about 4500 ``eps``). With at most 72 pairs
+  per particle the reordering costs at most ``~150 eps``; a different
+  ``exp`` or another association of a term's products stays below
+  ``1e-12``. Measured (tests/test_oracle_peer.py): an independent
+  implementation reaches ``3.6e-15``. A wrong term is far above it: a 1 %
   coefficient gives ``1e-2 |Pi_a| / S_a``, which on the cases' random
-  velocities is ``1e-3`` or more.
+  velocities is ``4.7e-3`` or more.
 - ``float32``: bound :data:`FLOAT32_BOUND`, for codes that compute in single
-  precision (``eps = 1.2e-7``): ``r`` from float32 coordinates is off by
-  ``~eps |x| / r`` (up to ~1e-5 relative on these cases), the kernel's
-  ``exp(-r^2/h^2)`` then by ``2 (r/h)^2`` times that, and the sums by ``2 n_a
-  eps`` (at most ``1.5e-5`` with 60 pairs). Measured: an honest float32
-  transcription of the equations reaches ``5.3e-6`` on the cases
-  (tests/test_oracle_kit.py), ten times below the bound; the deliberate
-  errors of that test stay above it (a 1 % coefficient: ``5.6e-3`` or more).
+  precision (``eps = 1.2e-7``). Every per-particle input is a float32
+  number (:func:`sphref.oracle.cases.single`), so such a code's error is
+  its own arithmetic: ``r`` and ``exp(-r^2/h^2)`` to a few ``eps`` (times
+  ``2 (r/h)^2 <= 18`` for the exponent), the sums by up to ``2 n_a eps``
+  (``1.7e-5`` with 72 pairs, rarely approached) and the Tait EOS's
+  ``(rho/rho_ref)^gamma - 1`` by ``eps / 0.02`` (cancellation, densities
+  within a few per cent of ``rho_ref``). Measured: the independent
+  implementation in float32 reaches ``2.6e-6`` (an EOS cancellation on
+  ``rhs-cloud-tait-gamma1-inviscid``), 19 times below the bound; every
+  deliberate error of the tests stays above it (the smallest, a 1 %
+  coefficient: ``4.7e-3``).
 """
 
 from __future__ import annotations
