@@ -33,12 +33,16 @@ import numpy as np
 from .tolerance import scaled_errors
 
 #: Below this unexplained fraction ``|t - k r| / |t|`` the target counts as
-#: ``k`` times the reference. 1e-4 is twice the float32 bound: a float32 code
-#: with a flipped sign leaves ~1e-6, a wrong term of another shape leaves
-#: 1e-2 or more (measured in tests/test_oracle_diagnostics.py).
+#: ``k`` times the reference. Measured (tests/test_oracle_diagnostics.py) on
+#: the mistakes of tests/test_oracle_peer.py: a pure factor leaves 1e-15, a
+#: float32 code with a flipped sign 5e-7, every mistake of another shape
+#: (a wrong pair factor, an error in one of two added terms) 6.8e-3 or more;
+#: 1e-4 sits between with a margin of 50 or more on each side.
 PROPORTIONAL = 1e-4
 
-#: Relative distance within which a ratio is given a name.
+#: Relative distance within which a ratio is given a name: the same 1e-4
+#: (a float32 code's ratio is off by ~1e-7; the nearest two names, ``xi/4``
+#: and ``4/xi`` against 1, are 24 % apart).
 NAMED = 1e-4
 
 _SMALL_FACTORS = {
