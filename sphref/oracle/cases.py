@@ -28,10 +28,15 @@ how ``r`` is computed. In every case but ``cut`` no pair has ``| r / 3h - 1
 ``r = 3h`` in any arithmetic (integer coordinates, ``h = 1``) and states the
 rule: ``r = 3h`` is inside (``r <= 3h``).
 
+The constants (``mu``, ``rho_ref``, ``xi``, the sound speed, ``h/dx``) differ
+from layout to layout (:data:`CONSTANTS`), so that a code which mixes one
+up fails; every per-particle input is a float32 number (:func:`single`), so
+that a single-precision code gets exactly the reference's particles.
+
 Everything is generated from fixed seeds with NumPy operations whose results
 do not depend on the machine's thread count, so :func:`all_cases` gives the
-same bits every time. Cost: building every case and its answers takes a few
-seconds (the large case dominates).
+same bits every time. Cost: building every case takes about 5 s and their
+answers another 10 (the large cases dominate both).
 """
 
 from __future__ import annotations
