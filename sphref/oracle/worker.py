@@ -22,7 +22,10 @@ too); on a timeout, or when the worker process dies, it kills the process
 (``terminate``, then ``kill``), reports the case, and starts a fresh worker
 for the next one. Cost: one interpreter start and one import of the target
 per worker (about 0.3 s plus the target's own import), and a pickled copy
-of each answer.
+of each answer. As with any ``spawn`` process, a script that calls the
+command line from Python (``sphref.cli.main([...])``) needs the usual ``if
+__name__ == "__main__":`` guard, since the worker imports the script's
+main module again.
 """
 
 from __future__ import annotations
