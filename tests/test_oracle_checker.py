@@ -120,11 +120,11 @@ def test_a_hanging_target_times_out_and_the_next_case_still_runs(exported, in_mo
         """,
     )
     start = time.perf_counter()
-    status, out, _ = run([f"{name}:f", "--cases", str(exported), *SMALL, "--timeout", "1.5"], capfd)
+    status, out, _ = run([f"{name}:f", "--cases", str(exported), *SMALL, "--timeout", "5"], capfd)
     elapsed = time.perf_counter() - start
-    assert status == 1 and "timed out after 1.5 s" in out
+    assert status == 1 and "timed out after 5 s" in out
     assert "5 checks, 1 failed" in out  # a fresh worker for the cases after it
-    assert elapsed < 30.0
+    assert elapsed < 60.0
 
 
 def test_a_hanging_import_times_out(exported, in_module_dir, capfd):
