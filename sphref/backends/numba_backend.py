@@ -221,10 +221,10 @@ def _from_sphref(*objects: object) -> bool:
     return all(o is None or type(o).__module__.startswith("sphref.") for o in objects)
 
 
-_loops: dict[bool, tuple[Any, Any, Any]] = {}
+_loops: dict[bool, numba_kernels.PhysicsLoops] = {}
 
 
-def _physics_loops(cache: bool) -> tuple[Any, Any, Any]:
+def _physics_loops(cache: bool) -> numba_kernels.PhysicsLoops:
     """The compiled loops that hold physics (one set per process, cached on
     disk or not)."""
     if cache not in _loops:
@@ -249,9 +249,7 @@ class NumbaBackend(Backend):
     ) -> None:
         super().__init__(h, eos, viscous, threads=threads)
         _choose_wait_policy(self.threads)
-        self._compiled_rates, self._kick_drift_predict, self._final_kick = _physics_loops(
-            _from_sphref(eos, viscous)
-        )
+        self._loops = _physics_loops(_from_sphref(eos, viscous))
         self._predicted: FloatArray = np.empty((3, 0))
         self._layout_key: tuple[Any, ...] | None = None
         self._layout: tuple[IndexArray, IndexArray, int] | None = None
@@ -285,7 +283,7 @@ class NumbaBackend(Backend):
         if self._predicted.shape[1] != n:
             self._predicted = np.empty((3, n))
         predicted = self._predicted
-        self._kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, predicted)
+        self._loops.kick_drift_predict(x, y, vx, vy, rho, ax, ay, drho, 0.5 * dt, dt, predicted)
         return (vx, vy, rho), (predicted[0], predicted[1], predicted[2])
 
     def final_kick(
@@ -296,7 +294,7 @@ class NumbaBackend(Backend):
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """:meth:`Backend.final_kick` in one compiled pass."""
         vx, vy, rho = halves
-        self._final_kick(vx, vy, rho, *rates, 0.5 * dt)
+        self._loops.final_kick(vx, vy, rho, *rates, 0.5 * dt)
         return vx, vy, rho
 
     def clearly_sound(self, particles: Particles, limits: Bounds) -> bool:
@@ -461,7 +459,8 @@ class NumbaBackend(Backend):
         if buffer.shape[0] < rows:
             buffer = np.empty((rows + rows // BUFFER_ROOM, 3))
         self._work = (state, buffer)
-        self._compiled_rates(
+        numba_kernels.rates(
+            self._loops,
             starts,
             ends,
             offsets,

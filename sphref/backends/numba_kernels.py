@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import hashlib
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, NamedTuple
 
 import numba
 import numpy as np
@@ -48,9 +48,15 @@ from .. import equations, kernel, leapfrog, pairs, viscosity
 
 # -- the physics layer, compiled ---------------------------------------------------------
 
-#: the physics functions the loops call, compiled from their Python source
-#: (inlined into the loop: the loop's floating-point options apply to them)
-PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
+#: floating-point liberties of the pair loop and of the physics it calls:
+#: fused multiply-adds only (no reassociation: every sum keeps its order, so
+#: the bits do not depend on the thread count)
+PAIR_LOOP_MATH = {"contract"}
+
+#: the physics functions the pair loop calls, compiled from their Python
+#: source with :data:`PAIR_LOOP_MATH` (each its own compiled function, which
+#: LLVM inlines into the loop)
+PAIR_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     kernel.normalisation,
     kernel.support_radius,
     kernel.series_exp,
@@ -64,14 +70,17 @@ PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     equations.continuity_pair,
     equations.pressure_pair,
     equations.viscous_pair,
-    equations.p_over_rho2,
-    leapfrog.half_kick,
-    leapfrog.drift,
 )
 
-#: the methods of the physics ``NamedTuple`` s the loops call (a viscous
-#: term's ``pair_term(pair)``, an EOS's ``pressure(density)``; one argument each)
-PHYSICS_METHODS = ("pair_term", "pressure")
+#: the physics functions compiled as NumPy computes them (no fused
+#: multiply-adds: the same bits as the NumPy backends): the EOS's factor of
+#: the state fill and the leap-frog's updates
+EXACT_FUNCTIONS: tuple[Callable[..., Any], ...] = (equations.p_over_rho2, leapfrog.half_kick, leapfrog.drift)
+
+#: the methods of the physics ``NamedTuple`` s the loops call, with their
+#: floating-point options: a viscous term's ``pair_term(pair)`` (in the pair
+#: loop), an EOS's ``pressure(density)`` (exact); one argument each
+PHYSICS_METHODS: dict[str, dict[str, Any]] = {"pair_term": {"fastmath": PAIR_LOOP_MATH}, "pressure": {}}
 
 #: the source files of the physics the compiled loops hold
 PHYSICS_SOURCES = tuple(
@@ -85,7 +94,7 @@ PHYSICS_STAMP = hashlib.sha256(b"".join(path.read_bytes() for path in PHYSICS_SO
 _compiled_methods: dict[Any, Any] = {}
 
 
-def _method_overload(name: str) -> None:
+def _method_overload(name: str, options: dict[str, Any]) -> None:
     """Compile ``x.name(argument)`` for any ``NamedTuple`` ``x`` whose class
     has a method ``name`` of one argument: the method's own Python source,
     for that class."""
@@ -96,26 +105,28 @@ def _method_overload(name: str) -> None:
             return None
         compiled = _compiled_methods.get(method)
         if compiled is None:
-            compiled = _compiled_methods[method] = numba.njit(inline="always")(method)
+            compiled = _compiled_methods[method] = numba.njit(**options)(method)
 
         def call(self: Any, argument: Any) -> Any:  # pragma: no cover - compiled
             return compiled(self, argument)
 
         return call
 
-    overload_method(types.BaseNamedTuple, name, inline="always")(typer)
+    overload_method(types.BaseNamedTuple, name)(typer)
 
 
 def compile_physics() -> None:
-    """Register the physics layer with Numba: :data:`PHYSICS_FUNCTIONS` and
-    :data:`PHYSICS_METHODS` compile from their source, and ``kernel.exp`` as
-    ``kernel.series_exp``. Done once, at import."""
-    for function in PHYSICS_FUNCTIONS:
-        register_jitable(inline="always")(function)
-    for name in PHYSICS_METHODS:
-        _method_overload(name)
+    """Register the physics layer with Numba: :data:`PAIR_FUNCTIONS`,
+    :data:`EXACT_FUNCTIONS` and :data:`PHYSICS_METHODS` compile from their
+    source, and ``kernel.exp`` as ``kernel.series_exp``. Done once, at import."""
+    for function in PAIR_FUNCTIONS:
+        register_jitable(fastmath=PAIR_LOOP_MATH)(function)
+    for function in EXACT_FUNCTIONS:
+        register_jitable(function)
+    for name, options in PHYSICS_METHODS.items():
+        _method_overload(name, options)
 
-    @overload(kernel.exp, inline="always")
+    @overload(kernel.exp)
     def _exp(x: Any) -> Any:
         def series(x: Any) -> Any:  # pragma: no cover - compiled
             return kernel.series_exp(x)
@@ -126,7 +137,7 @@ def compile_physics() -> None:
 compile_physics()
 
 
-@numba.njit(nogil=True, fastmath={"contract"})
+@numba.njit(nogil=True, fastmath=PAIR_LOOP_MATH)
 def exp_block(x: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - compiled
     """``out[k] = kernel.exp(x[k])`` as the pair loop compiles it, with its
     floating-point options (for the accuracy test)."""
@@ -291,13 +302,8 @@ STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2")
 #: particles whose pairs' kernel values are computed in one SIMD loop
 PARTICLES_PER_CHUNK = 64
 
-#: floating-point liberties of the pair loop: fused multiply-adds only (no
-#: reassociation: every sum keeps its order, so the bits do not depend on
-#: the thread count)
-_PAIR_LOOP_MATH = {"contract"}
 
-
-@numba.njit(nogil=True, fastmath=_PAIR_LOOP_MATH)
+@numba.njit(nogil=True, fastmath=PAIR_LOOP_MATH)
 def _kernel_values(r2s: np.ndarray, ws: np.ndarray, n_pairs: int, h: float) -> None:  # pragma: no cover
     """``ws[k] = W(r2s[k])`` for the first ``n_pairs`` pairs
     (:func:`sphref.kernel.value_from_r2`, zero beyond ``3h``): no branch, so
@@ -307,7 +313,7 @@ def _kernel_values(r2s: np.ndarray, ws: np.ndarray, n_pairs: int, h: float) -> N
         ws[k] = kernel.value_from_r2(r2s[k], h)
 
 
-@numba.njit(nogil=True, fastmath=_PAIR_LOOP_MATH)
+@numba.njit(nogil=True, fastmath=PAIR_LOOP_MATH)
 def _particle_block(
     lo: int,
     hi: int,
@@ -421,17 +427,25 @@ def block_buffer_starts(
 # -- the loops that hold physics, made per physics stamp ---------------------------------
 
 
-def physics_loops(stamp: str, cache: bool) -> tuple[Any, Any, Any]:
-    """``(rates, kick_drift_predict, final_kick)``, compiled with ``stamp``
+class PhysicsLoops(NamedTuple):
+    """The compiled loops that hold physics (see :func:`physics_loops`)."""
+
+    state_rows: Any
+    pair_blocks: Any
+    kick_drift_predict: Any
+    final_kick: Any
+
+
+def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
+    """The loops that hold physics, compiled with ``stamp``
     (:data:`PHYSICS_STAMP`) in their closure, so that the on-disk cache
-    (``cache``) is keyed by the physics' source as well as this file's."""
+    (``cache``) is keyed by the physics' source as well as this file's. Each
+    is compiled once per type of its physics argument: the state rows per
+    EOS, the pair blocks per viscous term."""
 
     @numba.njit(cache=cache, parallel=True)
-    def rates(
+    def state_rows(
         block_starts: np.ndarray,
-        block_ends: np.ndarray,
-        offsets: np.ndarray,
-        j: np.ndarray,
         x: np.ndarray,
         y: np.ndarray,
         vx: np.ndarray,
@@ -439,33 +453,13 @@ def physics_loops(stamp: str, cache: bool) -> tuple[Any, Any, Any]:
         rho: np.ndarray,
         mass: np.ndarray,
         law: Any,
-        term: Any,
-        h: float,
-        max_run: int,
         state: np.ndarray,
-        buffer: np.ndarray,
-        drho: np.ndarray,
-        ax: np.ndarray,
-        ay: np.ndarray,
     ) -> None:  # pragma: no cover - compiled
-        """``(d rho/dt, ax, ay)`` over the half list, block by block in
-        parallel, into ``drho``, ``ax``, ``ay``; ``law``: the EOS, ``term``:
-        the viscous term or ``None``.
-
-        ``state`` (``(N, 7)``) is a work array, first filled with the
-        per-particle inputs (columns :data:`STATE_COLUMNS`; ``P / rho^2`` by
-        :func:`sphref.equations.p_over_rho2`). Block ``k`` holds the particles
-        ``block_starts[k] <= a < block_starts[k+1]`` and writes only to
-        particles below ``block_ends[k]`` (its furthest partner; the caller
-        checks that it is not past ``block_starts[k+2]``), into its own rows of
-        ``buffer`` (``(rows, 3)``, rows from :func:`block_buffer_starts`), so no
-        two threads write the same number. Then each particle's rate is its own
-        block's sum plus what the previous block wrote to it, in that order: the
-        same bits for any thread count. Three parallel loops over the blocks:
-        the state rows, the pairs, the sums."""
+        """Fill ``state`` (``(N, 7)``) with the per-particle inputs of the pair
+        loop, columns :data:`STATE_COLUMNS` (``P / rho^2`` by
+        :func:`sphref.equations.p_over_rho2` for the EOS ``law``), block by block."""
         _ = stamp  # the physics' source hash: part of the compile cache's key
-        n_blocks = block_starts.shape[0] - 1
-        for k in numba.prange(n_blocks):  # the state rows, block by block
+        for k in numba.prange(block_starts.shape[0] - 1):
             for a in range(block_starts[k], block_starts[k + 1]):
                 state[a, 0] = x[a]
                 state[a, 1] = y[a]
@@ -474,25 +468,28 @@ def physics_loops(stamp: str, cache: bool) -> tuple[Any, Any, Any]:
                 state[a, 4] = rho[a]
                 state[a, 5] = mass[a]
                 state[a, 6] = equations.p_over_rho2(law, rho[a])
+
+    @numba.njit(cache=cache, parallel=True)
+    def pair_blocks(
+        block_starts: np.ndarray,
+        block_ends: np.ndarray,
+        offsets: np.ndarray,
+        j: np.ndarray,
+        state: np.ndarray,
+        h: float,
+        term: Any,
+        max_run: int,
+        buffer: np.ndarray,
+    ) -> None:  # pragma: no cover - compiled
+        """The pair loop (:func:`_particle_block`, ``term``: the viscous term
+        or ``None``), the blocks in parallel, each into its own rows of
+        ``buffer`` (rows from :func:`block_buffer_starts`)."""
+        _ = stamp
         base = block_buffer_starts(block_starts, block_ends)
-        for k in numba.prange(n_blocks):  # the pair loop, block by block
-            lo = block_starts[k]
+        for k in numba.prange(block_starts.shape[0] - 1):
             rows = buffer[base[k] : base[k + 1]]
             rows[:, :] = 0.0
-            _particle_block(lo, block_starts[k + 1], offsets, j, state, h, term, rows, max_run)
-        for k in numba.prange(n_blocks):  # each particle's two parts, added in a fixed order
-            lo, hi = block_starts[k], block_starts[k + 1]
-            own = base[k]
-            for a in range(lo, hi):
-                drho[a] = buffer[own + a - lo, 0]
-                ax[a] = buffer[own + a - lo, 1]
-                ay[a] = buffer[own + a - lo, 2]
-            if k > 0:  # what the block before wrote into this one
-                before = base[k - 1] - block_starts[k - 1]
-                for a in range(lo, block_ends[k - 1]):
-                    drho[a] += buffer[before + a, 0]
-                    ax[a] += buffer[before + a, 1]
-                    ay[a] += buffer[before + a, 2]
+            _particle_block(block_starts[k], block_starts[k + 1], offsets, j, state, h, term, rows, max_run)
 
     # No fast-math in the updates: each value is computed as NumPy computes it
     # (a multiply, then an add), so these give the bits of the NumPy backends.
@@ -546,7 +543,74 @@ def physics_loops(stamp: str, cache: bool) -> tuple[Any, Any, Any]:
             vy[k] = leapfrog.half_kick(vy[k], ay[k], half_dt)
             rho[k] = leapfrog.half_kick(rho[k], drho[k], half_dt)
 
-    return rates, kick_drift_predict, final_kick
+    return PhysicsLoops(state_rows, pair_blocks, kick_drift_predict, final_kick)
+
+
+@numba.njit(cache=True, parallel=True)
+def block_sums(
+    block_starts: np.ndarray,
+    block_ends: np.ndarray,
+    buffer: np.ndarray,
+    drho: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Each particle's rate: its own block's sum plus what the previous block
+    wrote to it, in that order (the same bits for any thread count), into
+    ``drho``, ``ax``, ``ay``."""
+    base = block_buffer_starts(block_starts, block_ends)
+    for k in numba.prange(block_starts.shape[0] - 1):
+        lo, hi = block_starts[k], block_starts[k + 1]
+        own = base[k]
+        for a in range(lo, hi):
+            drho[a] = buffer[own + a - lo, 0]
+            ax[a] = buffer[own + a - lo, 1]
+            ay[a] = buffer[own + a - lo, 2]
+        if k > 0:  # what the block before wrote into this one
+            before = base[k - 1] - block_starts[k - 1]
+            for a in range(lo, block_ends[k - 1]):
+                drho[a] += buffer[before + a, 0]
+                ax[a] += buffer[before + a, 1]
+                ay[a] += buffer[before + a, 2]
+
+
+def rates(
+    loops: PhysicsLoops,
+    block_starts: np.ndarray,
+    block_ends: np.ndarray,
+    offsets: np.ndarray,
+    j: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    mass: np.ndarray,
+    law: Any,
+    term: Any,
+    h: float,
+    max_run: int,
+    state: np.ndarray,
+    buffer: np.ndarray,
+    drho: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+) -> None:
+    """``(d rho/dt, ax, ay)`` over the half list into ``drho``, ``ax``,
+    ``ay``; ``law``: the EOS, ``term``: the viscous term or ``None``.
+
+    Three compiled passes, each parallel over the blocks: the state rows
+    (``state``, ``(N, 7)``, a work array), the pairs, the sums. Block ``k``
+    holds the particles ``block_starts[k] <= a < block_starts[k+1]`` and
+    writes only to particles below ``block_ends[k]`` (its furthest partner;
+    the caller checks that it is not past ``block_starts[k+2]``), into its
+    own rows of ``buffer`` (``(rows, 3)``), so no two threads write the same
+    number; each particle's rate is then its own block's sum plus what the
+    previous block wrote to it, in that order: the same bits for any thread
+    count."""
+    loops.state_rows(block_starts, x, y, vx, vy, rho, mass, law, state)
+    loops.pair_blocks(block_starts, block_ends, offsets, j, state, h, term, max_run, buffer)
+    block_sums(block_starts, block_ends, buffer, drho, ax, ay)
 
 
 # -- the blow-up check's reductions ------------------------------------------------------
