@@ -64,9 +64,9 @@ SUPPORT_RADIUS_IN_H = 3.0
 
 _TRUNCATED_MASS = 1.0 - math.exp(-(SUPPORT_RADIUS_IN_H**2))
 
-#: The exponent ``-(r/h)^2`` is clamped at this value: beyond the support the
-#: kernel is multiplied by 0, and the clamp keeps :func:`series_exp` (valid
-#: on about ``[-10, 0]``) finite there. Inside the support the exponent is at
+#: :func:`series_exp` clamps its argument at this value: beyond the support
+#: the kernel is multiplied by 0, and the clamp keeps the series (valid on
+#: about ``[-10, 0]``) finite there. Inside the support the exponent is at
 #: least ``-SUPPORT_RADIUS_IN_H^2 = -9``, so the clamp never changes ``W``.
 EXPONENT_FLOOR = -16.0
 
@@ -101,8 +101,10 @@ def exp(x: Real) -> Real:
 def series_exp(x: Real) -> Real:
     """``exp(x)`` for ``x`` in about ``[-10, 0]``: ``(exp(x/16))^16`` with
     ``exp(x/16)`` from its Taylor series about :data:`EXP_CENTRE`, degree
-    :data:`EXP_DEGREE`, by Horner (the kernel's compiled evaluation)."""
-    t = x * (1.0 / 16.0) - EXP_CENTRE
+    :data:`EXP_DEGREE`, by Horner (the kernel's compiled evaluation). Below
+    :data:`EXPONENT_FLOOR` it returns ``exp(EXPONENT_FLOOR)``'s approximation,
+    finite (the kernel multiplies it by 0 there)."""
+    t = np.maximum(x, EXPONENT_FLOOR) * (1.0 / 16.0) - EXP_CENTRE
     p = _C[0] * t + _C[1]
     p = p * t + _C[2]
     p = p * t + _C[3]
@@ -119,7 +121,7 @@ def series_exp(x: Real) -> Real:
     p = p * p  # ^2
     p = p * p  # ^4
     p = p * p  # ^8
-    return p * p  # ^16
+    return p * p  # type: ignore[no-any-return]  # ^16 (NumPy's stub: Any)
 
 
 def value_from_r2(r2: Real, h: float) -> Real:
@@ -129,8 +131,7 @@ def value_from_r2(r2: Real, h: float) -> Real:
         W = exp(-r^2/h^2) / (pi h^2 (1 - exp(-9)))
     """
     inside = r2 <= support_radius(h) ** 2
-    exponent = np.maximum(r2 * (-1.0 / (h * h)), EXPONENT_FLOOR)  # -(r/h)^2
-    return exp(exponent) * normalisation(h) * inside  # type: ignore[no-any-return]
+    return exp(r2 * (-1.0 / (h * h))) * normalisation(h) * inside
 
 
 def gradient_factor(r2: Real, w: Real, h: float) -> Real:

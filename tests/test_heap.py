@@ -43,10 +43,27 @@ def test_freed_set_up_memory_goes_back_to_the_system():
     assert before - after >= 64, (before, after)
 
 
+def _clear_caches() -> None:
+    for cached in (heap._libc, heap._malloc_trim, heap.keep_freed_memory):
+        cached.cache_clear()
+
+
 def test_without_malloc_trim_it_reports_that_it_did_nothing(monkeypatch):
-    heap._malloc_trim.cache_clear()
+    _clear_caches()
     monkeypatch.setattr(heap.ctypes.util, "find_library", lambda name: None)
     try:
         assert heap.release_freed_memory() is False
+        assert heap.keep_freed_memory() is False
     finally:
-        heap._malloc_trim.cache_clear()
+        _clear_caches()
+
+
+@pytest.mark.skipif(not GLIBC, reason="mallopt is glibc's")
+def test_keeping_freed_memory_is_glibcs_mallopt_and_changes_no_value():
+    """The NumPy backend asks for it; it is there on glibc, and a whole-array
+    computation gives the same bits after it."""
+    rng = np.random.default_rng(3)
+    dx, dy = rng.normal(size=(2, 50_000))
+    before = dx * dx + dy * dy
+    assert heap.keep_freed_memory() is True
+    assert np.array_equal(dx * dx + dy * dy, before)

@@ -38,7 +38,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .. import equations, kernel, pairs
+from .. import equations, heap, kernel, pairs
 from .._types import ArrayLike, FloatArray, IndexArray
 from ..eos import EquationOfState
 from ..pairs import CHUNK
@@ -117,6 +117,8 @@ class NumpyBackend(Backend):
         threads: int | None = None,
     ) -> None:
         super().__init__(h, eos, viscous, threads=threads)
+        # each formula makes chunk-sized temporaries: keep their pages for the next chunk
+        heap.keep_freed_memory()
         if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
             raise ValueError(f"chunk must be a whole number >= 1, got {chunk!r}")
         self.chunk = int(chunk)
