@@ -18,14 +18,14 @@ from typing import Any
 
 from . import charts, sweep_plans
 from .cell import Cell
-from .runs import figure_markdown
+from .runs import figure_markdown, runs_backend
 from .sweep_cases import machine, run_serially
 from .work_precision import SECTION
 
 
 def stability_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     sweep = sweep_plans.stability("report" if mode == "quick" else "quick")
-    rows = run_serially(sweep, cell_dir)
+    rows = run_serially(sweep, cell_dir, backend=runs_backend())  # the study's backend, as its other runs
     meta = {"backend": rows[0].get("backend") if rows else "?", "machine": machine()}
     paths, markdown = charts.stability_report(rows, meta, cell_dir)
     figures = [

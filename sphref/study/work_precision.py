@@ -18,7 +18,7 @@ from typing import Any
 
 from . import charts, sweep_plans
 from .cell import Cell
-from .runs import figure_markdown
+from .runs import figure_markdown, runs_backend
 from .sweep_cases import machine, run_serially
 
 SECTION = "Work precision and stability (sweeps)"
@@ -26,7 +26,7 @@ SECTION = "Work precision and stability (sweeps)"
 
 def work_precision_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
     sweep = sweep_plans.work_precision("report" if mode == "quick" else "quick")
-    rows = run_serially(sweep, cell_dir)
+    rows = run_serially(sweep, cell_dir, backend=runs_backend())  # the study's backend, as its other runs
     meta = {"backend": rows[0].get("backend") if rows else "?", "machine": machine()}
     paths, markdown = charts.work_precision_report(rows, meta, cell_dir)
     figures = [
