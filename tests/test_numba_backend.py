@@ -331,3 +331,38 @@ def test_a_numba_run_restored_from_its_checkpoint_goes_on_to_the_same_bits(tmp_p
     assert whole.neighbours.n_builds > half.neighbours.n_builds  # the list was rebuilt after the restore
     for name in ("x", "y", "vx", "vy", "rho"):
         assert np.array_equal(getattr(resumed.particles, name), getattr(whole.particles, name)), name
+
+
+_RATES_DIGEST = """
+import hashlib, numpy as np
+from sphref import eos, kernel, layouts, viscosity
+from sphref.backends import numba_backend
+lay = layouts.square(4.0, 0.2, boundary_rows=0)
+n, h = lay.n_particles, 0.266
+rng = np.random.default_rng(0)
+vx, vy, rho = rng.normal(size=n), rng.normal(size=n), 1.02 + 0.01 * rng.random(n)
+nl = numba_backend.CellListNeighbours(kernel.support_radius(h), 0.2 * h)
+nl.build(lay.x, lay.y)
+rhs = numba_backend.NumbaBackend(h, eos.make("tait", 5.0), viscosity.make("takeda", 0.1))
+rates = rhs.evaluate(lay.x, lay.y, vx, vy, rho, np.full(n, 0.04), nl.i, nl.j)
+print(hashlib.sha256(b"".join(r.tobytes() for r in rates)).hexdigest())
+"""
+
+
+def test_a_loop_compiled_here_and_one_loaded_from_the_cache_give_the_same_bits(tmp_path):
+    """Same inputs, same bits, whether this process compiled the loops or
+    loaded them from the on-disk cache (a sweep's workers load what the first
+    process compiled): two fresh processes on one empty cache directory,
+    Takeda's term (the one whose fused multiply-adds once differed)."""
+    import os
+    import subprocess
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    digests = [
+        subprocess.run(
+            [sys.executable, "-c", _RATES_DIGEST], env=env, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        for _ in range(2)
+    ]
+    assert any(tmp_path.rglob("*.nbc")), "the first process wrote no cache"
+    assert len(digests[0]) == 64 and digests[0] == digests[1]

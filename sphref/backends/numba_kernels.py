@@ -48,15 +48,20 @@ from .. import equations, kernel, leapfrog, pairs, viscosity
 
 # -- the physics layer, compiled ---------------------------------------------------------
 
-#: floating-point liberties of the pair loop and of the physics it calls:
-#: fused multiply-adds only (no reassociation: every sum keeps its order, so
-#: the bits do not depend on the thread count)
+#: floating-point liberties of the pair loop: fused multiply-adds only (no
+#: reassociation: every sum keeps its order, so the bits do not depend on
+#: the thread count)
 PAIR_LOOP_MATH = {"contract"}
 
-#: the physics functions the pair loop calls, compiled from their Python
-#: source with :data:`PAIR_LOOP_MATH` (each its own compiled function, which
-#: LLVM inlines into the loop)
-PAIR_FUNCTIONS: tuple[Callable[..., Any], ...] = (
+#: the physics functions the loops call, compiled from their Python source.
+#: Each is inlined into its caller's code before compilation (Numba IR), so
+#: it is compiled with the caller's floating-point options: fused
+#: multiply-adds in the pair loop, none in the state rows and the leap-frog
+#: (the bits of the NumPy backends there). Inlined, a formula's arithmetic is
+#: the same machine code whether the loop was compiled in this process or
+#: loaded from the cache (a separately compiled callee left the fusing of its
+#: multiplies and adds to LLVM's inlining, which differed between the two).
+PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     kernel.normalisation,
     kernel.support_radius,
     kernel.series_exp,
@@ -70,17 +75,15 @@ PAIR_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     equations.continuity_pair,
     equations.pressure_pair,
     equations.viscous_pair,
+    equations.p_over_rho2,
+    leapfrog.half_kick,
+    leapfrog.drift,
 )
 
-#: the physics functions compiled as NumPy computes them (no fused
-#: multiply-adds: the same bits as the NumPy backends): the EOS's factor of
-#: the state fill and the leap-frog's updates
-EXACT_FUNCTIONS: tuple[Callable[..., Any], ...] = (equations.p_over_rho2, leapfrog.half_kick, leapfrog.drift)
-
-#: the methods of the physics ``NamedTuple`` s the loops call, with their
-#: floating-point options: a viscous term's ``pair_term(pair)`` (in the pair
-#: loop), an EOS's ``pressure(density)`` (exact); one argument each
-PHYSICS_METHODS: dict[str, dict[str, Any]] = {"pair_term": {"fastmath": PAIR_LOOP_MATH}, "pressure": {}}
+#: the methods of the physics ``NamedTuple`` s the loops call (a viscous
+#: term's ``pair_term(pair)``, an EOS's ``pressure(density)``; one argument
+#: each), inlined likewise
+PHYSICS_METHODS = ("pair_term", "pressure")
 
 #: the source files of the physics the compiled loops hold
 PHYSICS_SOURCES = tuple(
@@ -94,7 +97,7 @@ PHYSICS_STAMP = hashlib.sha256(b"".join(path.read_bytes() for path in PHYSICS_SO
 _compiled_methods: dict[Any, Any] = {}
 
 
-def _method_overload(name: str, options: dict[str, Any]) -> None:
+def _method_overload(name: str) -> None:
     """Compile ``x.name(argument)`` for any ``NamedTuple`` ``x`` whose class
     has a method ``name`` of one argument: the method's own Python source,
     for that class."""
@@ -105,28 +108,26 @@ def _method_overload(name: str, options: dict[str, Any]) -> None:
             return None
         compiled = _compiled_methods.get(method)
         if compiled is None:
-            compiled = _compiled_methods[method] = numba.njit(**options)(method)
+            compiled = _compiled_methods[method] = numba.njit(inline="always")(method)
 
         def call(self: Any, argument: Any) -> Any:  # pragma: no cover - compiled
             return compiled(self, argument)
 
         return call
 
-    overload_method(types.BaseNamedTuple, name)(typer)
+    overload_method(types.BaseNamedTuple, name, inline="always")(typer)
 
 
 def compile_physics() -> None:
-    """Register the physics layer with Numba: :data:`PAIR_FUNCTIONS`,
-    :data:`EXACT_FUNCTIONS` and :data:`PHYSICS_METHODS` compile from their
-    source, and ``kernel.exp`` as ``kernel.series_exp``. Done once, at import."""
-    for function in PAIR_FUNCTIONS:
-        register_jitable(fastmath=PAIR_LOOP_MATH)(function)
-    for function in EXACT_FUNCTIONS:
-        register_jitable(function)
-    for name, options in PHYSICS_METHODS.items():
-        _method_overload(name, options)
+    """Register the physics layer with Numba: :data:`PHYSICS_FUNCTIONS` and
+    :data:`PHYSICS_METHODS` compile from their source, and ``kernel.exp`` as
+    ``kernel.series_exp``. Done once, at import."""
+    for function in PHYSICS_FUNCTIONS:
+        register_jitable(inline="always")(function)
+    for name in PHYSICS_METHODS:
+        _method_overload(name)
 
-    @overload(kernel.exp)
+    @overload(kernel.exp, inline="always")
     def _exp(x: Any) -> Any:
         def series(x: Any) -> Any:  # pragma: no cover - compiled
             return kernel.series_exp(x)
