@@ -45,9 +45,6 @@ from ..pairs import CHUNK
 from ..viscosity import ViscousTerm
 from .base import Backend, Rates
 
-_Rates = Rates
-
-
 #: Blocks a pair list of more than one chunk is cut into, each summed into its
 #: own arrays; fixed, so that the result does not depend on the number of threads.
 N_BLOCKS = 2
@@ -179,7 +176,7 @@ class NumpyBackend(Backend):
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
-    ) -> _Rates:
+    ) -> Rates:
         """Return ``(drho_dt, ax, ay)`` for all particles.
 
         ``i, j``: sorted half pair list. ``uniform_mass``: the common mass when
@@ -229,7 +226,7 @@ class NumpyBackend(Backend):
         mass: FloatArray | None,
         j: IndexArray,
         n: int,
-    ) -> _Rates:
+    ) -> Rates:
         """The rates from the pairs of one block, into arrays of its own."""
         drho = np.zeros(n)
         ax = np.zeros(n)
