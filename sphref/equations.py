@@ -48,7 +48,7 @@ def continuity_pair(pair: PairData) -> FloatArray:
     Symmetric in ``a, b`` (both factors change sign), so particle ``b`` gets
     ``m_a`` times the same value.
     """
-    return (pair.dvx * pair.dx + pair.dvy * pair.dy) * pair.grad_factor
+    return (pair.vx_ab * pair.x_ab + pair.vy_ab * pair.y_ab) * pair.grad_factor
 
 
 def pressure_pair(
@@ -56,7 +56,7 @@ def pressure_pair(
 ) -> tuple[FloatArray, FloatArray]:
     """``G_ab = -(P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab`` (eq. 6), antisymmetric."""
     scalar = -((p_over_rho2_a + p_over_rho2_b) * pair.grad_factor)
-    return scalar * pair.dx, scalar * pair.dy
+    return scalar * pair.x_ab, scalar * pair.y_ab
 
 
 def viscous_pair(term: ViscousTerm, pair: PairData) -> tuple[FloatArray, FloatArray]:

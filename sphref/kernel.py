@@ -163,12 +163,12 @@ def value(r: ArrayLike, h: float) -> FloatArray:
     return value_from_r2(r * r, h)
 
 
-def gradient(dx: ArrayLike, dy: ArrayLike, h: float) -> tuple[FloatArray, FloatArray]:
-    """``grad_a W_ab = F_ab r_ab`` for separation ``r_ab = (dx, dy)``."""
-    dx = np.asarray(dx, dtype=np.float64)
-    dy = np.asarray(dy, dtype=np.float64)
-    factor = gradient_factor_from_r2(dx * dx + dy * dy, h)
-    return factor * dx, factor * dy
+def gradient(x_ab: ArrayLike, y_ab: ArrayLike, h: float) -> tuple[FloatArray, FloatArray]:
+    """``grad_a W_ab = F_ab r_ab`` for the separation ``r_ab = (x_ab, y_ab)``."""
+    rx = np.asarray(x_ab, dtype=np.float64)
+    ry = np.asarray(y_ab, dtype=np.float64)
+    factor = gradient_factor_from_r2(rx * rx + ry * ry, h)
+    return factor * rx, factor * ry
 
 
 def laplacian(r: ArrayLike, h: float) -> FloatArray:
@@ -179,13 +179,13 @@ def laplacian(r: ArrayLike, h: float) -> FloatArray:
     return hessian_factor_from_r2(r2, h, w=w) * r2 + 2.0 * gradient_factor_from_r2(r2, h, w=w)
 
 
-def hessian(dx: ArrayLike, dy: ArrayLike, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def hessian(x_ab: ArrayLike, y_ab: ArrayLike, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Components ``(H_xx, H_xy, H_yy)`` of ``hess W = H r r^T + F I``
     (Gaussian: ``(4 r r^T/h^4 - 2 I/h^2) W``)."""
-    dx = np.asarray(dx, dtype=np.float64)
-    dy = np.asarray(dy, dtype=np.float64)
-    r2 = dx * dx + dy * dy
+    rx = np.asarray(x_ab, dtype=np.float64)
+    ry = np.asarray(y_ab, dtype=np.float64)
+    r2 = rx * rx + ry * ry
     w = value_from_r2(r2, h)
     f = gradient_factor_from_r2(r2, h, w=w)
     hf = hessian_factor_from_r2(r2, h, w=w)
-    return hf * dx * dx + f, hf * dx * dy, hf * dy * dy + f
+    return hf * rx * rx + f, hf * rx * ry, hf * ry * ry + f

@@ -67,9 +67,9 @@ def pairs_within(
         return empty, empty
     i = candidates[:, 0].astype(np.intp)
     j = candidates[:, 1].astype(np.intp)
-    dx = x[i] - x[j]
-    dy = y[i] - y[j]
-    keep = dx * dx + dy * dy <= radius * radius
+    x_ab = x[i] - x[j]
+    y_ab = y[i] - y[j]
+    keep = x_ab * x_ab + y_ab * y_ab <= radius * radius
     i, j = i[keep], j[keep]
     if not half:
         i, j = np.concatenate((i, j)), np.concatenate((j, i))

@@ -45,16 +45,17 @@ class PairData(NamedTuple):
     """Per-pair quantities for a set of pairs ``(a, b)`` (arrays) or for one
     pair (floats, in a compiled loop).
 
-    ``dx, dy``: ``r_ab``; ``dvx, dvy``: ``v_ab``; ``r2 = |r_ab|^2``;
+    ``x_ab, y_ab``: the separation ``r_ab``; ``vx_ab, vy_ab``: the velocity
+    difference ``v_ab``; ``r2 = |r_ab|^2``;
     ``w = W_ab``; ``grad_factor = F_ab``; ``hess_factor = H_ab``;
     ``rho_a, rho_b``: the two densities. (Typed as arrays: a compiled loop
     fills the same fields with floats.)
     """
 
-    dx: FloatArray
-    dy: FloatArray
-    dvx: FloatArray
-    dvy: FloatArray
+    x_ab: FloatArray
+    y_ab: FloatArray
+    vx_ab: FloatArray
+    vy_ab: FloatArray
     r2: FloatArray
     w: FloatArray
     grad_factor: FloatArray
@@ -63,16 +64,16 @@ class PairData(NamedTuple):
     rho_b: FloatArray
 
 
-def squared_length(dx: Real, dy: Real) -> Real:
-    """``r^2 = dx^2 + dy^2`` of a separation ``(dx, dy)``."""
-    return dx * dx + dy * dy
+def squared_length(x_ab: Real, y_ab: Real) -> Real:
+    """``r^2 = x_ab^2 + y_ab^2`` of a separation ``r_ab = (x_ab, y_ab)``."""
+    return x_ab * x_ab + y_ab * y_ab
 
 
 def with_kernel(
-    dx: FloatArray,
-    dy: FloatArray,
-    dvx: FloatArray,
-    dvy: FloatArray,
+    x_ab: FloatArray,
+    y_ab: FloatArray,
+    vx_ab: FloatArray,
+    vy_ab: FloatArray,
     r2: FloatArray,
     w: FloatArray,
     rho_a: FloatArray,
@@ -83,10 +84,10 @@ def with_kernel(
     kernel value ``w`` and densities: the kernel factors added
     (:func:`sphref.kernel.gradient_factor`, :func:`sphref.kernel.hessian_factor`)."""
     return PairData(
-        dx,
-        dy,
-        dvx,
-        dvy,
+        x_ab,
+        y_ab,
+        vx_ab,
+        vy_ab,
         r2,
         w,
         kernel.gradient_factor(r2, w, h),
@@ -97,15 +98,21 @@ def with_kernel(
 
 
 def from_separations(
-    dx: ArrayLike, dy: ArrayLike, dvx: ArrayLike, dvy: ArrayLike, rho_a: ArrayLike, rho_b: ArrayLike, h: float
+    x_ab: ArrayLike,
+    y_ab: ArrayLike,
+    vx_ab: ArrayLike,
+    vy_ab: ArrayLike,
+    rho_a: ArrayLike,
+    rho_b: ArrayLike,
+    h: float,
 ) -> PairData:
-    """:class:`PairData` of pairs given by ``r_ab = (dx, dy)``, ``v_ab =
-    (dvx, dvy)`` and the densities, with the kernel quantities for ``h``."""
-    dx, dy, dvx, dvy, rho_a, rho_b = (
-        np.asarray(v, dtype=np.float64) for v in (dx, dy, dvx, dvy, rho_a, rho_b)
+    """:class:`PairData` of pairs given by ``r_ab = (x_ab, y_ab)``, ``v_ab =
+    (vx_ab, vy_ab)`` and the densities, with the kernel quantities for ``h``."""
+    rx, ry, vx, vy, rho_a, rho_b = (
+        np.asarray(v, dtype=np.float64) for v in (x_ab, y_ab, vx_ab, vy_ab, rho_a, rho_b)
     )
-    r2 = squared_length(dx, dy)
-    return with_kernel(dx, dy, dvx, dvy, r2, kernel.value_from_r2(r2, h), rho_a, rho_b, h)
+    r2 = squared_length(rx, ry)
+    return with_kernel(rx, ry, vx, vy, r2, kernel.value_from_r2(r2, h), rho_a, rho_b, h)
 
 
 def gather(

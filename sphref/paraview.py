@@ -58,8 +58,8 @@ def sph_vorticity(
     over every pair within the kernel support ``3h``."""
     i, j = neighbours.pairs_within(x, y, kernel.support_radius(h), half=True)
     gx, gy = kernel.gradient(x[i] - x[j], y[i] - y[j], h)  # grad_i W_ij; grad_j W_ji = -grad_i W_ij
-    dvx, dvy = vx[j] - vx[i], vy[j] - vy[i]
-    cross = gx * dvy - gy * dvx  # grad_i W_ij x (v_j - v_i); the (j, i) term is the same product
+    vx_ji, vy_ji = vx[j] - vx[i], vy[j] - vy[i]
+    cross = gx * vy_ji - gy * vx_ji  # grad_i W_ij x (v_j - v_i); the (j, i) term is the same product
     volume = mass / rho
     n = x.size
     vorticity = np.bincount(i, volume[j] * cross, minlength=n) + np.bincount(

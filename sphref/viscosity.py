@@ -82,7 +82,7 @@ class ViscousTerm(Protocol):
 
 def v_dot_r(pair: PairData) -> FloatArray:
     """``v_ab . r_ab`` per pair (symmetric in ``a, b``, bitwise)."""
-    return pair.dvx * pair.dx + pair.dvy * pair.dy
+    return pair.vx_ab * pair.x_ab + pair.vy_ab * pair.y_ab
 
 
 def safe_r2(pair: PairData) -> FloatArray:
@@ -116,7 +116,7 @@ class Monaghan(NamedTuple):
         # eqs. 10-13: G_ab = (8 nu / rho_ab) (v_ab . r_ab / r^2) F_ab r_ab = 16 nu (...) / (rho_a + rho_b)
         coefficient = 16.0 * self.kinematic_viscosity
         scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (safe_r2(pair) * (pair.rho_a + pair.rho_b))
-        return scalar * pair.dx, scalar * pair.dy
+        return scalar * pair.x_ab, scalar * pair.y_ab
 
 
 class Cleary(NamedTuple):
@@ -151,7 +151,7 @@ class Cleary(NamedTuple):
         # (rho_a * rho_b first: symmetric in (a, b) to the bit, so G_ba = -G_ab exactly)
         coefficient = 2.0 * self.xi * self.dynamic_viscosity
         scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (safe_r2(pair) * (pair.rho_a * pair.rho_b))
-        return scalar * pair.dx, scalar * pair.dy
+        return scalar * pair.x_ab, scalar * pair.y_ab
 
 
 class Morris(NamedTuple):
@@ -181,7 +181,7 @@ class Morris(NamedTuple):
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
         # eqs. 17-18, constant mu: G_ab = 2 mu F_ab v_ab / (rho_a rho_b)
         scalar = 2.0 * self.dynamic_viscosity * pair.grad_factor / (pair.rho_a * pair.rho_b)
-        return scalar * pair.dvx, scalar * pair.dvy
+        return scalar * pair.vx_ab, scalar * pair.vy_ab
 
 
 class Takeda(NamedTuple):
@@ -220,7 +220,7 @@ class Takeda(NamedTuple):
         prefactor = -self.dynamic_viscosity / (pair.rho_a * pair.rho_b)
         along_v = prefactor * (pair.hess_factor * pair.r2 + (7.0 / 3.0) * pair.grad_factor)
         along_r = prefactor * (pair.hess_factor / 3.0) * v_dot_r(pair)
-        return along_v * pair.dvx + along_r * pair.dx, along_v * pair.dvy + along_r * pair.dy
+        return along_v * pair.vx_ab + along_r * pair.x_ab, along_v * pair.vy_ab + along_r * pair.y_ab
 
 
 class TakedaShear(NamedTuple):
@@ -246,7 +246,7 @@ class TakedaShear(NamedTuple):
         # eq. 25: G_ab = -(mu / (rho_a rho_b)) lap W_ab v_ab,  lap W = H r^2 + 2 F
         prefactor = -self.dynamic_viscosity / (pair.rho_a * pair.rho_b)
         scalar = prefactor * (pair.hess_factor * pair.r2 + 2.0 * pair.grad_factor)
-        return scalar * pair.dvx, scalar * pair.dvy
+        return scalar * pair.vx_ab, scalar * pair.vy_ab
 
 
 def _same_term(self: tuple[float, ...], other: object) -> bool:
@@ -332,9 +332,9 @@ def half_pairs_in_chunks(
         for row, found in enumerate(tree.query_ball_point(points[start:stop], reach), start=start):
             j = np.asarray(found, dtype=np.intp)
             j = np.sort(j[j > row])
-            dx = x[row] - x[j]
-            dy = y[row] - y[j]
-            j = j[dx * dx + dy * dy <= radius * radius]
+            x_ab = x[row] - x[j]
+            y_ab = y[row] - y[j]
+            j = j[x_ab * x_ab + y_ab * y_ab <= radius * radius]
             if j.size:
                 pending_i.append(np.full(j.size, row, dtype=np.intp))
                 pending_j.append(j)

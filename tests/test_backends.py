@@ -116,8 +116,8 @@ def test_rates_are_galilean_invariant(backend, model):
     k_acc = np.zeros(i.size)
     for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
         unit = pairs.PairData(
-            pair.dx,
-            pair.dy,
+            pair.x_ab,
+            pair.y_ab,
             np.full(i.size, ux),
             np.full(i.size, uy),
             pair.r2,

@@ -53,7 +53,7 @@ class MorrisTimesThree(NamedTuple):
 
     def pair_term(self, pair: PairData):
         scalar = 6.0 * self.dynamic_viscosity * pair.grad_factor / (pair.rho_a * pair.rho_b)
-        return scalar * pair.dvx, scalar * pair.dvy
+        return scalar * pair.vx_ab, scalar * pair.vy_ab
 
 
 def _available(backend: str) -> None:

@@ -55,7 +55,7 @@ def term_scales(model, positions, velocities, masses, densities, mu, h, **kw):
     s = np.bincount(a, weights=masses[b] * np.hypot(gx, gy), minlength=n)
     norms = np.zeros(a.size)
     for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
-        unit = pair._replace(dvx=np.full(a.size, ux), dvy=np.full(a.size, uy))
+        unit = pair._replace(vx_ab=np.full(a.size, ux), vy_ab=np.full(a.size, uy))
         ex, ey = term.pair_term(unit)
         norms += ex * ex + ey * ey
     k = np.bincount(a, weights=masses[b] * np.sqrt(norms), minlength=n)
@@ -134,7 +134,7 @@ def test_pair_terms_see_only_velocity_differences(model, cloud, shift_seed):
     moved = v + shift
     before = pairs.gather(x, y, v[:, 0], v[:, 1], densities, i, j, h)
     after = pairs.gather(x, y, moved[:, 0], moved[:, 1], densities, i, j, h)
-    assert np.array_equal(before.dvx, after.dvx) and np.array_equal(before.dvy, after.dvy)
+    assert np.array_equal(before.vx_ab, after.vx_ab) and np.array_equal(before.vy_ab, after.vy_ab)
     p = densities**2  # any per-particle P / rho^2
     for g_before, g_after in (
         (term.pair_term(before), term.pair_term(after)),
@@ -179,7 +179,7 @@ class _OneSidedMorris:
 
     def pair_term(self, pair):
         scalar = 2.0 * self.dynamic_viscosity * pair.grad_factor / (pair.rho_a * pair.rho_a)
-        return scalar * pair.dvx, scalar * pair.dvy
+        return scalar * pair.vx_ab, scalar * pair.vy_ab
 
 
 def test_momentum_test_catches_a_term_that_is_not_antisymmetric():

@@ -231,9 +231,9 @@ def _partners(
             b = order[s]
             if b <= a:
                 continue
-            ddx = xa - x[b]
-            ddy = ya - y[b]
-            if ddx * ddx + ddy * ddy <= reach2:
+            x_ab = xa - x[b]
+            y_ab = ya - y[b]
+            if x_ab * x_ab + y_ab * y_ab <= reach2:
                 if drop_a and drop_both[b]:
                     continue
                 if write:
@@ -337,8 +337,8 @@ def _particle_block(
     pair terms of :mod:`sphref.equations` (``term``: the viscous term, or
     ``None``) and the sums."""
     size = PARTICLES_PER_CHUNK * max_run
-    dxs = np.empty(size)
-    dys = np.empty(size)
+    x_abs = np.empty(size)
+    y_abs = np.empty(size)
     r2s = np.empty(size)
     ws = np.empty(size)
     for c0 in range(lo, hi, PARTICLES_PER_CHUNK):
@@ -349,11 +349,11 @@ def _particle_block(
             xa, ya = state[a, 0], state[a, 1]
             for k in range(offsets[a] - first, offsets[a + 1] - first):
                 b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
-                sep_x = xa - state[b, 0]
-                sep_y = ya - state[b, 1]
-                dxs[k] = sep_x
-                dys[k] = sep_y
-                r2s[k] = pairs.squared_length(sep_x, sep_y)
+                x_ab = xa - state[b, 0]
+                y_ab = ya - state[b, 1]
+                x_abs[k] = x_ab
+                y_abs[k] = y_ab
+                r2s[k] = pairs.squared_length(x_ab, y_ab)
         _kernel_values(r2s, ws, n_pairs, h)
         for a in range(c0, c1):
             vxa, vya, rhoa, ma, pa = state[a, 2], state[a, 3], state[a, 4], state[a, 5], state[a, 6]
@@ -366,7 +366,7 @@ def _particle_block(
                     continue  # in the skin, beyond 3h: W = F = H = 0
                 b = np.uint64(j[first + k])  # unsigned: no negative-index wraparound
                 pair = pairs.with_kernel(
-                    dxs[k], dys[k], vxa - state[b, 2], vya - state[b, 3], r2s[k], w, rhoa, state[b, 4], h
+                    x_abs[k], y_abs[k], vxa - state[b, 2], vya - state[b, 3], r2s[k], w, rhoa, state[b, 4], h
                 )
                 rate = equations.continuity_pair(pair)
                 gx, gy = equations.pressure_pair(pair, pa, state[b, 6])

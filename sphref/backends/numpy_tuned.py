@@ -55,7 +55,7 @@ class _Workspace:
     one of these (``out=``), so no chunk-sized array is allocated per step
     (fresh chunk-sized arrays cost page faults). One per worker thread."""
 
-    FLOAT_NAMES = ("dx", "dy", "dvx", "dvy", "rho_b", "p_b", "m_b", "sum_rho", "sum_x", "sum_y")
+    FLOAT_NAMES = ("x_ab", "y_ab", "vx_ab", "vy_ab", "rho_b", "p_b", "m_b", "sum_rho", "sum_x", "sum_y")
 
     def __init__(self, size: int) -> None:
         self.size = size
@@ -244,19 +244,19 @@ class NumpyBackend(Backend):
         for start, stop, a_particles, run_starts, run_lengths, b_lo, b_hi in chunks:
             b = j[start:stop]
             v = workspace.view(stop - start)
-            dx, dy, dvx, dvy = v["dx"], v["dy"], v["dvx"], v["dvy"]
+            x_ab, y_ab, vx_ab, vy_ab = v["x_ab"], v["y_ab"], v["vx_ab"], v["vy_ab"]
             # the pair differences r_ab, v_ab: a-side values repeated, b-side
             # gathered (mode="clip": the indices are valid, and "raise" buffers the output)
-            for field_values, diff in ((x, dx), (y, dy), (vx, dvx), (vy, dvy)):
+            for field_values, diff in ((x, x_ab), (y, y_ab), (vx, vx_ab), (vy, vy_ab)):
                 take(field_values, b, out=diff, mode="clip")
                 sub(repeat(field_values[a_particles], run_lengths), diff, out=diff)
             # the physics layer's own functions on the chunk's arrays
-            r2 = pairs.squared_length(dx, dy)
+            r2 = pairs.squared_length(x_ab, y_ab)
             pair = pairs.with_kernel(
-                dx,
-                dy,
-                dvx,
-                dvy,
+                x_ab,
+                y_ab,
+                vx_ab,
+                vy_ab,
                 r2,
                 kernel.value_from_r2(r2, h),
                 repeat(rho[a_particles], run_lengths),
