@@ -110,13 +110,11 @@ def wait_policy(threads: int, idle: float | None) -> str:
     ``ACTIVE`` (idle workers spin) when a free core waits for every worker
     (``idle >= threads - 0.5``), else ``PASSIVE`` (they sleep).
 
-    Measured on 2 cores (benchmarks/SOLVER_RESULTS.md): with the machine
-    otherwise idle, a step at 64009 particles took 15.9 ms with spinning
-    workers and 22.1 ms with sleeping ones (medians of 4 runs, the same CPU
-    time: waking a sleeping worker is what costs); at load 4, one evaluation
-    at 16641 particles took 59 ms with spinning workers and 14 ms with
-    sleeping ones (a spinning worker takes the core from a thread that
-    works)."""
+    Why: on an otherwise idle machine a spinning worker starts each parallel
+    loop at once, while waking a sleeping one costs more than the loop's
+    work at these sizes; on a loaded machine a spinning worker takes the
+    core from a thread that works. The measurements are in
+    benchmarks/SOLVER_RESULTS.md ("The worker threads' wait policy")."""
     if threads <= 1 or idle is None:
         return "PASSIVE"
     return "ACTIVE" if idle >= threads - 0.5 else "PASSIVE"
