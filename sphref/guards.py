@@ -15,7 +15,8 @@ estimate) and the physics parameters into
   limits of :func:`sphref.integrator.time_step` (the force and velocity
   limits depend on the flow; :func:`check_time_step` checks them as the run
   goes);
-- run time: particles times steps times :data:`SECONDS_PER_PARTICLE_STEP`.
+- run time: :func:`run_seconds`, the one cost model of a run's wall time
+  (steps times a per-step cost plus one per particle, by backend).
 
 :func:`refuse_if_too_big` raises :class:`Refused` (a ``ValueError``) when the
 memory estimate exceeds the machine's physical memory, when the steps exceed
@@ -45,25 +46,57 @@ BYTES_PER_PAIR = 29.0
 #: until the run ends (the snapshot file is rewritten whole each time).
 SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8
 
-#: Run-time constant for the printed estimate: seconds per particle and step
-#: (Morris, h/dx = 1.33, numpy backend, two threads; measured in
-#: benchmarks/STUDY_RESULTS.md). Used only to tell the user what to expect.
-SECONDS_PER_PARTICLE_STEP = 1.5e-6
+#: The one cost model of a run's wall time (the CLI's announcement, the
+#: study's and the sweep's estimates all use :func:`run_seconds`): seconds =
+#: steps * (SECONDS_PER_STEP + particles * seconds per particle-step of the
+#: backend), times the share MLS density re-initialisation adds. The figures
+#: are least-squares fits to measured runs on two cores at load 1-2
+#: (benchmarks/STUDY_RESULTS.md); a busier host takes up to
+#: :data:`BUSY_HOST_FACTOR` times as long. Used only to tell the user what
+#: to expect and to refuse nothing: no result depends on them.
+SECONDS_PER_STEP = 4.7e-4
 
-#: The same by backend: the numpy figure over each backend's measured speed-up
-#: (benchmarks/SOLVER_RESULTS.md: reference 2.3 times slower; numba 5.7 to 7.5
-#: times faster from 16641 to 251001 particles, the smallest taken)
+#: Seconds per particle and step, by backend (see :data:`SECONDS_PER_STEP`;
+#: the reference backend: the numpy figure times their measured ratio)
 SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
-    "numpy": SECONDS_PER_PARTICLE_STEP,
-    "reference": SECONDS_PER_PARTICLE_STEP * 2.3,
-    "numba": SECONDS_PER_PARTICLE_STEP / 5.7,
+    "numpy": 1.32e-6,
+    "reference": 1.32e-6 * 2.3,
+    "numba": 4.0e-7,
 }
+
+#: The cost of a run with MLS density re-initialisation every 10 steps over
+#: the same run without (measured on the vortex pair)
+REINIT_EVERY_10_FACTOR = 1.56
+
+#: How much longer than the estimate a run may take on a busy shared host
+#: (the printed range's upper end)
+BUSY_HOST_FACTOR = 2.0
+
+
+def run_seconds(particles: float, steps: float, backend: str, *, reinit_every: int = 0) -> float:
+    """Estimated wall seconds of ``steps`` steps of ``particles`` particles with
+    ``backend`` (:data:`SECONDS_PER_PARTICLE_STEP_BY_BACKEND`), MLS density
+    re-initialisation every ``reinit_every`` steps (0: never) included."""
+    if backend not in SECONDS_PER_PARTICLE_STEP_BY_BACKEND:
+        raise ValueError(
+            f"backend must be one of {', '.join(SECONDS_PER_PARTICLE_STEP_BY_BACKEND)}, got {backend!r}"
+        )
+    per_step = SECONDS_PER_STEP + particles * SECONDS_PER_PARTICLE_STEP_BY_BACKEND[backend]
+    reinit = 1.0 + (REINIT_EVERY_10_FACTOR - 1.0) * 10.0 / reinit_every if reinit_every > 0 else 1.0
+    seconds = steps * per_step * reinit
+    return seconds if not math.isnan(seconds) else math.inf
+
+
+def format_range(seconds: float) -> str:
+    """``12 min to 24 min``: the estimate and its busy-host upper end."""
+    return f"{format_seconds(seconds)} to {format_seconds(BUSY_HOST_FACTOR * seconds)}"
+
 
 #: A run longer than this (estimated) says its estimated time when it starts.
 ANNOUNCE_SECONDS = 60.0
 
 #: The most time steps a run may take: 1e7 steps of even 1000 particles are
-#: about four hours at :data:`SECONDS_PER_PARTICLE_STEP`; the paper's largest
+#: hours by :func:`run_seconds`; the paper's largest
 #: run (the vortex pair at nr = 526) needs about 15000.
 MAX_STEPS = 10_000_000
 
@@ -133,12 +166,13 @@ def estimate(
     duration: float,
     output_interval: float,
     snapshot_interval: float,
-    backend: str = "numpy",
+    backend: str,
+    reinit_every: int = 0,
 ) -> Estimate:
     """The :class:`Estimate` of a run (formulas in the module docstring); all
     inputs are positive finite numbers except ``nu`` (>= 0) and ``duration`` (>= 0).
-    ``backend``: whose speed the run time assumes
-    (:data:`SECONDS_PER_PARTICLE_STEP_BY_BACKEND`; the numpy one for another)."""
+    ``backend``: whose speed the run time assumes, ``reinit_every``: the MLS
+    density re-initialisation's period in steps (:func:`run_seconds`)."""
     reach_in_dx = _ratio(kernel.SUPPORT_RADIUS_IN_H * h + skin, dx)
     neighbours = math.pi * reach_in_dx * reach_in_dx if math.isfinite(reach_in_dx) else math.inf
     pairs = 0.5 * particles * neighbours
@@ -149,8 +183,7 @@ def estimate(
     output_rows = _ratio(duration, output_interval) + 1.0
     snapshots = _ratio(duration, snapshot_interval) + 1.0
     memory = pairs * BYTES_PER_PAIR + snapshots * particles * SNAPSHOT_BYTES_PER_PARTICLE
-    rate = SECONDS_PER_PARTICLE_STEP_BY_BACKEND.get(backend, SECONDS_PER_PARTICLE_STEP)
-    seconds = particles * steps * rate
+    seconds = run_seconds(particles, steps, backend, reinit_every=reinit_every)
     return Estimate(
         particles=particles,
         pairs=pairs,
@@ -158,7 +191,7 @@ def estimate(
         output_rows=output_rows,
         snapshots=snapshots,
         bytes=memory if not math.isnan(memory) else math.inf,
-        seconds=seconds if not math.isnan(seconds) else math.inf,
+        seconds=seconds,
         dt=dt,
         dt_criterion=criterion,
     )
@@ -242,4 +275,4 @@ def announcement(est: Estimate) -> str | None:
     """The line a long run prints at its start (``None`` below :data:`ANNOUNCE_SECONDS`)."""
     if est.seconds < ANNOUNCE_SECONDS:
         return None
-    return f"estimated run time {format_seconds(est.seconds)} ({est.summary()})"
+    return f"estimated run time {format_range(est.seconds)} ({est.summary()})"

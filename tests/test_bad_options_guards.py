@@ -22,7 +22,7 @@ def test_estimate_matches_the_built_scene():
     continuum at the support's edge, and the walls drop boundary-boundary pairs)."""
     scene = lamb_oseen.LambOseen()
     params = lamb_oseen.Params(domain_size=12.4, dx=0.2)
-    est = scene.estimate(params)
+    est = scene.estimate(params, "numpy")
     assert est is not None
     setup = scene.build(params)
     assert abs(est.particles / setup.particles.n - 1) < 0.01
@@ -34,21 +34,30 @@ def test_estimate_matches_the_built_scene():
 
 def test_run_time_is_announced_only_above_a_minute():
     base = dict(h=0.1, dx=0.075, skin=0.02, sound_speed=5.0, nu=0.1, cfl=0.125, output_interval=0.1)
-    short = guards.estimate(particles=1000, duration=1.0, snapshot_interval=1.0, **base)
+    short = guards.estimate(particles=1000, duration=1.0, snapshot_interval=1.0, backend="numba", **base)
     assert short.seconds < guards.ANNOUNCE_SECONDS and guards.announcement(short) is None
-    long = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, **base)
+    long = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, backend="numpy", **base)
     line = guards.announcement(long)
     assert line is not None and line.startswith("estimated run time ") and "particles" in line
-    assert long.seconds == pytest.approx(1e6 * long.steps * guards.SECONDS_PER_PARTICLE_STEP)
     for backend, rate in guards.SECONDS_PER_PARTICLE_STEP_BY_BACKEND.items():
-        faster = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, backend=backend, **base)
-        assert faster.seconds == pytest.approx(1e6 * long.steps * rate)
-        assert dataclasses.replace(faster, seconds=long.seconds) == long  # only the run time differs
+        other = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, backend=backend, **base)
+        assert other.seconds == pytest.approx(long.steps * (guards.SECONDS_PER_STEP + 1e6 * rate))
+        assert dataclasses.replace(other, seconds=long.seconds) == long  # only the run time differs
+
+
+def test_the_one_cost_model_counts_the_density_reinitialisation_and_refuses_an_unknown_backend():
+    plain = guards.run_seconds(1e4, 1e3, "numpy")
+    assert plain == pytest.approx(1e3 * (guards.SECONDS_PER_STEP + 1e4 * 1.32e-6))
+    every_10 = guards.run_seconds(1e4, 1e3, "numpy", reinit_every=10)
+    assert every_10 / plain == pytest.approx(guards.REINIT_EVERY_10_FACTOR)
+    assert guards.run_seconds(1e4, 1e3, "numpy", reinit_every=20) < every_10
+    with pytest.raises(ValueError, match="backend must be one of numpy, reference, numba, got 'gpu'"):
+        guards.run_seconds(1e4, 1e3, "gpu")
 
 
 def test_refusal_names_the_memory_limit_given():
     scene = rigid_rotation.RigidRotation()
-    est = scene.estimate(rigid_rotation.Params(n_rings=2000))
+    est = scene.estimate(rigid_rotation.Params(n_rings=2000), "numpy")
     assert est is not None
     with pytest.raises(guards.Refused, match=r"--n-rings 2000.*above the limit 0.5 GiB"):
         guards.refuse_if_too_big(est, size_options="--n-rings 2000", step_options={}, memory_limit=2**29)
@@ -134,12 +143,12 @@ def test_a_run_estimated_over_a_minute_says_so_at_its_start(tmp_path, monkeypatc
     from sphref.scenes import run_scene
 
     params = lamb_oseen.Params(domain="square", domain_size=4.8, dx=0.2, end_time=0.1, output_interval=0.1)
-    est = lamb_oseen.LambOseen().estimate(params)
+    est = lamb_oseen.LambOseen().estimate(params, "numpy")
     assert est is not None
     monkeypatch.setattr(guards, "ANNOUNCE_SECONDS", est.seconds / 2)
     said: list[str] = []
     run_scene(lamb_oseen.LambOseen(), params, tmp_path, log=said.append)
-    assert said == [f"lamb-oseen: estimated run time {guards.format_seconds(est.seconds)} ({est.summary()})"]
+    assert said == [f"lamb-oseen: estimated run time {guards.format_range(est.seconds)} ({est.summary()})"]
     monkeypatch.setattr(guards, "ANNOUNCE_SECONDS", est.seconds * 2)
     said.clear()
     run_scene(lamb_oseen.LambOseen(), params, tmp_path / "again", log=said.append)

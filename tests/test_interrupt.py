@@ -131,7 +131,7 @@ REPRODUCE_SCRIPT = textwrap.dedent(
     PARAMS = lamb_oseen.Params(domain_size=12.4, dx=0.2, end_time=3.0, snapshot_interval=0.5)
 
     def cell(folder, mode):
-        record = run_case(lamb_oseen.LambOseen(), PARAMS, folder / "case")
+        record = run_case(lamb_oseen.LambOseen(), PARAMS, folder / "case", backend="numpy")
         return {"markdown": f"status {record.status}"}
 
     reproduce.default_cells = lambda: [Cell("case", "Test", cell)]

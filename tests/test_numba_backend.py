@@ -269,7 +269,7 @@ def test_without_numba_the_choice_is_one_line(monkeypatch, tmp_path, capsys):
     assert small_vortex_simulation(backend="numpy").run(0.01).ok
 
 
-def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
+def test_a_study_run_records_its_backend_and_a_run_of_another_backend_is_not_reused(tmp_path, capsys):
     import json
 
     from sphref import reproduce, scenes
@@ -277,11 +277,13 @@ def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
 
     scene = scenes.get("lamb-oseen")
     params = scene.Params(domain="square", domain_size=4.8, dx=0.2, end_time=0.05, output_interval=0.05)
-    with runs.backend_for_runs("numba"):
-        record = runs.run_case(scene, params, tmp_path / "run", log=lambda _: None)
+    said: list[str] = []
+    record = runs.run_case(scene, params, tmp_path / "run", backend="numba", log=said.append)
     assert record.ok
     assert json.loads((tmp_path / "run" / "config.json").read_text())["backend"] == "numba"
-    assert runs._runs_backend == "numpy"  # restored after the block
+    again = runs.run_case(scene, params, tmp_path / "run", backend="numpy", log=said.append)
+    assert again.ok and len(said) == 2  # ran again: the run there is numba's
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["backend"] == "numpy"
     with pytest.raises(SystemExit) as stop:  # argparse's choices: one line, status 2
         reproduce.main(["--quick", "--backend", "fortran", "--out", str(tmp_path / "r")])
     assert stop.value.code == 2 and "--backend" in capsys.readouterr().err
@@ -289,25 +291,20 @@ def test_reproduce_threads_the_backend_to_the_runs(tmp_path, capsys):
 
 
 def test_the_study_estimates_a_run_with_the_backend_it_runs_on():
-    """The printed plan uses the cost model of the runs' backend: numba's
+    """The printed plan uses the one cost model with the runs' backend: numba's
     measured figure, not numpy's (which overstated a numba nr = 526 run 9x)."""
+    from sphref import guards
     from sphref.scenes import lamb_oseen
     from sphref.study import runs
 
+    scene = lamb_oseen.LambOseen()
     params = lamb_oseen.Params(dx=0.1)
-    numpy_s = runs.estimated_seconds(64009, params)
-    with runs.backend_for_runs("numba"):
-        numba_s = runs.estimated_seconds(64009, params)
-    steps = runs.estimated_steps(params)
-    per_step = runs.SECONDS_PER_STEP
-    assert numpy_s == pytest.approx(
-        steps * (per_step + 64009 * runs.SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numpy"])
-    )
-    assert numba_s == pytest.approx(
-        steps * (per_step + 64009 * runs.SECONDS_PER_PARTICLE_STEP_BY_BACKEND["numba"])
-    )
-    assert numba_s < numpy_s / 2
-    assert runs.estimated_seconds(64009, params, backend="numba") == numba_s
+    est = scene.estimate(params, "numpy")
+    assert est is not None
+    for backend, rate in guards.SECONDS_PER_PARTICLE_STEP_BY_BACKEND.items():
+        seconds = runs.estimated_seconds(scene, params, backend)
+        assert seconds == pytest.approx(est.steps * (guards.SECONDS_PER_STEP + est.particles * rate))
+    assert runs.estimated_seconds(scene, params, "numba") < runs.estimated_seconds(scene, params, "numpy") / 2
 
 
 def test_a_numba_run_restored_from_its_checkpoint_goes_on_to_the_same_bits(tmp_path):

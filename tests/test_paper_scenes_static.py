@@ -18,6 +18,7 @@ Exact answers used here and why the tolerances are what they are:
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -26,7 +27,8 @@ import pytest
 from analytic import rigid_rotation as continuum
 from sphref import layouts, viscosity
 from sphref.scenes import constant_velocity
-from sphref.study import initial_force, paper, static, tables
+from sphref.study import initial_force, paper, render, static, tables
+from sphref.study.result import CellResult, Table, Verdicts
 
 # ---------------------------------------------------------------- constant velocity
 
@@ -47,11 +49,13 @@ def test_a_non_uniform_field_is_not_zero_so_the_check_has_teeth() -> None:
     assert np.abs(pi).max() > 1e-3
 
 
-def test_constant_velocity_markdown_and_bad_input() -> None:
-    text = static.constant_velocity_markdown(
+def test_constant_velocity_blocks_and_bad_input() -> None:
+    table, judged = static.constant_velocity_blocks(
         constant_velocity.constant_velocity_forces(n_rings=5, n_random=50, models=("morris",))
     )
-    assert "**Verdict: agrees** — §5.2" in text and text.count("\n| ") >= 3
+    assert isinstance(table, Table) and len(table.rows) == 2  # the two layouts
+    assert isinstance(judged, Verdicts) and [v.verdict for v in judged.items] == ["agrees"]
+    assert judged.items[0].claim.startswith("§5.2")
     with pytest.raises(ValueError, match="velocity must be nonzero"):
         constant_velocity.constant_velocity_forces(velocity=(0.0, 0.0))
     with pytest.raises(ValueError, match="n_random must be a whole number >= 2"):
@@ -131,7 +135,9 @@ def test_hypotheses_and_markdown() -> None:
         for model in ("morris", "takeda"):
             assert hyp.decades_per_ten_rings(model) < 0.5 * initial_force.paper_decades_per_ten_rings(model)
     rows = initial_force.initial_force_table(n_rings=(10, 20), models=("monaghan", "morris", "takeda"))
-    text = initial_force.initial_force_markdown(rows, hyps)
+    text = render.cell_markdown(
+        "initial-force", CellResult(tuple(initial_force.initial_force_blocks(rows, hyps)))
+    )
     assert "0.366" in text and "None of these readings gives the paper's fall" in text
     assert r"\|Pi\|" in text  # the table separator is escaped inside cells
 
@@ -140,6 +146,9 @@ def test_initial_force_writes_its_figure(tmp_path) -> None:
     initial_force.initial_force_table(n_rings=(10,), models=("morris", "takeda"), out_dir=tmp_path)
     figure = tmp_path / "initial_force_profile.png"
     assert figure.stat().st_size > 1000
+    saved = json.loads(figure.with_suffix(".json").read_text())
+    assert saved["figure"] == figure.name and set(saved["data"]) == {"morris nr=10", "takeda nr=10"}
+    assert len(saved["data"]["morris nr=10"]["r"]) == len(saved["data"]["morris nr=10"]["abs_pi_normalised"])
 
 
 @pytest.mark.parametrize(

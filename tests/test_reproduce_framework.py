@@ -10,15 +10,17 @@ import pytest
 
 from sphref import reproduce
 from sphref.study import Cell
+from sphref.study.cell import Context
+from sphref.study.result import CellResult, Text
 
 
 def _cell(name: str, calls: list[str], fail: bool = False) -> Cell:
-    def run(cell_dir: Path, mode: str) -> dict:
+    def run(ctx: Context) -> CellResult:
         calls.append(name)
         if fail:
             raise KeyboardInterrupt  # stands for a user interrupting a long cell
-        (cell_dir / "table.txt").write_text(name)
-        return {"markdown": f"table of {name} ({mode})", "value": len(name)}
+        (ctx.dir / "table.txt").write_text(name)
+        return CellResult((Text(f"table of {name} ({ctx.mode})"),), data={"value": len(name)})
 
     return Cell(name=name, section="Section " + name[0], run=run)
 
@@ -29,7 +31,7 @@ def test_cells_write_results_and_rerun_skips_them(tmp_path: Path) -> None:
     reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
     assert calls == ["alpha", "beta"]
     result = json.loads((tmp_path / "cells" / "alpha" / "result.json").read_text())
-    assert result["value"] == 5 and result["mode"] == "quick"
+    assert result["data"]["value"] == 5 and result["mode"] == "quick"
     report = (tmp_path / "REPORT.md").read_text()
     assert "table of alpha (quick)" in report and "table of beta (quick)" in report
     reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
@@ -45,6 +47,32 @@ def test_interrupted_run_keeps_finished_cells(tmp_path: Path) -> None:
     assert not (tmp_path / "cells" / "beta" / "result.json").exists()
     report = (tmp_path / "REPORT.md").read_text()
     assert "table of alpha" in report and "`beta` has not run" in report
+
+
+def test_a_result_that_does_not_validate_runs_its_cell_again(tmp_path: Path) -> None:
+    calls: list[str] = []
+    cells = [_cell("alpha", calls)]
+    reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
+    stored = tmp_path / "cells" / "alpha" / "result.json"
+    damaged = json.loads(stored.read_text())
+    damaged["blocks"][0]["kind"] = "paragraph"
+    stored.write_text(json.dumps(damaged))
+    logged: list[str] = []
+    reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
+    assert calls == ["alpha", "alpha"]
+    assert logged[0] == (
+        f"[redo] alpha: {stored}: blocks[0].kind: must be one of heading, text, table, figure, "
+        "verdicts, got 'paragraph'"
+    )
+
+
+def test_a_cell_that_returns_no_cell_result_fails_and_is_not_cached(tmp_path: Path) -> None:
+    bad = Cell(name="old", section="S", run=lambda ctx: {"markdown": "text"})  # type: ignore[arg-type, return-value]
+    logged: list[str] = []
+    with pytest.raises(reproduce.CellsFailed):
+        reproduce.reproduce(tmp_path, "quick", cells=[bad], log=logged.append)
+    assert "[fail] old: TypeError: cell old returned dict, not a CellResult" in logged
+    assert not (tmp_path / "cells" / "old" / "result.json").exists()
 
 
 def test_opt_in_cells_run_only_when_named(tmp_path: Path) -> None:

@@ -15,7 +15,8 @@ from _solver_helpers import SMALL_LAMB_OSEEN_ARGS
 from sphref import checkpoint, cli, reproduce, solver
 from sphref.output import RunNotFinished, RunRecord, RunWriter
 from sphref.scenes import lamb_oseen, run_scene
-from sphref.study.cell import Cell
+from sphref.study.cell import Cell, Context
+from sphref.study.result import CellResult, Text
 from sphref.study.runs import run_case
 
 #: the 841-particle square of the shared small run, to t = 0.2
@@ -98,21 +99,22 @@ def test_run_case_reruns_errors_and_other_configs_and_reuses_whole_results(tmp_p
 
     monkeypatch.setattr(solver.Simulation, "step", step)
     logged: list[str] = []
-    first = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=logged.append)
+    first = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=logged.append)
     assert first.status == "error" and "Permission denied" in str(first.reason)
     fail["now"] = False  # the cause removed: the failure is not reused
-    second = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=logged.append)
+    second = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=logged.append)
     assert second.ok and len(logged) == 2
-    again = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=logged.append)
+    again = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=logged.append)
     assert again.ok and len(logged) == 2  # reused
     # a killed run of other parameters: new config.json, old status.json (row 1)
     (run_dir / "status.json").write_text(json.dumps({"status": "running"}))
-    third = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=logged.append)
+    third = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=logged.append)
     assert third.ok and len(logged) == 3
     finer = run_case(
         lamb_oseen.LambOseen(),
         lamb_oseen.Params(**{**SMALL.__dict__, "end_time": 0.1}),
         run_dir,
+        backend="numpy",
         log=logged.append,
     )
     assert finer.ok and finer.t == 0.1 and len(logged) == 4
@@ -122,7 +124,7 @@ def test_run_case_with_periodic_checkpoints_resumes_a_killed_run(tmp_path, monke
     """A run_case run that checkpoints every step and dies at step 30 (as if
     killed: status.json left at "running") continues from its last
     checkpoint, and ends with the bytes of a run never stopped."""
-    whole = run_case(lamb_oseen.LambOseen(), SMALL, tmp_path / "whole", log=lambda _: None)
+    whole = run_case(lamb_oseen.LambOseen(), SMALL, tmp_path / "whole", backend="numpy", log=lambda _: None)
     assert whole.ok
     run_dir = tmp_path / "case"
     real_step = solver.Simulation.step
@@ -134,7 +136,9 @@ def test_run_case_with_periodic_checkpoints_resumes_a_killed_run(tmp_path, monke
 
     monkeypatch.setattr(solver.Simulation, "step", dies)
     with pytest.raises(SystemExit):
-        run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=lambda _: None, checkpoint_every=1e-9)
+        run_case(
+            lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=lambda _: None, checkpoint_every=1e-9
+        )
     (run_dir / "status.json").write_text(json.dumps({"status": "running"}))  # what a kill leaves
     assert (run_dir / "checkpoint.npz").is_file()
     monkeypatch.setattr(solver.Simulation, "step", real_step)
@@ -146,7 +150,9 @@ def test_run_case_with_periodic_checkpoints_resumes_a_killed_run(tmp_path, monke
         started.append(sim.step_count)
 
     monkeypatch.setattr(checkpoint, "restore", restore)
-    resumed = run_case(lamb_oseen.LambOseen(), SMALL, run_dir, log=lambda _: None, checkpoint_every=1e-9)
+    resumed = run_case(
+        lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=lambda _: None, checkpoint_every=1e-9
+    )
     assert resumed.ok and started == [30]
     for name in ("timeseries.csv", "snapshots.npz"):
         assert (run_dir / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
@@ -187,14 +193,14 @@ def test_reproduce_plan_counts_the_whole_runs_it_reuses(tmp_path):
     """A cell rerun after one of its two runs was killed says in its plan that
     the whole run is reused (the cell's estimate is for all of its runs)."""
 
-    def cell(folder: Path, mode: str) -> dict[str, str]:
+    def cell(ctx: Context) -> CellResult:
         for name, status in (("a", "ok"), ("b", "running")):
-            (folder / name).mkdir(exist_ok=True)
-            if not (folder / name / "status.json").exists():
-                (folder / name / "status.json").write_text(json.dumps({"status": status}))
-        return {"markdown": "two runs"}
+            (ctx.dir / name).mkdir(exist_ok=True)
+            if not (ctx.dir / name / "status.json").exists():
+                (ctx.dir / name / "status.json").write_text(json.dumps({"status": status}))
+        return CellResult((Text("two runs"),))
 
-    cells = [Cell("case", "Test", cell, estimate_s={"quick": 600.0})]
+    cells = [Cell("case", "Test", cell, estimate=lambda mode, backend: 600.0)]
     logged: list[str] = []
     with pytest.raises(reproduce.CellsFailed):
         reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
@@ -204,7 +210,7 @@ def test_reproduce_plan_counts_the_whole_runs_it_reuses(tmp_path):
     logged.clear()
     with pytest.raises(reproduce.CellsFailed):
         reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
-    assert logged[0].startswith("[plan] 1 cell(s) to run, estimated 10 min")
+    assert logged[0].startswith("[plan] 1 cell(s) to run with numpy, estimated 10 min to 20 min")
     assert logged[0].endswith("; 1 whole run(s) from before are reused, so it takes less")
 
 

@@ -57,13 +57,13 @@ def test_printed_values_and_accuracy_flip() -> None:
         verdicts.printed_values("c", [("x", None, 1.0)])
 
 
-def test_verdict_words_are_checked_and_lines_parse_back() -> None:
+def test_verdict_words_are_checked_and_a_line_says_word_claim_and_evidence() -> None:
     with pytest.raises(ValueError, match="verdict must be one of"):
         verdicts.Verdict("claim", "fine", "why")
     with pytest.raises(ValueError, match="must not contain"):
         verdicts.Verdict("a — b", AGREES, "why")
-    found = [verdicts.Verdict("Fig. 3: L is constant", NOT_REPRODUCED, "L moved by 2 %.")]
-    assert verdicts.parse_lines(verdicts.lines(found)) == [(NOT_REPRODUCED, "Fig. 3: L is constant")]
+    found = verdicts.Verdict("Fig. 3: L is constant", NOT_REPRODUCED, "L moved by 2 %.")
+    assert found.line() == "**Verdict: not reproduced** — Fig. 3: L is constant — L moved by 2 %."
     preamble = verdicts.preamble()
     for word in verdicts.VOCABULARY:
         assert f"**{word}**" in preamble

@@ -198,7 +198,7 @@ class Scene(Generic[ParamsT]):
         """Initial particle spacing of ``params`` (override when ``dx`` is derived)."""
         return float(params.dx)
 
-    def estimate(self, params: ParamsT, backend: str = "numpy") -> guards.Estimate | None:
+    def estimate(self, params: ParamsT, backend: str) -> guards.Estimate | None:
         """The run's cost estimate (:func:`sphref.guards.estimate`, its run time
         for ``backend``), or ``None`` if the scene gives no particle estimate."""
         particles = self.estimated_particles(params)
@@ -218,12 +218,14 @@ class Scene(Generic[ParamsT]):
             output_interval=params.output_interval,
             snapshot_interval=params.snapshot_interval,
             backend=backend,
+            reinit_every=int(params.reinit_every),
         )
 
     def refuse_if_too_big(self, params: ParamsT) -> None:
         """Raise :class:`sphref.guards.Refused` if the run would not fit in memory,
-        or need too many steps, rows or snapshots (before anything is built)."""
-        est = self.estimate(params)
+        or need too many steps, rows or snapshots (before anything is built;
+        none of these depends on the backend)."""
+        est = self.estimate(params, backends.DEFAULT)
         if est is None:
             return
         size = (*self.size_parameters, "h_over_dx", "skin_over_h")

@@ -23,7 +23,7 @@ ring) cannot fall with ``nr`` the way the paper's Table I does.
 :func:`initial_force_hypotheses` tests the readings that might explain the
 paper's fall (the scan's ``nint`` ring rule, a fixed ``h`` instead of a
 fixed ``h/dr``, a square-lattice disc, max over all fluid particles);
-:func:`initial_force_markdown` states what they show. The measured numbers:
+:func:`initial_force_blocks` states what they show. The measured numbers:
 benchmarks/STUDY_RESULTS.md.
 
 Cost: the table and its hypotheses are a few dozen pair sums over at most
@@ -45,6 +45,7 @@ from .. import _checks, kernel, layouts, viscosity
 from .._types import FloatArray
 from ..scenes.rigid_rotation import BOUNDARY_ROWS, H_OVER_DR
 from . import paper, tables, verdicts
+from .result import Block, Table, Text, save_figure_data
 
 #: Rings of Table I.
 TABLE_I_RINGS = (10, 20, 30)
@@ -275,8 +276,8 @@ def initial_force_hypotheses(n_rings: Sequence[int] = TABLE_I_RINGS) -> list[Hyp
     return out
 
 
-def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hypothesis] = ()) -> str:
-    """The report section for Table I: our max/RMS beside the paper's value,
+def initial_force_blocks(rows: Sequence[InitialForce], hypotheses: Sequence[Hypothesis] = ()) -> list[Block]:
+    """The report blocks for Table I: our max/RMS beside the paper's value,
     the hypotheses table, and the sentences that say what they show."""
     columns = [
         tables.Column("nr", "n_rings"),
@@ -288,7 +289,7 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
         tables.Column("r of max", "radius_of_max"),
         tables.Column("paper", "paper"),
     ]
-    parts = [tables.markdown_table(columns, [asdict(r) for r in rows])]
+    parts: list[Block] = [Table(tuple(columns), tuple(asdict(r) for r in rows))]
     morris = sorted((r.n_rings, r.max, r.rms, r.paper) for r in rows if r.model == "morris")
     takeda = sorted((r.n_rings, r.max, r.rms) for r in rows if r.model == "takeda")
     zero_terms = sorted({r.model for r in rows if r.model in ("monaghan", "cleary")})
@@ -323,7 +324,7 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
                 else "."
             )
         )
-    parts.append(" ".join(sentences) + "\n")
+    parts.append(Text(" ".join(sentences)))
     if hypotheses:
         hyp_rows = []
         for hyp in hypotheses:
@@ -349,7 +350,7 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
             tables.Column("decades per 10 rings (ours)", "fall", 2),
             tables.Column("decades per 10 rings (paper)", "paper_fall", 2),
         ]
-        parts.append(tables.markdown_table(hyp_columns, hyp_rows))
+        parts.append(Table(tuple(hyp_columns), tuple(hyp_rows)))
         best = max(
             (
                 (h.decades_per_ten_rings(m), h.name, m)
@@ -384,8 +385,8 @@ def initial_force_markdown(rows: Sequence[InitialForce], hypotheses: Sequence[Hy
             " Which particle, norm, viscosity and h the paper used for Table I is not in the scan; "
             "we report the definition above and do not fit it."
         )
-        parts.append(text + "\n")
-    return "\n".join(parts)
+        parts.append(Text(text))
+    return parts
 
 
 def plot_initial_force_profiles(
@@ -394,7 +395,9 @@ def plot_initial_force_profiles(
     """``initial_force_profile.png``: normalised ``|Pi|`` against ``r`` per
     ``(nr, model)`` profile (one marker and colour per nr), one panel for MVT
     and one for TVT, the paper's Table I value of each nr as a dashed line of
-    the same colour; values below 1e-17 (round-off zeros) drawn at 1e-17."""
+    the same colour; values below 1e-17 (round-off zeros) drawn at 1e-17.
+    The profiles are saved beside it (``initial_force_profile.json``,
+    :func:`sphref.study.result.save_figure_data`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -432,4 +435,13 @@ def plot_initial_force_profiles(
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    save_figure_data(
+        path,
+        {
+            f"{model} nr={n}": {"r": r, "abs_pi_normalised": values, "paper": _paper_table_i(model, n)}
+            for (n, model), (r, values) in sorted(profiles.items())
+        },
+        description="per term and nr: r [m] of each interior particle and its normalised |Pi| "
+        "rho h / (c Omega mu) [-] (c = 4 for MVT, 1 for TVT); paper: the printed Table I value",
+    )
     return path

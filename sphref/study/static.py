@@ -4,7 +4,7 @@ start of #rigid-rotation).
 - ``constant-velocity``: ``|Pi|`` of every term for a large uniform velocity
   (exactly zero; the paper's §5.2 states it without numbers), measured by
   :func:`sphref.scenes.constant_velocity.constant_velocity_forces` and set
-  in the report by :func:`constant_velocity_markdown`;
+  in the report by :func:`constant_velocity_blocks`;
 - ``initial-force``: the Table I analogue (:mod:`sphref.study.initial_force`),
   the viscous force of a rigid rotation at ``t = 0`` on nr = 10, 20, 30
   rings, with the readings tested that might explain the paper's very fast fall.
@@ -18,31 +18,32 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict
-from pathlib import Path
-from typing import Any
 
 from ..scenes import constant_velocity
 from ..scenes.constant_velocity import ConstantVelocityRow
 from . import initial_force, tables, verdicts
-from .cell import Cell
+from .cell import Cell, Context
+from .result import Block, CellResult, Table, Verdicts, figure
 
 SECTION_CONSTANT = "Constant velocity (the paper's §5.2)"
 SECTION_TABLE_I = "Rigid rotation: initial viscous force (Table I)"
 
 
-def constant_velocity_markdown(rows: Sequence[ConstantVelocityRow]) -> str:
-    """Report section: the table and one sentence (the paper has no numbers, only
+def constant_velocity_blocks(rows: Sequence[ConstantVelocityRow]) -> list[Block]:
+    """Report blocks: the table and its verdict (the paper has no numbers, only
     the statement that every term vanishes)."""
     columns = [
         tables.Column("layout", "layout"),
         tables.Column("term", "model"),
         tables.Column("particles", "n_particles"),
-        tables.Column("max |Pi|", "max_abs"),
+        tables.Column("max |Pi|", "max_abs", units="m/s^2"),
         tables.Column("max |Pi| / (mu |U| / (rho h^2))", "max_relative"),
         tables.Column("paper", "paper"),
     ]
-    table = tables.markdown_table(columns, [{**asdict(r), "paper": "0 (stated)"} for r in rows])
-    return table + "\n" + verdicts.lines(constant_velocity_verdicts([r.max_relative for r in rows]))
+    return [
+        Table(tuple(columns), tuple({**asdict(r), "paper": "0 (stated)"} for r in rows)),
+        Verdicts(tuple(constant_velocity_verdicts([r.max_relative for r in rows]))),
+    ]
 
 
 def constant_velocity_verdicts(max_relative: Sequence[float]) -> list[verdicts.Verdict]:
@@ -94,35 +95,33 @@ def table_i_verdicts(
     return found
 
 
-def constant_velocity_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
+def constant_velocity_cell(ctx: Context) -> CellResult:
     rows = constant_velocity.constant_velocity_forces()
-    return {
-        "markdown": constant_velocity_markdown(rows),
-        "rows": [row.__dict__ for row in rows],
-    }
+    return CellResult(tuple(constant_velocity_blocks(rows)), data={"rows": [asdict(row) for row in rows]})
 
 
-def initial_force_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    rows = initial_force.initial_force_table(out_dir=cell_dir)
+def initial_force_cell(ctx: Context) -> CellResult:
+    rows = initial_force.initial_force_table(out_dir=ctx.dir)
     hypotheses = initial_force.initial_force_hypotheses()
-    markdown = initial_force.initial_force_markdown(rows, hypotheses)
     baseline = next(h for h in hypotheses if h.name == "rings")
     falls = {
         model: (baseline.decades_per_ten_rings(model), initial_force.paper_decades_per_ten_rings(model))
         for model in ("morris", "takeda")
     }
-    markdown += "\n" + verdicts.lines(
-        table_i_verdicts([(r.n_rings, r.model, r.max, r.paper) for r in rows], falls),
-        investigated="docs/investigations.md#table-i",
-    )
-    markdown += "\n![initial force profile](cells/initial-force/initial_force_profile.png)\n"
-    return {"markdown": markdown, "rows": [row.__dict__ for row in rows]}
+    image = ctx.dir / "initial_force_profile.png"
+    blocks = [
+        *initial_force.initial_force_blocks(rows, hypotheses),
+        Verdicts(
+            tuple(table_i_verdicts([(r.n_rings, r.model, r.max, r.paper) for r in rows], falls)),
+            investigated="docs/investigations.md#table-i",
+        ),
+        figure(image, "initial force profile", image.with_suffix(".json"), cell_dir=ctx.dir),
+    ]
+    return CellResult(tuple(blocks), data={"rows": [asdict(row) for row in rows]})
 
 
 def cells() -> list[Cell]:
     return [
-        Cell(
-            "constant-velocity", SECTION_CONSTANT, constant_velocity_cell, estimate_s={"quick": 2, "full": 2}
-        ),
-        Cell("initial-force", SECTION_TABLE_I, initial_force_cell, estimate_s={"quick": 3, "full": 3}),
+        Cell("constant-velocity", SECTION_CONSTANT, constant_velocity_cell),
+        Cell("initial-force", SECTION_TABLE_I, initial_force_cell),
     ]

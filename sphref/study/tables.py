@@ -60,11 +60,24 @@ def format_number(value: object, digits: int = 3) -> str:
 
 @dataclass(frozen=True)
 class Column:
-    """A table column: its header, the row key it reads, its digits."""
+    """A table column: its header, the row key it reads, its significant
+    digits and its units (shown after the header in parentheses; ``""``: a
+    pure number or a label)."""
 
     header: str
     key: str
     digits: int = 3
+    units: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.header or not self.key:
+            raise ValueError(f"a column needs a header and a key, got {self.header!r}, {self.key!r}")
+        if not _checks.is_whole(self.digits, 1):
+            raise ValueError(f"digits must be a whole number >= 1, got {self.digits!r}")
+
+    def title(self) -> str:
+        """The header as a table shows it: ``header (units)``."""
+        return f"{self.header} ({self.units})" if self.units else self.header
 
 
 def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object]]) -> str:
@@ -72,7 +85,7 @@ def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object
     Numbers are right-aligned, everything else left-aligned by the first row."""
     if not columns:
         raise ValueError("columns must not be empty, got 0 columns")
-    header = "| " + " | ".join(_cell(c.header) for c in columns) + " |"
+    header = "| " + " | ".join(_cell(c.title()) for c in columns) + " |"
     aligns = []
     for column in columns:
         first = next((row.get(column.key) for row in rows if row.get(column.key) is not None), None)

@@ -40,10 +40,8 @@ Cost: negligible (comparisons of a few numbers).
 from __future__ import annotations
 
 import math
-import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
-from typing import Any
 
 import numpy as np
 
@@ -84,16 +82,6 @@ class Verdict:
 
     def as_dict(self) -> dict[str, str]:
         return asdict(self)
-
-
-def lines(verdicts: Iterable[Verdict], *, investigated: str | None = None) -> str:
-    """The verdict lines of a section, one paragraph each; ``investigated``
-    (a docs page and anchor) is cited after them when a verdict is not ``agrees``."""
-    found = list(verdicts)
-    text = "\n\n".join(v.line() for v in found) + "\n"
-    if investigated and any(v.verdict != AGREES for v in found):
-        text += f"\n*The disagreement is investigated in {investigated}.*\n"
-    return text
 
 
 def preamble() -> str:
@@ -236,46 +224,6 @@ def trend_claim(claim: str, expected: str, series: Sequence[tuple[int, float]], 
     return Verdict(claim, AGREES if seen == expected else NOT_REPRODUCED, evidence)
 
 
-#: a verdict line as :meth:`Verdict.line` writes it
-_LINE = re.compile(r"^\*\*Verdict: (?P<verdict>[a-z ]+)\*\* — (?P<claim>.*?) — ", re.MULTILINE)
-
-
-def parse_lines(markdown: str) -> list[tuple[str, str]]:
-    """``(verdict, claim)`` of every verdict line in ``markdown``, in order."""
-    return [(m["verdict"], m["claim"]) for m in _LINE.finditer(markdown)]
-
-
-def summary(cells: Sequence[Any], results: Mapping[str, Mapping[str, Any]]) -> list[str]:
-    """Report lines: a table of every verdict of the finished cells (cell,
-    verdict, claim), read from their markdown, and the count of each word."""
-    found = [
-        (cell.name, verdict, claim)
-        for cell in cells
-        if cell.name in results
-        for verdict, claim in parse_lines(str(results[cell.name].get("markdown", "")))
-    ]
-    if not found:
-        return []
-    counts = ", ".join(f"{sum(1 for _, v, _ in found if v == word)} {word}" for word in VOCABULARY)
-    out = [
-        "## Verdicts at a glance",
-        "",
-        f"{len(found)} verdicts: {counts}.",
-        "",
-        "| cell | verdict | claim |",
-    ]
-    out.append("|---|---|---|")
-    out += [
-        f"| `{name}` | {verdict} | {claim.replace('|', chr(92) + '|')} |" for name, verdict, claim in found
-    ]
-    return [*out, ""]
-
-
-def records(verdicts: Iterable[Verdict]) -> list[dict[str, Any]]:
-    """JSON-able form for a cell's result (``result["verdicts"]``)."""
-    return [v.as_dict() for v in verdicts]
-
-
 __all__ = [
     "ACCURATE_PERCENT",
     "AGREES",
@@ -290,13 +238,9 @@ __all__ = [
     "accuracy",
     "curve_distance_pp",
     "effect",
-    "lines",
-    "parse_lines",
     "preamble",
     "printed_values",
-    "records",
     "same_size",
-    "summary",
     "trend",
     "trend_claim",
 ]
