@@ -7,7 +7,7 @@ parameters: dx = 30/1048, h = 1.33 dx, Tait, c = 5), one warm-up step, then
 ``--steps`` timed steps (neighbour rebuilds included as they happen). The
 implied run time is ``seconds per step x steps to t = 14`` with the steps
 counted as the study counts them (the sound-speed limit ``cfl h / c`` binds:
-:func:`sphref.study.runs.estimated_steps`). Prints one line per backend
+:meth:`sphref.scenes.Scene.estimate`). Prints one line per backend
 (with the 1-minute load) and, with ``--json PATH``, writes them.
 
 Cost: about 1-3 minutes per backend. Command::
@@ -28,7 +28,6 @@ import time
 
 def run_one(backend: str, steps: int, term: str) -> dict:
     from sphref.scenes import simulation, vortex_pair
-    from sphref.study.runs import estimated_steps
 
     params = vortex_pair.Params(viscous_term=term)
     started = time.perf_counter()
@@ -45,7 +44,7 @@ def run_one(backend: str, steps: int, term: str) -> dict:
     cpu = time.process_time() - c0
     assert result.ok
     per_step = wall / steps
-    run_steps = estimated_steps(params)
+    run_steps = scene.estimate(params, backend).steps
     return {
         "backend": backend,
         "viscous_term": term,
