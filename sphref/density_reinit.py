@@ -147,6 +147,7 @@ def mls_density_with_stats(
     return MLSResult(result, int(np.count_nonzero(fallback & update_mask)))
 
 
+# the parameters of mls_density_with_stats, whose densities alone it returns
 def mls_density(
     positions: ArrayLike,
     masses: ArrayLike,

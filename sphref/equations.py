@@ -71,6 +71,7 @@ def p_over_rho2(law: EquationOfState, rho: FloatArray) -> FloatArray:
     return law.pressure(rho) / (rho * rho)
 
 
+# the state arrays one by one, as every backend's evaluate takes them (backends/base.py)
 def rates(
     x: FloatArray,
     y: FloatArray,

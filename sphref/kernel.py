@@ -105,6 +105,8 @@ def series_exp(x: Real) -> Real:
     :data:`EXPONENT_FLOOR` it returns ``exp(EXPONENT_FLOOR)``'s approximation,
     finite (the kernel multiplies it by 0 there)."""
     t = np.maximum(x, EXPONENT_FLOOR) * (1.0 / 16.0) - EXP_CENTRE
+    # Horner written out, one line per coefficient: the same operations in the
+    # same order for NumPy arrays and for Numba's scalars, no loop to unroll
     p = _C[0] * t + _C[1]
     p = p * t + _C[2]
     p = p * t + _C[3]

@@ -101,6 +101,9 @@ class Backend(abc.ABC):
         return NeighbourList(radius, skin, drop_both=drop_both, always_rebuild=always_rebuild)
 
     # -- rates ----------------------------------------------------------------------
+    # The state arrays x, y, vx, vy, rho, mass are the parameters of every
+    # backend's evaluate and rates, and of the physics layer's equations.rates:
+    # an override repeats the interface's signature on purpose.
 
     @abc.abstractmethod
     def evaluate(

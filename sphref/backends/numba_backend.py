@@ -260,6 +260,7 @@ class NumbaBackend(Backend):
         """``max (u^2 + v^2)``."""
         return float(numba_kernels.max_squared_norm(u, v))
 
+    # the signature of Backend.kick_drift_predict (backends/base.py)
     def kick_drift_predict(
         self,
         x: FloatArray,
@@ -377,6 +378,7 @@ class NumbaBackend(Backend):
         self._layout = (starts, ends, max_run)
         return self._layout
 
+    # the signatures of Backend.evaluate and rates, repeated by every backend (backends/base.py)
     def evaluate(
         self,
         x: ArrayLike,

@@ -444,6 +444,8 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
     is compiled once per type of its physics argument: the state rows per
     EOS, the pair blocks per viscous term."""
 
+    # the compiled loops and the module's rates() take the state arrays one by
+    # one (Numba compiles arrays, not a record of them): their parameter lists repeat
     @numba.njit(cache=cache, parallel=True)
     def state_rows(
         block_starts: np.ndarray,

@@ -164,6 +164,7 @@ class NumpyBackend(Backend):
             self._bounds_key = (weakref.ref(i), weakref.ref(j), i.size, n, self.chunk)
         return self._blocks
 
+    # the signature of Backend.evaluate, repeated by every backend (backends/base.py)
     def evaluate(
         self,
         x: FloatArray,

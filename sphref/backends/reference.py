@@ -27,6 +27,7 @@ class ReferenceBackend(Backend):
         super().__init__(h, eos, viscous, threads=threads)
         self.threads = 1  # whole-array NumPy: ``threads`` does not apply
 
+    # the signature of Backend.evaluate, repeated by every backend (backends/base.py)
     def evaluate(
         self,
         x: FloatArray,
