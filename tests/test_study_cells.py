@@ -86,21 +86,21 @@ def test_unfinished_runs_sentence_names_each_failed_run_and_is_empty_otherwise()
 @pytest.mark.parametrize("cell", ["work_precision", "stability"])
 def test_the_sweep_cells_run_with_the_studys_backend(cell, monkeypatch, tmp_path: Path) -> None:
     """``sphref reproduce --backend X`` runs every run with X: the sweep cells
-    hand the study's backend to their cases (their ``config.json`` then says X)."""
+    hand their context's backend to their cases (their ``config.json`` then says X)."""
     import importlib
 
-    from sphref.study import runs
+    from sphref.study.cell import Context
 
     module = importlib.import_module(f"sphref.study.{cell}")
-    asked: list[str] = []
+    asked: list[tuple[str, object]] = []
 
     def run_serially(sweep, out, *, backend):
-        asked.append(backend)
+        asked.append((backend, out))
         raise RuntimeError("stop: the backend was asked for")
 
     monkeypatch.setattr(module, "run_serially", run_serially)
     function = getattr(module, f"{cell}_cell")
     for backend in ("reference", "numpy"):
-        with runs.backend_for_runs(backend), pytest.raises(RuntimeError, match="stop"):
-            function(tmp_path, "quick")
-    assert asked == ["reference", "numpy"]
+        with pytest.raises(RuntimeError, match="stop"):
+            function(Context(tmp_path, "quick", backend))
+    assert asked == [("reference", tmp_path), ("numpy", tmp_path)]

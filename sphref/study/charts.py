@@ -19,6 +19,11 @@ dicts. Two charts, each with its table and its computed sentences:
   sentence per swept parameter saying where along it the runs blew up
   (:func:`boundary_sentence`).
 
+Each PNG has the reduced data it was drawn from beside it (the same name,
+``.json``: the points of each curve, the map's cells with their outcome;
+:func:`sphref.study.result.save_figure_data`). The reports return blocks
+(:mod:`sphref.study.result`) for :mod:`sphref.study.render`.
+
 Every sentence is computed from the numbers beside it, with its threshold.
 Cost: negligible (a few small figures).
 """
@@ -31,6 +36,9 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
+
+# absolute: the blocks stay in sphref.study wherever this module lives
+from sphref.study.result import Block, Heading, Table, Text, figure, save_figure_data
 
 from ..scenes import get
 from . import tables
@@ -83,6 +91,17 @@ def measured_on(meta: Mapping[str, Any], rows: Sequence[Mapping[str, Any]] = ())
 
 def _finite(value: Any) -> bool:
     return isinstance(value, (int, float)) and math.isfinite(value)
+
+
+def _number(value: Any) -> float | None:
+    """``value`` as a float for a figure's data file, ``None`` when it is not a finite number."""
+    return float(value) if _finite(value) else None
+
+
+def _label(value: Any) -> str | None:
+    """``value`` for a figure's data file if it is a non-empty string, else ``None``
+    (results.csv reads an empty cell back as nan)."""
+    return value if isinstance(value, str) and value else None
 
 
 def fit_order(spacing: Sequence[float], error: Sequence[float]) -> float:
@@ -222,6 +241,25 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    curves = {}
+    for term, group in sorted(_by(mine, "viscous_term").items()):
+        group = sorted(group, key=lambda r: -float(r["spacing"]))  # coarse to fine, as drawn
+        curves[str(term)] = {
+            "resolution": [str(r.get("resolution")) for r in group],
+            "spacing": [_number(r["spacing"]) for r in group],
+            "cpu_seconds": [_number(r["cpu_seconds"]) for r in group],
+            "particle_steps": [_number(r["particle_steps"]) for r in group],
+            "error": [_number(r["error"]) for r in group],
+            "order": _number(fit_order([r["spacing"] for r in group], [r["error"] for r in group])),
+        }
+    save_figure_data(
+        path,
+        {"scene": scene, "error_measure": ylabel, "measured_with": where, "curves": curves},
+        description="per viscous term, the points of its curve, coarse to fine (finished runs only): "
+        "resolution (label), spacing dx or ring spacing [m], cpu_seconds [s], particle_steps "
+        "(particles x steps) [-], error (the scene's main error measure, error_measure) [-]; order: "
+        "the least-squares slope of log error against log spacing [-] (null: fewer than two points)",
+    )
     return path
 
 
@@ -261,8 +299,10 @@ def work_precision_summary(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, 
 
 def work_precision_report(
     rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
-) -> tuple[list[Path], str]:
-    """PNGs (one per scene) into ``out`` and the markdown: table and sentences."""
+) -> tuple[list[Path], list[Block]]:
+    """PNGs (one per scene, each with its data, :func:`work_precision_chart`)
+    into ``out`` and the report's blocks: heading, settings, table, sentences,
+    the cases that did not finish and the figures (paths relative to ``out``)."""
     if not any(r.get("scene") for r in rows):
         raise ValueError("results.csv holds no finished case")
     where = measured_on(meta, rows)
@@ -276,44 +316,47 @@ def work_precision_report(
         {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in s.items()} for s in summary
     ]
     level = f"{100 * TARGET_ERROR:g} %"
-    table = tables.markdown_table(
-        [
-            tables.Column("scene", "scene"),
-            tables.Column("term", "term"),
-            tables.Column("error measure", "measure"),
-            tables.Column("finished", "finished"),
-            tables.Column("fitted order", "order"),
-            tables.Column("finest", "finest"),
-            tables.Column("error there", "finest_error"),
-            tables.Column("CPU s there", "finest_cpu"),
-            tables.Column(f"CPU s to {level}", "cpu_to_target"),
-            tables.Column(f"particle-steps to {level}", "steps_to_target"),
-        ],
-        shown,
+    columns = (
+        tables.Column("scene", "scene"),
+        tables.Column("term", "term"),
+        tables.Column("error measure", "measure"),
+        tables.Column("finished", "finished"),
+        tables.Column("fitted order", "order"),
+        tables.Column("finest", "finest"),
+        tables.Column("error there", "finest_error"),
+        tables.Column("CPU time there", "finest_cpu", units="s"),
+        tables.Column(f"CPU time to {level}", "cpu_to_target", units="s"),
+        tables.Column(f"particle-steps to {level}", "steps_to_target"),
     )
     sentences = [convergence_sentence(s["scene"], s["term"], s["order"]) for s in summary]
     for scene, group in _by(summary, "scene").items():
         sentences.append(cheapest_sentence(scene, {s["term"]: s["cpu_to_target"] for s in group}))
     blown = [r for r in rows if r.get("status") != "ok"]
-    markdown = "\n".join(
-        [
-            "### Work precision: error against cost",
-            "",
+    blocks: list[Block] = [
+        Heading("Work precision: error against cost"),
+        Text(
             f"Cost measured with {where}. Order: least-squares slope of log error against log spacing "
-            f"(converging means order >= {CONVERGED_ORDER:g}); CPU s to {level}: log-log interpolation "
-            "between the measured points, a dash where no resolution run reached it.",
-            "",
-            table,
-            "",
-            *[f"- {s}" for s in sentences],
-            "",
+            f"(converging means order >= {CONVERGED_ORDER:g}); CPU time to {level}: log-log "
+            "interpolation between the measured points, a dash where no resolution run reached it."
+        ),
+        Table(columns, tuple(shown)),
+        Text("\n".join(f"- {s}" for s in sentences)),
+        Text(
             f"{len(blown)} case(s) did not finish: "
             + ("; ".join(f"{r['case']} ({r.get('status')}: {r.get('reason')})" for r in blown) or "none")
-            + ".",
-            "",
-        ]
-    )
-    return paths, markdown
+            + "."
+        ),
+    ]
+    blocks += [
+        figure(
+            p,
+            f"work precision: {p.stem.removeprefix('work-precision-')}",
+            p.with_suffix(".json"),
+            cell_dir=Path(out),
+        )
+        for p in paths
+    ]
+    return paths, blocks
 
 
 # -- stability ---------------------------------------------------------------------
@@ -428,6 +471,43 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
     fig.tight_layout(rect=(0, 0.1, 1, 0.93))
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    panels_data = {}
+    for part, group in parts.items():
+        names = _plane_axes(group)
+        xname = names[-1] if names else "viscous_term"
+        yname = names[0] if len(names) > 1 else None
+        panels_data[str(part)] = {
+            "x": xname,
+            "y": yname,
+            "x_values": _axis_values(group, xname),
+            "y_values": _axis_values(group, yname) if yname else [],
+            "cells": [
+                {
+                    "case": row.get("case"),
+                    "x": row.get(xname),
+                    "y": row.get(yname) if yname else None,
+                    "outcome": classify(row),
+                    "error": _number(row.get("error")),
+                    "blow_up_time": _number(row.get("blow_up_time")),
+                    "blow_up_kind": _label(row.get("blow_up_kind")),
+                }
+                for row in group
+            ],
+        }
+    save_figure_data(
+        path,
+        {
+            "term": term,
+            "inaccurate_error": INACCURATE_ERROR,
+            "measured_with": where,
+            "panels": panels_data,
+        },
+        description="per part of the sweep (a panel), its two swept parameters x and y (y null: one) "
+        "with the values swept (units as in the scene's options), and each case's cell: its x and y, "
+        "outcome (stable; inaccurate: finished with error above inaccurate_error; blew-up; error), "
+        "error (the main error measure of a finished run) [-], blow_up_time [s] and blow_up_kind "
+        "(null when it did not blow up)",
+    )
     return path
 
 
@@ -504,38 +584,42 @@ def stability_sentences(rows: Sequence[Mapping[str, Any]]) -> list[str]:
 
 def stability_report(
     rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
-) -> tuple[list[Path], str]:
-    """PNGs (one per term) into ``out`` and the markdown: counts and sentences."""
+) -> tuple[list[Path], list[Block]]:
+    """PNGs (one per term, each with its data, :func:`stability_chart`) into
+    ``out`` and the report's blocks: heading, settings, counts, sentences and
+    the figures (paths relative to ``out``)."""
     if not any(r.get("viscous_term") for r in rows):
         raise ValueError("results.csv holds no finished case")
     where = measured_on(meta, rows)
     terms = list(_by(rows, "viscous_term"))
     paths = [stability_chart(rows, str(t), where, Path(out) / f"stability-{t}.png") for t in terms]
-    table = tables.markdown_table(
-        [
-            tables.Column("term", "term"),
-            tables.Column("part", "part"),
-            tables.Column("stable", "stable"),
-            tables.Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
-            tables.Column("blew up", "blew-up"),
-            tables.Column("error", "error"),
-            tables.Column("first blow-up t [s]", "first_blow_up"),
-        ],
-        stability_summary(rows),
+    columns = (
+        tables.Column("term", "term"),
+        tables.Column("part", "part"),
+        tables.Column("stable", "stable"),
+        tables.Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
+        tables.Column("blew up", "blew-up"),
+        tables.Column("error", "error"),
+        tables.Column("first blow-up t", "first_blow_up", units="s"),
     )
-    markdown = "\n".join(
-        [
-            "### Stability: where each viscous term fails",
-            "",
+    blocks: list[Block] = [
+        Heading("Stability: where each viscous term fails"),
+        Text(
             f"Each case is stable, inaccurate (finished with its main error above "
             f"{100 * INACCURATE_ERROR:g} %), or blew up (stopped by a blow-up check: density band, "
             "non-finite, escaped, energy growth). Sentences: along each swept parameter with the "
-            "others at the scene default (or the first value swept).",
-            "",
-            table,
-            "",
-            *[f"- {s}" for s in stability_sentences(rows)],
-            "",
-        ]
-    )
-    return paths, markdown
+            "others at the scene default (or the first value swept)."
+        ),
+        Table(columns, tuple(stability_summary(rows))),
+        Text("\n".join(f"- {s}" for s in stability_sentences(rows))),
+    ]
+    blocks += [
+        figure(
+            p,
+            f"stability map: {p.stem.removeprefix('stability-')}",
+            p.with_suffix(".json"),
+            cell_dir=Path(out),
+        )
+        for p in paths
+    ]
+    return paths, blocks

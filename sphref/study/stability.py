@@ -7,38 +7,42 @@ through the Lamb–Oseen vortex at dx = 0.2 — start density offset
 the quick sweep's three planes) and reports the maps, the counts and the
 boundary sentences of :mod:`sphref.study.charts`.
 
-Cost: quick 87 s measured (24 runs of 4761 particles to t = 3, several
-stopping early); full: the quick sweep run serially, about 10 minutes.
+Cost: quick, a minute or two on two cores (24 runs of 4761 particles to
+t = 3, several stopping early); full: the quick sweep run serially, some ten
+minutes. The estimate is the cost model's
+(:func:`sphref.study.work_precision.sweep_seconds`); measured times are in
+benchmarks/SWEEP_RESULTS.md.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 from . import charts, sweep_plans
-from .cell import Cell
-from .runs import figure_markdown, runs_backend
+from .cell import Cell, Context
+from .result import CellResult
 from .sweep_cases import machine, run_serially
-from .work_precision import SECTION
+from .work_precision import SECTION, json_rows, plan, sweep_seconds
 
 
-def stability_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    sweep = sweep_plans.stability("report" if mode == "quick" else "quick")
-    rows = run_serially(sweep, cell_dir, backend=runs_backend())  # the study's backend, as its other runs
-    meta = {"backend": rows[0].get("backend") if rows else "?", "machine": machine()}
-    paths, markdown = charts.stability_report(rows, meta, cell_dir)
-    figures = [
-        figure_markdown(p, f"stability map: {p.stem.removeprefix('stability-')}", cell_dir) for p in paths
-    ]
+def stability_cell(ctx: Context) -> CellResult:
+    sweep = sweep_plans.stability(plan(ctx.mode))
+    rows = run_serially(sweep, ctx.dir, backend=ctx.backend)
+    meta = {"backend": ctx.backend, "machine": machine()}
+    _paths, blocks = charts.stability_report(rows, meta, ctx.dir)
     reduced = (
         "two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
         "one process; the three planes are `sphref sweep stability --quick`"
-        if mode == "quick"
+        if ctx.mode == "quick"
         else None
     )
-    return {"markdown": markdown + "\n" + "\n\n".join(figures) + "\n", "reduced": reduced, "rows": len(rows)}
+    return CellResult(tuple(blocks), reduced=reduced, data={"meta": meta, "rows": json_rows(rows)})
 
 
 def cells() -> list[Cell]:
-    return [Cell("stability-map", SECTION, stability_cell, estimate_s={"quick": 90.0, "full": 600.0})]
+    return [
+        Cell(
+            "stability-map",
+            SECTION,
+            stability_cell,
+            estimate=lambda mode, backend: sweep_seconds(sweep_plans.stability(plan(mode)), backend),
+        )
+    ]

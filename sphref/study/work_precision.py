@@ -6,40 +6,59 @@ Lamb–Oseen vortex at three resolutions to t = 1 for the four terms; full: the 
 sweep of all four flows) and reports the chart, the fitted orders, the CPU
 seconds to 1 % error and the sentences of :mod:`sphref.study.charts`.
 
-Cost: quick 4.4 minutes measured (12 Lamb–Oseen runs to t = 1, up to 64009
-particles and 376 steps; the four dx = 0.1 runs are 70-90 CPU s each); full:
-the quick sweep run serially, about 25 minutes.
+Cost: quick, a few minutes on two cores (12 Lamb–Oseen runs to t = 1, up to
+64009 particles; the four dx = 0.1 runs take most of it); full: the quick
+sweep run serially, tens of minutes. The estimate is the cost model's
+(:func:`sweep_seconds`); measured times are in benchmarks/SWEEP_RESULTS.md.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+import math
 from typing import Any
 
+from ..scenes import get
 from . import charts, sweep_plans
-from .cell import Cell
-from .runs import figure_markdown, runs_backend
-from .sweep_cases import machine, run_serially
+from .cell import Cell, Context
+from .result import CellResult
+from .runs import estimated_seconds
+from .sweep_cases import Sweep, expand, machine, run_serially
 
 SECTION = "Work precision and stability (sweeps)"
 
 
-def work_precision_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    sweep = sweep_plans.work_precision("report" if mode == "quick" else "quick")
-    rows = run_serially(sweep, cell_dir, backend=runs_backend())  # the study's backend, as its other runs
-    meta = {"backend": rows[0].get("backend") if rows else "?", "machine": machine()}
-    paths, markdown = charts.work_precision_report(rows, meta, cell_dir)
-    figures = [
-        figure_markdown(p, f"work precision: {p.stem.removeprefix('work-precision-')}", cell_dir)
-        for p in paths
+def plan(mode: str) -> str:
+    """The sweep mode a cell runs in study ``mode``: quick runs the ``report``
+    subset, full the sweep's ``quick`` mode."""
+    return "report" if mode == "quick" else "quick"
+
+
+def sweep_seconds(sweep: Sweep, backend: str) -> float:
+    """Estimated wall seconds of every case of ``sweep`` run serially with
+    ``backend``: the sum of each case's :func:`sphref.study.runs.estimated_seconds`."""
+    return sum(estimated_seconds(get(case.scene), case.params(), backend) for case in expand(sweep))
+
+
+def json_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The sweep's rows with every non-finite number as ``None`` (strict JSON)."""
+    return [
+        {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in row.items()}
+        for row in rows
     ]
+
+
+def work_precision_cell(ctx: Context) -> CellResult:
+    sweep = sweep_plans.work_precision(plan(ctx.mode))
+    rows = run_serially(sweep, ctx.dir, backend=ctx.backend)
+    meta = {"backend": ctx.backend, "machine": machine()}
+    _paths, blocks = charts.work_precision_report(rows, meta, ctx.dir)
     reduced = (
         "Lamb–Oseen only (square D = 24.8, dx = 0.4, 0.2, 0.1, to t = 1), one process; "
         "the four flows are `sphref sweep work-precision --quick`"
-        if mode == "quick"
+        if ctx.mode == "quick"
         else None
     )
-    return {"markdown": markdown + "\n" + "\n\n".join(figures) + "\n", "reduced": reduced, "rows": len(rows)}
+    return CellResult(tuple(blocks), reduced=reduced, data={"meta": meta, "rows": json_rows(rows)})
 
 
 def cells() -> list[Cell]:
@@ -48,6 +67,6 @@ def cells() -> list[Cell]:
             "work-precision",
             SECTION,
             work_precision_cell,
-            estimate_s={"quick": 270.0, "full": 900.0},
+            estimate=lambda mode, backend: sweep_seconds(sweep_plans.work_precision(plan(mode)), backend),
         )
     ]

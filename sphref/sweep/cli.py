@@ -152,13 +152,15 @@ def chart_main(argv: Sequence[str]) -> int:
     out.mkdir(parents=True, exist_ok=True)
     try:
         if args.kind == "work-precision":
-            paths, markdown = charts.work_precision_report(rows, meta, out)
+            paths, blocks = charts.work_precision_report(rows, meta, out)
         else:
-            paths, markdown = charts.stability_report(rows, meta, out)
+            paths, blocks = charts.stability_report(rows, meta, out)
     except ValueError as error:
         return _fail(prog, str(error))
+    from ..study import render  # the report's one renderer; the figures sit beside the summary
+
     summary = out / f"{args.kind}.md"
-    summary.write_text(markdown)
+    summary.write_text("\n".join(render.block_markdown(block, ".") for block in blocks))
     for path in paths:
         print(f"wrote {path}")
     print(f"wrote {summary}")
