@@ -3,14 +3,16 @@ tiny size and put the paper's numbers beside ours in their markdown."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 
 from sphref import reproduce
+from sphref.study import render, static
 from sphref.study import rigid_rotation as rigid_cells
 from sphref.study import spin_down as spin_cells
-from sphref.study import static
+from sphref.study.cell import Context
 
 
 @pytest.fixture
@@ -39,38 +41,69 @@ def test_static_cells_report_exact_zeros_and_table_i(tmp_path: Path) -> None:
     assert (tmp_path / "cells" / "initial-force" / "initial_force_profile.png").exists()
 
 
+def _backends_of_runs(folder: Path) -> set[str]:
+    """The backend each run below ``folder`` recorded in its config.json."""
+    return {json.loads(config.read_text())["backend"] for config in folder.rglob("config.json")}
+
+
 def test_rigid_rotation_table_cell_runs_and_cites_the_paper(tmp_path: Path, tiny) -> None:
     cell = next(c for c in rigid_cells.cells() if c.name == "rigid-rotation-table-II")
-    result = cell.run(tmp_path, "quick")
-    assert len(result["runs"]) == 3 and {run["model"] for run in result["runs"]} == {
-        "monaghan",
-        "morris",
-        "takeda",
-    }
-    assert all(run["n_rings"] == 6 and run["boundary_kind"] == "fixed" for run in result["runs"])
-    assert "fixed wall only" in result["reduced"]
+    # the cell's runs take the context's backend (reference: not the library's default)
+    result = cell.run(Context(tmp_path, "quick", "reference"))
+    runs = result.data["runs"]
+    assert len(runs) == 3 and {run["model"] for run in runs} == {"monaghan", "morris", "takeda"}
+    assert all(run["n_rings"] == 6 and run["boundary_kind"] == "fixed" for run in runs)
+    assert _backends_of_runs(tmp_path) == {"reference"}
+    assert result.reduced is not None and "fixed wall only" in result.reduced
     # the table has the paper's column beside ours (nr = 6 has no printed value: shown as —)
-    assert "max RE (paper)" in result["markdown"] and "—" in result["markdown"]
-    assert (tmp_path / "rotation_table_II.png").exists()
+    text = render.cell_markdown(cell.name, result)
+    assert text.startswith("### Table II analogue\n") and "max RE (paper)" in text and "—" in text
+    assert "#### L(0): which reading of the ring layout gives the paper's level" in text
+    (image,) = result.figures()
+    assert image.image == "rotation_table_II.png" and image.caption == "v_theta, L and K, Table II"
+    assert f"![v_theta, L and K, Table II](cells/{cell.name}/rotation_table_II.png)" in text
+    assert (tmp_path / image.image).exists()
+    saved = json.loads((tmp_path / image.data).read_text())
+    assert [run["label"].split(",")[0] for run in saved["data"]["runs"]] == [
+        "MCGVT nr=6 fb",
+        "MVT nr=6 fb",
+        "TVT nr=6 fb",
+    ]
+    # Fig. 3's level of L, judged on the two layout readings at nr = 44
+    assert [v.claim.split(", ")[-1] for v in result.verdicts()][-2:] == [
+        "the default reading",
+        "the centre-is-ring reading",
+    ]
 
 
 def test_rigid_rotation_viscosity_cell_measures_each_nu(tmp_path: Path, tiny) -> None:
-    result = rigid_cells.viscosity_sensitivity_cell(tmp_path, "quick")
-    assert [row["nu"] for row in result["rows"]] == [
+    result = rigid_cells.viscosity_sensitivity_cell(Context(tmp_path, "quick", "reference"))
+    assert [row["nu"] for row in result.data["rows"]] == [
         nu for nu in rigid_cells.SENSITIVITY_NUS for _ in ("monaghan", "morris")
     ]
-    assert "Measured:" in result["markdown"]
+    assert _backends_of_runs(tmp_path) == {"reference"}
+    assert result.verdicts() == [] and result.reduced is not None
+    text = render.cell_markdown("rigid-rotation-viscosity", result)
+    assert "Measured:" in text and "| term | nu (m^2/s) | run |" in text
+    assert (tmp_path / "morris-nu0.01" / "rotation.json").exists()  # each run's figure has its data
 
 
 def test_spin_down_cells_run_and_vary_the_unknowns(tmp_path: Path, tiny) -> None:
-    profiles = spin_cells.profiles_cell(tmp_path / "profiles", "quick")
-    assert len(profiles["runs"]) == 3
+    profiles = spin_cells.profiles_cell(Context(tmp_path / "profiles", "quick", "reference"))
+    assert len(profiles.data["runs"]) == 3
+    (image,) = profiles.figures()
+    assert image.image == "spin_down_profiles.png" and image.caption == "spin-down profiles"
     assert (tmp_path / "profiles" / "spin_down_profiles.png").exists()
-    unknowns = spin_cells.unknowns_cell(tmp_path / "unknowns", "quick")
-    varied = [(row["varied"], row["nu"], row["t0"]) for row in unknowns["rows"]]
+    saved = json.loads((tmp_path / "profiles" / image.data).read_text())
+    assert set(saved["data"]) == {"monaghan nr=6", "morris nr=6", "takeda nr=6"}
+    # nr = 6 only: Fig. 6's two claims, no trend with nr
+    assert [v.claim.split(":")[0] for v in profiles.verdicts()] == ["Fig. 6 (nr = 6)", "Fig. 6 (nr = 6)"]
+    unknowns = spin_cells.unknowns_cell(Context(tmp_path / "unknowns", "quick", "reference"))
+    varied = [(row["varied"], row["nu"], row["t0"]) for row in unknowns.data["rows"]]
     assert ("t0", spin_cells.spin_down.DEFAULT_NU, 0.05) in varied
     assert ("nu", 0.02, spin_cells.spin_down.DEFAULT_START_TIME) in varied
-    assert "varying nu" in unknowns["markdown"]
+    assert "varying nu" in render.cell_markdown("spin-down-unknowns", unknowns)
+    assert _backends_of_runs(tmp_path) == {"reference"}
 
 
 def test_unfinished_runs_sentence_names_each_failed_run_and_is_empty_otherwise():

@@ -21,8 +21,11 @@ import math
 import pytest
 
 from analytic import rigid_rotation as continuum
+from sphref.study import render, runs
 from sphref.study import rigid_rotation as rr
-from sphref.study.rotation_runs import angular_momentum_drift
+from sphref.study.result import CellResult, Verdicts
+from sphref.study.rotation_runs import RotationResult, angular_momentum_drift
+from sphref.study.verdicts import AGREES, DIFFERS
 
 FREE_DISC = dict(
     n_rings=6,
@@ -71,6 +74,18 @@ def test_scene_end_to_end_with_the_rotating_wall(tmp_path) -> None:
     for name in ("config.json", "timeseries.csv", "snapshots.npz", "status.json", "rotation.png"):
         assert (tmp_path / name).exists(), name
     assert json.loads((tmp_path / "config.json").read_text())["dx"] == pytest.approx(1 / 6)
+    # the figure's data beside it: the bin means drawn, the Omega r reference, L(t) / L(0) - 1 in %
+    saved = json.loads((tmp_path / "rotation.json").read_text())
+    assert saved["figure"] == "rotation.png" and "[m/s]" in saved["description"]
+    (drawn,) = saved["data"]["runs"]
+    assert drawn["profile_r"] == result.profile_r and drawn["profile_v_theta"] == result.profile_v_theta
+    assert drawn["max_re"] == result.max_relative_error and drawn["t"] == result.t
+    assert drawn["angular_momentum_change"][0] == 0.0
+    assert drawn["angular_momentum_change"][-1] == pytest.approx(
+        100 * (result.angular_momentum[-1] / result.angular_momentum[0] - 1)
+    )
+    reference = saved["data"]["reference"]
+    assert reference["v_theta"] == pytest.approx(reference["r"])  # Omega = 1
     # the profile at the end is Omega r to within the run's max RE on each ring
     for r, v in zip(result.profile_r[1:], result.profile_v_theta[1:], strict=True):
         assert v == pytest.approx(r, rel=result.max_relative_error + 1e-12)
@@ -90,8 +105,129 @@ def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:
     assert result.max_relative_error is None and result.t_reached < 0.2
     status = json.loads((tmp_path / "status.json").read_text())
     assert status["status"] == "blew-up"
-    text = rr.table_markdown("II", [result])
-    assert "blow-up at t" in text and "Runs that stopped early" in text
+    text = render.cell_markdown("rigid-rotation-table-II", CellResult(tuple(rr.table_blocks("II", [result]))))
+    assert (
+        "blow-up at t" in text
+        and f"Runs that stopped early: {rr.paper.PAPER_NAMES[result.model]} nr=5 fb: " in text
+    )
+    # one run that stopped early: no value to judge, so no verdicts block (and no empty one)
+    assert not any(isinstance(b, Verdicts) for b in rr.table_blocks("II", [result]))
+
+
+def _made(model: str, *, status: str = "ok", l_end: float = 1.0, re: float = 0.05) -> RotationResult:
+    """A hand-made nr = 22 fixed-wall run of ``model`` to 4 pi (no time stepping)."""
+    ok = status == "ok"
+    return RotationResult(
+        scene="rigid-rotation",
+        model=model,
+        eos="tait",
+        delta_rho=0.02,
+        n_rings=22,
+        boundary_kind="fixed",
+        nu=0.01,
+        status=status,
+        blow_up=None if ok else "density out of band",
+        t_end=4 * math.pi,
+        t_reached=4 * math.pi if ok else 1.0,
+        steps=10,
+        wall_seconds=1.0,
+        n_particles=2030,
+        max_relative_error=re if ok else None,
+        max_relative_error_r=0.3 if ok else None,
+        last_max_relative_error=re,
+        last_max_relative_error_r=0.3,
+        t=[0.0, 1.0, 2.0],
+        angular_momentum=[1.6, 1.6, 1.6 * l_end],
+        kinetic_energy=[0.8, 0.8, 0.8 * l_end],
+        snapshot_t=[0.0, 4 * math.pi],
+        max_re=[0.0, re],
+        max_re_r=[0.0, 0.3],
+        profile_t=4 * math.pi,
+        profile_r=[0.1, 0.5, 0.9],
+        profile_v_theta=[0.1, 0.501, 0.9],
+        out_dir="made",
+    )
+
+
+def test_table_ii_renders_its_table_setting_and_verdicts() -> None:
+    made = [_made("monaghan"), _made("morris", l_end=1.01), _made("takeda", status="blew-up")]
+    blocks = rr.table_blocks("II", made)
+    text = render.cell_markdown("rigid-rotation-table-II", CellResult(tuple(blocks)))
+    assert (
+        "| term | nr | bc | nu (m^2/s) | run | max RE (ours) | max RE (paper) | r(max RE) (ours) (m) | "
+        "r(max RE) (paper) (m) | L(0) | max rel. change of L | max rel. change of K | "
+        "max \\|v - Omega r\\| / (Omega R) (%) |"
+    ) in text
+    # MCGVT nr = 22 fb beside Table II's printed 0.00328 at r = 0.941
+    assert "| MCGVT | 22 | fb | 0.01 | ok | 0.05 | 0.00328 | 0.3 | 0.941 | 1.6 | 0 | 0 | 0.1 |" in text
+    assert "Setting: tait, delta_rho = 0.02, t = 4 pi; L(0) for a continuum disc at rho_0: 1.602." in text
+    words = [v.verdict for b in blocks if isinstance(b, Verdicts) for v in b.items]
+    assert words == [DIFFERS, AGREES, AGREES]  # printed max RE (0.05 against 0.00328), Fig. 2, Figs 3 and 5
+    assert "**Verdict: differs** — Table II: max RE at t = 4 pi as printed — " in text
+    assert (
+        "**Verdict: agrees** — Fig. 2: every term keeps v_theta = Omega r (bin means at t = 4 pi) — " in text
+    )
+    assert "**Verdict: agrees** — Figs 3 and 5 (nr = 22, fb): only MCGVT keeps L and K constant — " in text
+    assert "*The disagreement is investigated in docs/investigations.md#tables-iii-iv.*" in text
+    assert "Runs that stopped early: TVT nr=22 fb: density out of band." in text
+
+
+def test_the_layout_readings_render_their_table_and_verdicts() -> None:
+    low, high = rr.paper.FIG3_ANGULAR_MOMENTUM_AXIS
+    rows = [{"nr": 44, "ours": high + 0.1, "centre_ring": (low + high) / 2}]
+    text = render.cell_markdown("rigid-rotation-table-II", CellResult(tuple(rr.readings_blocks(rows))))
+    assert (
+        "| nr | L(0), fluid rings 1..nr (default) | L(0), centre counted as ring 1 (--centre-is-ring) |"
+        in text
+    )
+    assert f"| 44 | {high + 0.1:.4g} | {(low + high) / 2:.4g} |" in text
+    assert (
+        f"**Verdict: differs** — Fig. 3's level of L (axis {low:g}–{high:g} at nr = 44), the default reading"
+        in text
+    )
+    assert "**Verdict: agrees** — Fig. 3's level of L" in text and "the centre-is-ring reading" in text
+    assert "docs/investigations.md#angular-momentum-level" in text
+    # the investigation is cited for the default's level only
+    inside = [{"nr": 44, "ours": (low + high) / 2, "centre_ring": low - 0.1}]
+    (_, block) = rr.readings_blocks(inside)
+    assert isinstance(block, Verdicts) and block.investigated is None
+    assert (
+        rr.readings_blocks([{"nr": 22, "ours": 1.7, "centre_ring": 1.4}])[1:] == []
+    )  # no nr = 44: no verdict
+
+
+def test_the_viscosity_section_renders_its_table_and_says_why_no_verdict() -> None:
+    rows = [
+        {"term": "morris", "nu": 0.005, "status": "ok", "re": 0.1, "r": 0.2, "l_drift": 1e-3},
+        {"term": "morris", "nu": 0.02, "status": "ok", "re": 0.05, "r": 0.3, "l_drift": 2e-3},
+    ]
+    text = render.cell_markdown(
+        "rigid-rotation-viscosity", CellResult(tuple(rr.sensitivity_blocks(rows, math.pi)))
+    )
+    assert text.startswith("### Sensitivity to the viscosity (not in the scan)\n")
+    assert "fixed wall, to t = 3.142." in text
+    assert "| term | nu (m^2/s) | run | max RE at the end | r of max RE (m) | max rel. change of L |" in text
+    assert "| morris | 0.005 | ok | 0.1 | 0.2 | 0.001 |" in text
+    assert "Measured: morris: max RE ~ nu^-0.50 over nu = 0.005..0.02; it falls as nu rises" in text
+    assert "*No verdict: the paper gives no viscosity for the rigid rotation and no claim about it.*" in text
+
+
+@pytest.mark.parametrize("mode", ["quick", "full"])
+def test_the_estimates_ask_the_scene_for_each_run_with_the_backend(mode: str) -> None:
+    cells = {cell.name: cell for cell in rr.cells()}
+    scene = rr.rigid_rotation.RigidRotation()
+    eos, delta_rho = rr.EOS_SETTINGS["III"]
+    plan = [
+        rr.Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos, delta_rho=delta_rho)
+        for t, n, w in rr._plan(mode)
+    ]
+    assert len(plan) == (3 if mode == "quick" else 18)
+    for backend in ("numpy", "reference"):
+        expected = sum(runs.estimated_seconds(scene, p, backend) for p in plan)
+        assert cells["rigid-rotation-table-III"].estimated_seconds(mode, backend) == pytest.approx(expected)
+    # the reference backend is the slow one: the estimate follows the backend
+    viscosity = cells["rigid-rotation-viscosity"]
+    assert viscosity.estimated_seconds(mode, "reference") > viscosity.estimated_seconds(mode, "numpy") > 0
 
 
 def test_table_helpers_match_the_paper_rows() -> None:

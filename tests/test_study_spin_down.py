@@ -19,7 +19,10 @@ import numpy as np
 import pytest
 
 from analytic import spin_down as exact
+from sphref.study import render, runs
 from sphref.study import spin_down as sd
+from sphref.study.result import CellResult, Verdicts
+from sphref.study.verdicts import AGREES
 
 SMALL = dict(end_time=0.5, output_interval=0.1, snapshot_interval=0.2)
 
@@ -61,17 +64,72 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     assert all(b < a for a, b in itertools.pairwise(result.run.kinetic_energy))
     for name in ("config.json", "timeseries.csv", "snapshots.npz", "status.json", "spin_down.png"):
         assert (tmp_path / name).exists(), name
+    # the figure's data: the bin means against the exact profile in % of Omega R
+    (drawn,) = json.loads((tmp_path / "spin_down.json").read_text())["data"]["runs"]
+    assert drawn["profile_v_theta"] == result.run.profile_v_theta
+    assert drawn["max_re"] is None  # eq. 23 means nothing for a spin-down
     assert json.loads((tmp_path / "config.json").read_text())["start_time"] == pytest.approx(0.1)
     json.dumps(result.as_dict())
     again = sd.load(tmp_path)
     assert again.rms_error == result.rms_error and again.run.kinetic_energy == result.run.kinetic_energy
 
 
-def test_comparison_markdown_and_plot(morris_runs, tmp_path) -> None:
-    text = sd.comparison_markdown(morris_runs)
-    assert "MVT" in text and "falls" in text and "Paper (Fig. 6)" in text
+def test_comparison_blocks_render_the_table_the_claims_and_the_verdicts(morris_runs) -> None:
+    blocks = sd.comparison_blocks(morris_runs)
+    text = render.cell_markdown("spin-down-profiles", CellResult(tuple(blocks)))
+    assert (
+        "| term | nr | nu (m^2/s) | t0 (s) | wall offset / dr | run | RMS \\|v - v_exact\\| / (Omega R) | "
+        "max | r of max (m) | peak v_theta / exact peak - 1 (%) |"
+    ) in text
+    coarse = morris_runs[0]
+    assert f"| MVT | 6 | 0.05 | 0.1 | 0.5 | ok | {sd.tables.format_number(coarse.rms_error)} |" in text
+    assert "Paper (Fig. 6): " in text and "Paper (Fig. 7): " in text
+    # MVT's error falls from nr = 6 to 12 (the physics check above): the Fig. 7 claim agrees
+    (verdict_block,) = [b for b in blocks if isinstance(b, Verdicts)]
+    (fall,) = verdict_block.items
+    assert fall.claim == "Fig. 7: the MVT error falls with nr" and fall.verdict == AGREES
+    assert f"**Verdict: agrees** — {fall.claim} — " in text
+
+
+def test_the_profiles_figure_saves_the_points_it_draws(morris_runs, tmp_path) -> None:
     path = sd.plot_profiles(morris_runs, tmp_path / "p.png")
     assert path.stat().st_size > 1000
+    saved = json.loads((tmp_path / "p.json").read_text())
+    assert saved["figure"] == "p.png" and set(saved["data"]) == {"morris nr=6", "morris nr=12"}
+    coarse = saved["data"]["morris nr=6"]
+    assert coarse["r"] == morris_runs[0].particle_r and coarse["rms_error"] == morris_runs[0].rms_error
+    error = 100 * (np.asarray(coarse["v_theta"]) - np.asarray(coarse["exact_v_theta"]))
+    np.testing.assert_allclose(coarse["error"], error, rtol=1e-12, atol=1e-15)  # Omega R = 1
+
+
+def test_the_unknowns_section_renders_its_table_and_the_spread() -> None:
+    rows = [
+        {"term": "morris", "varied": "nu", "nu": sd.spin_down.DEFAULT_NU, "t0": 0.1, "wall": 0.5,
+         "status": "ok", "rms": 0.02, "max": 0.05, "peak": -1.0},
+        {"term": "morris", "varied": "t0", "nu": sd.spin_down.DEFAULT_NU, "t0": 0.2, "wall": 0.5,
+         "status": "ok", "rms": 0.03, "max": 0.06, "peak": -2.0},
+    ]  # fmt: skip
+    text = render.cell_markdown("spin-down-unknowns", CellResult(tuple(sd.unknowns_blocks(rows))))
+    assert text.startswith("### Sensitivity to the unknowns (nu, t0, where the wall is)\n")
+    assert (
+        "| term | varied | nu (m^2/s) | t0 (s) | wall offset / dr | run | RMS error / (Omega R) | "
+        "max error | peak / exact peak - 1 (%) |"
+    ) in text
+    assert "| morris | t0 | 0.05 | 0.2 | 0.5 | ok | 0.03 | 0.06 | -2 |" in text
+    assert "varying t0: RMS error 0.02 to 0.03" in text  # the default run counts for t0 too
+    assert "*No verdict: the paper gives neither these parameters nor a claim about them.*" in text
+
+
+@pytest.mark.parametrize("mode", ["quick", "full"])
+def test_the_estimates_ask_the_scene_for_each_run_with_the_backend(mode: str) -> None:
+    cells = {cell.name: cell for cell in sd.cells()}
+    scene = sd.spin_down.SpinDown()
+    plan = [sd.Params(viscous_term=t, n_rings=n) for n in sd.RINGS[mode] for t in sd.TERMS]
+    for backend in ("numpy", "reference"):
+        expected = sum(runs.estimated_seconds(scene, p, backend) for p in plan)
+        assert cells["spin-down-profiles"].estimated_seconds(mode, backend) == pytest.approx(expected)
+    unknowns = cells["spin-down-unknowns"]
+    assert unknowns.estimated_seconds(mode, "reference") > unknowns.estimated_seconds(mode, "numpy") > 0
 
 
 @pytest.mark.parametrize(

@@ -131,8 +131,10 @@ def test_rigid_rotation_table_verdicts_flip(table: str) -> None:
 
 def test_angular_momentum_level_verdict_flips_at_the_papers_axis() -> None:
     low, high = rigid_rotation.paper.FIG3_ANGULAR_MOMENTUM_AXIS
-    inside = rigid_rotation.readings_markdown([{"nr": 44, "ours": high + 0.01, "centre_ring": low + 0.01}])
-    assert [w for w, _ in verdicts.parse_lines(inside)] == [DIFFERS, AGREES]
+    readings = rigid_rotation.readings_verdicts([{"nr": 44, "ours": high + 0.01, "centre_ring": low + 0.01}])
+    assert _words(readings) == [DIFFERS, AGREES]
+    below = rigid_rotation.readings_verdicts([{"nr": 44, "ours": high - 0.01, "centre_ring": low - 0.01}])
+    assert _words(below) == [AGREES, DIFFERS]
 
 
 def test_layout_readings_bracket_the_continuum() -> None:

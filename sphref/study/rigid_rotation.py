@@ -6,18 +6,22 @@ it back as a :class:`~sphref.study.rotation_runs.RotationResult`, writing
 ``rotation.png``; :func:`load` reads a run already written. :func:`run_table`
 runs the cells of a paper table with that table's equation of state
 (:data:`EOS_SETTINGS`, read from the paper tables' data) to ``t = 4 pi``
-and :func:`table_markdown` sets max RE (eq. 23) and its radius beside the
-paper's where it printed one. ``--quick`` keeps nr = 22 with the fixed wall
-(fb) for the three terms; ``--full`` runs every term x nr 22/44/88 x fixed
-and moving wall (18 runs per table; nr = 88 takes hours per run).
+with the cell's backend, and :func:`table_blocks` sets max RE (eq. 23) and
+its radius beside the paper's where it printed one, with the verdicts.
+``--quick`` keeps nr = 22 with the fixed wall (fb) for the three terms;
+``--full`` runs every term x nr 22/44/88 x fixed and moving wall (18 runs
+per table; an nr = 88 run takes hours).
 
-Cost: one nr = 22 run to 4 pi is ~16600 steps of 2030 particles (~1.5 µs
-per particle-step); quick: 9 such runs plus three short ones.
+Cost: one nr = 22 run to 4 pi is ~16600 steps of 2030 particles, minutes on
+two cores; quick: 9 such runs plus three short ones. Estimates:
+:func:`table_estimate` and :func:`viscosity_estimate` (the one cost model);
+the measured times: benchmarks/STUDY_RESULTS.md.
 Command: ``sphref reproduce --only rigid-rotation-table-II --out DIR``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -28,12 +32,13 @@ import numpy as np
 
 from analytic import rigid_rotation as continuum
 
-from .. import _checks, layouts
+from .. import _checks, backends
 from ..output import RunRecord
 from ..scenes import prepare, rigid_rotation, run_scene
 from ..scenes.rigid_rotation import Params, resolved
 from . import paper, tables, verdicts
-from .cell import Cell
+from .cell import Cell, Context
+from .result import Block, CellResult, Heading, Table, Text, Verdicts, figure
 from .rotation_runs import (
     RotationResult,
     angular_momentum_drift,
@@ -66,15 +71,20 @@ _DEFAULT_PARAMS = Params()
 
 
 def run(
-    params: Params = _DEFAULT_PARAMS, out_dir: str | Path = "runs/rigid-rotation", *, progress: bool = False
+    params: Params = _DEFAULT_PARAMS,
+    out_dir: str | Path = "runs/rigid-rotation",
+    *,
+    backend: str = backends.DEFAULT,
+    progress: bool = False,
 ) -> RotationResult:
-    """Run the rigid-rotation scene into ``out_dir`` and return its numbers;
-    also writes ``rotation.png`` (v_theta(r) at the end, L(t), K(t)).
+    """Run the rigid-rotation scene into ``out_dir`` with ``backend`` and
+    return its numbers; also writes ``rotation.png`` (v_theta(r) at the end,
+    L(t), K(t)) and its data ``rotation.json``.
     A blow-up is reported in the result (``status``, ``blow_up``), not raised."""
     scene = rigid_rotation.RigidRotation()
     setup = prepare(scene, params)  # before resolving dx, so a bad --dx is reported
     params = resolved(params)
-    run_scene(scene, params, out_dir, setup=setup, progress=progress)
+    run_scene(scene, params, out_dir, setup=setup, progress=progress, backend=backend)
     result = rotation_result(RunRecord.load(out_dir))
     plot_runs([result], Path(out_dir) / "rotation.png", omega=params.omega)
     return result
@@ -104,14 +114,16 @@ def run_table(
     table: str,
     out_dir: str | Path,
     *,
+    backend: str,
     cells: Sequence[tuple[str, int, str]] | None = None,
     progress: bool = False,
     **overrides: Any,
 ) -> list[RotationResult]:
     """Run the rigid-rotation cells of the paper's ``table`` (default: all its
-    cells, see :func:`paper_cells`) with that table's EOS setting, each into
-    ``out_dir/<model>-nr<nr>-<boundary>``; ``overrides`` set other
-    :class:`Params` fields (e.g. ``end_time``, ``viscosity``)."""
+    cells, see :func:`paper_cells`) with that table's EOS setting and
+    ``backend``, each into ``out_dir/<model>-nr<nr>-<boundary>``;
+    ``overrides`` set other :class:`Params` fields (e.g. ``end_time``,
+    ``viscosity``)."""
     eos_key, delta_rho = EOS_SETTINGS[_checks.choice("table", table, tuple(EOS_SETTINGS))]
     results = []
     for model, n_rings, boundary in cells if cells is not None else paper_cells(table):
@@ -124,19 +136,22 @@ def run_table(
             **overrides,
         )
         results.append(
-            run_or_reuse(params, Path(out_dir) / f"{model}-nr{n_rings}-{boundary}", progress=progress)
+            run_or_reuse(
+                params, Path(out_dir) / f"{model}-nr{n_rings}-{boundary}", backend=backend, progress=progress
+            )
         )
     return results
 
 
-def run_or_reuse(params: Params, out_dir: Path, *, progress: bool = False) -> RotationResult:
-    """:func:`run`, but a finished run with the same parameters already in
-    ``out_dir`` is read back instead (an interrupted cell resumes); an error
-    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+def run_or_reuse(params: Params, out_dir: Path, *, backend: str, progress: bool = False) -> RotationResult:
+    """:func:`run`, but a finished run with the same parameters and
+    ``backend`` already in ``out_dir`` is read back instead (an interrupted
+    cell resumes); an error raised by the run becomes its status
+    (:func:`sphref.study.runs.run_case`)."""
     scene = rigid_rotation.RigidRotation()
     prepare(scene, params)  # a bad parameter is reported before anything runs
     params = resolved(params)
-    result = rotation_result(run_case(scene, params, out_dir, progress=progress))
+    result = rotation_result(run_case(scene, params, out_dir, backend=backend, progress=progress))
     plot_runs([result], out_dir / "rotation.png", omega=params.omega)
     return result
 
@@ -182,7 +197,7 @@ def table_verdicts(table: str, rows: Sequence[dict[str, Any]]) -> list[verdicts.
     """The verdicts on one table's rows (see :func:`table_rows`): the printed
     max RE; Fig. 2's profile (Table II's setting); Figs 3 and 5 (only MCGVT
     keeps L and K constant). Fig. 3's level of L is judged on the layout
-    readings (:func:`readings_markdown`)."""
+    readings (:func:`readings_verdicts`)."""
     found: list[verdicts.Verdict] = []
     cells = [(f"{r['model']} nr={r['nr']} {r['bc']}", r["re"], r["re_paper"]) for r in rows]
     if any(o is not None and p for _, o, p in cells):
@@ -251,91 +266,133 @@ def initial_angular_momentum_readings(n_rings: Sequence[int] = (22, 44, 88)) -> 
     return rows
 
 
-def readings_markdown(rows: Sequence[dict[str, Any]]) -> str:
-    """The L(0) table of the two layout readings and its verdict against Fig. 3's axis."""
+def readings_verdicts(rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 3's level of L at nr = 44 for each layout reading of ``rows``
+    (:func:`initial_angular_momentum_readings`): inside the paper's axis or
+    not (none without an nr = 44 row)."""
+    low, high = paper.FIG3_ANGULAR_MOMENTUM_AXIS
+    at44 = next((r for r in rows if r["nr"] == 44), None)
+    if at44 is None:
+        return []
+    return [
+        verdicts.Verdict(
+            f"Fig. 3's level of L (axis {low:g}–{high:g} at nr = 44), {name}",
+            verdicts.AGREES if low <= at44[key] <= high else verdicts.DIFFERS,
+            f"L(0) = {tables.format_number(at44[key], 4)} at nr = 44 (rho_0 = 1; x 1.02 for Table II)",
+        )
+        for key, name in (("ours", "the default reading"), ("centre_ring", "the centre-is-ring reading"))
+    ]
+
+
+def readings_blocks(rows: Sequence[dict[str, Any]]) -> list[Block]:
+    """The L(0) table of the two layout readings and its verdicts against
+    Fig. 3's axis; the investigation is cited when the default's level is
+    outside it."""
     low, high = paper.FIG3_ANGULAR_MOMENTUM_AXIS
     columns = [
         tables.Column("nr", "nr"),
         tables.Column("L(0), fluid rings 1..nr (default)", "ours", 4),
         tables.Column("L(0), centre counted as ring 1 (--centre-is-ring)", "centre_ring", 4),
     ]
-    text = tables.markdown_table(columns, rows)
+    blocks: list[Block] = [Table(tuple(columns), tuple(rows))]
+    found = readings_verdicts(rows)
     at44 = next((r for r in rows if r["nr"] == 44), None)
-    if at44 is not None:
-        for key, name in (("ours", "the default reading"), ("centre_ring", "the centre-is-ring reading")):
-            value = at44[key]
-            text += (
-                "\n"
-                + verdicts.Verdict(
-                    f"Fig. 3's level of L (axis {low:g}–{high:g} at nr = 44), {name}",
-                    verdicts.AGREES if low <= value <= high else verdicts.DIFFERS,
-                    f"L(0) = {tables.format_number(value, 4)} at nr = 44 (rho_0 = 1; x 1.02 for Table II)",
-                ).line()
-                + "\n"
+    if found and at44 is not None:
+        default_outside = not low <= at44["ours"] <= high
+        blocks.append(
+            Verdicts(
+                tuple(found),
+                investigated="docs/investigations.md#angular-momentum-level" if default_outside else None,
             )
-        if not low <= at44["ours"] <= high:
-            text += (
-                "\n*The default's level is investigated in docs/investigations.md#angular-momentum-level.*\n"
-            )
-    return text
+        )
+    return blocks
 
 
-def table_markdown(table: str, results: Sequence[RotationResult]) -> str:
-    """Our max RE and its radius beside the paper's, one row per run, then the
-    verdicts; blow-ups are listed with their reason."""
-    rows = table_rows(table, results)
-    columns = [
+def readings_intro() -> Text:
+    """The paragraph before the L(0) readings: what the paper says and why the
+    two readings bracket it."""
+    return Text(
+        f"The paper: a continuum disc has L = pi/2 = {continuum.angular_momentum():.4g} and L(0) "
+        "converges to it; its Fig. 3 (nr = 44) plots L on an axis from "
+        f"{paper.FIG3_ANGULAR_MOMENTUM_AXIS[0]:g} to {paper.FIG3_ANGULAR_MOMENTUM_AXIS[1]:g}. "
+        "Particles of mass rho_0 dr^2 on rings 1..nr reach half a spacing beyond R, so L(0) "
+        "lies above pi/2; counting the centre particle as the first ring puts the disc's edge "
+        "half a spacing inside R. Built from the scene, rho_0 = 1, no time stepping:"
+    )
+
+
+def table_columns() -> list[tables.Column]:
+    """The columns of a table cell's table (see :func:`table_rows`)."""
+    return [
         tables.Column("term", "model"),
         tables.Column("nr", "nr"),
         tables.Column("bc", "bc"),
-        tables.Column("nu", "nu"),
+        tables.Column("nu", "nu", units="m^2/s"),
         tables.Column("run", "status"),
         tables.Column("max RE (ours)", "re"),
         tables.Column("max RE (paper)", "re_paper"),
-        tables.Column("r(max RE) (ours)", "r"),
-        tables.Column("r(max RE) (paper)", "r_paper"),
+        tables.Column("r(max RE) (ours)", "r", units="m"),
+        tables.Column("r(max RE) (paper)", "r_paper", units="m"),
         tables.Column("L(0)", "l0", 4),
         tables.Column("max rel. change of L", "l_drift"),
         tables.Column("max rel. change of K", "k_drift"),
-        tables.Column("max |v - Omega r| / (Omega R) %", "profile_err"),
+        tables.Column("max |v - Omega r| / (Omega R)", "profile_err", units="%"),
     ]
+
+
+def table_blocks(table: str, results: Sequence[RotationResult]) -> list[Block]:
+    """Our max RE and its radius beside the paper's, one row per run, the
+    setting, then the verdicts; blow-ups are listed with their reason."""
+    rows = table_rows(table, results)
     setting = EOS_SETTINGS[table]
-    text = tables.markdown_table(columns, rows)
-    text += (
-        f"\nSetting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi; L(0) for a continuum disc at "
-        f"rho_0: {_continuum_l(table):.4g}.\n\n"
-    )
-    text += verdicts.lines(table_verdicts(table, rows), investigated="docs/investigations.md#tables-iii-iv")
+    blocks: list[Block] = [
+        Table(tuple(table_columns()), tuple(rows)),
+        Text(
+            f"Setting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi; L(0) for a continuum disc at "
+            f"rho_0: {_continuum_l(table):.4g}."
+        ),
+    ]
+    found = table_verdicts(table, rows)
+    if found:
+        blocks.append(Verdicts(tuple(found), investigated="docs/investigations.md#tables-iii-iv"))
     blown = [res for res in results if not res.ok]
     if blown:
-        text += (
-            "\nRuns that stopped early: "
-            + "; ".join(
-                f"{paper.PAPER_NAMES[r.model]} nr={r.n_rings} {paper.BOUNDARY_NAMES[r.boundary_kind]}: "
-                f"{r.blow_up}"
-                for r in blown
+        blocks.append(
+            Text(
+                "Runs that stopped early: "
+                + "; ".join(
+                    f"{paper.PAPER_NAMES[r.model]} nr={r.n_rings} {paper.BOUNDARY_NAMES[r.boundary_kind]}: "
+                    f"{r.blow_up}"
+                    for r in blown
+                )
+                + "."
             )
-            + ".\n"
         )
-    return text
+    return blocks
 
 
-def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
-    def run(cell_dir: Path, mode: str) -> dict[str, Any]:
-        cells = _plan(mode)
-        if mode == "quick":
+def _table_cell(table: str) -> Callable[[Context], CellResult]:
+    def run(ctx: Context) -> CellResult:
+        if ctx.mode == "quick":
             reduced = (
                 f"Table {table}: nr = {QUICK_RINGS}, fixed wall only (the paper also has "
                 "nr = 44, 88 and moving walls; `--full` runs them)"
             )
         else:
             reduced = None
-        results = run_table(table, cell_dir, cells=cells, progress=sys.stderr.isatty(), **OVERRIDES)
-        figure = cell_dir / f"rotation_table_{table}.png"
+        results = run_table(
+            table,
+            ctx.dir,
+            backend=ctx.backend,
+            cells=_plan(ctx.mode),
+            progress=sys.stderr.isatty(),
+            **OVERRIDES,
+        )
+        image = ctx.dir / f"rotation_table_{table}.png"
         rows = table_rows(table, results)
         plot_runs(
             results,
-            figure,
+            image,
             title=f"Table {table} setting: v_theta at t = 4 pi",
             paper_points=[
                 (r["r_paper"], r["re_paper"])
@@ -344,71 +401,82 @@ def _table_cell(table: str) -> Callable[[Path, str], dict[str, Any]]:
                 for r in rows
             ],
         )
-        markdown = (
-            f"### Table {table} analogue\n\n"
-            + table_markdown(table, results)
-            + f"\n![v_theta, L and K, Table {table}](cells/{cell_dir.name}/{figure.name})\n"
-        )
+        blocks: list[Block] = [
+            Heading(f"Table {table} analogue"),
+            *table_blocks(table, results),
+            figure(image, f"v_theta, L and K, Table {table}", image.with_suffix(".json"), cell_dir=ctx.dir),
+        ]
         if table == "II":
-            markdown += (
-                "\n#### L(0): which reading of the ring layout gives the paper's level\n\n"
-                f"The paper: a continuum disc has L = pi/2 = {continuum.angular_momentum():.4g} and L(0) "
-                "converges to it; its Fig. 3 (nr = 44) plots L on an axis from "
-                f"{paper.FIG3_ANGULAR_MOMENTUM_AXIS[0]:g} to {paper.FIG3_ANGULAR_MOMENTUM_AXIS[1]:g}. "
-                "Particles of mass rho_0 dr^2 on rings 1..nr reach half a spacing beyond R, so L(0) "
-                "lies above pi/2; counting the centre particle as the first ring puts the disc's edge "
-                "half a spacing inside R. Built from the scene, rho_0 = 1, no time stepping:\n\n"
-                + readings_markdown(initial_angular_momentum_readings())
-            )
-        return {"markdown": markdown, "reduced": reduced, "runs": [result.as_dict() for result in results]}
+            blocks += [
+                Heading("L(0): which reading of the ring layout gives the paper's level", 4),
+                readings_intro(),
+                *readings_blocks(initial_angular_momentum_readings()),
+            ]
+        return CellResult(tuple(blocks), reduced=reduced, data={"runs": [res.as_dict() for res in results]})
 
     return run
 
 
-def viscosity_sensitivity_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
-    rows: list[dict[str, Any]] = []
-    for nu in SENSITIVITY_NUS:
-        for term in ("monaghan", "morris"):
-            params = Params(
-                **{
-                    "viscous_term": term,
-                    "n_rings": QUICK_RINGS,
-                    "viscosity": nu,
-                    "end_time": end,
-                    **OVERRIDES,
-                }
-            )
-            result = run_or_reuse(params, cell_dir / f"{term}-nu{nu:g}", progress=sys.stderr.isatty())
-            rows.append(
-                {
-                    "term": term,
-                    "nu": nu,
-                    "status": result.status,
-                    "re": result.max_relative_error,
-                    "r": result.max_relative_error_r,
-                    "l_drift": angular_momentum_drift(result),
-                }
-            )
-    columns = [
+def sensitivity_columns() -> list[tables.Column]:
+    """The columns of the viscosity-sensitivity table."""
+    return [
         tables.Column("term", "term"),
-        tables.Column("nu", "nu"),
+        tables.Column("nu", "nu", units="m^2/s"),
         tables.Column("run", "status"),
         tables.Column("max RE at the end", "re"),
-        tables.Column("r of max RE", "r"),
+        tables.Column("r of max RE", "r", units="m"),
         tables.Column("max rel. change of L", "l_drift"),
     ]
-    markdown = (
-        "### Sensitivity to the viscosity (not in the scan)\n\n"
-        f"Default nu = {rigid_rotation.DEFAULT_NU:g}; nr = {QUICK_RINGS}, Table II setting (Tait, "
-        f"delta_rho = 0.02), fixed wall, to t = {end:.4g}.\n\n"
-        + tables.markdown_table(columns, rows)
-        + "\n"
-        + viscosity_sentence(rows)
-        + "\n\n*No verdict: the paper gives no viscosity for the rigid rotation and no claim about it.*\n"
-    )
-    reduced = "viscosity sensitivity runs stop at t = pi instead of 4 pi" if mode == "quick" else None
-    return {"markdown": markdown, "reduced": reduced, "rows": rows}
+
+
+def sensitivity_blocks(rows: Sequence[dict[str, Any]], end: float) -> list[Block]:
+    """The viscosity-sensitivity section: its setting, the table of ``rows``
+    (runs to ``end``), what the exponent says, and why there is no verdict."""
+    return [
+        Heading("Sensitivity to the viscosity (not in the scan)"),
+        Text(
+            f"Default nu = {rigid_rotation.DEFAULT_NU:g}; nr = {QUICK_RINGS}, Table II setting (Tait, "
+            f"delta_rho = 0.02), fixed wall, to t = {end:.4g}."
+        ),
+        Table(tuple(sensitivity_columns()), tuple(rows)),
+        Text(viscosity_sentence(rows)),
+        Text("*No verdict: the paper gives no viscosity for the rigid rotation and no claim about it.*"),
+    ]
+
+
+def _sensitivity_runs(mode: str) -> list[Params]:
+    """The runs of the viscosity-sensitivity cell in ``mode`` (before :data:`OVERRIDES`)."""
+    end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
+    return [
+        Params(viscous_term=term, n_rings=QUICK_RINGS, viscosity=nu, end_time=end)
+        for nu in SENSITIVITY_NUS
+        for term in ("monaghan", "morris")
+    ]
+
+
+def viscosity_sensitivity_cell(ctx: Context) -> CellResult:
+    end = QUICK_SENSITIVITY_END if ctx.mode == "quick" else 4.0 * math.pi
+    rows: list[dict[str, Any]] = []
+    for planned in _sensitivity_runs(ctx.mode):
+        params = dataclasses.replace(planned, **OVERRIDES)
+        result = run_or_reuse(
+            params,
+            ctx.dir / f"{planned.viscous_term}-nu{planned.viscosity:g}",
+            backend=ctx.backend,
+            progress=sys.stderr.isatty(),
+        )
+        rows.append(
+            {
+                "term": planned.viscous_term,
+                "nu": planned.viscosity,
+                "status": result.status,
+                "re": result.max_relative_error,
+                "r": result.max_relative_error_r,
+                "l_drift": angular_momentum_drift(result),
+            }
+        )
+    reduced = "viscosity sensitivity runs stop at t = pi instead of 4 pi" if ctx.mode == "quick" else None
+    return CellResult(tuple(sensitivity_blocks(rows, end)), reduced=reduced, data={"rows": rows})
 
 
 def viscosity_exponent(rows: Sequence[dict[str, Any]], term: str) -> float | None:
@@ -455,45 +523,41 @@ def _plan(mode: str) -> list[tuple[str, int, str]]:
     return [(term, rings, wall) for term in QUICK_TERMS for rings in FULL_RINGS for wall in WALLS]
 
 
-def _estimate(runs: Sequence[Params]) -> float:
-    """Estimated wall seconds of ``runs`` (:func:`sphref.study.runs.estimated_seconds`)."""
-    return sum(
-        estimated_seconds(layouts.ring_particle_count(p.n_rings + p.boundary_rows), resolved(p)) for p in runs
-    )
+def _estimate(runs: Sequence[Params], backend: str) -> float:
+    """Estimated wall seconds of ``runs`` with ``backend`` (:func:`sphref.study.runs.estimated_seconds`)."""
+    scene = rigid_rotation.RigidRotation()
+    return sum(estimated_seconds(scene, p, backend) for p in runs)
 
 
-def table_estimate(table: str, mode: str) -> float:
-    """Estimated wall seconds of a table cell in ``mode``."""
+def table_estimate(table: str, mode: str, backend: str) -> float:
+    """Estimated wall seconds of a table cell in ``mode`` with ``backend``."""
     eos_key, delta_rho = EOS_SETTINGS[table]
     return _estimate(
         [
             Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
             for t, n, w in _plan(mode)
-        ]
+        ],
+        backend,
     )
 
 
-def viscosity_estimate(mode: str) -> float:
-    """Estimated wall seconds of the viscosity-sensitivity cell in ``mode``."""
-    end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
-    runs = [Params(viscous_term=t, n_rings=QUICK_RINGS, viscosity=nu, end_time=end) for nu in SENSITIVITY_NUS
-            for t in ("monaghan", "morris")]  # fmt: skip
-    return _estimate(runs)
+def viscosity_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the viscosity-sensitivity cell in ``mode`` with ``backend``."""
+    return _estimate(_sensitivity_runs(mode), backend)
 
 
 def cells() -> list[Cell]:
     def table(name: str) -> Cell:
-        estimates = {mode: table_estimate(name, mode) for mode in ("quick", "full")}
-        return Cell(f"rigid-rotation-table-{name}", SECTION, _table_cell(name), estimate_s=estimates)
+        return Cell(
+            f"rigid-rotation-table-{name}",
+            SECTION,
+            _table_cell(name),
+            estimate=lambda mode, backend: table_estimate(name, mode, backend),
+        )
 
     return [
         table("II"),
         table("III"),
         table("IV"),
-        Cell(
-            "rigid-rotation-viscosity",
-            SECTION,
-            viscosity_sensitivity_cell,
-            estimate_s={mode: viscosity_estimate(mode) for mode in ("quick", "full")},
-        ),
+        Cell("rigid-rotation-viscosity", SECTION, viscosity_sensitivity_cell, estimate=viscosity_estimate),
     ]

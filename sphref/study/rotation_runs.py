@@ -5,7 +5,8 @@
 eq. 23 (:func:`sphref.diagnostics.rotation_error`, the centre particle left
 out) at each snapshot and at the end time, ``L(t)``, ``K(t)``, the final
 ``v_theta`` profile, and any blow-up with its reason. :func:`plot_runs`
-draws ``v_theta(r)``, ``L(t)`` and ``K(t)`` of several runs;
+draws ``v_theta(r)``, ``L(t)`` and ``K(t)`` of several runs and saves the
+curves it drew beside the PNG (:func:`sphref.study.result.save_figure_data`);
 :func:`angular_momentum_drift` is the largest relative change of ``L``.
 
 Cost: O(N) per snapshot read.
@@ -30,6 +31,7 @@ from ..output import RunRecord
 from ..particles import Particles
 from ..scenes.rigid_rotation import CENTRE_PARTICLE
 from . import paper, tables
+from .result import save_figure_data
 
 
 @dataclass
@@ -163,6 +165,18 @@ def rotation_result(record: RunRecord, *, relative_errors: bool = True) -> Rotat
     )
 
 
+def _json_floats(values: FloatArray | Sequence[float]) -> list[float | None]:
+    """``values`` as a list of floats, ``None`` where not finite (strict JSON)."""
+    return [float(v) if math.isfinite(v) else None for v in np.asarray(values, dtype=float).ravel()]
+
+
+def _relative_change_percent(series: Sequence[float]) -> list[float | None]:
+    """``100 (s(t) / s(t0) - 1)``, as :func:`plot_runs` draws it (empty when ``s(t0)`` is 0)."""
+    if not series or series[0] == 0:
+        return []
+    return _json_floats(100 * (np.asarray(series, dtype=float) / series[0] - 1.0))
+
+
 def _relative_drift(series: Sequence[float]) -> float:
     values = np.asarray(series, dtype=float)
     if values.size == 0 or values[0] == 0:
@@ -197,7 +211,8 @@ def plot_runs(
     one per result or ``None``; filled star) —, and the relative change of the
     fluid's angular momentum and kinetic energy against time (start values in
     the legend: the discrete disc's L(0) lies ``(1 + 1/nr)^2``-like above the
-    continuum's)."""
+    continuum's). The curves drawn are saved beside the PNG
+    (``<stem>.json``, :func:`sphref.study.result.save_figure_data`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -209,6 +224,7 @@ def plot_runs(
     ax_v, ax_e, ax_l, ax_k = grid.ravel()
     r_max = 0.0
     points = list(paper_points) if paper_points is not None else [None] * len(results)
+    drawn: list[dict[str, Any]] = []
     for k, (res, point) in enumerate(zip(results, points, strict=True)):
         colour, ls, marker = tables.curve_style(k)
         style = {"color": colour, "ls": ls, "lw": 1.0}
@@ -222,23 +238,35 @@ def plot_runs(
             label += f", L(0) = {res.angular_momentum[0]:.4g}"
         if res.kinetic_energy:
             label += f", K(0) = {res.kinetic_energy[0]:.4g}"
+        curve: dict[str, Any] = {
+            "label": label,
+            "profile_r": [],
+            "profile_v_theta": [],
+            "error_r": [],
+            "error": [],
+            "max_re_r": None,
+            "max_re": None,
+            "paper_point": list(point) if point is not None else None,
+            "t": list(res.t),
+            "angular_momentum_change": _relative_change_percent(res.angular_momentum),
+            "kinetic_energy_change": _relative_change_percent(res.kinetic_energy),
+        }
+        drawn.append(curve)
         if res.profile_r:
             r = np.asarray(res.profile_r)
             v = np.asarray(res.profile_v_theta)
             ax_v.plot(r, v, marker=marker, ms=3, mfc="none", label=label, **style)
+            curve["profile_r"], curve["profile_v_theta"] = _json_floats(r), _json_floats(v)
             r_max = max(r_max, float(r.max()))
             if exact_profile is None:
                 inside = r > 0
-                ax_e.semilogy(
-                    r[inside],
-                    np.abs(v[inside] / (omega * r[inside]) - 1.0) + 1e-16,
-                    marker=marker,
-                    ms=3,
-                    mfc="none",
-                    **style,
-                )
+                error = np.abs(v[inside] / (omega * r[inside]) - 1.0)
+                ax_e.semilogy(r[inside], error + 1e-16, marker=marker, ms=3, mfc="none", **style)
+                curve["error_r"], curve["error"] = _json_floats(r[inside]), _json_floats(error)
             else:
-                ax_e.plot(r, 100 * (v - exact_profile(r)), marker=marker, ms=3, mfc="none", **style)
+                error = 100 * (v - exact_profile(r))
+                ax_e.plot(r, error, marker=marker, ms=3, mfc="none", **style)
+                curve["error_r"], curve["error"] = _json_floats(r), _json_floats(error)
         if (
             exact_profile is None
             and res.max_relative_error is not None
@@ -253,6 +281,7 @@ def plot_runs(
                 mec=colour,
                 ls="none",
             )
+            curve["max_re_r"], curve["max_re"] = res.max_relative_error_r, res.max_relative_error
         if point is not None:
             ax_e.semilogy([point[0]], [point[1]], marker="*", ms=12, color=colour, ls="none")
         if res.angular_momentum and res.angular_momentum[0] != 0:
@@ -262,14 +291,15 @@ def plot_runs(
         if res.kinetic_energy and res.kinetic_energy[0] != 0:
             ax_k.plot(res.t, 100 * (np.asarray(res.kinetic_energy) / res.kinetic_energy[0] - 1.0), **style)
     rr = np.linspace(0.0, max(r_max, 1e-9), 200)
+    reference = exact_profile(rr) if exact_profile is not None else omega * rr
     if exact_profile is not None:
-        ax_v.plot(rr, exact_profile(rr), "k-", lw=2.2, alpha=0.35, label="exact")
+        ax_v.plot(rr, reference, "k-", lw=2.2, alpha=0.35, label="exact")
         ax_e.axhline(0.0, color="k", lw=0.8)
         ax_e.set(
             xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]", title="profile error (bin means)"
         )
     else:
-        ax_v.plot(rr, omega * rr, "k-", lw=2.2, alpha=0.35, label="Omega r")
+        ax_v.plot(rr, reference, "k-", lw=2.2, alpha=0.35, label="Omega r")
         ax_e.plot([], [], "ko", mfc="none", ms=8, ls="none", label="max RE of eq. 23 (ours, per particle)")
         ax_e.plot([], [], "k*", ms=10, ls="none", label="max RE printed by the paper")
         ax_e.legend(fontsize=7, loc="upper right", frameon=False)
@@ -298,4 +328,25 @@ def plot_runs(
     fig.tight_layout(rect=(0, 0.03 + 0.025 * math.ceil(len(labels) / 2), 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    explained = (
+        "error: |v_theta / (Omega r) - 1| [-] of the bin means at error_r [m] (drawn + 1e-16 on the log "
+        "axis); max_re [-] at max_re_r [m]: eq. 23's max RE at the end time (null: not reached); "
+        "paper_point: the paper's printed (r(max RE) [m], max RE [-]) or null; reference: Omega r"
+        if exact_profile is None
+        else "error: 100 (v_theta - v_exact) / (Omega R) [%] of the bin means at error_r [m]; "
+        "reference: the exact profile"
+    )
+    save_figure_data(
+        path,
+        {
+            "title": ax_v.get_title(),
+            "omega": omega,
+            "runs": drawn,
+            "reference": {"r": _json_floats(rr), "v_theta": _json_floats(reference)},
+        },
+        description="per run (runs, in legend order): profile_r [m] and profile_v_theta [m/s], the "
+        f"bin-mean v_theta at the last snapshot; {explained} (its r [m] and v_theta [m/s]); t [s] with "
+        "angular_momentum_change and kinetic_energy_change: L(t) / L(0) - 1 and K(t) / K(0) - 1 [%] "
+        "of the fluid (empty when the start value is 0); null: not finite",
+    )
     return path

@@ -5,14 +5,17 @@ parameters the scan does not give (nu, the start time t0, where the wall is).
 :func:`run` runs the scene (:mod:`sphref.scenes.spin_down`) and compares
 its end profile with the exact one (:func:`profile_error`: RMS and max of
 ``v_theta - v_exact(r)`` over fluid particles, over ``Omega R``), writing
-``spin_down.png``; :func:`run_comparison` runs each term at each nr and
-:func:`comparison_markdown` tabulates the errors with the paper's claims.
-The measured errors: benchmarks/STUDY_RESULTS.md.
+``spin_down.png``; :func:`run_comparison` runs each term at each nr with
+the cell's backend and :func:`comparison_blocks` tabulates the errors with
+the paper's claims and the verdicts. The measured errors:
+benchmarks/STUDY_RESULTS.md.
 
-Cost: nr = 22 to t = 1.14 is about 1400 steps of 2030 particles (~1.5 µs
-per particle-step); quick: profiles at nr = 22 and 44 for three terms and
-seven sensitivity runs (Morris); full adds nr = 88 and every term in the
-sensitivity.
+Cost: nr = 22 to t = 1.14 is about 1400 steps of 2030 particles, seconds
+to a minute on two cores; quick: profiles at nr = 22 and 44 for three terms
+and seven sensitivity runs (Morris); full adds nr = 88 and every term in the
+sensitivity. Estimates: :func:`profiles_estimate` and
+:func:`unknowns_estimate` (the one cost model); the measured times:
+benchmarks/STUDY_RESULTS.md.
 Command: ``sphref reproduce --only spin-down-profiles --out DIR``.
 """
 
@@ -27,14 +30,15 @@ from typing import Any
 
 import numpy as np
 
-from .. import diagnostics, layouts
+from .. import backends, diagnostics
 from .._types import FloatArray
 from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
 from ..scenes.spin_down import Params, exact_v_theta, wall_radius
 from . import paper, tables, verdicts
-from .cell import Cell
+from .cell import Cell, Context
+from .result import Block, CellResult, Heading, Table, Text, Verdicts, figure, save_figure_data
 from .rotation_runs import RotationResult, plot_runs, rotation_result
 from .runs import estimated_seconds, run_case
 
@@ -86,15 +90,20 @@ _DEFAULT_PARAMS = Params()
 
 
 def run(
-    params: Params = _DEFAULT_PARAMS, out_dir: str | Path = "runs/spin-down", *, progress: bool = False
+    params: Params = _DEFAULT_PARAMS,
+    out_dir: str | Path = "runs/spin-down",
+    *,
+    backend: str = backends.DEFAULT,
+    progress: bool = False,
 ) -> SpinDownResult:
-    """Run the spin-down into ``out_dir``; returns the run record and the
-    profile error against Batchelor at the end time, and writes
-    ``spin_down.png`` (profile with the exact curve, L(t), K(t))."""
+    """Run the spin-down into ``out_dir`` with ``backend``; returns the run
+    record and the profile error against Batchelor at the end time, and
+    writes ``spin_down.png`` (profile with the exact curve, L(t), K(t)) and
+    its data ``spin_down.json``."""
     scene = spin_down.SpinDown()
     setup = prepare(scene, params)  # before resolving dx, so a bad --dx is reported
     params = resolved(params)
-    run_scene(scene, params, out_dir, setup=setup, progress=progress)
+    run_scene(scene, params, out_dir, setup=setup, progress=progress, backend=backend)
     result = _collect(RunRecord.load(out_dir))
     plot_runs(
         [result.run],
@@ -105,14 +114,15 @@ def run(
     return result
 
 
-def run_or_reuse(params: Params, out_dir: Path, *, progress: bool = False) -> SpinDownResult:
-    """:func:`run`, but a finished run with the same parameters already in
-    ``out_dir`` is read back instead (an interrupted cell resumes); an error
-    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+def run_or_reuse(params: Params, out_dir: Path, *, backend: str, progress: bool = False) -> SpinDownResult:
+    """:func:`run`, but a finished run with the same parameters and
+    ``backend`` already in ``out_dir`` is read back instead (an interrupted
+    cell resumes); an error raised by the run becomes its status
+    (:func:`sphref.study.runs.run_case`)."""
     scene = spin_down.SpinDown()
     prepare(scene, params)  # a bad parameter is reported before anything runs
     params = resolved(params)
-    result = _collect(run_case(scene, params, out_dir, progress=progress))
+    result = _collect(run_case(scene, params, out_dir, backend=backend, progress=progress))
     plot_runs(
         [result.run],
         out_dir / "spin_down.png",
@@ -165,18 +175,22 @@ def _collect(record: RunRecord) -> SpinDownResult:
 def run_comparison(
     out_dir: str | Path,
     *,
+    backend: str,
     models: Sequence[str] = ("monaghan", "morris", "takeda"),
     n_rings: Sequence[int] = (22,),
     progress: bool = False,
     **overrides: Any,
 ) -> list[SpinDownResult]:
-    """The Figs 6–7 analogue: each term at each nr, into
-    ``out_dir/<model>-nr<nr>``; writes ``out_dir/spin_down_profiles.png``."""
+    """The Figs 6–7 analogue: each term at each nr with ``backend``, into
+    ``out_dir/<model>-nr<nr>``; writes ``out_dir/spin_down_profiles.png``
+    and its data ``spin_down_profiles.json``."""
     results = []
     for n in n_rings:
         for model in models:
             params = Params(viscous_term=model, n_rings=n, **overrides)
-            results.append(run_or_reuse(params, Path(out_dir) / f"{model}-nr{n}", progress=progress))
+            results.append(
+                run_or_reuse(params, Path(out_dir) / f"{model}-nr{n}", backend=backend, progress=progress)
+            )
     plot_profiles(results, Path(out_dir) / "spin_down_profiles.png")
     return results
 
@@ -184,18 +198,20 @@ def run_comparison(
 def nu_sensitivity(
     out_dir: str | Path,
     *,
+    backend: str,
     nus: Sequence[float] = (0.01, 0.02, 0.05),
     models: Sequence[str] = ("monaghan", "morris", "takeda"),
     n_rings: int = 22,
     progress: bool = False,
     **overrides: Any,
 ) -> list[SpinDownResult]:
-    """The same comparison for several ``nu`` (the unknown parameter), into
-    ``out_dir/nu<nu>/<model>-nr<nr>``."""
+    """The same comparison for several ``nu`` (the unknown parameter) with
+    ``backend``, into ``out_dir/nu<nu>/<model>-nr<nr>``."""
     results = []
     for nu in nus:
         results += run_comparison(
             Path(out_dir) / f"nu{nu:g}",
+            backend=backend,
             models=models,
             n_rings=(n_rings,),
             progress=progress,
@@ -208,7 +224,9 @@ def nu_sensitivity(
 def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     """``v_theta`` of every fluid particle against ``r`` at the end, one column
     per nr, each term in its colour and marker, with Batchelor's curve (top);
-    each particle's error ``(v_theta - v_exact) / (Omega R)`` in per cent (bottom)."""
+    each particle's error ``(v_theta - v_exact) / (Omega R)`` in per cent
+    (bottom). The points drawn are saved beside the PNG (``<stem>.json``,
+    :func:`sphref.study.result.save_figure_data`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -222,6 +240,7 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     )
     markers = {"monaghan": "o", "morris": "s", "takeda": "^"}
     colours = {"monaghan": "tab:blue", "morris": "tab:orange", "takeda": "tab:green"}
+    drawn: dict[str, dict[str, Any]] = {}
     for column, n in enumerate(rings):
         axis, axis_err = axes[0, column], axes[1, column]
         drawn_exact = False
@@ -241,8 +260,16 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
             r = np.asarray(res.particle_r)
             v = np.asarray(res.particle_v_theta)
             exact_v = np.asarray(res.exact_v_theta)
+            error = 100 * (v - exact_v) / res.velocity_scale
             axis.plot(r, v, label=f"{name} (RMS err {tables.format_number(res.rms_error)})", **style)
-            axis_err.plot(r, 100 * (v - exact_v) / res.velocity_scale, **style)
+            axis_err.plot(r, error, **style)
+            drawn[f"{res.run.model} nr={n}"] = {
+                "r": r,
+                "v_theta": v,
+                "exact_v_theta": exact_v,
+                "error": error,
+                "rms_error": res.rms_error,
+            }
             if not drawn_exact:
                 axis.plot(r, exact_v, "k-", lw=1.2, label="Batchelor (exact)")
                 drawn_exact = True
@@ -253,51 +280,64 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    save_figure_data(
+        path,
+        drawn,
+        description="per term and nr (runs that reached the end time): r [m] of each fluid particle, "
+        "sorted, its v_theta [m/s], Batchelor's exact v_theta(r) [m/s], error: 100 (v_theta - v_exact) / "
+        "(Omega R) [%]; rms_error: RMS (v_theta - v_exact) / (Omega R) [-]",
+    )
     return path
 
 
-def comparison_markdown(results: Sequence[SpinDownResult]) -> str:
-    """Table of RMS/max profile errors per term and nr, with the paper's
-    qualitative claim (Figs 6-7 have no numbers) and a sentence on trends."""
-    rows = []
-    for res in results:
-        rows.append(
-            {
-                "model": paper.PAPER_NAMES[res.run.model],
-                "nr": res.run.n_rings,
-                "nu": res.run.nu,
-                "t0": res.start_time,
-                "offset": res.wall_offset,
-                "status": "ok" if res.run.ok else f"blow-up at t = {tables.format_number(res.run.t_reached)}",
-                "rms": res.rms_error,
-                "max": res.max_error,
-                "r": res.max_error_r,
-                "peak": peak_excess_percent(res),
-            }
-        )
-    columns = [
+def comparison_rows(results: Sequence[SpinDownResult]) -> list[dict[str, Any]]:
+    """One row per run: its settings, status, RMS and max profile error and
+    the peak's excess (see :func:`comparison_blocks`)."""
+    return [
+        {
+            "model": paper.PAPER_NAMES[res.run.model],
+            "nr": res.run.n_rings,
+            "nu": res.run.nu,
+            "t0": res.start_time,
+            "offset": res.wall_offset,
+            "status": "ok" if res.run.ok else f"blow-up at t = {tables.format_number(res.run.t_reached)}",
+            "rms": res.rms_error,
+            "max": res.max_error,
+            "r": res.max_error_r,
+            "peak": peak_excess_percent(res),
+        }
+        for res in results
+    ]
+
+
+def comparison_columns() -> list[tables.Column]:
+    """The columns of the profiles table (see :func:`comparison_rows`)."""
+    return [
         tables.Column("term", "model"),
         tables.Column("nr", "nr"),
-        tables.Column("nu", "nu"),
-        tables.Column("t0", "t0"),
+        tables.Column("nu", "nu", units="m^2/s"),
+        tables.Column("t0", "t0", units="s"),
         tables.Column("wall offset / dr", "offset"),
         tables.Column("run", "status"),
         tables.Column("RMS |v - v_exact| / (Omega R)", "rms"),
         tables.Column("max", "max"),
-        tables.Column("r of max", "r"),
-        tables.Column("peak v_theta / exact peak - 1 %", "peak", 2),
+        tables.Column("r of max", "r", units="m"),
+        tables.Column("peak v_theta / exact peak - 1", "peak", 2, units="%"),
     ]
-    text = tables.markdown_table(columns, rows)
-    sentences = [
-        f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"
+
+
+def comparison_blocks(results: Sequence[SpinDownResult]) -> list[Block]:
+    """Table of RMS/max profile errors per term and nr, with the paper's
+    qualitative claim (Figs 6-7 have no numbers) and the verdicts."""
+    rows = comparison_rows(results)
+    blocks: list[Block] = [
+        Table(tuple(comparison_columns()), tuple(rows)),
+        Text(f"Paper (Fig. 6): {paper.FIGURE_CLAIMS['fig6']} Paper (Fig. 7): {paper.FIGURE_CLAIMS['fig7']}"),
     ]
-    return (
-        text
-        + "\n"
-        + " ".join(sentences)
-        + "\n\n"
-        + verdicts.lines(comparison_verdicts(rows), investigated="docs/investigations.md#spin-down")
-    )
+    found = comparison_verdicts(rows)
+    if found:
+        blocks.append(Verdicts(tuple(found), investigated="docs/investigations.md#spin-down"))
+    return blocks
 
 
 def peak_excess_percent(res: SpinDownResult) -> float | None:
@@ -348,25 +388,70 @@ def comparison_verdicts(rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict
     return found
 
 
-def profiles_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    rings = RINGS[mode]
-    results = run_comparison(cell_dir, models=TERMS, n_rings=rings, progress=sys.stderr.isatty(), **OVERRIDES)
-    markdown = (
-        comparison_markdown(results)
-        + f"\n![spin-down profiles](cells/{cell_dir.name}/spin_down_profiles.png)\n"
+def profiles_cell(ctx: Context) -> CellResult:
+    results = run_comparison(
+        ctx.dir,
+        backend=ctx.backend,
+        models=TERMS,
+        n_rings=RINGS[ctx.mode],
+        progress=sys.stderr.isatty(),
+        **OVERRIDES,
     )
-    reduced = "spin-down profiles at nr = 22 and 44 (full adds 88)" if mode == "quick" else None
-    return {"markdown": markdown, "reduced": reduced, "runs": [result.as_dict() for result in results]}
+    image = ctx.dir / "spin_down_profiles.png"
+    blocks = [
+        *comparison_blocks(results),
+        figure(image, "spin-down profiles", image.with_suffix(".json"), cell_dir=ctx.dir),
+    ]
+    reduced = "spin-down profiles at nr = 22 and 44 (full adds 88)" if ctx.mode == "quick" else None
+    return CellResult(tuple(blocks), reduced=reduced, data={"runs": [res.as_dict() for res in results]})
 
 
-def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    terms = ("morris",) if mode == "quick" else TERMS
+def unknowns_columns() -> list[tables.Column]:
+    """The columns of the unknowns table."""
+    return [
+        tables.Column("term", "term"),
+        tables.Column("varied", "varied"),
+        tables.Column("nu", "nu", units="m^2/s"),
+        tables.Column("t0", "t0", units="s"),
+        tables.Column("wall offset / dr", "wall"),
+        tables.Column("run", "status"),
+        tables.Column("RMS error / (Omega R)", "rms"),
+        tables.Column("max error", "max"),
+        tables.Column("peak / exact peak - 1", "peak", 2, units="%"),
+    ]
+
+
+def unknowns_blocks(rows: Sequence[dict[str, Any]]) -> list[Block]:
+    """The unknowns section: the defaults and why, the table of ``rows``, how
+    far each unknown moves the error, and why there is no verdict."""
+    return [
+        Heading("Sensitivity to the unknowns (nu, t0, where the wall is)"),
+        Text(
+            f"Defaults: nu = {spin_down.DEFAULT_NU:g} (the wall layer sqrt(nu t) = 0.24 at t = 1.14 spans "
+            "5 ring spacings at nr = 22, so the particles resolve it), "
+            f"t0 = {spin_down.DEFAULT_START_TIME:g} (the exact start's wall layer is then about one "
+            "smoothing length thick), no-slip wall half a spacing beyond the last fluid ring (each boundary "
+            "particle stands for the area from half a spacing inside it). nr = 22, t = 1.14."
+        ),
+        Table(tuple(unknowns_columns()), tuple(rows)),
+        Text(_spread_sentence(rows)),
+        Text("*No verdict: the paper gives neither these parameters nor a claim about them.*"),
+    ]
+
+
+def _unknowns_terms(mode: str) -> tuple[str, ...]:
+    return ("morris",) if mode == "quick" else TERMS
+
+
+def unknowns_cell(ctx: Context) -> CellResult:
     rows = []
-    for term in terms:
+    for term in _unknowns_terms(ctx.mode):
         for label, overrides in UNKNOWNS:
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
             params = Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES})
-            result = run_or_reuse(params, cell_dir / f"{term}-{name}", progress=sys.stderr.isatty())
+            result = run_or_reuse(
+                params, ctx.dir / f"{term}-{name}", backend=ctx.backend, progress=sys.stderr.isatty()
+            )
             rows.append(
                 {
                     "term": term,
@@ -380,34 +465,11 @@ def unknowns_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                     "peak": peak_excess_percent(result),
                 }
             )
-    columns = [
-        tables.Column("term", "term"),
-        tables.Column("varied", "varied"),
-        tables.Column("nu", "nu"),
-        tables.Column("t0", "t0"),
-        tables.Column("wall offset / dr", "wall"),
-        tables.Column("run", "status"),
-        tables.Column("RMS error / (Omega R)", "rms"),
-        tables.Column("max error", "max"),
-        tables.Column("peak / exact peak - 1 %", "peak", 2),
-    ]
-    markdown = (
-        "### Sensitivity to the unknowns (nu, t0, where the wall is)\n\n"
-        f"Defaults: nu = {spin_down.DEFAULT_NU:g} (the wall layer sqrt(nu t) = 0.24 at t = 1.14 spans "
-        f"5 ring spacings at nr = 22, so the particles resolve it), t0 = {spin_down.DEFAULT_START_TIME:g} "
-        "(the exact start's wall layer is then about one smoothing length thick), no-slip wall half a "
-        "spacing beyond the last fluid ring (each boundary particle stands for the area from half a "
-        "spacing inside it). nr = 22, t = 1.14.\n\n"
-        + tables.markdown_table(columns, rows)
-        + "\n"
-        + _spread_sentence(rows)
-        + "\n\n*No verdict: the paper gives neither these parameters nor a claim about them.*\n"
-    )
-    reduced = "unknowns: Morris only (full: all three terms)" if mode == "quick" else None
-    return {"markdown": markdown, "reduced": reduced, "rows": rows}
+    reduced = "unknowns: Morris only (full: all three terms)" if ctx.mode == "quick" else None
+    return CellResult(tuple(unknowns_blocks(rows)), reduced=reduced, data={"rows": rows})
 
 
-def _spread_sentence(rows: list[dict[str, Any]]) -> str:
+def _spread_sentence(rows: Sequence[dict[str, Any]]) -> str:
     """How far the RMS error moves when each unknown is varied, per term (from the rows)."""
     parts = []
     for term in dict.fromkeys(row["term"] for row in rows):
@@ -441,36 +503,31 @@ UNKNOWNS: tuple[tuple[str, dict[str, Any]], ...] = (
 )
 
 
-def _estimate(runs: Sequence[Params]) -> float:
-    return sum(
-        estimated_seconds(layouts.ring_particle_count(p.n_rings + p.boundary_rows), resolved(p)) for p in runs
-    )
+def _estimate(runs: Sequence[Params], backend: str) -> float:
+    """Estimated wall seconds of ``runs`` with ``backend`` (:func:`sphref.study.runs.estimated_seconds`)."""
+    scene = spin_down.SpinDown()
+    return sum(estimated_seconds(scene, p, backend) for p in runs)
 
 
-def profiles_estimate(mode: str) -> float:
-    """Estimated wall seconds of the profiles cell in ``mode``."""
-    return _estimate([Params(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS])
+def profiles_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the profiles cell in ``mode`` with ``backend``."""
+    return _estimate([Params(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS], backend)
 
 
-def unknowns_estimate(mode: str) -> float:
-    """Estimated wall seconds of the unknowns cell in ``mode``."""
-    terms = ("morris",) if mode == "quick" else TERMS
+def unknowns_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the unknowns cell in ``mode`` with ``backend``."""
     return _estimate(
         [
             dataclasses.replace(Params(viscous_term=t, n_rings=UNKNOWNS_RINGS), **o)
-            for t in terms
+            for t in _unknowns_terms(mode)
             for _, o in UNKNOWNS
-        ]
+        ],
+        backend,
     )
 
 
 def cells() -> list[Cell]:
-    modes = ("quick", "full")
     return [
-        Cell(
-            "spin-down-profiles", SECTION, profiles_cell, estimate_s={m: profiles_estimate(m) for m in modes}
-        ),
-        Cell(
-            "spin-down-unknowns", SECTION, unknowns_cell, estimate_s={m: unknowns_estimate(m) for m in modes}
-        ),
+        Cell("spin-down-profiles", SECTION, profiles_cell, estimate=profiles_estimate),
+        Cell("spin-down-unknowns", SECTION, unknowns_cell, estimate=unknowns_estimate),
     ]
