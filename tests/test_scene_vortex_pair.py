@@ -200,51 +200,197 @@ def tiny_pair_study(monkeypatch):
 
 
 def test_pair_terms_and_variants_cells_hold_the_papers_claims(tmp_path, tiny_pair_study):
+    from sphref.output import RunRecord
+    from sphref.study import render
+    from sphref.study.cell import Context
+
     study = tiny_pair_study
     cell = tmp_path / "cells" / "vortex-pair-terms"
     cell.mkdir(parents=True)
-    result = study.terms_cell(cell, "quick")
-    text = result["markdown"]
+    result = study.terms_cell(Context(cell, "quick", "reference"))
+    text = render.cell_markdown("vortex-pair-terms", result)
     assert "870591" in text  # the paper's particle count for nr = 526
     assert "TVT departs near t = 6" in text  # the paper's claim, quoted
-    assert [r["term"] for r in result["rows"]] == ["morris (MVT)", "monaghan (MCGVT)", "takeda (TVT)"]
-    assert all(r["status"] == "ok" and r["end_t"] == pytest.approx(0.2) for r in result["rows"])
+    rows = result.data["rows"]
+    assert [r["term"] for r in rows] == ["morris (MVT)", "monaghan (MCGVT)", "takeda (TVT)"]
+    assert all(r["status"] == "ok" and r["end_t"] == pytest.approx(0.2) for r in rows)
     # t = 0 error is the sampling floor: particle max below the continuous max, by < 1 % at dx = 0.6
-    assert all(-1.0 < r["err_0"] < 0.0 for r in result["rows"])
-    assert "reduced" in result and "870591" in result["reduced"]
+    assert all(-1.0 < r["err_0"] < 0.0 for r in rows)
+    assert result.reduced is not None and "870591" in result.reduced
+    # every run on the cell's backend (not the library's default, numpy)
+    for term in ("morris", "monaghan", "takeda"):
+        assert RunRecord.load(cell / term).config["backend"] == "reference"
+    # the figure's data beside its PNG: the reference and each run's curve
+    assert [f.image for f in result.figures()] == ["vortex_pair_terms.png"]
+    saved = json.loads((cell / "vortex_pair_terms.json").read_text())
+    assert set(saved["data"]) == {"spectral reference", *(r["term"] for r in rows)}
+    morris = saved["data"]["morris (MVT)"]
+    assert morris["max_speed"] == RunRecord.load(cell / "morris").series["max_speed"].tolist()
+    assert morris["error_percent"][0] == pytest.approx(rows[0]["err_0"])
+    # the velocity-noise rows from the particle snapshots (at the start and the end, t = 0.2)
+    noise = [(r["term"], r["t"]) for r in result.data["noise"]]
+    assert noise == [(r["term"], t) for r in rows for t in (0.0, pytest.approx(0.2))]
+    assert "#### Why the particle maximum runs above the reference: velocity noise" in text
+
     cell = tmp_path / "cells" / "vortex-pair-variants"
     cell.mkdir(parents=True)
-    result = study.variants_cell(cell, "quick")
-    labels = [r["variant"] for r in result["rows"]]
+    result = study.variants_cell(Context(cell, "quick", "numpy"))
+    rows = result.data["rows"]
+    labels = [r["variant"] for r in rows]
     assert labels[0].startswith("baseline") and any("relaxation" in v for v in labels)
-    assert result["rows"][0]["diff_base"] == 0.0
-    assert "relaxed" in next(r["note"] for r in result["rows"] if "relaxation" in r["variant"])
-    assert "negligibly" in result["markdown"]  # the paper's re-initialisation claim, quoted
+    assert rows[0]["diff_base"] == 0.0
+    assert "relaxed" in next(r["note"] for r in rows if "relaxation" in r["variant"])
+    assert "negligibly" in render.cell_markdown("vortex-pair-variants", result)  # the paper's claim, quoted
+    saved = json.loads((cell / "vortex_pair_variants.json").read_text())
+    assert set(saved["data"]) == {"spectral reference", *labels}
 
 
 def test_pair_viscosity_reading_cell(tmp_path, tiny_pair_study):
-    result = tiny_pair_study.reading_cell(tmp_path, "quick")
-    rows = result["rows"]
+    from sphref.study import render
+    from sphref.study.cell import Context
+
+    result = tiny_pair_study.reading_cell(Context(tmp_path, "quick", "numpy"))
+    rows = result.data["rows"]
     assert [r["nu"] for r in rows] == [pytest.approx(math.pi / 100), pytest.approx(0.01)]
     # a/b at t = 35 grows with nu (a^2 ~ r0^2 + 4 nu t at this coarse grid too)
     assert rows[0]["ab_35"] > rows[1]["ab_35"]
-    assert "Gamma/(pi nu)" in result["markdown"]
+    assert "Gamma/(pi nu)" in render.cell_markdown("vortex-pair-viscosity-reading", result)
+    assert result.reduced is not None and "N = 32" in result.reduced
 
 
-def test_pair_cells_listed_with_opt_in_paper_resolution():
+def _terms_row(term: str, err_max: float) -> dict[str, object]:
+    from sphref.study import paper
+
+    row: dict[str, object] = {f"err_{t:g}": 0.25 for t in (0.0, 2.0, 6.0, 10.0, 14.0)}
+    return {
+        "term": f"{term} ({paper.PAPER_NAMES[term]})",
+        **row,
+        "err_max": err_max,
+        "t_err_max": 6.0,
+        "err_3_5": 0.5,
+        "end_t": 14.0,
+        "n": 8661,
+        "seconds": 20.0,
+        "status": "ok",
+    }
+
+
+def test_pair_blocks_render_the_tables_and_the_verdicts():
+    from sphref.study import render
+    from sphref.study import vortex_pair as study
+    from sphref.study.result import CellResult
+
+    rows = [_terms_row("morris", 1.0), _terms_row("monaghan", 1.5), _terms_row("takeda", 4.0)]
+    noise = [
+        {"term": "morris (MVT)", "t": t, "particle_err": pe, "smoothed_err": se, "noise_rms": 0.01,
+         "noise_max": nm}
+        for t, pe, se, nm in ((2.0, 0.5, -0.5, 0.02), (6.0, 1.0, -0.25, 0.05))
+    ]  # fmt: skip
+    text = render.cell_markdown(
+        "vortex-pair-terms", CellResult(tuple(study.terms_blocks(rows, noise, vp.Params(dx=0.3))))
+    )
+    assert (
+        "| term | particles | err t=0 (%) | err t=2 (%) | err t=6 (%) | err t=10 (%) | err t=14 (%) | "
+        "max abs err (%) | at t (s) | max abs err t in [3,5] (%) | reached t (s) | run (s) | status |"
+    ) in text
+    assert "| takeda (TVT) | 8661 | 0.25 | 0.25 | 0.25 | 0.25 | 0.25 | 4 | 6 | 0.5 | 14 | 20 | ok |" in text
+    assert (
+        "**Verdict: agrees** — Figs 15–17: MCGVT and MVT agree with the reference — largest |error| of the "
+        "max speed against the spectral reference to t = 14: MCGVT 1.50 %, MVT 1.00 %, every one within 2 %."
+    ) in text
+    assert "**Verdict: agrees** — Figs 15–17: TVT departs from the reference, unlike MCGVT and MVT" in text
+    assert "| term | t (s) | particle max err (%) | smoothed max err (%) | \\|v - <v>\\| rms (m/s) |" in text
+    assert "| morris (MVT) | 6 | 1 | -0.25 | 0.01 | 0.05 |" in text
+    assert "the excess of the particle maximum is carried by a few noisy particles" in text
+
+    base = {**_terms_row("morris", 5.0), "variant": "baseline: Tait gamma 7", "diff_base": 0.0, "note": None}
+    variants = [
+        base,
+        {**base, "variant": "Tait gamma 1", "diff_base": 0.25},
+        {**base, "variant": "MLS density re-initialisation every 10 steps", "diff_base": 1.0},
+    ]
+    text = render.cell_markdown(
+        "vortex-pair-variants", CellResult(tuple(study.variants_blocks(variants, vp.Params(dx=0.3))))
+    )
+    assert "| max abs diff from baseline (%) | reached t (s) | run (s) | note | status |" in text
+    assert "| Tait gamma 1 | 8661 |" in text
+    assert "**Verdict: agrees** — Fig. 20: Tait gamma 1 and gamma 7 give alike curves — " in text
+    assert (
+        "**Verdict: not reproduced** — §5.6: MLS density re-initialisation every 10 steps changes the "
+        "results negligibly — it moves the curve by up to 1.00 % from the baseline"
+    ) in text
+
+    reading = [
+        {"reading": "nu = pi/100 (Re = Gamma/nu = 100, the paper's formula)", "nu": math.pi / 100,
+         "merger": 53.8, "ab_35": 0.3, "seconds": 4.0},
+        {"reading": "nu = 0.01 (Re = Gamma/(pi nu) = 100, the Lamb-Oseen convention)", "nu": 0.01,
+         "merger": 120.0, "ab_35": 0.2, "seconds": 4.0},
+    ]  # fmt: skip
+    grid = study.reading_plan("quick")[0][1]
+    text = render.cell_markdown(
+        "vortex-pair-viscosity-reading", CellResult(tuple(study.reading_blocks(reading, grid)))
+    )
+    assert "| reading | nu (m^2/s) | merger t (ours, spectral) (s) | a/b at t=35 | a/b at t=70 |" in text
+    assert (
+        "| nu = 0.01 (Re = Gamma/(pi nu) = 100, the Lamb-Oseen convention) | 0.01 | 120 | 0.2 | — |" in text
+    )
+    assert "is closer to nu = 0.01; with nu = pi/100 the pair has merged before the t = 70 snapshot" in text
+    assert (
+        "**Verdict: not reproduced** — Fig. 13 (FEM): separate cores at t = 70 and 105, merging near " in text
+    )
+    assert (
+        "**Verdict: agrees** — Fig. 13 (FEM): separate cores at t = 70 and 105, merging near t = 133, for "
+        "nu = 0.01 — our spectral merger time 120.0" in text
+    )
+
+    row = {**_terms_row("morris", 1.0), "n_paper": 870591, "estimate": 20000}
+    text = render.cell_markdown(
+        "vortex-pair-nr526-morris", CellResult(tuple(study.nr526_blocks("morris", row)))
+    )
+    assert "| term | particles | particles (paper) | err t=0 (%) |" in text
+    assert "| estimated (s) | run (s) | status |" in text
+    assert "| morris (MVT) | 8661 | 870591 | 0.25 |" in text and "| 20000 | 20 | ok |" in text
+    assert "Largest error against the reference to t = 14: 1.00 %." in text
+    assert "**Verdict: agrees** — Figs 15–17 (nr = 526): MVT agrees with the reference — " in text
+
+
+def test_pair_cells_listed_with_opt_in_paper_resolution_and_lazy_estimates(monkeypatch):
     from sphref.study import vortex_pair as study
 
+    probes = []
+
+    def probe(term, backend, **kwargs):
+        probes.append((term, backend))
+        return 5.0 * 3600
+
+    monkeypatch.setattr(study, "nr526_estimate_seconds", probe)
     cells = {c.name: c for c in study.cells()}
+    assert probes == []  # listing the cells runs no probe
     for term in ("morris", "monaghan", "takeda"):
         cell = cells[f"vortex-pair-nr526-{term}"]
-        assert cell.opt_in and cell.estimate_s["full"] > 3600
+        assert cell.opt_in and cell.estimated_seconds("full", "numba") > 3600
+        assert probes[-1] == (term, "numba")  # the probe runs on the backend asked about
     assert not cells["vortex-pair-terms"].opt_in
+    terms = cells["vortex-pair-terms"]
+    assert 0 < terms.estimated_seconds("quick", "numpy") < terms.estimated_seconds("full", "numpy")
+    assert terms.estimated_seconds("quick", "numba") < terms.estimated_seconds("quick", "numpy")
+    assert cells["vortex-pair-variants"].estimated_seconds("full", "numpy") > 0
 
 
-def test_nr526_estimate_is_extrapolated_from_a_measured_probe():
+def test_nr526_estimate_is_extrapolated_from_a_measured_probe_on_the_backend(monkeypatch):
+    from sphref import scenes as scenes_module
     from sphref.study import vortex_pair as study
 
-    seconds = study.nr526_estimate_seconds("morris", probe_dx=0.5, probe_steps=2)
+    built = []
+    original = scenes_module.simulation
+
+    def recording(setup, params, **kwargs):
+        built.append(kwargs.get("backend"))
+        return original(setup, params, **kwargs)
+
+    monkeypatch.setattr(scenes_module, "simulation", recording)
+    seconds = study.nr526_estimate_seconds("morris", "reference", probe_dx=0.5, probe_steps=2)
+    assert built == ["reference"]
     assert math.isfinite(seconds) and seconds > 600  # 870857 particles x 14700 steps
 
 

@@ -297,14 +297,16 @@ def test_nr526_verdict_flips_and_skips_tvt() -> None:
     def row(err: float) -> dict[str, object]:
         return {"err_max": err, "status": "ok"}
 
-    assert (
-        verdicts.parse_lines(vortex_pair.nr526_verdict_text("morris", row(ACCURATE_PERCENT * IN)))[0][0]
-        == AGREES
-    )
-    assert verdicts.parse_lines(vortex_pair.nr526_verdict_text("monaghan", row(ACCURATE_PERCENT * OUT)))[0][
-        0
-    ] == (DIFFERS)
-    assert "No verdict" in vortex_pair.nr526_verdict_text("takeda", row(1.0))
-    assert "did not finish" in vortex_pair.nr526_verdict_text(
-        "morris", {"err_max": None, "status": "blew-up"}
-    )
+    from sphref.study.result import Text, Verdicts
+
+    def words(term: str, judged: dict[str, object]) -> list[str]:
+        (block,) = vortex_pair.nr526_verdict_blocks(term, judged)
+        assert isinstance(block, Verdicts)
+        return _words(list(block.items))
+
+    assert words("morris", row(ACCURATE_PERCENT * IN)) == [AGREES]
+    assert words("monaghan", row(ACCURATE_PERCENT * OUT)) == [DIFFERS]
+    (tvt,) = vortex_pair.nr526_verdict_blocks("takeda", row(1.0))
+    assert isinstance(tvt, Text) and "No verdict" in tvt.markdown
+    (unfinished,) = vortex_pair.nr526_verdict_blocks("morris", {"err_max": None, "status": "blew-up"})
+    assert isinstance(unfinished, Text) and "did not finish" in unfinished.markdown

@@ -1,7 +1,10 @@
 """Study cells for the co-rotating vortex pair (docs/scenes.md#vortex-pair; the paper's §5.6, Figures 13–20).
 
-Cells (each writes its runs and figures into its own folder and returns
-markdown with the paper's claims beside our numbers):
+Cells (each writes its runs and figures into its own folder, with every
+run on the cell's backend, ``ctx.backend``, and returns its tables, figures
+and verdicts as data, :class:`sphref.study.result.CellResult`, with the
+paper's claims beside our numbers; each figure's curves are saved beside its
+PNG as JSON of the same name):
 
 - ``vortex-pair-viscosity-reading``: which ``nu`` the paper meant. The
   spectral reference solver (:mod:`analytic.vortex_pair`) is run for
@@ -12,17 +15,20 @@ markdown with the paper's claims beside our numbers):
 - ``vortex-pair-terms``: max speed against time to ``t = 14`` for morris,
   monaghan and takeda against the shipped spectral reference
   (``analytic.vortex_pair.reference()``, ``nu = pi/100``): error at a few
-  times, largest error, run time; figure.
+  times, largest error, run time; figure (``vortex_pair_terms.png``); the
+  velocity-noise rows from the particle snapshots.
 - ``vortex-pair-variants``: with morris, the EOS variants (Tait gamma 7 —
   the baseline —, Tait gamma 1, linear), initial relaxation and MLS density
   re-initialisation (:mod:`sphref.techniques`): error against the
   reference, largest difference from the baseline, error in ``t in [3, 5]``
-  (where the paper saw the linear EOS do worse); figure.
+  (where the paper saw the linear EOS do worse); figure
+  (``vortex_pair_variants.png``).
 - ``vortex-pair-nr526-<term>`` (opt-in, one per term): the paper's
   resolution, 526 rings (dx = 30/1048; 870857 particles with even ring
-  counts, the paper's 870591 with plain counts), to ``t = 14``. Before it
-  starts it measures the throughput at dx = 0.1 and prints the extrapolated
-  run time (hours per term).
+  counts, the paper's 870591 with plain counts), to ``t = 14``; figure
+  (``vortex_pair_nr526_<term>.png``). Its estimate measures the throughput
+  of a short run at dx = 0.1 on the cell's backend and extrapolates it (hours
+  per term; :func:`nr526_estimate_seconds`, evaluated only when asked for).
 
 Our maximum speed is the maximum over particles (the paper's measure); the
 reference's is that of the continuous field, so ours is lower by the
@@ -34,8 +40,10 @@ and the particles' deviation from it.
 Resolution: ``--quick`` runs dx = 0.3 (8661 particles, 1404 steps to
 t = 14; the core radius r0 = 1 is only 3.3 spacings, h = 0.4) and the
 spectral viscosity-reading runs at N = 128; ``--full`` runs dx = 0.1 (73063
-particles, 4200 steps) and N = 256. Measured run times:
-benchmarks/STUDY_RESULTS.md.
+particles, 4200 steps) and N = 256. Cost: minutes in ``--quick`` on two
+cores, hours in ``--full`` and hours per nr = 526 cell; the estimates are
+the scene's own (:func:`sphref.study.runs.estimated_seconds`). Measured run
+times: benchmarks/STUDY_RESULTS.md.
 
 Command: ``sphref reproduce --quick --only vortex-pair-terms --out runs/study``;
 the paper's resolution: ``sphref reproduce --full --only vortex-pair-nr526-morris --out runs/study``.
@@ -43,6 +51,7 @@ the paper's resolution: ``sphref reproduce --full --only vortex-pair-nr526-morri
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import replace
@@ -55,13 +64,15 @@ from .. import layouts
 from .._types import FloatArray
 from ..output import RunRecord
 from . import paper, tables, verdicts
-from .cell import Cell
-from .runs import estimated_seconds, estimated_steps, figure_markdown, run_case, short_status
+from .cell import Cell, Context
+from .result import Block, CellResult, Figure, Heading, Table, Text, Verdicts, figure, save_figure_data
+from .runs import estimated_seconds, run_case, short_status
 
 if TYPE_CHECKING:  # typing only: the scene and the spectral solver are imported where they run
     from analytic.vortex_pair import PairConfig
 
     from ..scenes.vortex_pair import Params as VortexPairParams
+    from ..scenes.vortex_pair import VortexPair
 
 TERMS = ("morris", "monaghan", "takeda")
 
@@ -79,6 +90,23 @@ SNAPSHOT_INTERVAL = 2.0
 
 #: the FEM snapshot times of the paper's Figure 13
 SNAPSHOT_TIMES = (35.0, 70.0, 105.0, 133.0)
+
+
+def _scene() -> VortexPair:
+    from ..scenes import vortex_pair
+
+    return vortex_pair.VortexPair()
+
+
+def verdict_blocks(found: list[verdicts.Verdict]) -> list[Block]:
+    """A :class:`Verdicts` block of ``found``, or nothing when there is no verdict."""
+    return [Verdicts(tuple(found))] if found else []
+
+
+def _json_values(values: Any) -> list[float | None]:
+    """``values`` as floats for a figure's JSON, ``None`` where not finite
+    (JSON has no NaN)."""
+    return [float(v) if math.isfinite(v) else None for v in np.asarray(values, dtype=float).ravel()]
 
 
 def _params(mode: str, **changes: Any) -> VortexPairParams:
@@ -123,10 +151,12 @@ def _error_row(out: RunRecord, reference: dict[str, FloatArray]) -> dict[str, An
 
 def _plot(
     curves: list[tuple[str, RunRecord]], reference: dict[str, FloatArray], path: Path, title: str
-) -> Path:
+) -> tuple[Path, Path]:
     """Max speed against time with the reference (left) and the error against
     it in per cent (right); one colour, line style and marker per curve;
-    legend below the panels."""
+    legend below the panels. Saves the curves beside the PNG
+    (:func:`sphref.study.result.save_figure_data`); returns the PNG's and the
+    data's paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -134,6 +164,12 @@ def _plot(
 
     fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(12, 4.6))
     ax.plot(reference["t"], reference["max_speed"], "k-", lw=2.4, alpha=0.35, label="spectral reference")
+    drawn: dict[str, Any] = {
+        "spectral reference": {
+            "t": _json_values(reference["t"]),
+            "max_speed": _json_values(reference["max_speed"]),
+        }
+    }
     for k, (label, out) in enumerate(curves):
         if out.series["t"].size:
             colour, ls, marker = tables.curve_style(k)
@@ -142,6 +178,11 @@ def _plot(
             ax.plot(out.series["t"], out.series["max_speed"], markevery=every, label=label, **style)
             e = _errors(out, reference)
             ax_err.plot(e["t"], 100 * e["err"], markevery=every, **style)
+            drawn[label] = {
+                "t": _json_values(out.series["t"]),
+                "max_speed": _json_values(out.series["max_speed"]),
+                "error_percent": _json_values(100 * e["err"]),
+            }
     ax.set_xlabel("t [s]")
     ax.set_ylabel("max fluid speed [m/s]")
     ax.set_title(title, fontsize=9)
@@ -154,7 +195,14 @@ def _plot(
     fig.tight_layout(rect=(0, 0.05 * rows_of_legend + 0.02, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    return path
+    data = save_figure_data(
+        path,
+        drawn,
+        description="the spectral reference's max speed [m/s] against t [s], and per curve (run) its output "
+        "times t [s], its max fluid-particle speed [m/s] and its error against the reference [%] "
+        "(null where not finite: beyond t = 14, where the reference has no value)",
+    )
+    return path, data
 
 
 def run_slug(label: str) -> str:
@@ -170,13 +218,13 @@ def run_slug(label: str) -> str:
 
 def _error_columns(first: list[tables.Column]) -> list[tables.Column]:
     columns = list(first) + [tables.Column("particles", "n")]
-    columns += [tables.Column(f"err % t={t:g}", f"err_{t:g}", 2) for t in REPORT_TIMES]
+    columns += [tables.Column(f"err t={t:g}", f"err_{t:g}", 2, units="%") for t in REPORT_TIMES]
     columns += [
-        tables.Column("max abs err %", "err_max", 2),
-        tables.Column("at t", "t_err_max"),
-        tables.Column("max abs err % t in [3,5]", "err_3_5", 2),
-        tables.Column("reached t", "end_t"),
-        tables.Column("run s", "seconds"),
+        tables.Column("max abs err", "err_max", 2, units="%"),
+        tables.Column("at t", "t_err_max", units="s"),
+        tables.Column("max abs err t in [3,5]", "err_3_5", 2, units="%"),
+        tables.Column("reached t", "end_t", units="s"),
+        tables.Column("run", "seconds", units="s"),
         tables.Column("status", "status"),
     ]
     return columns
@@ -235,62 +283,18 @@ def terms_plan(mode: str) -> list[tuple[str, VortexPairParams]]:
     return [(term, _params(mode, viscous_term=term)) for term in TERMS]
 
 
-def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    from ..scenes import vortex_pair
-
-    scene = vortex_pair.VortexPair()
-    reference = _reference()
-    outcomes = []
-    rows = []
-    for term, params in terms_plan(mode):
-        out = run_case(scene, params, cell_dir / term, progress=mode == "full")
-        outcomes.append((f"{term} ({paper.PAPER_NAMES[term]})", out))
-        rows.append({"term": f"{term} ({paper.PAPER_NAMES[term]})", **_error_row(out, reference)})
-    params = terms_plan(mode)[0][1]
-    figure = _plot(
-        outcomes,
-        reference,
-        cell_dir / "vortex_pair_terms.png",
-        f"vortex pair, dx = {params.dx:g} m, nu = {params.viscosity:.4g} m^2/s, "
-        f"c = {params.sound_speed:g} m/s",
-    )
-    n = rows[0]["n"] if rows else 0
-    seconds = ", ".join(f"{r['term'].split()[0]} {r['seconds']:.0f} s" for r in rows)
-    text = [
-        "### Vortex pair: the three viscous terms against the spectral reference (max speed to t = 14)",
-        "",
-        f"Resolution: dx = {params.dx:g} in D = {params.domain_size:g} ({n} particles, even ring counts, h = "
-        f"{params.h_over_dx * params.dx:.3g}; the paper: nr = 526, {paper.VORTEX_PAIR_PARTICLES[526]} "
-        "particles); nu = pi/100 (Re = Gamma/nu = 100, see the viscosity-reading cell), c = "
-        f"{params.sound_speed:g} (Mach 0.08), Tait gamma 7, Delta rho = 0.02, {params.initial_density} start "
-        f"density ({START_DENSITY.get(params.initial_density, params.initial_density)}). "
-        f"Run times: {seconds}. "
-        "Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of "
-        "the continuous field; ours is the "
-        "max over particles, so the t = 0 column is the sampling floor).",
-        "",
-        f"Paper (Figures 15–17, no values printed): *{paper.FIGURE_CLAIMS['fig15-17']}*",
-        "",
-        tables.markdown_table(_error_columns([tables.Column("term", "term")]), rows),
-    ]
-    text += ["", verdicts.lines(terms_verdicts(rows))]
-    unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["term"]))
-    if unfinished:
-        text.append(unfinished)
-    text += [
-        "",
-        figure_markdown(
-            figure,
-            "Vortex pair: max speed against time (left) and error against the "
-            "spectral reference (right), the three terms",
-            cell_dir,
-        ),
-    ]
-    noise_rows = []
-    for (label, out), (_, run_params) in zip(outcomes, terms_plan(mode), strict=True):
+def noise_rows(
+    outcomes: list[tuple[str, RunRecord]],
+    plan: list[tuple[str, VortexPairParams]],
+    reference: dict[str, FloatArray],
+) -> list[dict[str, Any]]:
+    """The velocity-noise rows of the terms cell: :func:`noise_diagnostic` of
+    each run's snapshots, with the errors of both maxima against the reference."""
+    found = []
+    for (label, out), (_, run_params) in zip(outcomes, plan, strict=True):
         for entry in noise_diagnostic(out, run_params.h_over_dx * run_params.dx):
             ref = float(np.interp(entry["t"], reference["t"], reference["max_speed"]))
-            noise_rows.append(
+            found.append(
                 {
                     "term": label,
                     **entry,
@@ -299,48 +303,119 @@ def terms_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
                     "smoothed_err": 100 * (entry["smoothed_max"] / ref - 1),
                 }
             )
-    if noise_rows:
+    return found
+
+
+def terms_blocks(
+    rows: list[dict[str, Any]],
+    noise: list[dict[str, Any]],
+    params: VortexPairParams,
+    speed_figure: Figure | None = None,
+) -> list[Block]:
+    """The terms cell: the settings, the error table, its verdicts, the figure
+    and the velocity-noise table with what it shows (``params``: the first
+    run's, which the settings sentence quotes)."""
+    n = rows[0]["n"] if rows else 0
+    seconds = ", ".join(f"{r['term'].split()[0]} {r['seconds']:.0f} s" for r in rows)
+    blocks: list[Block] = [
+        Heading("Vortex pair: the three viscous terms against the spectral reference (max speed to t = 14)"),
+        Text(
+            f"Resolution: dx = {params.dx:g} in D = {params.domain_size:g} ({n} particles, even ring counts, "
+            f"h = {params.h_over_dx * params.dx:.3g}; the paper: nr = 526, "
+            f"{paper.VORTEX_PAIR_PARTICLES[526]} particles); nu = pi/100 (Re = Gamma/nu = 100, see the "
+            "viscosity-reading cell), c = "
+            f"{params.sound_speed:g} (Mach 0.08), Tait gamma 7, Delta rho = 0.02, {params.initial_density} "
+            f"start density ({START_DENSITY.get(params.initial_density, params.initial_density)}). "
+            f"Run times: {seconds}. "
+            "Reference: pseudo-spectral Navier–Stokes, L = 80, N = 256 (max of "
+            "the continuous field; ours is the "
+            "max over particles, so the t = 0 column is the sampling floor)."
+        ),
+        Text(f"Paper (Figures 15–17, no values printed): *{paper.FIGURE_CLAIMS['fig15-17']}*"),
+        Table(tuple(_error_columns([tables.Column("term", "term")])), tuple(rows)),
+        *verdict_blocks(terms_verdicts(rows)),
+    ]
+    unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["term"]))
+    if unfinished:
+        blocks.append(Text(unfinished))
+    if speed_figure is not None:
+        blocks.append(speed_figure)
+    if noise:
         columns = [
             tables.Column("term", "term"),
-            tables.Column("t", "t"),
-            tables.Column("particle max err %", "particle_err", 2),
-            tables.Column("smoothed max err %", "smoothed_err", 2),
-            tables.Column("|v - <v>| rms", "noise_rms", 2),
-            tables.Column("|v - <v>| max", "noise_max", 2),
+            tables.Column("t", "t", units="s"),
+            tables.Column("particle max err", "particle_err", 2, units="%"),
+            tables.Column("smoothed max err", "smoothed_err", 2, units="%"),
+            tables.Column("|v - <v>| rms", "noise_rms", 2, units="m/s"),
+            tables.Column("|v - <v>| max", "noise_max", 2, units="m/s"),
         ]
-        text += [
-            "",
-            "#### Why the particle maximum runs above the reference: velocity noise",
-            "",
-            "Per particle snapshot: the error of the max over particles, the error of the max of the "
-            "Shepard-smoothed (kernel-averaged) velocity, which lowers a smooth peak by O(h^2/s^2) (its "
-            "t = 0 value is that bias), and the particles' deviation from the smoothed field.",
-            "",
-            tables.markdown_table(columns, noise_rows),
+        blocks += [
+            Heading("Why the particle maximum runs above the reference: velocity noise", level=4),
+            Text(
+                "Per particle snapshot: the error of the max over particles, the error of the max of the "
+                "Shepard-smoothed (kernel-averaged) velocity, which lowers a smooth peak by O(h^2/s^2) (its "
+                "t = 0 value is that bias), and the particles' deviation from the smoothed field."
+            ),
+            Table(tuple(columns), tuple(noise)),
         ]
-        late = [r for r in noise_rows if r["t"] >= 6.0]
-        early = [r for r in noise_rows if 0.0 < r["t"] <= 2.0]
+        late = [r for r in noise if r["t"] >= 6.0]
+        early = [r for r in noise if 0.0 < r["t"] <= 2.0]
         if late and early:
-            text.append(
-                "From t = 6 on, the largest particle deviation from the smoothed field reaches "
-                f"{max(r['noise_max'] for r in late):.3f} (against {max(r['noise_max'] for r in early):.3f} "
-                f"by t = 2), while the smoothed maximum stays {min(r['smoothed_err'] for r in late):+.1f} to "
-                f"{max(r['smoothed_err'] for r in late):+.1f} % from the reference"
-                + (
-                    ": the excess of the particle maximum is carried by a few noisy particles, not by "
-                    "the resolved flow."
-                    if max(r["smoothed_err"] for r in late) < 0.0 < max(r["particle_err"] for r in late)
-                    else "."
+            blocks.append(
+                Text(
+                    "From t = 6 on, the largest particle deviation from the smoothed field reaches "
+                    f"{max(r['noise_max'] for r in late):.3f} (against "
+                    f"{max(r['noise_max'] for r in early):.3f} by t = 2), while the smoothed maximum stays "
+                    f"{min(r['smoothed_err'] for r in late):+.1f} to "
+                    f"{max(r['smoothed_err'] for r in late):+.1f} % from the reference"
+                    + (
+                        ": the excess of the particle maximum is carried by a few noisy particles, not by "
+                        "the resolved flow."
+                        if max(r["smoothed_err"] for r in late) < 0.0 < max(r["particle_err"] for r in late)
+                        else "."
+                    )
                 )
             )
-    result = {"markdown": "\n".join(text) + "\n", "rows": rows, "noise": noise_rows}
-    if mode == "quick":
-        result["reduced"] = (
-            f"vortex pair at dx = {params.dx:g} ({n} particles) instead of the paper's nr "
-            f"= 526 ({paper.VORTEX_PAIR_PARTICLES[526]} particles; opt-in cells "
-            "vortex-pair-nr526-*)"
-        )
-    return result
+    return blocks
+
+
+def terms_cell(ctx: Context) -> CellResult:
+    scene = _scene()
+    reference = _reference()
+    plan = terms_plan(ctx.mode)
+    outcomes = []
+    rows = []
+    for term, params in plan:
+        out = run_case(scene, params, ctx.dir / term, backend=ctx.backend, progress=ctx.mode == "full")
+        outcomes.append((f"{term} ({paper.PAPER_NAMES[term]})", out))
+        rows.append({"term": f"{term} ({paper.PAPER_NAMES[term]})", **_error_row(out, reference)})
+    params = plan[0][1]
+    image, data = _plot(
+        outcomes,
+        reference,
+        ctx.dir / "vortex_pair_terms.png",
+        f"vortex pair, dx = {params.dx:g} m, nu = {params.viscosity:.4g} m^2/s, "
+        f"c = {params.sound_speed:g} m/s",
+    )
+    speed_figure = figure(
+        image,
+        "Vortex pair: max speed against time (left) and error against the "
+        "spectral reference (right), the three terms",
+        data,
+        cell_dir=ctx.dir,
+    )
+    noise = noise_rows(outcomes, plan, reference)
+    n = rows[0]["n"] if rows else 0
+    reduced = (
+        f"vortex pair at dx = {params.dx:g} ({n} particles) instead of the paper's nr "
+        f"= 526 ({paper.VORTEX_PAIR_PARTICLES[526]} particles; opt-in cells "
+        "vortex-pair-nr526-*)"
+    )
+    return CellResult(
+        tuple(terms_blocks(rows, noise, params, speed_figure)),
+        reduced=reduced if ctx.mode == "quick" else None,
+        data={"rows": rows, "noise": noise},
+    )
 
 
 # ---------------------------------------------------------------------------
@@ -375,15 +450,58 @@ def variants_plan(mode: str) -> list[tuple[str, VortexPairParams]]:
 TWIN = "noise twin: CFL 0.12499 instead of 0.125"
 
 
-def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
-    from ..scenes import vortex_pair
+def variants_columns() -> list[tables.Column]:
+    """The columns of the variants cell's table."""
+    columns = _error_columns([tables.Column("variant", "variant")])
+    columns.insert(-3, tables.Column("max abs diff from baseline", "diff_base", 3, units="%"))
+    columns.insert(-1, tables.Column("note", "note"))
+    return columns
 
-    scene = vortex_pair.VortexPair()
+
+def variants_blocks(
+    rows: list[dict[str, Any]], params: VortexPairParams, speed_figure: Figure | None = None
+) -> list[Block]:
+    """The variants cell: the settings, the table, its verdicts, the sentences
+    on our own variants and the figure (``params``: the baseline's)."""
+    blocks: list[Block] = [
+        Heading("Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)"),
+        Text(
+            f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = "
+            f"0.02, {params.initial_density} start density). The last rows are ours, not the paper's: the "
+            "start density without the pressure of the two fields' interaction, no background pressure, and "
+            "(in --full) a noise twin (the time step changed by 1e-4, nothing physical) whose distance from "
+            "the baseline shows how sensitive the max-over-particles curve is to a tiny perturbation. Paper: "
+            f"*{paper.FIGURE_CLAIMS['fig20']}* "
+            f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*"
+        ),
+        Table(tuple(variants_columns()), tuple(rows)),
+        *verdict_blocks(variants_verdicts(rows)),
+    ]
+    sentences = own_variant_sentences(rows)
+    if sentences:
+        blocks.append(Text(" ".join(sentences)))
+    unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["variant"]))
+    if unfinished:
+        blocks.append(Text(unfinished))
+    if speed_figure is not None:
+        blocks.append(speed_figure)
+    return blocks
+
+
+def variants_cell(ctx: Context) -> CellResult:
+    scene = _scene()
     reference = _reference()
+    plan = variants_plan(ctx.mode)
     outcomes = []
     rows = []
-    for k, (label, params) in enumerate(variants_plan(mode)):
-        out = run_case(scene, params, cell_dir / f"{k}-{run_slug(label)}", progress=mode == "full")
+    for k, (label, params) in enumerate(plan):
+        out = run_case(
+            scene,
+            params,
+            ctx.dir / f"{k}-{run_slug(label)}",
+            backend=ctx.backend,
+            progress=ctx.mode == "full",
+        )
         outcomes.append((label, out))
         row = {"variant": label, **_error_row(out, reference)}
         rows.append(row)
@@ -395,50 +513,28 @@ def variants_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
             row["diff_base"] = 100.0 * float(np.max(np.abs(diff)))
         relax_info = _relax_info(out)
         row["note"] = relax_info
-    params = variants_plan(mode)[0][1]
-    figure = _plot(
+    params = plan[0][1]
+    image, data = _plot(
         outcomes,
         reference,
-        cell_dir / "vortex_pair_variants.png",
+        ctx.dir / "vortex_pair_variants.png",
         f"vortex pair variants (morris), dx = {params.dx:g} m",
     )
-    columns = _error_columns([tables.Column("variant", "variant")])
-    columns.insert(-3, tables.Column("max abs diff from baseline %", "diff_base", 3))
-    columns.insert(-1, tables.Column("note", "note"))
-    text = [
-        "### Vortex pair: equation of state, initial relaxation and density re-initialisation (morris)",
-        "",
-        f"dx = {params.dx:g}, everything else as in the terms cell (baseline: Tait gamma 7, Delta rho = "
-        f"0.02, {params.initial_density} start density). The last rows are ours, not the paper's: the start "
-        "density without the pressure of the two fields' interaction, no background pressure, and (in "
-        "--full) a noise twin (the time step changed by 1e-4, nothing physical) whose distance from the "
-        "baseline shows how sensitive the max-over-particles curve is to a tiny perturbation. Paper: "
-        f"*{paper.FIGURE_CLAIMS['fig20']}* "
-        f"*{paper.FIGURE_CLAIMS['relaxation']}* *{paper.FIGURE_CLAIMS['reinit']}*",
-        "",
-        tables.markdown_table(columns, rows),
-    ]
-    sentences = own_variant_sentences(rows)
-    text += ["", verdicts.lines(variants_verdicts(rows))]
-    text += ["", " ".join(sentences)] if sentences else []
-    unfinished = tables.unfinished_runs_sentence(rows, lambda r: str(r["variant"]))
-    if unfinished:
-        text.append(unfinished)
-    text += [
-        "",
-        figure_markdown(
-            figure,
-            "Vortex pair variants: max speed (left) and error against the spectral reference (right)",
-            cell_dir,
-        ),
-    ]
-    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
-    if mode == "quick":
-        result["reduced"] = (
-            f"vortex-pair variants at dx = {params.dx:g} with morris only, density "
-            "re-initialisation every 10 steps only (the paper: 5-20), no noise twin"
-        )
-    return result
+    speed_figure = figure(
+        image,
+        "Vortex pair variants: max speed (left) and error against the spectral reference (right)",
+        data,
+        cell_dir=ctx.dir,
+    )
+    reduced = (
+        f"vortex-pair variants at dx = {params.dx:g} with morris only, density "
+        "re-initialisation every 10 steps only (the paper: 5-20), no noise twin"
+    )
+    return CellResult(
+        tuple(variants_blocks(rows, params, speed_figure)),
+        reduced=reduced if ctx.mode == "quick" else None,
+        data={"rows": rows},
+    )
 
 
 #: what each start density of the scene is (its ``initial_density`` option)
@@ -626,11 +722,63 @@ def reading_plan(mode: str) -> list[tuple[str, PairConfig]]:
     ]
 
 
-def reading_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
+def reading_columns() -> list[tables.Column]:
+    """The columns of the viscosity-reading cell's table."""
+    columns = [
+        tables.Column("reading", "reading"),
+        tables.Column("nu", "nu", 4, units="m^2/s"),
+        tables.Column("merger t (ours, spectral)", "merger", 3, units="s"),
+    ]
+    columns += [tables.Column(f"a/b at t={ts:g}", f"ab_{ts:g}", 2) for ts in SNAPSHOT_TIMES]
+    columns += [tables.Column("run", "seconds", units="s")]
+    return columns
+
+
+def reading_blocks(rows: list[dict[str, Any]], grid: PairConfig) -> list[Block]:
+    """The viscosity-reading cell: the two readings, the table, which reading
+    the paper's description fits and the verdicts (``grid``: the spectral
+    solver's box, grid and step, quoted)."""
+    blocks: list[Block] = [
+        Heading("Vortex pair: which viscosity? (Re = Gamma/nu or Gamma/(pi nu))"),
+        Text(
+            "The paper writes Re = Gamma/nu = 100 for the pair (nu = pi/100) but defines Re = Gamma/(pi nu) "
+            "for the Lamb–Oseen vortex (which would make nu = 0.01). Its FEM snapshots (Figure 13, the "
+            "images are not in the scan) are described as: t = 35 two elliptically deformed cores; t = 70 "
+            "and 105 the diffusive stage (separate cores growing until a/b = 0.22); t = 133 merging. Merger "
+            "below: the time the two vorticity maxima coalesce (analytic.vortex_pair.merger_time); a: "
+            "second-moment core radius, b: "
+            f"centroid separation. Spectral solver: L = {grid.box:g}, N = {grid.n}, dt = {grid.dt:g}."
+        ),
+        Table(tuple(reading_columns()), tuple(rows)),
+    ]
+    if len(rows) == 2 and all(math.isfinite(r["merger"]) for r in rows):
+        a, b = rows[0]["merger"], rows[1]["merger"]
+        closer = rows[0] if abs(a - 133.0) < abs(b - 133.0) else rows[1]
+        blocks.append(
+            Text(
+                f"Merger at t = {a:.1f} (nu = pi/100) and t = {b:.1f} (nu = 0.01). The paper's description "
+                "(separate cores at t = 70 and 105, merging at 133) is closer to "
+                f"{closer['reading'].split(' (')[0]}"
+                + ("; with nu = pi/100 the pair has merged before the t = 70 snapshot" if a < 70.0 else "")
+                + ("; with nu = 0.01 it has merged before the t = 105 snapshot" if b < 105.0 else "")
+                + (", so neither reading fits the description exactly" if a < 70.0 and b < 105.0 else "")
+                + ". Our comparison runs use nu = pi/100 "
+                "nonetheless: it is the formula the paper states for the pair and the one the shipped "
+                "reference (our only quantitative comparison, to t = 14) is computed for."
+            )
+        )
+    blocks += verdict_blocks(reading_verdicts(rows))
+    return blocks
+
+
+def reading_cell(ctx: Context) -> CellResult:
+    """The spectral solver (no particles: the cell's backend is not used) for
+    both readings of the viscosity, to beyond the merger."""
     from analytic.vortex_pair import merger_time, run_pair
 
     rows: list[dict[str, Any]] = []
-    for label, config in reading_plan(mode):
+    plan = reading_plan(ctx.mode)
+    for label, config in plan:
         started = time.perf_counter()
         series = run_pair(config)
         row: dict[str, Any] = {
@@ -644,48 +792,13 @@ def reading_cell(cell_dir: Path, mode: str) -> dict[str, Any]:
             if k.size:
                 row[f"ab_{ts:g}"] = float(series["core_radius"][k[0]] / series["separation"][k[0]])
         rows.append(row)
-    grid = reading_plan(mode)[0][1]
-    columns = [
-        tables.Column("reading", "reading"),
-        tables.Column("nu", "nu", 4),
-        tables.Column("merger t (ours, spectral)", "merger", 3),
-    ]
-    columns += [tables.Column(f"a/b at t={ts:g}", f"ab_{ts:g}", 2) for ts in SNAPSHOT_TIMES]
-    columns += [tables.Column("run s", "seconds")]
-    text = [
-        "### Vortex pair: which viscosity? (Re = Gamma/nu or Gamma/(pi nu))",
-        "",
-        "The paper writes Re = Gamma/nu = 100 for the pair (nu = pi/100) but defines Re = Gamma/(pi nu) for "
-        "the Lamb–Oseen vortex (which would make nu = 0.01). Its FEM snapshots (Figure 13, the images are "
-        "not in the scan) are described as: t = 35 two elliptically deformed cores; t = 70 and 105 the "
-        "diffusive stage (separate cores growing until a/b = 0.22); t = 133 merging. Merger below: the time "
-        "the two vorticity maxima coalesce (analytic.vortex_pair.merger_time); a: second-moment core radius, "
-        "b: "
-        f"centroid separation. Spectral solver: L = {grid.box:g}, N = {grid.n}, dt = {grid.dt:g}.",
-        "",
-        tables.markdown_table(columns, rows),
-    ]
-    if len(rows) == 2 and all(math.isfinite(r["merger"]) for r in rows):
-        a, b = rows[0]["merger"], rows[1]["merger"]
-        closer = rows[0] if abs(a - 133.0) < abs(b - 133.0) else rows[1]
-        text.append(
-            f"Merger at t = {a:.1f} (nu = pi/100) and t = {b:.1f} (nu = 0.01). The paper's description "
-            "(separate cores at t = 70 and 105, merging at 133) is closer to "
-            f"{closer['reading'].split(' (')[0]}"
-            + ("; with nu = pi/100 the pair has merged before the t = 70 snapshot" if a < 70.0 else "")
-            + ("; with nu = 0.01 it has merged before the t = 105 snapshot" if b < 105.0 else "")
-            + (", so neither reading fits the description exactly" if a < 70.0 and b < 105.0 else "")
-            + ". Our comparison runs use nu = pi/100 "
-            "nonetheless: it is the formula the paper states for the pair and the one the shipped reference "
-            "(our only quantitative comparison, to t = 14) is computed for."
-        )
-    text += ["", verdicts.lines(reading_verdicts(rows))]
-    result = {"markdown": "\n".join(text) + "\n", "rows": rows}
-    if mode == "quick":
-        result["reduced"] = (
-            f"spectral viscosity-reading runs at N = {grid.n}, dt = {grid.dt:g} (full: N = 256)"
-        )
-    return result
+    grid = plan[0][1]
+    reduced = f"spectral viscosity-reading runs at N = {grid.n}, dt = {grid.dt:g} (full: N = 256)"
+    return CellResult(
+        tuple(reading_blocks(rows, grid)),
+        reduced=reduced if ctx.mode == "quick" else None,
+        data={"rows": rows},
+    )
 
 
 def reading_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
@@ -715,33 +828,48 @@ def reading_verdicts(rows: list[dict[str, Any]]) -> list[verdicts.Verdict]:
 # ---------------------------------------------------------------------------
 
 
-def nr526_estimate_seconds(term: str, *, probe_dx: float = 0.1, probe_steps: int = 10) -> float:
-    """Measured seconds per particle-step at ``probe_dx`` (after one warm-up
-    step), extrapolated to 526 rings and t = 14."""
+def nr526_estimate_seconds(term: str, backend: str, *, probe_dx: float = 0.1, probe_steps: int = 10) -> float:
+    """Measured seconds per particle-step of a short run at ``probe_dx`` with
+    ``backend`` (after one warm-up step), extrapolated to 526 rings and t = 14
+    (the steps of the scene's own estimate). Builds and steps a pair: call it
+    only when the estimate is wanted (seconds)."""
     from ..scenes import simulation, vortex_pair
-    from .runs import runs_backend
 
     params = vortex_pair.Params(dx=probe_dx, viscous_term=term)
-    setup = vortex_pair.VortexPair().build(params)
-    sim = simulation(setup, params, backend=runs_backend())  # the runs' backend
+    setup = _scene().build(params)
+    sim = simulation(setup, params, backend=backend)
     sim.run(1e9, max_steps=1)
     started = time.perf_counter()
     sim.run(1e9, max_steps=1 + probe_steps)
     per_particle_step = (time.perf_counter() - started) / (probe_steps * setup.particles.n)
     full = vortex_pair.Params(viscous_term=term)
-    return per_particle_step * _nr526_particles(full) * estimated_steps(full)
+    estimate = _scene().estimate(full, backend)
+    if estimate is None:  # pragma: no cover - the pair always estimates its cost
+        raise ValueError("the vortex-pair scene gives no cost estimate")
+    return per_particle_step * _nr526_particles(full) * estimate.steps
 
 
-def particle_count(params: VortexPairParams) -> int:
-    """Particles of the pair's ring disc for ``params`` (boundary rings included),
-    without building it."""
-    rings = int(round(params.domain_size / (2 * params.dx))) + params.boundary_rows // 2
-    return layouts.ring_particle_count(rings, even=params.even_counts)
+def _plan_estimate(plan: list[tuple[str, VortexPairParams]], backend: str) -> float:
+    """Estimated wall seconds of a plan's runs with ``backend``
+    (:func:`sphref.study.runs.estimated_seconds`, the scene's own estimate)."""
+    scene = _scene()
+    return sum(estimated_seconds(scene, params, backend) for _, params in plan)
 
 
-def _plan_estimate(plan: list[tuple[str, VortexPairParams]]) -> float:
-    """Estimated wall seconds of a plan's runs (:func:`sphref.study.runs.estimated_seconds`)."""
-    return sum(estimated_seconds(particle_count(params), params) for _, params in plan)
+def terms_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the terms cell in ``mode`` with ``backend``."""
+    return _plan_estimate(terms_plan(mode), backend)
+
+
+def variants_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the variants cell in ``mode`` with ``backend``."""
+    return _plan_estimate(variants_plan(mode), backend)
+
+
+def nr526_estimate(term: str, mode: str, backend: str) -> float:
+    """The estimate of an nr = 526 cell (the same in both modes): the probe of
+    :func:`nr526_estimate_seconds`, run when the estimate is asked for."""
+    return nr526_estimate_seconds(term, backend)
 
 
 def _nr526_particles(params: VortexPairParams) -> int:
@@ -751,18 +879,21 @@ def _nr526_particles(params: VortexPairParams) -> int:
     return layouts.ring_particle_count(vortex_pair.PAPER_RINGS, even=params.even_counts)
 
 
-def nr526_verdict_text(term: str, row: dict[str, Any]) -> str:
+def nr526_verdict_blocks(term: str, row: dict[str, Any]) -> list[Block]:
     """The verdict of an nr = 526 cell: MCGVT and MVT judged on their own
-    against the reference (Figs 15–17); TVT's departure needs the other two."""
+    against the reference (Figs 15–17); TVT's departure needs the other two,
+    so its cell says why it has none (as it does for a run that did not finish)."""
     if term == "takeda":
-        return (
-            "*No verdict in this cell: TVT's departure is judged against the other two terms (the "
-            "vortex-pair-terms cell).*\n"
-        )
+        return [
+            Text(
+                "*No verdict in this cell: TVT's departure is judged against the other two terms (the "
+                "vortex-pair-terms cell).*"
+            )
+        ]
     if row.get("err_max") is None or row.get("status") != "ok":
-        return "*No verdict: the run did not finish.*\n"
+        return [Text("*No verdict: the run did not finish.*")]
     name = paper.PAPER_NAMES[term]
-    return verdicts.lines(
+    return verdict_blocks(
         [
             verdicts.accuracy(
                 f"Figs 15–17 (nr = 526): {name} agrees with the reference",
@@ -773,93 +904,87 @@ def nr526_verdict_text(term: str, row: dict[str, Any]) -> str:
     )
 
 
-def _nr526_cell(term: str) -> Callable[[Path, str], dict[str, Any]]:
-    def run(cell_dir: Path, mode: str) -> dict[str, Any]:
-        from ..scenes import vortex_pair
+def nr526_columns() -> list[tables.Column]:
+    """The columns of an nr = 526 cell's table."""
+    columns = _error_columns([tables.Column("term", "term")])
+    columns.insert(2, tables.Column("particles (paper)", "n_paper"))
+    columns.insert(-2, tables.Column("estimated", "estimate", units="s"))
+    return columns
 
-        estimate = nr526_estimate_seconds(term)
-        print(
-            f"  [vortex-pair nr = 526, {term}] estimated run time {estimate / 3600:.1f} h "
-            f"(measured throughput at dx = 0.1, extrapolated); starting",
-            flush=True,
-        )
-        params = vortex_pair.Params(viscous_term=term, snapshot_interval=7.0)
-        out = run_case(
-            vortex_pair.VortexPair(),
-            params,
-            cell_dir / term,
-            progress=True,
-        )
-        row = {
-            "term": f"{term} ({paper.PAPER_NAMES[term]})",
-            **_error_row(out, _reference()),
-            "n_paper": paper.VORTEX_PAIR_PARTICLES[526],
-            "estimate": round(estimate),
-        }
-        columns = _error_columns([tables.Column("term", "term")])
-        columns.insert(2, tables.Column("particles (paper)", "n_paper"))
-        columns.insert(-2, tables.Column("estimated s", "estimate"))
-        figure = _plot(
-            [(term, out)],
-            _reference(),
-            cell_dir / f"vortex_pair_nr526_{term}.png",
-            f"vortex pair, nr = 526, {term}",
-        )
-        text = [
-            f"### Vortex pair at the paper's resolution (nr = 526), {term}",
-            "",
-            f"Paper: *{paper.FIGURE_CLAIMS['fig15-17']}*",
-            "",
-            tables.markdown_table(columns, [row]),
+
+def nr526_blocks(term: str, row: dict[str, Any], speed_figure: Figure | None = None) -> list[Block]:
+    """An nr = 526 cell: the paper's claim, the run's row, its largest error,
+    the verdict and the figure."""
+    blocks: list[Block] = [
+        Heading(f"Vortex pair at the paper's resolution (nr = 526), {term}"),
+        Text(f"Paper: *{paper.FIGURE_CLAIMS['fig15-17']}*"),
+        Table(tuple(nr526_columns()), (row,)),
+        Text(
             "Largest error against the reference to t = 14: "
             + (
                 f"{row['err_max']:.2f} %."
                 if row["err_max"] is not None
                 else "not available (the run did not finish)."
-            ),
-            "",
-        ]
-        text += [nr526_verdict_text(term, row), ""]
-        text += [figure_markdown(figure, f"Vortex pair nr = 526, {term}: max speed and error", cell_dir)]
-        return {"markdown": "\n".join(text) + "\n", "rows": [row]}
+            )
+        ),
+        *nr526_verdict_blocks(term, row),
+    ]
+    if speed_figure is not None:
+        blocks.append(speed_figure)
+    return blocks
+
+
+def _nr526_cell(term: str) -> Callable[[Context], CellResult]:
+    def run(ctx: Context) -> CellResult:
+        from ..scenes import vortex_pair
+
+        estimate = nr526_estimate_seconds(term, ctx.backend)
+        print(
+            f"  [vortex-pair nr = 526, {term}] estimated run time {estimate / 3600:.1f} h "
+            f"(measured throughput at dx = 0.1 with {ctx.backend}, extrapolated); starting",
+            flush=True,
+        )
+        params = vortex_pair.Params(viscous_term=term, snapshot_interval=7.0)
+        out = run_case(_scene(), params, ctx.dir / term, backend=ctx.backend, progress=True)
+        reference = _reference()
+        row = {
+            "term": f"{term} ({paper.PAPER_NAMES[term]})",
+            **_error_row(out, reference),
+            "n_paper": paper.VORTEX_PAIR_PARTICLES[526],
+            "estimate": round(estimate),
+        }
+        image, data = _plot(
+            [(term, out)],
+            reference,
+            ctx.dir / f"vortex_pair_nr526_{term}.png",
+            f"vortex pair, nr = 526, {term}",
+        )
+        speed_figure = figure(
+            image, f"Vortex pair nr = 526, {term}: max speed and error", data, cell_dir=ctx.dir
+        )
+        return CellResult(tuple(nr526_blocks(term, row, speed_figure)), data={"rows": [row]})
 
     return run
 
 
 def cells() -> list[Cell]:
-    """The vortex-pair cells of the study (see module docstring)."""
-    from ..scenes import vortex_pair
-
-    paper_resolution = vortex_pair.Params()
-    estimate526 = estimated_seconds(_nr526_particles(paper_resolution), paper_resolution)
+    """The vortex-pair cells of the study (see module docstring). Nothing runs
+    here: each estimate is a callable, evaluated when asked for."""
+    section = "Co-rotating vortex pair"
     cells_ = [
-        Cell(
-            "vortex-pair-viscosity-reading",
-            "Co-rotating vortex pair",
-            reading_cell,
-            estimate_s={"quick": 25, "full": 250},
-        ),
-        Cell(
-            "vortex-pair-terms",
-            "Co-rotating vortex pair",
-            terms_cell,
-            estimate_s={m: _plan_estimate(terms_plan(m)) for m in ("quick", "full")},
-        ),
-        Cell(
-            "vortex-pair-variants",
-            "Co-rotating vortex pair",
-            variants_cell,
-            estimate_s={m: _plan_estimate(variants_plan(m)) for m in ("quick", "full")},
-        ),
+        # the spectral solver, no scene run: no estimate of the one cost model (seconds to minutes)
+        Cell("vortex-pair-viscosity-reading", section, reading_cell),
+        Cell("vortex-pair-terms", section, terms_cell, estimate=terms_estimate),
+        Cell("vortex-pair-variants", section, variants_cell, estimate=variants_estimate),
     ]
     for term in TERMS:
         cells_.append(
             Cell(
                 f"vortex-pair-nr526-{term}",
-                "Co-rotating vortex pair",
+                section,
                 _nr526_cell(term),
                 opt_in=True,
-                estimate_s={"quick": estimate526, "full": estimate526},
+                estimate=functools.partial(nr526_estimate, term),
             )
         )
     return cells_
