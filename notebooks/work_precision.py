@@ -304,7 +304,12 @@ measured_k = -float(
 check("exercise 1", answer_1, measured_k, rel_tol=0.1)
 finer = lamb_oseen.Params(domain="circle", domain_size=DOMAIN_SIZE, dx=0.124, end_time=END_TIME)
 finer_particles = scenes.prepare(scenes.get("lamb-oseen"), finer).particles.n
-check("exercise 2", answer_2, finer_particles * scenes.get("lamb-oseen").estimate(finer, "numpy").steps, rel_tol=0.1)
+check(
+    "exercise 2",
+    answer_2,
+    finer_particles * scenes.get("lamb-oseen").estimate(finer, "numpy").steps,
+    rel_tol=0.1,
+)
 ratio = (
     None if reached["morris"] is None or reached["takeda"] is None else reached["takeda"] / reached["morris"]
 )
@@ -330,5 +335,7 @@ for term, term_rows in by_term.items():
 # exercise 2: scaling the finest run with k = 3 predicts the finer run to 10 %
 finest = by_term["morris"][-1]
 predicted = finest["particle_steps"] * (finest["dx"] / 0.124) ** 3
-assert math.isclose(predicted, finer_particles * scenes.get("lamb-oseen").estimate(finer, "numpy").steps, rel_tol=0.1)
+assert math.isclose(
+    predicted, finer_particles * scenes.get("lamb-oseen").estimate(finer, "numpy").steps, rel_tol=0.1
+)
 print("all checks hold")

@@ -43,7 +43,8 @@ def block_markdown(block: Block, cell_path: str) -> str:
     if isinstance(block, Figure):
         image = f"{cell_path}/{block.image}"
         data = f"{cell_path}/{block.data}"
-        return f"![{block.caption}]({image})\n\n*{block.caption}* (its data: [{Path(block.data).name}]({data}))\n"
+        link = f"[{Path(block.data).name}]({data})"
+        return f"![{block.caption}]({image})\n\n*{block.caption}* (its data: {link})\n"
     return verdict_lines(block)
 
 
