@@ -170,9 +170,11 @@ def test_reproduce_does_not_cache_a_failed_cell(tmp_path, monkeypatch):
 
     monkeypatch.setattr(solver.Simulation, "step", step)
 
-    def cell(folder: Path, mode: str) -> dict[str, str]:
-        record = run_case(lamb_oseen.LambOseen(), SMALL, folder / "case", log=lambda _: None)
-        return {"markdown": f"case: {record.outcome}"}
+    def cell(ctx: Context) -> CellResult:
+        record = run_case(
+            lamb_oseen.LambOseen(), SMALL, ctx.dir / "case", backend=ctx.backend, log=lambda _: None
+        )
+        return CellResult((Text(f"case: {record.outcome}"),))
 
     cells = [Cell("case", "Test", cell)]
     logged: list[str] = []
@@ -184,7 +186,7 @@ def test_reproduce_does_not_cache_a_failed_cell(tmp_path, monkeypatch):
     reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
     assert not any(line.startswith("[skip]") for line in logged)
     result = json.loads((tmp_path / "cells" / "case" / "result.json").read_text())
-    assert result["markdown"] == "case: ok"
+    assert result["blocks"] == [{"kind": "text", "markdown": "case: ok"}]
     reproduce.reproduce(tmp_path, "quick", cells=cells, log=logged.append)
     assert logged[-1] == "[skip] case: already done"
 

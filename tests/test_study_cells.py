@@ -33,12 +33,18 @@ def tiny(monkeypatch):
 def test_static_cells_report_exact_zeros_and_table_i(tmp_path: Path) -> None:
     cells = static.cells()
     results = reproduce.reproduce(tmp_path, "quick", cells=cells, log=lambda _: None)
-    constant = results["constant-velocity"]
+    constant = results["constant-velocity"].result
     # a uniform velocity has v_ab = 0.0 exactly in floating point: every |Pi| is 0
-    assert all(row["max_abs"] == 0.0 for row in constant["rows"])
-    markdown = results["initial-force"]["markdown"]
+    assert all(row["max_abs"] == 0.0 for row in constant.data["rows"])
+    assert [v.verdict for v in constant.verdicts()] == ["agrees"]
+    markdown = render.cell_markdown("initial-force", results["initial-force"].result)
     assert "0.366" in markdown and "0.671" in markdown  # the paper's Table I beside ours
     assert (tmp_path / "cells" / "initial-force" / "initial_force_profile.png").exists()
+    assert (tmp_path / "cells" / "initial-force" / "initial_force_profile.json").exists()
+    report = (tmp_path / "REPORT.md").read_text()
+    assert (
+        "(its data: [initial_force_profile.json](cells/initial-force/initial_force_profile.json))" in report
+    )
 
 
 def _backends_of_runs(folder: Path) -> set[str]:

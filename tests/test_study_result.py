@@ -31,7 +31,7 @@ def _hand_made() -> dict[str, Stored]:
                     Verdict("Table A: printed values", AGREES, "ours/paper 0.9"),
                     Verdict("Table A: the trend", DIFFERS, "ours grows by 30 %"),
                 ),
-                investigated="docs/investigations.md#table-a",
+                investigated="docs/investigations.md#tables-iii-iv",
             ),
             Figure("a.png", "v_theta at the end", "a.json"),
         ),
@@ -55,7 +55,7 @@ def test_a_report_rendered_from_hand_made_results_counts_their_verdicts(tmp_path
     assert "| `b` | agrees | B: L \\| K constant |" in text  # a table separator inside a claim is escaped
     assert "| nr | max RE (%) |" in text and "| 22 | 0.0312 |" in text and "| 44 | — |" in text
     assert "![v_theta at the end](cells/a/a.png)" in text and "[a.json](cells/a/a.json)" in text
-    assert "*The disagreement is investigated in docs/investigations.md#table-a.*" in text
+    assert "*The disagreement is investigated in docs/investigations.md#tables-iii-iv.*" in text
     assert "- `a`: nr = 22 only" in text
     assert "*Cell `c` has not run (not selected, or interrupted).*" in text
     assert text.index("## Section A") < text.index("### Table A analogue") < text.index("## Section B")
