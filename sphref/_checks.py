@@ -91,3 +91,9 @@ def choice(name: str, value: _T, allowed: tuple[str, ...] | list[str]) -> _T:
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
     return value
+
+
+def options_text(params: object, names: tuple[str, ...]) -> str:
+    """``--dx 0.1, --h-over-dx 1.33``: the named parameters of ``params`` (those
+    it has) as CLI options with their values, for a message naming them."""
+    return ", ".join(f"--{n.replace('_', '-')} {getattr(params, n)!r}" for n in names if hasattr(params, n))

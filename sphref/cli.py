@@ -152,7 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from . import scenes
     from .interrupt import RunInterrupted
-    from .scenes._base import prepare_out_dir
+    from .running import prepare_out_dir
 
     scene = scenes.get(args.scene)
     names = [f.name for f in dataclasses.fields(scene.Params)]

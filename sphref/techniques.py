@@ -229,7 +229,7 @@ class _TechniqueParams(Protocol):
 def prepare(
     sim: Simulation, params: _TechniqueParams, initial_state: StateField | None
 ) -> tuple[list[Callable[[Simulation], None]], dict[str, Any]]:
-    """What :func:`sphref.scenes._base.run_scene` calls: relax ``sim`` if
+    """What :func:`sphref.running.run` calls: relax ``sim`` if
     ``params.relax`` (with ``params.relax_damping_time``), and return the
     ``after_step`` callbacks (density re-initialisation every
     ``params.reinit_every`` steps, none for 0) and config entries describing

@@ -16,8 +16,8 @@ import pytest
 
 from sphref import cli
 from sphref.output import RunNotFinished, RunRecord
+from sphref.running import resumable
 from sphref.scenes import lamb_oseen
-from sphref.scenes._base import resumable
 
 #: a Lamb–Oseen run of a few seconds: 1021 particles (circle D = 12.4 at dx = 0.2), 480 steps
 RUN = [

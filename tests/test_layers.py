@@ -4,7 +4,8 @@ physics (the kernel, EOS, viscous terms, pair formulas, neighbours, layouts,
 particles, boundaries, the leap-frog's formulas, diagnostics) -> backends
 (``sphref.backends``: neighbour lists, rates, updates) -> stepper (the
 time-step criteria) -> solver (the run loop, its guards, techniques,
-progress, interrupts) -> run (output, checkpoints, ParaView export) ->
+progress, interrupts) -> run (output, checkpoints, ParaView export, the
+runner ``sphref.running``) ->
 scenes -> study -> entry points (reproduce, oracle, sweep, cli); and
 ``analytic`` (the reference solutions) never imports ``sphref``. A module
 may import its own layer and those before it. Each module's imports (also
@@ -50,7 +51,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         "solver",
         ("sphref.solver", "sphref.guards", "sphref.techniques", "sphref.progress", "sphref.interrupt"),
     ),
-    ("run", ("sphref.output", "sphref.checkpoint", "sphref.paraview")),
+    ("run", ("sphref.output", "sphref.checkpoint", "sphref.paraview", "sphref.running")),
     ("scenes", ("sphref.scenes",)),
     ("study", ("sphref.study",)),
     ("top", ("sphref.reproduce", "sphref.oracle", "sphref.sweep", "sphref.cli")),

@@ -15,8 +15,8 @@ import pytest
 from sphref import diagnostics, eos, layouts, particles, techniques, viscosity
 from sphref.backends.reference import ReferenceBackend
 from sphref.boundaries import Wall
+from sphref.scenes import run_scene
 from sphref.scenes import vortex_pair as vp
-from sphref.scenes._base import run_scene
 from sphref.solver import Physics, Simulation
 
 

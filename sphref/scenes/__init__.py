@@ -3,15 +3,17 @@
 A scene module defines a :class:`~sphref.scenes._base.Scene` subclass and
 decorates it with :func:`register`; importing this package imports the
 known scene modules. See :mod:`sphref.scenes._base` for what a scene declares.
-A scene module only sets a flow up (parameters, checks, ``build``); the
-tables, figures and reports made from its runs live in :mod:`sphref.study`.
+A scene module only sets a flow up (parameters, checks, ``build``); running
+a built scene (output directory, checkpoints, resume) is :mod:`sphref.running`,
+and the tables, figures and reports made from its runs live in :mod:`sphref.study`.
 """
 
 from __future__ import annotations
 
 from typing import Any, TypeVar
 
-from ._base import CommonParams, Scene, Setup, param, prepare, run_scene, simulation
+from ..running import Setup, simulation
+from ._base import CommonParams, Scene, param, prepare, run_scene
 
 SCENES: dict[str, Scene[Any]] = {}
 

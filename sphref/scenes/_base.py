@@ -1,4 +1,4 @@
-"""What a scene is and how one runs: the base every scene builds on (docs/scenes.md).
+"""What a scene is: the base every scene builds on (docs/scenes.md).
 
 A scene is a subclass of :class:`Scene` registered with
 :func:`sphref.scenes.register`. It declares
@@ -10,37 +10,29 @@ A scene is a subclass of :class:`Scene` registered with
   the physics every scene shares (viscous term, EOS, dx, h/dx, c, nu, ...);
 - :meth:`Scene.build`: particles, walls (docs/equations.md#boundaries; none
   if the scene has none), blow-up limits, diagnostics frame and optionally an exact
-  maximum-speed curve, as a :class:`Setup`.
+  maximum-speed curve, as a :class:`~sphref.running.Setup`.
 
-:func:`prepare` validates and builds; :func:`run_scene` runs a built
-:class:`Setup` (or prepares one itself) and writes (see :mod:`sphref.output`).
-The CLI prepares once, checks the output directory, then runs that setup.
-Cost: that of the run; building a layout is O(N).
+:func:`prepare` validates and builds; :func:`run_scene` runs a built setup
+(or prepares one itself) with :func:`sphref.running.run`, which writes the
+run directory, checkpoints and resumes. The CLI prepares once, checks the
+output directory, then runs that setup.
+Cost: validating is O(1) (closed-form particle counts, nothing built);
+building a layout and checking its start state are O(N); a run costs what
+:mod:`sphref.running` says.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
-import math
 import os
-import sys
-import time
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, ClassVar, Generic, TypeVar, cast
+from typing import Any, Callable, ClassVar, Generic, TypeVar
 
-import numpy as np
-
-from .. import __version__, _checks, backends, diagnostics, eos, guards, kernel, viscosity
-from .._types import FloatArray
-from ..boundaries import Wall
-from ..output import RunWriter
+from .. import _checks, backends, diagnostics, eos, guards, running, viscosity
 from ..particles import Particles
-from ..solver import Limits, Physics, RunResult, Simulation
-
-if TYPE_CHECKING:  # typing only (run_scene imports techniques when it runs)
-    from ..techniques import StateField
+from ..running import Setup
+from ..running import resumable as resumable  # noqa: F401  sphref.study.runs imports it from here
+from ..solver import Limits, Physics, RunResult
 
 
 def param(
@@ -53,8 +45,8 @@ def param(
 ) -> Any:
     """A scene parameter: a dataclass field carrying CLI metadata.
 
-    ``check``: ``positive``, ``non_negative``, ``finite``, ``whole`` (an int
-    >= 0) or ``None`` (choices / booleans).
+    ``check``: ``positive``, ``non_negative``, ``finite`` (those functions of
+    :mod:`sphref._checks`), ``whole`` (an int >= 0) or ``None`` (choices / booleans).
     """
     return field(default=default, metadata={"help": help, "units": units, "choices": choices, "check": check})
 
@@ -114,23 +106,6 @@ class CommonParams:
     )
 
 
-@dataclass
-class Setup:
-    """A built scene, ready to run once (the run moves its particles)."""
-
-    particles: Particles
-    walls: list[Wall]
-    physics: Physics
-    limits: Limits
-    frame: diagnostics.Frame
-    exact_max_speed: Callable[[FloatArray], FloatArray] | None = None
-    start_time: float = 0.0
-    extra_config: dict[str, Any] = field(default_factory=dict)
-    #: the exact initial fluid state ``(x, y) -> (vx, vy, rho)``, re-imposed
-    #: after relaxation (``None``: interpolated from the initial particles)
-    initial_state: StateField | None = None
-
-
 #: A scene's parameters type: :class:`CommonParams` or a subclass.
 ParamsT = TypeVar("ParamsT", bound=CommonParams)
 
@@ -153,15 +128,10 @@ class Scene(Generic[ParamsT]):
             if meta.get("choices") is not None:
                 _checks.choice(option, value, meta["choices"])
             check = meta.get("check")
-            if check == "positive":
-                _checks.positive(option, value)
-            elif check == "non_negative":
-                _checks.non_negative(option, value)
-            elif check == "finite":
-                _checks.finite(option, value)
-            elif check == "whole":
-                if not _checks.is_whole(value, 0):
-                    raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
+            if check in ("positive", "non_negative", "finite"):
+                getattr(_checks, check)(option, value)
+            elif check == "whole" and not _checks.is_whole(value, 0):
+                raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
         if params.density_band >= 1.0:
             raise ValueError(f"--density-band must be < 1, got {params.density_band!r}")
         if not -1.0 < params.delta_rho <= MAX_DELTA_RHO:
@@ -226,56 +196,22 @@ class Scene(Generic[ParamsT]):
         est = self.estimate(params)
         if est is None:
             return
-        size = (*self.size_parameters, "h_over_dx", "skin_over_h")
+        size = (*self.size_parameters, "h_over_dx")
         duration = ("end_time", "start_time") if hasattr(params, "start_time") else ("end_time",)
+
+        def named(*names: str) -> str:
+            return _checks.options_text(params, names)
+
         guards.refuse_if_too_big(
             est,
-            size_options=options_text(params, size),
-            output_option=options_text(params, (*duration, "output_interval")),
-            snapshot_option=options_text(params, (*duration, "snapshot_interval")),
+            size_options=named(*size, "skin_over_h"),
+            output_option=named(*duration, "output_interval"),
+            snapshot_option=named(*duration, "snapshot_interval"),
             step_options={
-                "sound": options_text(
-                    params, (*duration, "cfl", "sound_speed", *self.size_parameters, "h_over_dx")
-                ),
-                "viscous": options_text(
-                    params, (*duration, "cfl", "viscosity", *self.size_parameters, "h_over_dx")
-                ),
+                "sound": named(*duration, "cfl", "sound_speed", *size),
+                "viscous": named(*duration, "cfl", "viscosity", *size),
             },
         )
-
-    def check_start(self, params: ParamsT, setup: Setup) -> None:
-        """Refuse (``ValueError``) a built start state that cannot work: fewer
-        fluid particles than one kernel support holds, a supersonic start speed
-        (Mach >= 1: sound, which carries the pressure, cannot keep up with the
-        flow), or non-finite start values."""
-        p = setup.particles
-        support = math.pi * (kernel.SUPPORT_RADIUS_IN_H * params.h_over_dx) ** 2
-        if p.n_fluid < support:
-            raise ValueError(
-                f"{options_text(params, self.size_parameters)}: gives {p.n_fluid} fluid particle(s), fewer "
-                f"than one kernel support holds (pi (3 h/dx)^2 = {support:.0f}); allowed: a finer spacing "
-                "or a larger domain"
-            )
-        speeds = np.sqrt(p.vx * p.vx + p.vy * p.vy)
-        finite_speeds = np.where(np.isfinite(speeds), speeds, 0.0)
-        k = int(np.argmax(finite_speeds)) if p.n else 0
-        speed = float(finite_speeds[k]) if p.n else 0.0
-        moves = params.end_time > float(getattr(params, "start_time", 0.0))
-        if moves and speed >= params.sound_speed:
-            kind = "boundary" if p.is_boundary[k] else "fluid"
-            raise ValueError(
-                f"--sound-speed {params.sound_speed!r}: the start speed {speed:.3g} m/s (a {kind} particle) "
-                f"is supersonic (Mach {speed / params.sound_speed:.3g}), where a weakly compressible "
-                f"model does not hold; allowed: --sound-speed > {speed:.3g} (the paper: 10 x the speed)"
-            )
-        physical = tuple(f.name for f in dataclasses.fields(params) if f.metadata.get("check") is not None)
-        for name in ("x", "y", "vx", "vy", "rho"):
-            bad = int(np.count_nonzero(~np.isfinite(getattr(p, name))))
-            if bad:
-                raise ValueError(
-                    f"{options_text(params, physical)}: the start state has {bad} non-finite {name} "
-                    "value(s); allowed: parameters whose start state is finite"
-                )
 
     def build(self, params: ParamsT) -> Setup:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -311,181 +247,13 @@ class Scene(Generic[ParamsT]):
         return eos.initial_density(1.0, params.delta_rho)
 
 
-def output_times(start: float, end: float, interval: float) -> FloatArray:
-    """``start, start + interval, ...`` up to and including ``end``."""
-    n = int(np.floor((end - start) / interval + 1e-9))
-    times = start + interval * np.arange(n + 1)
-    if end - times[-1] > 1e-9 * max(1.0, end):
-        times = np.append(times, end)
-    return cast(FloatArray, times)  # float64 (NumPy's stubs widen float * int array to floating[Any])
-
-
-def resolved_config(scene: Scene[Any], params: CommonParams, setup: Setup) -> dict[str, Any]:
-    """Every resolved parameter plus particle counts and package version."""
-    config = {"scene": scene.name, **dataclasses.asdict(params)}
-    config.update(
-        smoothing_length=setup.physics.h,
-        rho_ref=1.0,
-        rho_0=float(setup.particles.rho[0]),
-        n_particles=setup.particles.n,
-        n_fluid=setup.particles.n_fluid,
-        n_boundary=setup.particles.n - setup.particles.n_fluid,
-        walls=[
-            {
-                "kind": w.kind,
-                "omega": w.omega,
-                "centre": list(w.centre),
-                "n_particles": int(np.size(w.indices)),
-            }
-            for w in setup.walls
-        ],
-        density_band_absolute=list(setup.limits.density_band),
-        domain_box=None if setup.limits.domain is None else list(setup.limits.domain),
-        max_kinetic_energy=setup.limits.max_kinetic_energy,
-        package_version=__version__,
-    )
-    config.update(setup.extra_config)
-    return config
-
-
-def options_text(params: CommonParams, names: tuple[str, ...]) -> str:
-    """``--dx 0.1, --h-over-dx 1.33``: the named parameters as CLI options with their values."""
-    return ", ".join(f"--{n.replace('_', '-')} {getattr(params, n)!r}" for n in names if hasattr(params, n))
-
-
-def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
-    """Check (without creating anything) that ``out_dir`` may be written:
-    a non-empty name, not a file, empty unless ``overwrite``, and its nearest
-    existing ancestor a writable directory."""
-    if not str(out_dir).strip():
-        raise ValueError(f"--out must name a directory, got {str(out_dir)!r}")
-    path = Path(out_dir)
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"--out {str(path)!r} exists and is not a directory")
-    if path.is_dir() and any(path.iterdir()) and not overwrite:
-        raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
-    ancestor = path.absolute()
-    while not ancestor.exists() and ancestor != ancestor.parent:
-        ancestor = ancestor.parent
-    if not ancestor.is_dir():
-        raise ValueError(f"--out {str(path)!r}: {str(ancestor)!r} is not a directory")
-    if not os.access(ancestor, os.W_OK | os.X_OK) or _is_virtual_filesystem(ancestor):
-        raise ValueError(
-            f"--out {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
-        )
-    return path
-
-
-def _is_virtual_filesystem(path: Path) -> bool:
-    """Whether ``path`` lies on a kernel's virtual file system (``/proc``,
-    ``/sys``), where no ordinary file can be created even when access() says so."""
-    resolved = path.resolve()
-    return any(resolved == Path(root) or Path(root) in resolved.parents for root in ("/proc", "/sys"))
-
-
 def prepare(scene: Scene[ParamsT], params: ParamsT) -> Setup:
-    """Validate ``params`` (``ValueError`` naming the first bad one) and build the scene."""
+    """Validate ``params`` (``ValueError`` naming the first bad one), build the
+    scene and check its start state (:func:`sphref.running.check_start`)."""
     scene.validate(params)
     setup = scene.build(params)
-    scene.check_start(params, setup)
+    running.check_start(setup, params, scene.size_parameters)
     return setup
-
-
-def simulation(setup: Setup, params: CommonParams, *, backend: str = backends.DEFAULT) -> Simulation:
-    """The :class:`~sphref.solver.Simulation` of a built scene: its particles,
-    physics, walls, limits and start time, with the run-control parameters
-    (``cfl``, ``skin_over_h``) of ``params``."""
-    return Simulation(
-        setup.particles,
-        setup.physics,
-        walls=setup.walls,
-        limits=setup.limits,
-        cfl=params.cfl,
-        skin=params.skin_over_h * setup.physics.h,
-        start_time=setup.start_time,
-        backend=backend,
-    )
-
-
-def run_times(params: CommonParams, start: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(stops, rows, snapshots)``: the output times (timeseries rows), the
-    snapshot times, and their union, the times the run lands on exactly (two
-    times within 1e-9 relative are one stop, e.g. 3 x 0.1 and 2 x 0.15)."""
-    rows = output_times(start, params.end_time, params.output_interval)
-    snapshots = output_times(start, params.end_time, params.snapshot_interval)
-    merged: list[float] = []
-    for t in np.sort(np.concatenate((rows, snapshots))):
-        if not merged or t - merged[-1] > 1e-9 * max(1.0, abs(float(t))):
-            merged.append(float(t))
-    return np.asarray(merged, dtype=np.float64), rows, snapshots
-
-
-def _refuse_bad_start_step(scene: Scene[Any], sim: Simulation, params: CommonParams) -> None:
-    """:class:`sphref.guards.Refused` if the start state's time step cannot
-    finish the run (not positive and finite, or too many steps)."""
-    dt, criterion = sim.next_dt()
-    trouble = guards.check_time_step(dt, criterion, sim.t, params.end_time, 0)
-    if trouble is None:
-        return
-    by_criterion = {
-        "sound": ("sound_speed", "h_over_dx", "cfl", "end_time"),
-        "viscous": ("viscosity", "h_over_dx", "cfl", "end_time"),
-        "force": ("delta_rho", "sound_speed", "viscosity", "cfl", "end_time"),
-        "velocity": ("cfl", "end_time"),
-    }
-    names = (*by_criterion.get(criterion, ("cfl",)), *scene.size_parameters)
-    raise guards.Refused(
-        f"{options_text(params, names)}: the start state's {trouble}; allowed: a start state that advances"
-    )
-
-
-def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
-    """The checkpoint of ``path`` if it continues a run of ``config``, else ``ValueError``."""
-    from .. import checkpoint
-
-    status_file = path / "status.json"
-    if status_file.is_file():
-        status = json.loads(status_file.read_text()).get("status")
-        if status not in ("running", "interrupted", "error"):  # an error (disk full) may be resumed
-            raise ValueError(f"--resume {str(path)!r}: the run there ended ({status!r}); nothing to resume")
-    try:
-        saved = checkpoint.load(path)
-    except FileNotFoundError:
-        raise ValueError(
-            f"--resume {str(path)!r} holds no checkpoint ({checkpoint.FILE}) to resume"
-        ) from None
-    stored = saved["meta"]["config"]
-    wanted = json.loads(json.dumps(config, default=str))
-    differ = sorted(k for k in set(wanted) | set(stored) if wanted.get(k) != stored.get(k))
-    if differ:
-        k = differ[0]
-        raise ValueError(
-            f"--resume {str(path)!r}: the run there has {k} = {stored.get(k)!r}, this one {wanted.get(k)!r} "
-            f"({len(differ)} setting(s) differ); allowed: the same options as the interrupted run"
-        )
-    return saved
-
-
-def resumable(out_dir: str | os.PathLike[str], params: CommonParams | None = None) -> bool:
-    """Whether ``out_dir`` holds an unfinished run with a checkpoint (``running``
-    after a kill, or ``interrupted``), of ``params`` if given (its config.json
-    holds the same values)."""
-    from .. import checkpoint
-
-    path = Path(out_dir)
-    status_file = path / "status.json"
-    if not (status_file.is_file() and (path / checkpoint.FILE).is_file()):
-        return False
-    try:
-        if json.loads(status_file.read_text()).get("status") not in ("running", "interrupted"):
-            return False
-        if params is None:
-            return True
-        config = json.loads((path / "config.json").read_text())
-    except (OSError, ValueError):
-        return False
-    wanted = json.loads(json.dumps(dataclasses.asdict(params)))
-    return all(config.get(k) == v for k, v in wanted.items())
 
 
 def run_scene(
@@ -502,116 +270,28 @@ def run_scene(
     paraview: bool = False,
     log: Callable[[str], None] | None = None,
 ) -> RunResult:
-    """Run one scene and write its outputs (the Python API behind ``sphref run``).
-
-    ``setup``: the scene already built from ``params`` by :func:`prepare`
-    (so a caller that checked it builds it once); ``None`` prepares it here.
-    ``backend``: the right-hand side's implementation
-    (:data:`sphref.backends.BACKENDS`; the results agree to round-off).
-    ``checkpoint_every``: wall-clock seconds between checkpoints
-    (:mod:`sphref.checkpoint`; ``None``: only the final one of an interrupted
-    run). ``resume``: continue the interrupted run in ``out_dir`` from its
-    checkpoint (same parameters; the outputs end bit-for-bit as those of a run
-    never stopped). ``paraview``: also write the snapshots as a VTK time
-    series (:mod:`sphref.paraview`). ``log``: where the estimated run time of a
-    run longer than a minute is said (default: stderr).
-
-    Raises ``ValueError`` (:class:`sphref.guards.Refused` for a run too big or
-    a start state that cannot advance) before writing anything if a parameter
-    or the output directory is bad; a blow-up is reported in the result, not
-    raised. Ctrl-C stops the run at the next step boundary, writes a final
-    checkpoint and ``status.json`` saying ``interrupted``, and raises
-    :class:`sphref.interrupt.RunInterrupted` (a ``KeyboardInterrupt``). Any
-    other exception during the run leaves ``status.json`` saying ``error``."""
-    from .. import checkpoint, interrupt, techniques
-
+    """Run one scene and write its outputs (the Python API behind ``sphref run``):
+    build it unless ``setup`` is given (the scene already built from ``params``
+    by :func:`prepare`, so a caller that checked it builds it once), then run it
+    with :func:`sphref.running.run`, whose docstring describes the options,
+    what is raised before anything is written and what Ctrl-C does.
+    ``checkpoint_every`` is checked first, before the build."""
     if checkpoint_every is not None:
         _checks.positive("--checkpoint-every", checkpoint_every)
     if setup is None:
         setup = prepare(scene, params)
-    path = prepare_out_dir(out_dir, overwrite=overwrite or resume)
-    sim = simulation(setup, params, backend=backend)
-    _refuse_bad_start_step(scene, sim, params)
-    wanted = {**dataclasses.asdict(params), "scene": scene.name, "backend": backend}
-    saved = _resumable_checkpoint(path, wanted) if resume else None
-    if saved is None:
-        after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
-        setup.extra_config.update(technique_info)
-        config = {**resolved_config(scene, params, setup), "backend": backend}
-    else:  # the relaxation, if any, is in the checkpoint's state already
-        after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
-        config = json.loads((path / "config.json").read_text())
-    stops, rows, snapshots = run_times(params, setup.start_time)
-    est = scene.estimate(params, backend)
-    line = None if est is None or saved is not None else guards.announcement(est)
-    if line is not None:
-        (log or (lambda text: print(text, file=sys.stderr, flush=True)))(f"{scene.name}: {line}")
-    writer = RunWriter(
-        path,
-        config,
-        setup.frame,
-        snapshot_times=snapshots,
-        row_times=rows,
-        exact_max_speed=setup.exact_max_speed,
-        label=f"{scene.name}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
-        resume=None if saved is None else checkpoint.writer_state(saved),
+    return running.run(
+        setup,
+        params,
+        out_dir,
+        scene=scene.name,
+        size_parameters=scene.size_parameters,
+        estimate=scene.estimate(params, backend),
+        progress=progress,
+        overwrite=overwrite,
+        backend=backend,
+        checkpoint_every=checkpoint_every,
+        resume=resume,
+        paraview=paraview,
+        log=log,
     )
-    before = 0.0  # wall seconds of the run before this resume
-    if saved is not None:
-        checkpoint.restore(sim, saved)
-        stops = stops[stops > sim.t + 1e-12]
-        before = float(saved["meta"].get("wall_seconds", 0.0))
-    last_checkpoint = time.monotonic()
-    started = time.perf_counter()
-
-    def save_checkpoint(s: Simulation) -> None:
-        wall = before + time.perf_counter() - started
-        checkpoint.save(path, s, writer.state(s.t), wanted, wall_seconds=wall)
-
-    def maybe_checkpoint(s: Simulation) -> None:
-        nonlocal last_checkpoint
-        if checkpoint_every is not None and time.monotonic() - last_checkpoint >= checkpoint_every:
-            save_checkpoint(s)
-            last_checkpoint = time.monotonic()
-
-    try:
-        with interrupt.stop_at_step_boundary() as stop:
-            result = sim.run(
-                params.end_time,
-                stops,
-                writer.on_output,
-                progress=progress,
-                after_step=after_step,
-                step_end=maybe_checkpoint,
-                stop=stop,
-            )
-    except BaseException as error:  # an error, or a second Ctrl-C mid-step: say so in status.json
-        so_far = RunResult(
-            sim.t, sim.step_count, None, before + time.perf_counter() - started, dict(sim.timers)
-        )
-        kind = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
-        try:
-            writer.finish(so_far, status=kind, reason=f"{type(error).__name__}: {error}".rstrip(": "))
-        except Exception:  # the original error is the one to report
-            writer.close()
-        raise
-    result = dataclasses.replace(result, wall_seconds=before + result.wall_seconds)  # the whole run's
-    if result.interrupted:
-        save_checkpoint(sim)
-        writer.finish(
-            result,
-            status="interrupted",
-            reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
-        )
-        raise interrupt.RunInterrupted(result, str(path))
-    if paraview:  # before status.json, which is written last
-        from .. import paraview as paraview_output
-
-        try:
-            paraview_output.write_run(path)
-        except Exception as error:
-            writer.finish(result, status="error", reason=f"--paraview: {type(error).__name__}: {error}")
-            raise
-    writer.finish(result)
-    (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
-    return result

@@ -34,9 +34,10 @@ import numpy as np
 
 from .. import _checks, diagnostics, layouts, particles, viscosity
 from .._types import FloatArray
+from ..running import Setup
 from ..solver import Limits
 from . import register
-from ._base import CommonParams, Scene, Setup, param, prepare, run_scene
+from ._base import CommonParams, Scene, param, prepare, run_scene
 
 #: Default uniform velocity: large against every other velocity in the study.
 DEFAULT_VELOCITY = (100.0, -60.0)

@@ -40,9 +40,10 @@ from analytic import lamb_oseen as exact
 from .. import diagnostics, layouts, particles
 from .._types import FloatArray
 from ..boundaries import Wall
+from ..running import Setup
 from ..solver import RunResult
 from . import register
-from ._base import CommonParams, Scene, Setup, param, run_scene
+from ._base import CommonParams, Scene, param, run_scene
 
 
 @dataclass(frozen=True)

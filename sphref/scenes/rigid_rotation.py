@@ -34,8 +34,9 @@ from typing import Any, ClassVar, Protocol, TypeAlias, TypeVar
 
 from .. import diagnostics, layouts, particles, viscosity
 from ..boundaries import Wall
+from ..running import Setup
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import CommonParams, Scene, param
 
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33

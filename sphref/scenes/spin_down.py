@@ -45,8 +45,9 @@ from analytic import spin_down as exact
 from .. import diagnostics, layouts, particles, viscosity
 from .._types import FloatArray
 from ..boundaries import Wall
+from ..running import Setup
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import CommonParams, Scene, param
 from .rigid_rotation import BOUNDARY_ROWS, check_ring_disc, estimated_ring_disc, resolved
 
 #: The paper's comparison time.

@@ -72,8 +72,9 @@ from .. import diagnostics, layouts, particles
 from .. import eos as eos_module
 from .._types import ArrayLike, FloatArray
 from ..boundaries import Wall
+from ..running import Setup
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import CommonParams, Scene, param
 from .lamb_oseen import balanced_density, check_domain, estimated_circle_or_square
 
 #: The paper's ring count for the pair and the spacing it implies in D = 30.

@@ -1,0 +1,446 @@
+"""Running a built scene: the one place that prepares the output directory,
+runs, checkpoints and resumes (docs/scenes.md#running-a-scene).
+
+A scene (:mod:`sphref.scenes`) builds a :class:`Setup`: particles, walls,
+physics, blow-up limits, diagnostics frame, optionally an exact maximum-speed
+curve and an exact initial state. :func:`check_start` refuses a start state
+that cannot work (called when the scene is prepared). :func:`run` runs a
+setup with the physics and run control of its parameters (:class:`RunParams`)
+and writes the run directory (:mod:`sphref.output`): it checks the directory
+(:func:`prepare_out_dir`), refuses a start state whose time step cannot
+finish the run, applies the start techniques (:mod:`sphref.techniques`),
+says the estimated run time of a long run, lands on the output and snapshot
+times (:func:`run_times`), checkpoints every so many wall-clock seconds and
+after Ctrl-C (:mod:`sphref.checkpoint`), resumes from a checkpoint
+(:func:`resumable`), exports the snapshots to ParaView (:mod:`sphref.paraview`)
+and writes ``status.json`` last. It knows no scene: the caller passes the
+scene's name and the parameters that set its size (named in a refusal).
+
+Cost: that of the run (:meth:`sphref.solver.Simulation.run`); around it,
+checking the start state is O(N) plus one time-step evaluation (O(N +
+pairs)), a checkpoint is O(N + pairs) bytes and time, and the ParaView
+export O(N) per snapshot.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable, ClassVar, Protocol, cast
+
+import numpy as np
+
+from . import __version__, _checks, backends, diagnostics, guards, kernel
+from ._types import FloatArray
+from .boundaries import Wall
+from .output import RunWriter
+from .particles import Particles
+from .solver import Limits, Physics, RunResult, Simulation
+
+if TYPE_CHECKING:  # typing only (run imports techniques when it runs)
+    from .techniques import StateField
+
+
+@dataclass
+class Setup:
+    """A built scene, ready to run once (the run moves its particles)."""
+
+    particles: Particles
+    walls: list[Wall]
+    physics: Physics
+    limits: Limits
+    frame: diagnostics.Frame
+    exact_max_speed: Callable[[FloatArray], FloatArray] | None = None
+    start_time: float = 0.0
+    extra_config: dict[str, Any] = field(default_factory=dict)
+    #: the exact initial fluid state ``(x, y) -> (vx, vy, rho)``, re-imposed
+    #: after relaxation (``None``: interpolated from the initial particles)
+    initial_state: StateField | None = None
+
+
+class RunParams(Protocol):
+    """What :func:`run` reads of a scene's parameters
+    (:class:`sphref.scenes.CommonParams`, which this layer does not import): a
+    frozen dataclass (its fields go to ``config.json``) with the physics and
+    run control below; a refusal also names ``viscosity``, ``delta_rho`` and
+    the size parameters when it has them."""
+
+    __dataclass_fields__: ClassVar[dict[str, dataclasses.Field[Any]]]
+
+    @property
+    def viscous_term(self) -> str: ...
+
+    @property
+    def eos(self) -> str: ...
+
+    @property
+    def dx(self) -> float: ...
+
+    @property
+    def h_over_dx(self) -> float: ...
+
+    @property
+    def sound_speed(self) -> float: ...
+
+    @property
+    def cfl(self) -> float: ...
+
+    @property
+    def skin_over_h(self) -> float: ...
+
+    @property
+    def end_time(self) -> float: ...
+
+    @property
+    def output_interval(self) -> float: ...
+
+    @property
+    def snapshot_interval(self) -> float: ...
+
+    @property
+    def relax(self) -> bool: ...
+
+    @property
+    def relax_damping_time(self) -> float: ...
+
+    @property
+    def reinit_every(self) -> int: ...
+
+
+def output_times(start: float, end: float, interval: float) -> FloatArray:
+    """``start, start + interval, ...`` up to and including ``end``."""
+    n = int(np.floor((end - start) / interval + 1e-9))
+    times = start + interval * np.arange(n + 1)
+    if end - times[-1] > 1e-9 * max(1.0, end):
+        times = np.append(times, end)
+    return cast(FloatArray, times)  # float64 (NumPy's stubs widen float * int array to floating[Any])
+
+
+def run_times(params: RunParams, start: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(stops, rows, snapshots)``: the output times (timeseries rows), the
+    snapshot times, and their union, the times the run lands on exactly (two
+    times within 1e-9 relative are one stop, e.g. 3 x 0.1 and 2 x 0.15)."""
+    rows = output_times(start, params.end_time, params.output_interval)
+    snapshots = output_times(start, params.end_time, params.snapshot_interval)
+    merged: list[float] = []
+    for t in np.sort(np.concatenate((rows, snapshots))):
+        if not merged or t - merged[-1] > 1e-9 * max(1.0, abs(float(t))):
+            merged.append(float(t))
+    return np.asarray(merged, dtype=np.float64), rows, snapshots
+
+
+def resolved_config(scene: str, params: RunParams, setup: Setup) -> dict[str, Any]:
+    """Every resolved parameter plus particle counts and package version
+    (``config.json``, before the backend is added)."""
+    config = {"scene": scene, **dataclasses.asdict(params)}
+    config.update(
+        smoothing_length=setup.physics.h,
+        rho_ref=1.0,
+        rho_0=float(setup.particles.rho[0]),
+        n_particles=setup.particles.n,
+        n_fluid=setup.particles.n_fluid,
+        n_boundary=setup.particles.n - setup.particles.n_fluid,
+        walls=[
+            {
+                "kind": w.kind,
+                "omega": w.omega,
+                "centre": list(w.centre),
+                "n_particles": int(np.size(w.indices)),
+            }
+            for w in setup.walls
+        ],
+        density_band_absolute=list(setup.limits.density_band),
+        domain_box=None if setup.limits.domain is None else list(setup.limits.domain),
+        max_kinetic_energy=setup.limits.max_kinetic_energy,
+        package_version=__version__,
+    )
+    config.update(setup.extra_config)
+    return config
+
+
+def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
+    """Check (without creating anything) that ``out_dir`` may be written:
+    a non-empty name, not a file, empty unless ``overwrite``, and its nearest
+    existing ancestor a writable directory."""
+    if not str(out_dir).strip():
+        raise ValueError(f"--out must name a directory, got {str(out_dir)!r}")
+    path = Path(out_dir)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"--out {str(path)!r} exists and is not a directory")
+    if path.is_dir() and any(path.iterdir()) and not overwrite:
+        raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
+    ancestor = path.absolute()
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise ValueError(f"--out {str(path)!r}: {str(ancestor)!r} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK) or _is_virtual_filesystem(ancestor):
+        raise ValueError(
+            f"--out {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
+        )
+    return path
+
+
+def _is_virtual_filesystem(path: Path) -> bool:
+    """Whether ``path`` lies on a kernel's virtual file system (``/proc``,
+    ``/sys``), where no ordinary file can be created even when access() says so."""
+    resolved = path.resolve()
+    return any(resolved == Path(root) or Path(root) in resolved.parents for root in ("/proc", "/sys"))
+
+
+def simulation(setup: Setup, params: RunParams, *, backend: str = backends.DEFAULT) -> Simulation:
+    """The :class:`~sphref.solver.Simulation` of a built scene: its particles,
+    physics, walls, limits and start time, with the run-control parameters
+    (``cfl``, ``skin_over_h``) of ``params``."""
+    return Simulation(
+        setup.particles,
+        setup.physics,
+        walls=setup.walls,
+        limits=setup.limits,
+        cfl=params.cfl,
+        skin=params.skin_over_h * setup.physics.h,
+        start_time=setup.start_time,
+        backend=backend,
+    )
+
+
+def check_start(setup: Setup, params: RunParams, size_parameters: tuple[str, ...]) -> None:
+    """Refuse (``ValueError``) a built start state that cannot work: fewer
+    fluid particles than one kernel support holds (``size_parameters`` named),
+    a supersonic start speed (Mach >= 1: sound, which carries the pressure,
+    cannot keep up with the flow), or non-finite start values (the parameters
+    with a check named: :func:`sphref.scenes.param`). O(N)."""
+    p = setup.particles
+    support = math.pi * (kernel.SUPPORT_RADIUS_IN_H * params.h_over_dx) ** 2
+    if p.n_fluid < support:
+        raise ValueError(
+            f"{_checks.options_text(params, size_parameters)}: gives {p.n_fluid} fluid particle(s), fewer "
+            f"than one kernel support holds (pi (3 h/dx)^2 = {support:.0f}); allowed: a finer spacing "
+            "or a larger domain"
+        )
+    speeds = np.sqrt(p.vx * p.vx + p.vy * p.vy)
+    finite_speeds = np.where(np.isfinite(speeds), speeds, 0.0)
+    k = int(np.argmax(finite_speeds)) if p.n else 0
+    speed = float(finite_speeds[k]) if p.n else 0.0
+    moves = params.end_time > float(getattr(params, "start_time", 0.0))
+    if moves and speed >= params.sound_speed:
+        kind = "boundary" if p.is_boundary[k] else "fluid"
+        raise ValueError(
+            f"--sound-speed {params.sound_speed!r}: the start speed {speed:.3g} m/s (a {kind} particle) "
+            f"is supersonic (Mach {speed / params.sound_speed:.3g}), where a weakly compressible "
+            f"model does not hold; allowed: --sound-speed > {speed:.3g} (the paper: 10 x the speed)"
+        )
+    physical = tuple(f.name for f in dataclasses.fields(params) if f.metadata.get("check") is not None)
+    for name in ("x", "y", "vx", "vy", "rho"):
+        bad = int(np.count_nonzero(~np.isfinite(getattr(p, name))))
+        if bad:
+            raise ValueError(
+                f"{_checks.options_text(params, physical)}: the start state has {bad} non-finite {name} "
+                "value(s); allowed: parameters whose start state is finite"
+            )
+
+
+def _refuse_bad_start_step(sim: Simulation, params: RunParams, size_parameters: tuple[str, ...]) -> None:
+    """:class:`sphref.guards.Refused` if the start state's time step cannot
+    finish the run (not positive and finite, or too many steps)."""
+    dt, criterion = sim.next_dt()
+    trouble = guards.check_time_step(dt, criterion, sim.t, params.end_time, 0)
+    if trouble is None:
+        return
+    by_criterion = {
+        "sound": ("sound_speed", "h_over_dx", "cfl", "end_time"),
+        "viscous": ("viscosity", "h_over_dx", "cfl", "end_time"),
+        "force": ("delta_rho", "sound_speed", "viscosity", "cfl", "end_time"),
+        "velocity": ("cfl", "end_time"),
+    }
+    names = (*by_criterion.get(criterion, ("cfl",)), *size_parameters)
+    raise guards.Refused(
+        f"{_checks.options_text(params, names)}: the start state's {trouble}; "
+        "allowed: a start state that advances"
+    )
+
+
+def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
+    """The checkpoint of ``path`` if it continues a run of ``config``, else ``ValueError``."""
+    from . import checkpoint
+
+    status_file = path / "status.json"
+    if status_file.is_file():
+        status = json.loads(status_file.read_text()).get("status")
+        if status not in ("running", "interrupted", "error"):  # an error (disk full) may be resumed
+            raise ValueError(f"--resume {str(path)!r}: the run there ended ({status!r}); nothing to resume")
+    try:
+        saved = checkpoint.load(path)
+    except FileNotFoundError:
+        raise ValueError(
+            f"--resume {str(path)!r} holds no checkpoint ({checkpoint.FILE}) to resume"
+        ) from None
+    stored = saved["meta"]["config"]
+    wanted = json.loads(json.dumps(config, default=str))
+    differ = sorted(k for k in set(wanted) | set(stored) if wanted.get(k) != stored.get(k))
+    if differ:
+        k = differ[0]
+        raise ValueError(
+            f"--resume {str(path)!r}: the run there has {k} = {stored.get(k)!r}, this one {wanted.get(k)!r} "
+            f"({len(differ)} setting(s) differ); allowed: the same options as the interrupted run"
+        )
+    return saved
+
+
+def resumable(out_dir: str | os.PathLike[str], params: RunParams | None = None) -> bool:
+    """Whether ``out_dir`` holds an unfinished run with a checkpoint (``running``
+    after a kill, or ``interrupted``), of ``params`` if given (its config.json
+    holds the same values)."""
+    from . import checkpoint
+
+    path = Path(out_dir)
+    status_file = path / "status.json"
+    if not (status_file.is_file() and (path / checkpoint.FILE).is_file()):
+        return False
+    try:
+        if json.loads(status_file.read_text()).get("status") not in ("running", "interrupted"):
+            return False
+        if params is None:
+            return True
+        config = json.loads((path / "config.json").read_text())
+    except (OSError, ValueError):
+        return False
+    wanted = json.loads(json.dumps(dataclasses.asdict(params)))
+    return all(config.get(k) == v for k, v in wanted.items())
+
+
+def run(
+    setup: Setup,
+    params: RunParams,
+    out_dir: str | os.PathLike[str],
+    *,
+    scene: str,
+    size_parameters: tuple[str, ...],
+    estimate: guards.Estimate | None,
+    progress: bool,
+    overwrite: bool,
+    backend: str,
+    checkpoint_every: float | None,
+    resume: bool,
+    paraview: bool,
+    log: Callable[[str], None] | None,
+) -> RunResult:
+    """Run ``setup`` with ``params`` and write its outputs into ``out_dir``
+    (what :func:`sphref.scenes.run_scene` does once the scene is built, with
+    that function's defaults).
+
+    ``scene``: the scene's name (``config.json``, the plot's label, the
+    announcement); ``size_parameters``: the parameters that set its particle
+    count (named when the start state's step is refused); ``estimate``: the
+    run's cost estimate for ``backend`` (:func:`sphref.guards.estimate`), whose
+    run time is said to ``log`` (``None``: stderr) when it exceeds a minute
+    (``None``: nothing said). ``overwrite``: write into a non-empty ``out_dir``.
+    ``backend``: the right-hand side's implementation
+    (:data:`sphref.backends.BACKENDS`; the results agree to round-off).
+    ``checkpoint_every``: wall-clock seconds between checkpoints, > 0
+    (:mod:`sphref.checkpoint`; ``None``: only the final one of an interrupted
+    run). ``resume``: continue the interrupted run in ``out_dir`` from its
+    checkpoint (same parameters; the outputs end bit-for-bit as those of a run
+    never stopped). ``paraview``: also write the snapshots as a VTK time
+    series (:mod:`sphref.paraview`).
+
+    Raises ``ValueError`` (:class:`sphref.guards.Refused` for a start state
+    that cannot advance) before writing anything if the output directory is
+    bad or a resume does not match; a blow-up is reported in the result, not
+    raised. Ctrl-C stops the run at the next step boundary, writes a final
+    checkpoint and ``status.json`` saying ``interrupted``, and raises
+    :class:`sphref.interrupt.RunInterrupted` (a ``KeyboardInterrupt``). Any
+    other exception during the run leaves ``status.json`` saying ``error``."""
+    from . import checkpoint, interrupt, techniques
+
+    path = prepare_out_dir(out_dir, overwrite=overwrite or resume)
+    sim = simulation(setup, params, backend=backend)
+    _refuse_bad_start_step(sim, params, size_parameters)
+    wanted = {**dataclasses.asdict(params), "scene": scene, "backend": backend}
+    saved = _resumable_checkpoint(path, wanted) if resume else None
+    if saved is None:
+        after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
+        setup.extra_config.update(technique_info)
+        config = {**resolved_config(scene, params, setup), "backend": backend}
+    else:  # the relaxation, if any, is in the checkpoint's state already
+        after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
+        config = json.loads((path / "config.json").read_text())
+    stops, rows, snapshots = run_times(params, setup.start_time)
+    line = None if estimate is None or saved is not None else guards.announcement(estimate)
+    if line is not None:
+        (log or (lambda text: print(text, file=sys.stderr, flush=True)))(f"{scene}: {line}")
+    writer = RunWriter(
+        path,
+        config,
+        setup.frame,
+        snapshot_times=snapshots,
+        row_times=rows,
+        exact_max_speed=setup.exact_max_speed,
+        label=f"{scene}: {params.viscous_term}, {params.eos}, dx = {params.dx:g}",
+        resume=None if saved is None else checkpoint.writer_state(saved),
+    )
+    before = 0.0  # wall seconds of the run before this resume
+    if saved is not None:
+        checkpoint.restore(sim, saved)
+        stops = stops[stops > sim.t + 1e-12]
+        before = float(saved["meta"].get("wall_seconds", 0.0))
+    last_checkpoint = time.monotonic()
+    started = time.perf_counter()
+
+    def save_checkpoint(s: Simulation) -> None:
+        wall = before + time.perf_counter() - started
+        checkpoint.save(path, s, writer.state(s.t), wanted, wall_seconds=wall)
+
+    def maybe_checkpoint(s: Simulation) -> None:
+        nonlocal last_checkpoint
+        if checkpoint_every is not None and time.monotonic() - last_checkpoint >= checkpoint_every:
+            save_checkpoint(s)
+            last_checkpoint = time.monotonic()
+
+    try:
+        with interrupt.stop_at_step_boundary() as stop:
+            result = sim.run(
+                params.end_time,
+                stops,
+                writer.on_output,
+                progress=progress,
+                after_step=after_step,
+                step_end=maybe_checkpoint,
+                stop=stop,
+            )
+    except BaseException as error:  # an error, or a second Ctrl-C mid-step: say so in status.json
+        so_far = RunResult(
+            sim.t, sim.step_count, None, before + time.perf_counter() - started, dict(sim.timers)
+        )
+        kind = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
+        try:
+            writer.finish(so_far, status=kind, reason=f"{type(error).__name__}: {error}".rstrip(": "))
+        except Exception:  # the original error is the one to report
+            writer.close()
+        raise
+    result = dataclasses.replace(result, wall_seconds=before + result.wall_seconds)  # the whole run's
+    if result.interrupted:
+        save_checkpoint(sim)
+        writer.finish(
+            result,
+            status="interrupted",
+            reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
+        )
+        raise interrupt.RunInterrupted(result, str(path))
+    if paraview:  # before status.json, which is written last
+        from . import paraview as paraview_output
+
+        try:
+            paraview_output.write_run(path)
+        except Exception as error:
+            writer.finish(result, status="error", reason=f"--paraview: {type(error).__name__}: {error}")
+            raise
+    writer.finish(result)
+    (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
+    return result
