@@ -20,8 +20,8 @@ a lattice disordered by the shear scales with it), so 0 gives the least.
 With ``delta_rho = 0`` the core pressure is negative (the deficit is
 ``rho q^2 ln 2 = 0.17``); no tensile instability appeared in the measured runs.
 
-Cost: about ``10 / (0.125 h / c)`` steps (3100 at the defaults), ~1.5 µs
-per particle-step.
+Cost: about ``10 / (0.125 h / c)`` steps (3100 at the defaults); the time
+per particle-step: benchmarks/STUDY_RESULTS.md.
 Command: ``sphref run lamb-oseen --out runs/lamb-oseen``; Python:
 ``run(Params(domain="square", dx=0.2), "runs/lo")``.
 """

@@ -21,7 +21,8 @@ The radial ``v_theta`` profile is binned on the rings.
 (this one and :mod:`sphref.scenes.spin_down`).
 
 Cost: about ``4 pi / (0.125 h / c)`` steps (16600 at nr = 22, 2030
-particles; 33000 at nr = 44, 7065 particles), ~1.5 µs per particle-step.
+particles; 33000 at nr = 44, 7065 particles); the time per particle-step:
+benchmarks/STUDY_RESULTS.md.
 Command: ``sphref run rigid-rotation --n-rings 22 --viscous-term morris --out DIR``.
 """
 

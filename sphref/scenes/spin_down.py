@@ -29,8 +29,8 @@ spacing inside it). The exact solution uses ``R_wall`` both for the start
 field and for the comparison. The study (:mod:`sphref.study.spin_down`)
 compares the profiles and measures the sensitivity to these three choices.
 
-Cost: nr = 22 to t = 1.14 is about 1400 steps (2030 particles), ~1.5 µs
-per particle-step. Command: ``sphref run spin-down --n-rings 22 --out DIR``.
+Cost: nr = 22 to t = 1.14 is about 1400 steps (2030 particles); the time
+per particle-step: benchmarks/STUDY_RESULTS.md. Command: ``sphref run spin-down --n-rings 22 --out DIR``.
 """
 
 from __future__ import annotations

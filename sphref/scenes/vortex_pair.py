@@ -1,57 +1,49 @@
 """The co-rotating Lamb–Oseen vortex pair (docs/scenes.md#vortex-pair; the paper's §5.6).
 
-Two Lamb–Oseen vortices (``q = 0.5``, ``r0 = 1``; each ``v_theta = q r0^2
-(1 - exp(-r^2/r0^2)) / r``, circulation ``Gamma = 2 pi q r0^2 = pi``) centred
-at ``x = +-2.5`` (``b0 = 5``, ``a0/b0 = 0.2``), initial velocity their
-superposition, inside a disc of diameter ``D = 30`` built from rings (docs/layouts.md,
-``K = D/(2 dx) + 2`` rings, even counts per ring by default for the pair's
-point symmetry) whose outer four rings are fixed boundary particles at rest.
+Two Lamb–Oseen vortices (``q = 0.5``, ``r0 = 1``; each ``v_theta = q r0^2 (1 - exp(-r^2/r0^2)) / r``,
+circulation ``Gamma = 2 pi q r0^2 = pi``) centred at ``x = +-2.5`` (``b0 = 5``, ``a0/b0 = 0.2``),
+initial velocity their superposition, inside a disc of diameter ``D = 30`` built from rings
+(docs/layouts.md, ``K = D/(2 dx) + 2`` rings, even counts per ring by default for the pair's point
+symmetry) whose outer four rings are fixed boundary particles at rest.
 
-**Viscosity: which reading.** The paper writes ``Re = Gamma/nu = 100``; with
-``Gamma = pi`` that is ``nu = pi/100 = 0.0314`` (the default, and the
-reading of the shipped spectral reference ``analytic.vortex_pair``). Its
-Lamb–Oseen convention ``Re = Gamma/(pi nu)`` would give ``nu = 0.01``
-(``--viscosity 0.01``). The spectral reference solver puts the merger (the
-two vorticity maxima coalescing) at ``t = 53.8`` for ``nu = pi/100`` and at
-``t = 82.3`` for ``nu = 0.01`` (L = 80, N = 256; the study cell recomputes
-both). The scan describes the FEM snapshots as two deforming cores at
-``t = 35``, a diffusive stage at 70 and 105 and merging at 133, which fits
-``nu = 0.01`` better than ``pi/100`` (merged before the ``t = 70`` snapshot);
-neither fits exactly. We keep the paper's written formula ``nu = pi/100``
-as the default because the reference solution (our only quantitative
-comparison, to ``t = 14``) is computed for it; ``nu = 0.01`` is one option away.
+**Viscosity: which reading.** The paper writes ``Re = Gamma/nu = 100``; with ``Gamma = pi`` that
+is ``nu = pi/100 = 0.0314`` (the default, and the reading of the shipped spectral reference
+``analytic.vortex_pair``). Its Lamb–Oseen convention ``Re = Gamma/(pi nu)`` would give
+``nu = 0.01`` (``--viscosity 0.01``). The spectral reference solver puts the merger (the two
+vorticity maxima coalescing) at ``t = 53.8`` for ``nu = pi/100`` and at ``t = 82.3`` for
+``nu = 0.01`` (L = 80, N = 256; the study cell recomputes both). The scan describes the FEM
+snapshots as two deforming cores at ``t = 35``, a diffusive stage at 70 and 105 and merging at
+133, which fits ``nu = 0.01`` better than ``pi/100`` (merged before the ``t = 70`` snapshot);
+neither fits exactly. We keep the paper's written formula ``nu = pi/100`` as the default because
+the reference solution (our only quantitative comparison, to ``t = 14``) is computed for it;
+``nu = 0.01`` is one option away.
 
-**Sound speed.** The paper does not give it for the pair; ``c = 5`` as for
-its Lamb–Oseen runs (the same vortices). The pair's maximum speed is 0.401
-(on the line of centres just outside each core, x = +-3.6, where the two fields add up), so the Mach
-number is 0.08 (density variations ~``M^2`` ~ 0.6 %), inside the
-``c >= 10 v_max`` rule of WCSPH.
+**Sound speed.** The paper does not give it for the pair; ``c = 5`` as for its Lamb–Oseen runs
+(the same vortices). The pair's maximum speed is 0.401 (on the line of centres just outside each
+core, x = +-3.6, where the two fields add up), so the Mach number is 0.08 (density variations
+~``M^2`` ~ 0.6 %), inside the ``c >= 10 v_max`` rule of WCSPH.
 
-**Start density.** ``poisson`` (default): the exact incompressible pressure
-of the initial field, ``lap P = 2 rho det(grad u)``, as each vortex's own
-cyclostrophic balance (:func:`sphref.scenes.lamb_oseen.balanced_density`,
-reused) plus the interaction part (:func:`interaction_pressure`, an FFT
-Poisson solve), inverted through the EOS. ``balanced``: the two single-vortex
-balances only; the missing interaction pressure (about -0.01 at the cores)
-radiates a weak sound wave (the study's variants cell measures what it
-does to the max-speed curve). ``uniform``: ``rho_0`` everywhere (the whole
-deficit ``rho q^2 ln 2 = 0.17`` per core radiates).
+**Start density.** ``poisson`` (default): the exact incompressible pressure of the initial field,
+``lap P = 2 rho det(grad u)``, as each vortex's own cyclostrophic balance
+(:func:`sphref.scenes.lamb_oseen.balanced_density`, reused) plus the interaction part
+(:func:`interaction_pressure`, an FFT Poisson solve), inverted through the EOS. ``balanced``: the
+two single-vortex balances only; the missing interaction pressure (about -0.01 at the cores)
+radiates a weak sound wave (the study's variants cell measures what it does to the max-speed
+curve). ``uniform``: ``rho_0`` everywhere (the whole deficit ``rho q^2 ln 2 = 0.17`` per core
+radiates).
 
-**Compared with:** the pseudo-spectral Navier–Stokes reference
-``analytic.vortex_pair.reference()`` (to ``t = 14``): its ``max_speed`` is the
-maximum of the *continuous* spectral field (Newton-refined on the
-trigonometric interpolant), while ours is the maximum over particles, which
-under-samples a smooth maximum by ``O(dx^2)``. When the scene's parameters
-are the reference's (``nu = pi/100``, ``q``, ``r0``, ``+-2.5``), the
-``exact_max_speed`` column of ``timeseries.csv`` and the curve in
-``max_speed.png`` are that reference (``nan`` beyond ``t = 14``).
+**Compared with:** the pseudo-spectral Navier–Stokes reference ``analytic.vortex_pair.reference()``
+(to ``t = 14``): its ``max_speed`` is the maximum of the *continuous* spectral field
+(Newton-refined on the trigonometric interpolant), while ours is the maximum over particles, which
+under-samples a smooth maximum by ``O(dx^2)``. When the scene's parameters are the reference's
+(``nu = pi/100``, ``q``, ``r0``, ``+-2.5``), the ``exact_max_speed`` column of ``timeseries.csv``
+and the curve in ``max_speed.png`` are that reference (``nan`` beyond ``t = 14``).
 
 Cost: ``N ~ pi (D/2dx)^2`` particles (:func:`sphref.layouts.ring_particle_count`),
-``end_time / (cfl h / c)`` steps, ~1.5 µs per particle-step: dx = 0.3 is
-8661 particles and 1404 steps; the paper's nr = 526 (870591 particles with
-the plain floor counts, 870857 with even counts, dx = 30/1048) is 14700
-steps, hours per run. The poisson start density adds an FFT solve on
-1024^2 points. Measured run times: benchmarks/STUDY_RESULTS.md.
+``end_time / (cfl h / c)`` steps: dx = 0.3 is 8661 particles and 1404 steps; the paper's nr = 526
+(870591 particles with the plain floor counts, 870857 with even counts, dx = 30/1048) is 14700
+steps. The poisson start density adds an FFT solve on 1024^2 points. Measured times (per
+particle-step, per run): benchmarks/STUDY_RESULTS.md.
 
 Command: ``sphref run vortex-pair --dx 0.3 --out runs/pair``;
 Python: ``sphref.scenes.run_scene(VortexPair(), Params(dx=0.3), "runs/pair")``.
