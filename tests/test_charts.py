@@ -1,4 +1,4 @@
-"""Work-precision charts, stability maps and their computed sentences (sphref.study.charts).
+"""Work-precision charts, stability maps and their computed sentences (sphref.sweep.charts).
 
 The numbers and sentences are checked on made-up rows whose answer is known
 (an error exactly ``C dx^2`` has order 2; a log-log straight line is
@@ -15,8 +15,10 @@ from typing import Any
 import pytest
 
 from sphref import cli
-from sphref.study import charts, stability, sweep_plans, work_precision
-from sphref.study.sweep_cases import Part, Sweep
+from sphref.study import stability, work_precision
+from sphref.sweep import charts
+from sphref.sweep import plans as sweep_plans
+from sphref.sweep.cases import Part, Sweep
 
 
 def _wp_rows(order: float = 2.0) -> list[dict[str, Any]]:

@@ -5,12 +5,15 @@ particles, boundaries, the leap-frog's formulas, diagnostics) -> backends
 (``sphref.backends``: neighbour lists, rates, updates) -> stepper (the
 time-step criteria) -> solver (the run loop, its guards, techniques,
 progress, interrupts) -> run (output, checkpoints, ParaView export, the
-runner ``sphref.running``) ->
-scenes -> study -> entry points (reproduce, oracle, sweep, cli); and
-``analytic`` (the reference solutions) never imports ``sphref``. A module
-may import its own layer and those before it. Each module's imports (also
-those inside functions) are read with ``ast``, relative imports resolved,
-and checked against the layer table.
+runner ``sphref.running``, markdown tables) -> scenes -> sweep (the sweep
+machinery: ``sphref.sweep`` but its command line) -> study -> entry points
+(reproduce, oracle, ``sphref.sweep.cli``, cli); and ``analytic`` (the
+reference solutions) never imports ``sphref``. A module may import its own
+layer and those before it; a module is in the layer of the longest name of
+the table that covers it (``sphref.sweep.cli`` is an entry point, the rest
+of ``sphref.sweep`` the sweep layer). Each module's imports (also those
+inside functions) are read with ``ast``, relative imports resolved, and
+checked against the layer table.
 """
 
 from __future__ import annotations
@@ -51,10 +54,11 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         "solver",
         ("sphref.solver", "sphref.guards", "sphref.techniques", "sphref.progress", "sphref.interrupt"),
     ),
-    ("run", ("sphref.output", "sphref.checkpoint", "sphref.paraview", "sphref.running")),
+    ("run", ("sphref.output", "sphref.checkpoint", "sphref.paraview", "sphref.running", "sphref.markdown")),
     ("scenes", ("sphref.scenes",)),
+    ("sweep", ("sphref.sweep",)),
     ("study", ("sphref.study",)),
-    ("top", ("sphref.reproduce", "sphref.oracle", "sphref.sweep", "sphref.cli")),
+    ("top", ("sphref.reproduce", "sphref.oracle", "sphref.sweep.cli", "sphref.cli")),
 )
 ORDER = [name for name, _ in LAYERS]
 
@@ -71,14 +75,14 @@ def _module_name(path: Path) -> str:
 
 
 def _layer(module: str) -> str:
-    """The layer of a module of the package (the package itself: physics,
-    it imports nothing)."""
+    """The layer of a module of the package: that of the most specific (longest)
+    name of the table covering it (the package itself: physics, it imports nothing)."""
     if module == "sphref":
         return "physics"
-    for name, modules in LAYERS:
-        if _in(module, modules):
-            return name
-    raise AssertionError(f"{module} is in no layer of the table: add it to LAYERS")
+    covering = [(len(n), name) for name, modules in LAYERS for n in modules if _in(module, (n,))]
+    if not covering:
+        raise AssertionError(f"{module} is in no layer of the table: add it to LAYERS")
+    return max(covering)[1]
 
 
 def _forbidden(layer: str) -> tuple[str, ...]:
@@ -155,3 +159,11 @@ def test_the_layer_table_covers_the_package() -> None:
     assert _violations(PACKAGE / "study" / "runs.py", ("sphref.scenes",))
     assert "sphref.solver" in _forbidden("backends") and "sphref.integrator" in _forbidden("backends")
     assert _forbidden("top") == ()
+    # the most specific name decides: the sweep's command line is an entry point, the rest the sweep layer
+    assert _layer("sphref.sweep.cli") == "top" and _layer("sphref.sweep") == "sweep"
+    assert _layer("sphref.sweep.engine") == "sweep" and _layer("sphref.sweep.cases") == "sweep"
+    # the study uses the sweep's cases and charts; the sweep may not use the study or its cli
+    assert any(name.startswith("sphref.sweep.") for name in imports(PACKAGE / "study" / "work_precision.py"))
+    assert _violations(PACKAGE / "study" / "work_precision.py", _forbidden("study")) == []
+    assert "sphref.study" in _forbidden("sweep") and "sphref.sweep.cli" in _forbidden("sweep")
+    assert "sphref.sweep" in _forbidden("scenes")

@@ -19,7 +19,9 @@ import numpy as np
 import pytest
 
 from analytic import spin_down as exact
+from sphref.output import RunRecord
 from sphref.study import spin_down as sd
+from sphref.sweep.measures import measures
 
 SMALL = dict(end_time=0.5, output_interval=0.1, snapshot_interval=0.2)
 
@@ -65,6 +67,9 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     json.dumps(result.as_dict())
     again = sd.load(tmp_path)
     assert again.rms_error == result.rms_error and again.run.kinetic_energy == result.run.kinetic_energy
+    # a sweep's row measures the same profile error (sphref.sweep.measures)
+    measured = measures("spin-down", RunRecord.load(tmp_path))
+    assert measured == {"profile_error_rms": result.rms_error, "profile_error_max": result.max_error}
 
 
 def test_comparison_markdown_and_plot(morris_runs, tmp_path) -> None:

@@ -15,9 +15,10 @@ from pathlib import Path
 import pytest
 
 from sphref import cli
-from sphref.study import sweep_cases, sweep_plans
-from sphref.study.sweep_cases import Part, Sweep
+from sphref.sweep import cases as sweep_cases
 from sphref.sweep import definition, engine
+from sphref.sweep import plans as sweep_plans
+from sphref.sweep.cases import Part, Sweep
 
 SMALL_TOML = """
 scene = "lamb-oseen"
@@ -248,11 +249,38 @@ def test_a_process_pool_and_a_dask_local_cluster_give_the_in_process_results_bit
         for row in rows:  # the cases ran in the directories of this sweep
             assert (out / "cases" / row["case"] / "row.json").is_file()
         meta = json.loads((out / "sweep.json").read_text())
+        for row in rows:  # each worker ran the backend the sweep chose
+            config = json.loads((out / "cases" / row["case"] / "config.json").read_text())
+            assert config["backend"] == meta["backend"] == row["backend"]
         assert meta["executor"].startswith(
             {"1": "in-process", "2": "process pool", "local": "Dask"}[where[1]]
         )
         expected = rows if expected is None else expected
         assert rows == expected
+
+
+def test_the_chosen_backend_reaches_every_case_in_process_and_in_worker_processes(tmp_path: Path) -> None:
+    # reference, neither the library's default (numpy) nor the entry points' (numba when installed): a
+    # case that fell back on a default, or a worker that lost the setting, would record another name
+    text = SMALL_TOML.replace("dx = [0.4, 0.2]", "dx = [0.4]").replace("end_time = 0.2", "end_time = 0.1")
+    path = _small_file(tmp_path, text)
+    for where in (["--workers", "1"], ["--workers", "2"]):  # here, then a process pool of two workers
+        out = tmp_path / where[1]
+        assert cli.main(["sweep", str(path), "--out", str(out), "--backend", "reference", *where]) == 0
+        assert json.loads((out / "sweep.json").read_text())["backend"] == "reference"
+        rows = _rows(out / "results.csv")
+        assert len(rows) == 2 and [r["backend"] for r in rows] == ["reference"] * 2
+        for row in rows:
+            case = out / "cases" / row["case"]
+            assert json.loads((case / "config.json").read_text())["backend"] == "reference"
+            assert json.loads((case / "row.json").read_text())["backend"] == "reference"
+    # the study cells' way: the same cases one after the other in this process
+    sweep = definition.parse(text, "tiny.toml")
+    serial = sweep_cases.run_serially(sweep, tmp_path / "serial", backend="reference")
+    assert [r["backend"] for r in serial] == ["reference"] * 2
+    for row in serial:
+        config = json.loads((tmp_path / "serial" / "cases" / row["case"] / "config.json").read_text())
+        assert config["backend"] == "reference"
 
 
 def test_without_dask_the_dask_option_is_one_clear_line(

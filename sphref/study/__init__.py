@@ -1,8 +1,8 @@
 """The study: every table and figure of the paper as a reproducible cell.
 
-Layering: the study reads scenes and runs (:mod:`sphref.scenes`,
-:mod:`sphref.output`) and is read by :mod:`sphref.reproduce` and the CLI,
-never the other way round. Modules:
+Layering: the study reads scenes, runs and sweeps (:mod:`sphref.scenes`,
+:mod:`sphref.output`, :mod:`sphref.sweep`) and is read by :mod:`sphref.reproduce`
+and the CLI, never the other way round. Modules:
 
 - :mod:`~sphref.study.cell` — :class:`Cell`, one reproducible table or figure;
 - :mod:`~sphref.study.paper` — the paper's published numbers, as data;
@@ -14,10 +14,10 @@ never the other way round. Modules:
   initial force), :mod:`~sphref.study.rigid_rotation`,
   :mod:`~sphref.study.spin_down`, :mod:`~sphref.study.lamb_oseen`,
   :mod:`~sphref.study.vortex_pair`; each exposes ``cells() -> list[Cell]``;
-- the sweeps: :mod:`~sphref.study.sweep_cases` (a case, its run and its
-  measured row), :mod:`~sphref.study.sweep_plans` (the built-in sweeps),
-  :mod:`~sphref.study.charts` (work-precision charts, stability maps) and
-  their cells :mod:`~sphref.study.work_precision`, :mod:`~sphref.study.stability`.
+- the sweeps' cells :mod:`~sphref.study.work_precision` and
+  :mod:`~sphref.study.stability`, which run the cases of the sweep layer
+  (:mod:`sphref.sweep.cases`, :mod:`sphref.sweep.plans`) and draw its charts
+  (:mod:`sphref.sweep.charts`).
 
 :func:`cells` concatenates them in report order; ``sphref reproduce`` runs
 them (see :mod:`sphref.reproduce`).

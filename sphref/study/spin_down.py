@@ -27,12 +27,13 @@ from typing import Any
 
 import numpy as np
 
-from .. import diagnostics, layouts
-from .._types import FloatArray
+from .. import layouts
 from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
 from ..scenes.spin_down import Params, exact_v_theta, wall_radius
+from ..sweep.measures import end_profile
+from ..sweep.measures import profile_error as profile_error  # this module's name for it too
 from . import paper, tables, verdicts
 from .cell import Cell
 from .rotation_runs import RotationResult, plot_runs, rotation_result
@@ -67,18 +68,6 @@ class SpinDownResult:
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
-
-
-def profile_error(
-    r: FloatArray, v_theta: FloatArray, t: float, params: Params
-) -> tuple[float, float, float, FloatArray]:
-    """``(rms, max, r of max, exact)`` of ``v_theta - v_exact(r, t)`` over the
-    given fluid particles, in units of ``Omega R``; radii beyond the wall
-    (a particle pushed out by the pressure) are compared at the wall."""
-    exact_v = exact_v_theta(r, t, params)
-    error = (v_theta - exact_v) / (abs(params.omega) * params.radius)
-    k = int(np.argmax(np.abs(error)))
-    return float(np.sqrt(np.mean(error**2))), float(abs(error[k])), float(r[k]), exact_v
 
 
 #: the default of :func:`run` (a frozen dataclass: one shared instance is safe)
@@ -131,22 +120,7 @@ def load(out_dir: str | Path) -> SpinDownResult:
 def _collect(record: RunRecord) -> SpinDownResult:
     params = record.params(Params)
     rotation = rotation_result(record, relative_errors=False)
-    rms = max_err = max_r = None
-    pr: list[float] = []
-    pv: list[float] = []
-    pe: list[float] = []
-    snaps = record.snapshots()
-    if (
-        snaps is not None
-        and record.ok
-        and abs(snaps.t[-1] - params.end_time) <= 1e-9 * max(1.0, params.end_time)
-    ):
-        fluid = ~snaps.is_boundary
-        x, y, vx, vy = (snaps.fields[name][-1][fluid] for name in ("x", "y", "vx", "vy"))
-        r, _, v_theta = diagnostics.polar_velocity(x, y, vx, vy)
-        rms, max_err, max_r, exact_v = profile_error(r, v_theta, float(snaps.t[-1]), params)
-        order = np.argsort(r, kind="stable")
-        pr, pv, pe = r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
+    rms, max_err, max_r, pr, pv, pe = end_profile(record, params)
     return SpinDownResult(
         rotation,
         wall_radius(params),

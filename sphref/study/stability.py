@@ -16,10 +16,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from . import charts, sweep_plans
+from ..sweep import charts
+from ..sweep import plans as sweep_plans
+from ..sweep.cases import machine, run_serially
 from .cell import Cell
 from .runs import figure_markdown, runs_backend
-from .sweep_cases import machine, run_serially
 from .work_precision import SECTION
 
 

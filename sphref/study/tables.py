@@ -12,6 +12,10 @@ Example::
             Column("max RE (paper)", "max_re_paper")]
     text = markdown_table(cols, [{"n_rings": 22, "max_re": 3.1e-3, "max_re_paper": 3.28e-3}])
 
+The numbers and the tables themselves (:data:`MISSING`, :func:`format_number`,
+:class:`Column`, :func:`markdown_table`) are :mod:`sphref.markdown`'s, shared
+with the sweep's charts and re-exported here.
+
 Cost: negligible (string formatting). No command of its own; used by
 ``sphref reproduce``.
 """
@@ -21,74 +25,9 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
-from .. import _checks
-
-#: What an empty cell shows (value not available, e.g. not recoverable from the scan).
-MISSING = "—"
-
-
-def format_number(value: object, digits: int = 3) -> str:
-    """A cell: ``None`` -> ``—``; bools and strings as they are; integers
-    exactly; floats to ``digits`` significant digits (``%g``-style, so
-    ``0.0570`` -> ``0.057`` and ``3.28e-03`` -> ``0.00328``; below 1e-4 or from
-    1e6 in exponent form)."""
-    if not _checks.is_whole(digits, 1):
-        raise ValueError(f"digits must be a whole number >= 1, got {digits!r}")
-    if value is None:
-        return MISSING
-    if isinstance(value, (bool, str)):
-        return str(value)
-    if isinstance(value, int):
-        return str(value)
-    try:
-        number = float(value)  # type: ignore[arg-type]  # numpy scalars too; a non-number raises, caught below
-    except (TypeError, ValueError):
-        raise ValueError(f"value must be a number, string or None, got {type(value).__name__}") from None
-    if math.isnan(number):
-        return "nan"
-    if math.isinf(number):
-        return "inf" if number > 0 else "-inf"
-    if number == 0.0:
-        return "0"
-    if float(number).is_integer() and abs(number) < 1e6 and not isinstance(value, float):
-        return str(int(number))
-    return f"{number:.{int(digits)}g}"
-
-
-@dataclass(frozen=True)
-class Column:
-    """A table column: its header, the row key it reads, its digits."""
-
-    header: str
-    key: str
-    digits: int = 3
-
-
-def markdown_table(columns: Sequence[Column], rows: Sequence[Mapping[str, object]]) -> str:
-    """A GitHub markdown table; a row without a column's key shows ``—``.
-    Numbers are right-aligned, everything else left-aligned by the first row."""
-    if not columns:
-        raise ValueError("columns must not be empty, got 0 columns")
-    header = "| " + " | ".join(_cell(c.header) for c in columns) + " |"
-    aligns = []
-    for column in columns:
-        first = next((row.get(column.key) for row in rows if row.get(column.key) is not None), None)
-        numeric = isinstance(first, (int, float)) and not isinstance(first, bool)
-        aligns.append("---:" if numeric else ":---")
-    rule = "| " + " | ".join(aligns) + " |"
-    body = [
-        "| " + " | ".join(_cell(format_number(row.get(c.key), c.digits)) for c in columns) + " |"
-        for row in rows
-    ]
-    return "\n".join([header, rule, *body]) + "\n"
-
-
-def _cell(text: str) -> str:
-    """Escape the markdown table separator inside a cell."""
-    return text.replace("|", "\\|")
+from ..markdown import MISSING, Column, format_number, markdown_table
 
 
 def ratio(ours: float | None, paper: float | None) -> float | None:

@@ -5,10 +5,12 @@ parameters held fixed and others crossed (one case per combination of the
 ``axes`` values). :func:`expand` turns a sweep into :class:`Case` s, each one
 scene run in its own directory; :func:`run_case` runs a case there (or
 reuses a finished run of exactly that case) and returns its row of
-``results.csv`` (:data:`COLUMNS` and :data:`MEASURES` say what each column
-is). This module is the study's half of ``sphref sweep``: the command line,
-the TOML files, the executors and ``results.csv`` itself live above it in
-:mod:`sphref.sweep`; the study cells run the same cases in-process.
+``results.csv`` (:data:`COLUMNS`, :data:`RESULT_COLUMNS` and
+:data:`sphref.sweep.measures.MEASURES` say what each column is). The TOML
+files (:mod:`~sphref.sweep.definition`), the executors and ``results.csv``
+itself (:mod:`~sphref.sweep.engine`) build on it; the study's cells
+(:mod:`sphref.study.work_precision`, :mod:`sphref.study.stability`) run the
+same cases in-process (:func:`run_serially`).
 
 **Which finished runs are trusted.** A case directory is reused only when
 its ``status.json`` says ``ok`` (or records the run's own blow-up:
@@ -42,11 +44,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-import numpy as np
-
 from .. import __version__, backends
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, get, run_scene
+from .measures import MEASURES, measures
 
 #: status words of a row: the run finished, it blew up (stopped by a blow-up
 #: check, with its time and reason), or it raised an error
@@ -86,30 +87,6 @@ RESULT_COLUMNS: dict[str, str] = {
 }
 #: timing columns: the only ones that differ between two runs of the same sweep
 TIMING_COLUMNS = ("wall_seconds", "cpu_seconds", "host")
-
-#: per scene: its error measures (column: meaning) and the main one (first)
-MEASURES: dict[str, dict[str, str]] = {
-    "lamb-oseen": {
-        "max_speed_error": "largest |max speed / exact - 1| over the output times (exact: Lamb-Oseen)",
-        "max_speed_error_end": "|max speed / exact - 1| at the end time",
-    },
-    "vortex-pair": {
-        "max_speed_error": "largest |max speed / reference - 1| over the output times up to t = 14 "
-        "(the spectral reference; nu = pi/100, q, r0 and separation of the reference)",
-        "max_speed_error_end": "|max speed / reference - 1| at the end time",
-    },
-    "rigid-rotation": {
-        "rotation_error": "largest eq. 23 max RE over the output times (exact: v = Omega x r)",
-        "rotation_error_end": "eq. 23 max RE at the end time",
-    },
-    "spin-down": {
-        "profile_error_rms": "RMS of (v_theta - Batchelor) / (Omega R) over the fluid at the end time",
-        "profile_error_max": "max of |v_theta - Batchelor| / (Omega R) at the end time",
-    },
-    "constant-velocity": {
-        "velocity_error": "largest |max speed / U - 1| over the output times (exact: uniform U)",
-    },
-}
 
 
 @dataclass(frozen=True)
@@ -212,47 +189,6 @@ def blow_up_kind(reason: str | None) -> str:
 def _blow_up_time(reason: str | None) -> float:
     found = re.search(r"blow-up at t=([0-9.eE+-]+)", reason or "")
     return float(found.group(1)) if found else math.nan
-
-
-def _finite_max(values: np.ndarray[Any, Any] | None) -> float:
-    if values is None or values.size == 0:
-        return math.nan
-    values = np.abs(values[np.isfinite(values)])
-    return float(values.max()) if values.size else math.nan
-
-
-def _last_finite(values: np.ndarray[Any, Any] | None) -> float:
-    if values is None or values.size == 0 or not math.isfinite(float(values[-1])):
-        return math.nan
-    return float(abs(values[-1]))
-
-
-def measures(scene: str, record: RunRecord) -> dict[str, float]:
-    """The scene's error measures (:data:`MEASURES`) from a finished run
-    (``nan`` where the run did not produce them)."""
-    series = record.series
-    if scene in ("lamb-oseen", "vortex-pair"):
-        err = series.get("max_speed_relative_error")
-        return {"max_speed_error": _finite_max(err), "max_speed_error_end": _last_finite(err)}
-    if scene == "rigid-rotation":
-        err = series.get("max_relative_error")
-        return {"rotation_error": _finite_max(err), "rotation_error_end": _last_finite(err)}
-    if scene == "spin-down":
-        from .spin_down import load
-
-        result = load(record.out_dir)
-        nan = math.nan
-        return {
-            "profile_error_rms": nan if result.rms_error is None else result.rms_error,
-            "profile_error_max": nan if result.max_error is None else result.max_error,
-        }
-    if scene == "constant-velocity":
-        speed = series.get("max_speed")
-        u = math.hypot(
-            float(record.config.get("velocity_x", math.nan)), float(record.config.get("velocity_y", 0.0))
-        )
-        return {"velocity_error": _finite_max(None if speed is None else speed / u - 1.0)}
-    return {}
 
 
 def wanted_config(case: Case, backend: str) -> dict[str, Any]:

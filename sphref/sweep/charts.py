@@ -1,6 +1,6 @@
 """Work-precision charts and stability maps from a sweep's rows (docs/sweeps.md).
 
-The rows are those of ``results.csv`` (:mod:`sphref.study.sweep_cases`), as
+The rows are those of ``results.csv`` (:mod:`sphref.sweep.cases`), as
 dicts. Two charts, each with its table and its computed sentences:
 
 - **work precision** (:func:`work_precision_report`): per scene, the main
@@ -32,8 +32,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from ..markdown import Column, format_number, markdown_table
 from ..scenes import get
-from . import tables
 
 #: an order below this is "does not converge" (an error that falls by less
 #: than 2^0.5 = 1.4 per halving of the spacing is not converging in any useful sense)
@@ -276,18 +276,18 @@ def work_precision_report(
         {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in s.items()} for s in summary
     ]
     level = f"{100 * TARGET_ERROR:g} %"
-    table = tables.markdown_table(
+    table = markdown_table(
         [
-            tables.Column("scene", "scene"),
-            tables.Column("term", "term"),
-            tables.Column("error measure", "measure"),
-            tables.Column("finished", "finished"),
-            tables.Column("fitted order", "order"),
-            tables.Column("finest", "finest"),
-            tables.Column("error there", "finest_error"),
-            tables.Column("CPU s there", "finest_cpu"),
-            tables.Column(f"CPU s to {level}", "cpu_to_target"),
-            tables.Column(f"particle-steps to {level}", "steps_to_target"),
+            Column("scene", "scene"),
+            Column("term", "term"),
+            Column("error measure", "measure"),
+            Column("finished", "finished"),
+            Column("fitted order", "order"),
+            Column("finest", "finest"),
+            Column("error there", "finest_error"),
+            Column("CPU s there", "finest_cpu"),
+            Column(f"CPU s to {level}", "cpu_to_target"),
+            Column(f"particle-steps to {level}", "steps_to_target"),
         ],
         shown,
     )
@@ -399,8 +399,8 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
             ax.annotate(
                 _mark_text(row), (i, j), textcoords="offset points", xytext=(0, -24), ha="center", fontsize=7
             )
-        ax.set_xticks(range(len(xs)), [tables.format_number(v) for v in xs])
-        ax.set_yticks(range(len(ys)), [tables.format_number(v) if yname else "" for v in ys])
+        ax.set_xticks(range(len(xs)), [format_number(v) for v in xs])
+        ax.set_yticks(range(len(ys)), [format_number(v) if yname else "" for v in ys])
         ax.set_xlim(-0.6, len(xs) - 0.4)
         ax.set_ylim(-0.8, len(ys) - 0.4)
         ax.set_xlabel(xname + _units(scene, xname))
@@ -447,8 +447,8 @@ def boundary_sentence(
     line = sorted(line, key=lambda r: _axis_values(line, axis).index(r.get(axis)))
     blown = [r for r in line if classify(r) == "blew-up"]
     finished = [r for r in line if classify(r) in ("stable", "inaccurate")]
-    context = ", ".join(f"{k} = {tables.format_number(v)}" for k, v in held.items() if k != axis)
-    fmt = tables.format_number
+    context = ", ".join(f"{k} = {format_number(v)}" for k, v in held.items() if k != axis)
+    fmt = format_number
     text = f"{term}, along {axis}" + (f" ({context})" if context else "") + ": "
     if finished:
         text += "ran to the end at " + ", ".join(
@@ -511,15 +511,15 @@ def stability_report(
     where = measured_on(meta, rows)
     terms = list(_by(rows, "viscous_term"))
     paths = [stability_chart(rows, str(t), where, Path(out) / f"stability-{t}.png") for t in terms]
-    table = tables.markdown_table(
+    table = markdown_table(
         [
-            tables.Column("term", "term"),
-            tables.Column("part", "part"),
-            tables.Column("stable", "stable"),
-            tables.Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
-            tables.Column("blew up", "blew-up"),
-            tables.Column("error", "error"),
-            tables.Column("first blow-up t [s]", "first_blow_up"),
+            Column("term", "term"),
+            Column("part", "part"),
+            Column("stable", "stable"),
+            Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
+            Column("blew up", "blew-up"),
+            Column("error", "error"),
+            Column("first blow-up t [s]", "first_blow_up"),
         ],
         stability_summary(rows),
     )

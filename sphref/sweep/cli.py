@@ -84,8 +84,7 @@ def _fail(prog: str, message: str) -> int:
 
 def sweep_main(argv: Sequence[str]) -> int:
     """``sphref sweep ...``; returns the exit status."""
-    from ..study import sweep_plans
-    from . import definition, engine
+    from . import definition, engine, plans
 
     args = sweep_parser().parse_args(argv)
     prog = "sphref sweep"
@@ -96,9 +95,7 @@ def sweep_main(argv: Sequence[str]) -> int:
         return _fail(prog, "--workers applies to --dask local only (a scheduler has its own workers)")
     if args.dask == "local" and args.workers is None:
         workers = 2
-    is_file = args.sweep not in sweep_plans.BUILTIN and (
-        args.sweep.endswith(".toml") or Path(args.sweep).is_file()
-    )
+    is_file = args.sweep not in plans.BUILTIN and (args.sweep.endswith(".toml") or Path(args.sweep).is_file())
     try:
         if is_file:
             if args.mode is not None:
@@ -113,9 +110,9 @@ def sweep_main(argv: Sequence[str]) -> int:
 
             if importlib.util.find_spec("distributed") is None:
                 raise ValueError(f"--dask needs Dask's distributed scheduler: {engine.DASK_HINT}")
-        from ..study import sweep_cases
+        from .cases import check, expand
 
-        sweep_cases.check(sweep_cases.expand(sweep))
+        check(expand(sweep))
     except ValueError as error:
         return _fail(prog, str(error))
     backend, backend_line = backends.chosen(args.backend)
@@ -136,8 +133,7 @@ def sweep_main(argv: Sequence[str]) -> int:
 
 def chart_main(argv: Sequence[str]) -> int:
     """``sphref chart KIND DIR``; returns the exit status."""
-    from ..study import charts
-    from . import engine
+    from . import charts, engine
 
     args = chart_parser().parse_args(argv)
     prog = "sphref chart"

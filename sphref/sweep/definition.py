@@ -26,9 +26,8 @@ from pathlib import Path
 from typing import Any
 
 from ..scenes import SCENES, get
-from ..study import sweep_cases
-from ..study.sweep_cases import Part, Sweep
-from ..study.sweep_plans import BUILTIN
+from .cases import Part, Sweep, check, expand
+from .plans import BUILTIN
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -113,9 +112,9 @@ def parse(text: str, source: str = "sweep file") -> Sweep:
             else:
                 tables[table][option] = _value(where, value, types[option], choices)
     sweep = Sweep(name, (Part(scene, tables["fixed"], tables["axes"], scene),), f"from {source}")
-    cases = sweep_cases.expand(sweep)
+    cases = expand(sweep)
     try:
-        sweep_cases.check(cases)
+        check(cases)
     except ValueError as error:
         raise ValueError(f"{source}: {error}") from None
     return sweep

@@ -11,12 +11,12 @@ other (:class:`InProcessExecutor`); ``workers > 1`` a
 :class:`~concurrent.futures.ProcessPoolExecutor`; ``dask`` the executor of a
 ``dask.distributed.Client`` (``"local"`` starts a ``LocalCluster`` of worker
 processes, anything else is a scheduler address). Each case is the
-picklable call ``sphref.study.sweep_cases.run_case(case, case_dir, backend)``,
+picklable call ``sphref.sweep.cases.run_case(case, case_dir, backend)``,
 so every executor gives the same rows, to the bit, apart from the timings
-(:data:`~sphref.study.sweep_cases.TIMING_COLUMNS`).
+(:data:`~sphref.sweep.cases.TIMING_COLUMNS`).
 
 Resume: a case whose directory holds a trusted finished run of exactly that
-case is not run again (:func:`sphref.study.sweep_cases.trusted_row`); the
+case is not run again (:func:`sphref.sweep.cases.trusted_row`); the
 others (never started, interrupted, errors) are.
 
 Cost: that of the cases, divided among the workers; the bookkeeping is
@@ -40,8 +40,8 @@ from typing import Any, Callable, Iterator, Sequence, TypeVar
 
 from .. import backends
 from ..scenes import get
-from ..study import sweep_cases
-from ..study.sweep_cases import Case, Sweep
+from .cases import COLUMNS, RESULT_COLUMNS, Case, Sweep, check, expand, machine, run_case, trusted_row
+from .measures import MEASURES
 
 _T = TypeVar("_T")
 
@@ -101,10 +101,10 @@ def columns(cases: Sequence[Case]) -> list[str]:
         for f in dataclasses.fields(get(scene).Params):
             if f.name not in params:
                 params.append(f.name)
-        for name in sweep_cases.MEASURES.get(scene, {}):
+        for name in MEASURES.get(scene, {}):
             if name not in measures:
                 measures.append(name)
-    return list(sweep_cases.COLUMNS) + params + list(sweep_cases.RESULT_COLUMNS) + measures
+    return list(COLUMNS) + params + list(RESULT_COLUMNS) + measures
 
 
 def _cell(value: Any) -> str:
@@ -180,14 +180,14 @@ def run(
 ) -> list[dict[str, Any]]:
     """Run every case of ``sweep`` not already done in ``out`` on ``pool``;
     returns the rows in case order (``results.csv`` holds the same)."""
-    cases = sweep_cases.expand(sweep)
-    sweep_cases.check(cases)
+    cases = expand(sweep)
+    check(cases)
     out.mkdir(parents=True, exist_ok=True)
     (out / "cases").mkdir(exist_ok=True)
     meta = {
         **_describe(sweep),
         "backend": backend,
-        "machine": sweep_cases.machine(),
+        "machine": machine(),
         "executor": pool_description,
     }
     (out / "sweep.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
@@ -196,7 +196,7 @@ def run(
     reused = 0
     todo: list[Case] = []
     for case in cases:  # trusted runs are read here, not sent to a worker
-        row = sweep_cases.trusted_row(case, out / "cases" / case.name, backend)
+        row = trusted_row(case, out / "cases" / case.name, backend)
         if row is None:
             todo.append(case)
         else:
@@ -215,7 +215,7 @@ def run(
     while queue or pending:
         while queue and len(pending) < in_flight:
             case = queue.pop(0)
-            pending[pool.submit(sweep_cases.run_case, case, str(out / "cases" / case.name), backend)] = case
+            pending[pool.submit(run_case, case, str(out / "cases" / case.name), backend)] = case
         finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
         for future in finished:
             case = pending.pop(future)

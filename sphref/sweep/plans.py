@@ -1,6 +1,6 @@
 """The two built-in sweeps: ``work-precision`` and ``stability`` (docs/sweeps.md).
 
-Each is a :class:`~sphref.study.sweep_cases.Sweep` per mode: ``quick``
+Each is a :class:`~sphref.sweep.cases.Sweep` per mode: ``quick``
 (planned for at most 20 minutes on two cores with ``--workers 2``),
 ``full`` (more resolutions, longer runs; hours) and ``report`` (the
 reduced subset the reproduce cells run, a few minutes in-process).
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .sweep_cases import Part, Sweep
+from .cases import Part, Sweep
 
 #: the classic viscous terms the sweeps compare (takeda-shear is left out: a variant of TVT)
 TERMS = ("monaghan", "cleary", "morris", "takeda")

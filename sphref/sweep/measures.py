@@ -1,0 +1,121 @@
+"""Each scene's error measures of a finished run, against its exact or
+reference solution: the measure columns of a sweep's row (docs/sweeps.md).
+
+:data:`MEASURES` says, per scene, what each measure is (the first is the
+scene's main one, copied into the row's ``error``); :func:`measures`
+computes them from a run's record. Most are read from ``timeseries.csv``
+(the maximum speed against the exact or reference curve, eq. 23's error);
+the spin-down's compares the fluid's end profile with Batchelor's series
+(:func:`end_profile`, :func:`profile_error`), which the study's spin-down
+cells (:mod:`sphref.study.spin_down`) compare as well.
+
+Cost: O(output rows) per run, plus reading one snapshot file for the spin-down.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .. import diagnostics
+from .._types import FloatArray
+from ..output import RunRecord
+from ..scenes import spin_down
+from ..scenes.spin_down import exact_v_theta
+
+#: per scene: its error measures (column: meaning) and the main one (first)
+MEASURES: dict[str, dict[str, str]] = {
+    "lamb-oseen": {
+        "max_speed_error": "largest |max speed / exact - 1| over the output times (exact: Lamb-Oseen)",
+        "max_speed_error_end": "|max speed / exact - 1| at the end time",
+    },
+    "vortex-pair": {
+        "max_speed_error": "largest |max speed / reference - 1| over the output times up to t = 14 "
+        "(the spectral reference; nu = pi/100, q, r0 and separation of the reference)",
+        "max_speed_error_end": "|max speed / reference - 1| at the end time",
+    },
+    "rigid-rotation": {
+        "rotation_error": "largest eq. 23 max RE over the output times (exact: v = Omega x r)",
+        "rotation_error_end": "eq. 23 max RE at the end time",
+    },
+    "spin-down": {
+        "profile_error_rms": "RMS of (v_theta - Batchelor) / (Omega R) over the fluid at the end time",
+        "profile_error_max": "max of |v_theta - Batchelor| / (Omega R) at the end time",
+    },
+    "constant-velocity": {
+        "velocity_error": "largest |max speed / U - 1| over the output times (exact: uniform U)",
+    },
+}
+
+
+def _finite_max(values: np.ndarray[Any, Any] | None) -> float:
+    if values is None or values.size == 0:
+        return math.nan
+    values = np.abs(values[np.isfinite(values)])
+    return float(values.max()) if values.size else math.nan
+
+
+def _last_finite(values: np.ndarray[Any, Any] | None) -> float:
+    if values is None or values.size == 0 or not math.isfinite(float(values[-1])):
+        return math.nan
+    return float(abs(values[-1]))
+
+
+def measures(scene: str, record: RunRecord) -> dict[str, float]:
+    """The scene's error measures (:data:`MEASURES`) from a finished run
+    (``nan`` where the run did not produce them)."""
+    series = record.series
+    if scene in ("lamb-oseen", "vortex-pair"):
+        err = series.get("max_speed_relative_error")
+        return {"max_speed_error": _finite_max(err), "max_speed_error_end": _last_finite(err)}
+    if scene == "rigid-rotation":
+        err = series.get("max_relative_error")
+        return {"rotation_error": _finite_max(err), "rotation_error_end": _last_finite(err)}
+    if scene == "spin-down":
+        rms, largest, *_ = end_profile(record, record.params(spin_down.Params))
+        nan = math.nan
+        return {
+            "profile_error_rms": nan if rms is None else rms,
+            "profile_error_max": nan if largest is None else largest,
+        }
+    if scene == "constant-velocity":
+        speed = series.get("max_speed")
+        u = math.hypot(
+            float(record.config.get("velocity_x", math.nan)), float(record.config.get("velocity_y", 0.0))
+        )
+        return {"velocity_error": _finite_max(None if speed is None else speed / u - 1.0)}
+    return {}
+
+
+def profile_error(
+    r: FloatArray, v_theta: FloatArray, t: float, params: spin_down.Params
+) -> tuple[float, float, float, FloatArray]:
+    """``(rms, max, r of max, exact)`` of ``v_theta - v_exact(r, t)`` over the
+    given fluid particles, in units of ``Omega R``; radii beyond the wall
+    (a particle pushed out by the pressure) are compared at the wall."""
+    exact_v = exact_v_theta(r, t, params)
+    error = (v_theta - exact_v) / (abs(params.omega) * params.radius)
+    k = int(np.argmax(np.abs(error)))
+    return float(np.sqrt(np.mean(error**2))), float(abs(error[k])), float(r[k]), exact_v
+
+
+def end_profile(
+    record: RunRecord, params: spin_down.Params
+) -> tuple[float | None, float | None, float | None, list[float], list[float], list[float]]:
+    """``(rms, max, r of max, r, v_theta, exact)``: :func:`profile_error` of the
+    fluid in a spin-down run's last snapshot, with the profile sorted by radius;
+    ``(None, None, None, [], [], [])`` unless the run finished with a snapshot
+    at its end time."""
+    snaps = record.snapshots()
+    if snaps is None or not (
+        record.ok and abs(snaps.t[-1] - params.end_time) <= 1e-9 * max(1.0, params.end_time)
+    ):
+        return None, None, None, [], [], []
+    fluid = ~snaps.is_boundary
+    x, y, vx, vy = (snaps.fields[name][-1][fluid] for name in ("x", "y", "vx", "vy"))
+    r, _, v_theta = diagnostics.polar_velocity(x, y, vx, vy)
+    rms, max_err, max_r, exact_v = profile_error(r, v_theta, float(snaps.t[-1]), params)
+    order = np.argsort(r, kind="stable")
+    return rms, max_err, max_r, r[order].tolist(), v_theta[order].tolist(), exact_v[order].tolist()
