@@ -23,7 +23,6 @@ from .. import diagnostics
 from .._types import FloatArray
 from ..output import RunRecord
 from ..scenes import spin_down
-from ..scenes.spin_down import exact_v_theta
 
 #: per scene: its error measures (column: meaning) and the main one (first)
 MEASURES: dict[str, dict[str, str]] = {
@@ -95,7 +94,7 @@ def profile_error(
     """``(rms, max, r of max, exact)`` of ``v_theta - v_exact(r, t)`` over the
     given fluid particles, in units of ``Omega R``; radii beyond the wall
     (a particle pushed out by the pressure) are compared at the wall."""
-    exact_v = exact_v_theta(r, t, params)
+    exact_v = spin_down.exact_v_theta(r, t, params)
     error = (v_theta - exact_v) / (abs(params.omega) * params.radius)
     k = int(np.argmax(np.abs(error)))
     return float(np.sqrt(np.mean(error**2))), float(abs(error[k])), float(r[k]), exact_v
