@@ -19,10 +19,12 @@ import numpy as np
 import pytest
 
 from analytic import spin_down as exact
+from sphref.output import RunRecord
 from sphref.study import render, runs
 from sphref.study import spin_down as sd
 from sphref.study.result import CellResult, Verdicts
 from sphref.study.verdicts import AGREES
+from sphref.sweep.measures import measures
 
 SMALL = dict(end_time=0.5, output_interval=0.1, snapshot_interval=0.2)
 
@@ -72,6 +74,9 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     json.dumps(result.as_dict())
     again = sd.load(tmp_path)
     assert again.rms_error == result.rms_error and again.run.kinetic_energy == result.run.kinetic_energy
+    # a sweep's row measures the same profile error (sphref.sweep.measures)
+    measured = measures("spin-down", RunRecord.load(tmp_path))
+    assert measured == {"profile_error_rms": result.rms_error, "profile_error_max": result.max_error}
 
 
 def test_comparison_blocks_render_the_table_the_claims_and_the_verdicts(morris_runs) -> None:

@@ -20,8 +20,8 @@ a lattice disordered by the shear scales with it), so 0 gives the least.
 With ``delta_rho = 0`` the core pressure is negative (the deficit is
 ``rho q^2 ln 2 = 0.17``); no tensile instability appeared in the measured runs.
 
-Cost: about ``10 / (0.125 h / c)`` steps (3100 at the defaults), ~1.5 µs
-per particle-step.
+Cost: about ``10 / (0.125 h / c)`` steps (3100 at the defaults); the time
+per particle-step: benchmarks/STUDY_RESULTS.md.
 Command: ``sphref run lamb-oseen --out runs/lamb-oseen``; Python:
 ``run(Params(domain="square", dx=0.2), "runs/lo")``.
 """
@@ -40,9 +40,10 @@ from analytic import lamb_oseen as exact
 from .. import diagnostics, layouts, particles
 from .._types import FloatArray
 from ..boundaries import Wall
+from ..running import Setup
 from ..solver import RunResult
 from . import register
-from ._base import CommonParams, Scene, Setup, param, run_scene
+from ._base import CommonParams, Scene, param, run_scene
 
 
 @dataclass(frozen=True)

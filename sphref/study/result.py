@@ -3,13 +3,11 @@
 A cell returns a :class:`CellResult`: its *blocks* in report order and a
 few facts about the run of the cell. A block is one of
 
-- :class:`Heading` — a section title inside the cell;
-- :class:`Text` — prose the cell computed (settings, a sentence on a trend);
-- :class:`Table` — rows of numbers (and labels) under
-  :class:`~sphref.study.tables.Column` s that carry their header, their
-  units and their significant digits;
-- :class:`Figure` — a PNG in the cell's folder with its caption and the file
-  of reduced data it was drawn from (JSON, beside it; :func:`save_figure_data`);
+- :class:`~sphref.report.Heading`, :class:`~sphref.report.Text`,
+  :class:`~sphref.report.Table` (columns with units) and
+  :class:`~sphref.report.Figure` (a PNG in the cell's folder with the file of
+  reduced data it was drawn from), the report blocks of :mod:`sphref.report`
+  (re-exported here), which the sweep's charts use too;
 - :class:`Verdicts` — the cell's :class:`~sphref.study.verdicts.Verdict` s
   (claim, word, evidence with its threshold).
 
@@ -28,76 +26,27 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Union
 
-from .tables import Column
+from ..report import (
+    Column,
+    Figure,
+    Heading,
+    Table,
+    Text,
+    figure,
+    json_ready,
+    save_figure_data,
+    write_json_atomically,
+)
 from .verdicts import VOCABULARY, Verdict
 
 #: the ``format`` field of a stored result; :data:`VERSION` its layout
 FORMAT = "sphref-cell-result"
 VERSION = 1
-
-#: what a table cell may hold
-Value = Union[None, bool, int, float, str]
-
-
-@dataclass(frozen=True)
-class Heading:
-    """A title inside a cell (level 3 below the report's section titles)."""
-
-    text: str
-    level: int = 3
-
-
-@dataclass(frozen=True)
-class Text:
-    """Prose the cell computed, in Markdown (one or more paragraphs)."""
-
-    markdown: str
-
-
-@dataclass(frozen=True)
-class Table:
-    """Rows under columns; a row lacking a column's key shows as missing."""
-
-    columns: tuple[Column, ...]
-    rows: tuple[Mapping[str, Value], ...]
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "columns", tuple(self.columns))
-        object.__setattr__(self, "rows", tuple(dict(row) for row in self.rows))
-        if not self.columns:
-            raise ValueError("a table needs at least one column, got 0")
-        for row in self.rows:
-            for column in self.columns:
-                value = row.get(column.key)
-                if not _is_value(value):
-                    raise ValueError(
-                        f"table column {column.header!r}: a cell must be a number, string, bool or "
-                        f"None, got {type(value).__name__}"
-                    )
-
-
-@dataclass(frozen=True)
-class Figure:
-    """A figure of the cell: ``image`` and ``data`` are paths relative to the
-    cell's folder (the PNG, and the JSON of the reduced data it was drawn from)."""
-
-    image: str
-    caption: str
-    data: str
-
-    def __post_init__(self) -> None:
-        if not self.caption:
-            raise ValueError(f"figure {self.image!r} needs a caption, got ''")
-        for name in ("image", "data"):
-            value = getattr(self, name)
-            if not value or Path(value).is_absolute() or ".." in Path(value).parts:
-                raise ValueError(f"figure {name} must be a path inside the cell's folder, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -150,55 +99,6 @@ class CellResult:
         return [block for block in self.blocks if isinstance(block, Figure)]
 
 
-def _is_value(value: object) -> bool:
-    return value is None or isinstance(value, (bool, int, float, str))
-
-
-# ---------------------------------------------------------------------------
-# the reduced data behind a figure
-# ---------------------------------------------------------------------------
-
-
-def _plain(value: Any) -> Any:
-    """``value`` with NumPy arrays and scalars as lists and floats (JSON-able)."""
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    return value
-
-
-def write_json_atomically(path: Path, data: Any) -> None:
-    """Write ``data`` as JSON to ``path`` through a partial file renamed over
-    it, so that a reader sees the old file or the new one, never a part."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(_plain(data), indent=1, sort_keys=True) + "\n")
-    os.replace(partial, path)
-
-
-def save_figure_data(image: Path, data: Mapping[str, Any], *, description: str) -> Path:
-    """Save the reduced data a figure was drawn from as ``<image stem>.json``
-    beside the PNG (``description`` says what the arrays are, with units);
-    returns its path."""
-    if not description:
-        raise ValueError("description must say what the figure's data are, got ''")
-    path = image.with_suffix(".json")
-    write_json_atomically(path, {"figure": image.name, "description": description, "data": data})
-    return path
-
-
-def figure(image: Path, caption: str, data: Path, *, cell_dir: Path) -> Figure:
-    """The :class:`Figure` block of a PNG and its data file, both in ``cell_dir``."""
-    return Figure(
-        image=image.relative_to(cell_dir).as_posix(),
-        caption=caption,
-        data=data.relative_to(cell_dir).as_posix(),
-    )
-
-
 # ---------------------------------------------------------------------------
 # stored form
 # ---------------------------------------------------------------------------
@@ -237,7 +137,7 @@ def to_json(result: CellResult, *, name: str, mode: str, seconds: float) -> dict
         "seconds": seconds,
         "reduced": result.reduced,
         "blocks": [_block_json(b) for b in result.blocks],
-        "data": _plain(dict(result.data)),
+        "data": json_ready(dict(result.data)),
     }
 
 

@@ -20,9 +20,9 @@ from pathlib import Path
 from typing import Callable
 
 from ..output import RunNotFinished, RunRecord
+from ..running import resumable as _resumable
 from ..scenes import Scene, run_scene
 from ..scenes._base import ParamsT
-from ..scenes._base import resumable as _resumable
 
 #: wall seconds between the checkpoints of a study run: one killed outright
 #: (a session's end, a lost machine) loses at most this much; a shorter run

@@ -1,11 +1,11 @@
 """The stability-map cell: where each viscous term fails (docs/sweeps.md).
 
 Runs the built-in ``stability`` sweep's cases in-process
-(:mod:`sphref.study.sweep_plans`; quick: the ``report`` subset, two cuts
+(:mod:`sphref.sweep.plans`; quick: the ``report`` subset, two cuts
 through the Lamb–Oseen vortex at dx = 0.2 — start density offset
 ``delta_rho`` = -0.05, -0.02, 0 and CFL = 0.5, 1, 2 — for the four terms; full:
 the quick sweep's three planes) and reports the maps, the counts and the
-boundary sentences of :mod:`sphref.study.charts`.
+boundary sentences of :mod:`sphref.sweep.charts`.
 
 Cost: quick, a minute or two on two cores (24 runs of 4761 particles to
 t = 3, several stopping early); full: the quick sweep run serially, some ten
@@ -16,10 +16,11 @@ benchmarks/SWEEP_RESULTS.md.
 
 from __future__ import annotations
 
-from . import charts, sweep_plans
+from ..sweep import charts
+from ..sweep import plans as sweep_plans
+from ..sweep.cases import machine, run_serially
 from .cell import Cell, Context
 from .result import CellResult
-from .sweep_cases import machine, run_serially
 from .work_precision import SECTION, json_rows, plan, sweep_seconds
 
 

@@ -1,10 +1,10 @@
 """The work-precision cell: accuracy against cost for each viscous term (docs/sweeps.md).
 
 Runs the built-in ``work-precision`` sweep's cases in-process
-(:mod:`sphref.study.sweep_plans`; quick: the ``report`` subset, the
+(:mod:`sphref.sweep.plans`; quick: the ``report`` subset, the
 Lamb–Oseen vortex at three resolutions to t = 1 for the four terms; full: the quick
 sweep of all four flows) and reports the chart, the fitted orders, the CPU
-seconds to 1 % error and the sentences of :mod:`sphref.study.charts`.
+seconds to 1 % error and the sentences of :mod:`sphref.sweep.charts`.
 
 Cost: quick, a few minutes on two cores (12 Lamb–Oseen runs to t = 1, up to
 64009 particles; the four dx = 0.1 runs take most of it); full: the quick
@@ -18,11 +18,12 @@ import math
 from typing import Any
 
 from ..scenes import get
-from . import charts, sweep_plans
+from ..sweep import charts
+from ..sweep import plans as sweep_plans
+from ..sweep.cases import Sweep, expand, machine, run_serially
 from .cell import Cell, Context
 from .result import CellResult
 from .runs import estimated_seconds
-from .sweep_cases import Sweep, expand, machine, run_serially
 
 SECTION = "Work precision and stability (sweeps)"
 

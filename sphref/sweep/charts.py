@@ -1,6 +1,6 @@
 """Work-precision charts and stability maps from a sweep's rows (docs/sweeps.md).
 
-The rows are those of ``results.csv`` (:mod:`sphref.study.sweep_cases`), as
+The rows are those of ``results.csv`` (:mod:`sphref.sweep.cases`), as
 dicts. Two charts, each with its table and its computed sentences:
 
 - **work precision** (:func:`work_precision_report`): per scene, the main
@@ -21,8 +21,8 @@ dicts. Two charts, each with its table and its computed sentences:
 
 Each PNG has the reduced data it was drawn from beside it (the same name,
 ``.json``: the points of each curve, the map's cells with their outcome;
-:func:`sphref.study.result.save_figure_data`). The reports return blocks
-(:mod:`sphref.study.result`) for :mod:`sphref.study.render`.
+:func:`sphref.report.save_figure_data`). The reports return blocks
+(:mod:`sphref.report`) for :mod:`sphref.study.render`.
 
 Every sentence is computed from the numbers beside it, with its threshold.
 Cost: negligible (a few small figures).
@@ -37,11 +37,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-# absolute: the blocks stay in sphref.study wherever this module lives
-from sphref.study.result import Block, Heading, Table, Text, figure, save_figure_data
-
+from ..markdown import Column, format_number
+from ..report import Heading, ReportBlock, Table, Text, figure, save_figure_data
 from ..scenes import get
-from . import tables
 
 #: an order below this is "does not converge" (an error that falls by less
 #: than 2^0.5 = 1.4 per halving of the spacing is not converging in any useful sense)
@@ -299,7 +297,7 @@ def work_precision_summary(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, 
 
 def work_precision_report(
     rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
-) -> tuple[list[Path], list[Block]]:
+) -> tuple[list[Path], list[ReportBlock]]:
     """PNGs (one per scene, each with its data, :func:`work_precision_chart`)
     into ``out`` and the report's blocks: heading, settings, table, sentences,
     the cases that did not finish and the figures (paths relative to ``out``)."""
@@ -317,22 +315,22 @@ def work_precision_report(
     ]
     level = f"{100 * TARGET_ERROR:g} %"
     columns = (
-        tables.Column("scene", "scene"),
-        tables.Column("term", "term"),
-        tables.Column("error measure", "measure"),
-        tables.Column("finished", "finished"),
-        tables.Column("fitted order", "order"),
-        tables.Column("finest", "finest"),
-        tables.Column("error there", "finest_error"),
-        tables.Column("CPU time there", "finest_cpu", units="s"),
-        tables.Column(f"CPU time to {level}", "cpu_to_target", units="s"),
-        tables.Column(f"particle-steps to {level}", "steps_to_target"),
+        Column("scene", "scene"),
+        Column("term", "term"),
+        Column("error measure", "measure"),
+        Column("finished", "finished"),
+        Column("fitted order", "order"),
+        Column("finest", "finest"),
+        Column("error there", "finest_error"),
+        Column("CPU time there", "finest_cpu", units="s"),
+        Column(f"CPU time to {level}", "cpu_to_target", units="s"),
+        Column(f"particle-steps to {level}", "steps_to_target"),
     )
     sentences = [convergence_sentence(s["scene"], s["term"], s["order"]) for s in summary]
     for scene, group in _by(summary, "scene").items():
         sentences.append(cheapest_sentence(scene, {s["term"]: s["cpu_to_target"] for s in group}))
     blown = [r for r in rows if r.get("status") != "ok"]
-    blocks: list[Block] = [
+    blocks: list[ReportBlock] = [
         Heading("Work precision: error against cost"),
         Text(
             f"Cost measured with {where}. Order: least-squares slope of log error against log spacing "
@@ -442,8 +440,8 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
             ax.annotate(
                 _mark_text(row), (i, j), textcoords="offset points", xytext=(0, -24), ha="center", fontsize=7
             )
-        ax.set_xticks(range(len(xs)), [tables.format_number(v) for v in xs])
-        ax.set_yticks(range(len(ys)), [tables.format_number(v) if yname else "" for v in ys])
+        ax.set_xticks(range(len(xs)), [format_number(v) for v in xs])
+        ax.set_yticks(range(len(ys)), [format_number(v) if yname else "" for v in ys])
         ax.set_xlim(-0.6, len(xs) - 0.4)
         ax.set_ylim(-0.8, len(ys) - 0.4)
         ax.set_xlabel(xname + _units(scene, xname))
@@ -527,8 +525,8 @@ def boundary_sentence(
     line = sorted(line, key=lambda r: _axis_values(line, axis).index(r.get(axis)))
     blown = [r for r in line if classify(r) == "blew-up"]
     finished = [r for r in line if classify(r) in ("stable", "inaccurate")]
-    context = ", ".join(f"{k} = {tables.format_number(v)}" for k, v in held.items() if k != axis)
-    fmt = tables.format_number
+    context = ", ".join(f"{k} = {format_number(v)}" for k, v in held.items() if k != axis)
+    fmt = format_number
     text = f"{term}, along {axis}" + (f" ({context})" if context else "") + ": "
     if finished:
         text += "ran to the end at " + ", ".join(
@@ -584,7 +582,7 @@ def stability_sentences(rows: Sequence[Mapping[str, Any]]) -> list[str]:
 
 def stability_report(
     rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any], out: Path
-) -> tuple[list[Path], list[Block]]:
+) -> tuple[list[Path], list[ReportBlock]]:
     """PNGs (one per term, each with its data, :func:`stability_chart`) into
     ``out`` and the report's blocks: heading, settings, counts, sentences and
     the figures (paths relative to ``out``)."""
@@ -594,15 +592,15 @@ def stability_report(
     terms = list(_by(rows, "viscous_term"))
     paths = [stability_chart(rows, str(t), where, Path(out) / f"stability-{t}.png") for t in terms]
     columns = (
-        tables.Column("term", "term"),
-        tables.Column("part", "part"),
-        tables.Column("stable", "stable"),
-        tables.Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
-        tables.Column("blew up", "blew-up"),
-        tables.Column("error", "error"),
-        tables.Column("first blow-up t", "first_blow_up", units="s"),
+        Column("term", "term"),
+        Column("part", "part"),
+        Column("stable", "stable"),
+        Column(f"inaccurate (> {100 * INACCURATE_ERROR:g} %)", "inaccurate"),
+        Column("blew up", "blew-up"),
+        Column("error", "error"),
+        Column("first blow-up t", "first_blow_up", units="s"),
     )
-    blocks: list[Block] = [
+    blocks: list[ReportBlock] = [
         Heading("Stability: where each viscous term fails"),
         Text(
             f"Each case is stable, inaccurate (finished with its main error above "
