@@ -254,6 +254,10 @@ class RunWriter:
             {
                 "status": status,
                 "reason": reason,
+                # the blow-up as data, for readers that must not parse the reason
+                "blow_up": None
+                if result.blow_up is None
+                else {"t": result.blow_up.t, "step": result.blow_up.step, "kind": result.blow_up.kind},
                 "t": result.t,
                 "steps": result.steps,
                 "wall_seconds": result.wall_seconds,
@@ -360,6 +364,10 @@ class RunRecord:
     wall_seconds: float
     #: float64 arrays for the numeric columns, str arrays for the text ones
     series: dict[str, NDArray[Any]]
+    #: a blow-up's kind (:data:`sphref.solver.BLOW_UP_KINDS`) and simulated
+    #: time, ``""`` and NaN if none (or the run's status.json predates them)
+    blow_up_kind: str = ""
+    blow_up_t: float = math.nan
 
     @classmethod
     def load(cls, out_dir: str | os.PathLike[str]) -> "RunRecord":
@@ -382,6 +390,7 @@ class RunRecord:
             status["status"] = "blew-up"
         config_file = path / "config.json"
         config = json.loads(config_file.read_text()) if config_file.is_file() else {}
+        blow_up = status.get("blow_up") if isinstance(status.get("blow_up"), dict) else {}
         return cls(
             path,
             config,
@@ -391,6 +400,8 @@ class RunRecord:
             int(status.get("steps", 0)),
             float(status.get("wall_seconds", math.nan)),
             _read_series(path / "timeseries.csv"),
+            str(blow_up.get("kind", "")),
+            float(blow_up.get("t", math.nan)),
         )
 
     @property

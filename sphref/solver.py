@@ -78,13 +78,23 @@ class Limits:
     max_kinetic_energy: float | None = None
 
 
+#: the kinds of blow-up :meth:`Simulation.check` and the time-step guard detect
+BLOW_UP_KINDS = ("non-finite", "density band", "escaped", "energy growth", "time step")
+
+
 @dataclass(frozen=True)
 class BlowUp:
-    """Why and when a run stopped early."""
+    """Why and when a run stopped early: its kind (:data:`BLOW_UP_KINDS`) and
+    a sentence with the numbers."""
 
     t: float
     step: int
     what: str
+    kind: str
+
+    def __post_init__(self) -> None:
+        if self.kind not in BLOW_UP_KINDS:
+            raise ValueError(f"kind must be one of {', '.join(BLOW_UP_KINDS)}, got {self.kind!r}")
 
     def __str__(self) -> str:
         return f"blow-up at t={self.t:.6g} (step {self.step}): {self.what}"
@@ -269,8 +279,8 @@ class Simulation:
             # the backend's one-pass proof that none of the tests below can fire
             return None
 
-        def stop(what: str) -> BlowUp:
-            return BlowUp(self.t, self.step_count, what)
+        def stop(kind: str, what: str) -> BlowUp:
+            return BlowUp(self.t, self.step_count, what, kind)
 
         for name in ("x", "y", "vx", "vy", "rho"):
             values = getattr(p, name)
@@ -282,18 +292,20 @@ class Simulation:
                 bad = np.flatnonzero(~np.isfinite(values))
                 if bad.size:
                     k = int(bad[0])
-                    return stop(f"non-finite {name} ({values[k]}) at particle {k}")
+                    return stop("non-finite", f"non-finite {name} ({values[k]}) at particle {k}")
                 k = int(np.argmax(np.abs(values)))
                 return stop(
-                    f"{name} overflows float64 when summed (|{name}| up to {values[k]:.3g} at particle {k})"
+                    "non-finite",
+                    f"{name} overflows float64 when summed (|{name}| up to {values[k]:.3g} at particle {k})",
                 )
         rho = p.rho[self._fluid]
         lo, hi = lim.density_band
         if rho.size and (rho.min() < lo or rho.max() > hi):
             k = int(self._fluid[np.argmin(rho) if rho.min() < lo else np.argmax(rho)])
             return stop(
+                "density band",
                 f"density {p.rho[k]:.6g} outside [{lo:g}, {hi:g}] at particle {k} "
-                f"({p.x[k]:.4g}, {p.y[k]:.4g})"
+                f"({p.x[k]:.4g}, {p.y[k]:.4g})",
             )
         if lim.domain is not None:
             xmin, xmax, ymin, ymax = lim.domain
@@ -301,13 +313,16 @@ class Simulation:
             if outside.any():
                 k = int(np.flatnonzero(outside)[0])
                 return stop(
+                    "escaped",
                     f"particle {k} left the domain [{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}] "
-                    f"at ({p.x[k]:.4g}, {p.y[k]:.4g})"
+                    f"at ({p.x[k]:.4g}, {p.y[k]:.4g})",
                 )
         if lim.max_kinetic_energy is not None:
             ke = diagnostics.kinetic_energy(p, self._fluid)
             if ke > lim.max_kinetic_energy:
-                return stop(f"kinetic energy {ke:.6g} above the bound {lim.max_kinetic_energy:.6g}")
+                return stop(
+                    "energy growth", f"kinetic energy {ke:.6g} above the bound {lim.max_kinetic_energy:.6g}"
+                )
         return None
 
     # -- the loop ---------------------------------------------------------------
@@ -359,7 +374,7 @@ class Simulation:
                 horizon = t_end if max_steps is None else self.t
                 trouble = guards.check_time_step(dt, criterion, self.t, horizon, self.step_count)
                 if trouble is not None:
-                    blow_up = BlowUp(self.t, self.step_count, trouble)
+                    blow_up = BlowUp(self.t, self.step_count, trouble, "time step")
                     break
                 target = min(pending[0], t_end) if pending else t_end
                 clipped = False

@@ -7,6 +7,7 @@ import numpy as np
 from _solver_helpers import physics, small_vortex_simulation
 
 from sphref import layouts, particles, solver
+from sphref.output import RunRecord
 from sphref.scenes import lamb_oseen
 
 
@@ -25,7 +26,7 @@ def test_non_finite_value_stops_the_run():
 
     result = sim.run(1.0, output_times=np.arange(0, 1.0, sim.physics.h / 5 * 0.125 * 0.999), on_output=poison)
     assert result.blow_up is not None and result.blow_up.step == 4
-    assert "non-finite" in _one_line(result.blow_up)
+    assert "non-finite" in _one_line(result.blow_up) and result.blow_up.kind == "non-finite"
 
 
 def test_huge_finite_values_are_named_not_crashed_on():
@@ -36,6 +37,7 @@ def test_huge_finite_values_are_named_not_crashed_on():
     blow_up = sim.check()
     assert blow_up is not None
     assert "vx overflows float64" in _one_line(blow_up) and "particle 3" in str(blow_up)
+    assert blow_up.kind == "non-finite"
 
 
 def test_density_outside_band_stops_the_run():
@@ -44,7 +46,7 @@ def test_density_outside_band_stops_the_run():
     sim = small_vortex_simulation(limits=solver.Limits(density_band=(1.02 - 1e-4, 1.02 + 1e-4)))
     result = sim.run(1.0)
     assert result.blow_up is not None and 0 < result.blow_up.step < 100
-    assert "density" in _one_line(result.blow_up)
+    assert "density" in _one_line(result.blow_up) and result.blow_up.kind == "density band"
 
 
 def test_particle_leaving_the_domain_stops_the_run():
@@ -55,7 +57,7 @@ def test_particle_leaving_the_domain_stops_the_run():
     result = sim.run(1.0)
     # dt = 0.125 * 0.133 / 5 = 0.003325: the right column crosses x_max + 0.05 after 16 steps
     assert result.blow_up is not None and result.blow_up.step == 16
-    assert "left the domain" in _one_line(result.blow_up)
+    assert "left the domain" in _one_line(result.blow_up) and result.blow_up.kind == "escaped"
 
 
 def test_kinetic_energy_growth_stops_the_run():
@@ -65,7 +67,7 @@ def test_kinetic_energy_growth_stops_the_run():
     sim = solver.Simulation(p, physics(0.1), limits=solver.Limits(max_kinetic_energy=1e-6))
     result = sim.run(1.0)
     assert result.blow_up is not None and result.blow_up.step >= 1
-    assert "kinetic energy" in _one_line(result.blow_up)
+    assert "kinetic energy" in _one_line(result.blow_up) and result.blow_up.kind == "energy growth"
 
 
 def test_blown_up_scene_keeps_outputs(tmp_path):
@@ -86,4 +88,9 @@ def test_blown_up_scene_keeps_outputs(tmp_path):
     assert last_t <= result.blow_up.t
     status = json.loads((tmp_path / "status.json").read_text())
     assert status["status"] == "blew-up" and status["reason"] == str(result.blow_up)
+    # the blow-up as data beside its sentence: a reader never parses the reason
+    blow_up = result.blow_up
+    assert status["blow_up"] == {"t": blow_up.t, "step": blow_up.step, "kind": blow_up.kind}
+    record = RunRecord.load(tmp_path)
+    assert record.blow_up_kind == blow_up.kind and record.blow_up_t == blow_up.t
     assert (tmp_path / "max_speed.png").stat().st_size > 0

@@ -214,24 +214,6 @@ def test_a_case_that_raises_is_an_error_row_and_exit_status_1(
     assert "0 ok, 0 blew up, 4 errors" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize(
-    ("reason", "kind"),
-    [
-        ("blow-up at t=1 (step 3): density 1.4 outside [0.7, 1.3] at particle 5 (0, 1)", "density band"),
-        ("blow-up at t=1 (step 3): non-finite vx (nan) at particle 2", "non-finite"),
-        (
-            "blow-up at t=1 (step 3): vx overflows float64 when summed (|vx| up to 1e308 at particle 2)",
-            "non-finite",
-        ),
-        ("blow-up at t=1 (step 3): particle 7 left the domain [-1, 1] x [-1, 1] at (2, 0)", "escaped"),
-        ("blow-up at t=1 (step 3): kinetic energy 3 above the bound 2", "energy growth"),
-        (None, ""),
-    ],
-)
-def test_blow_up_reasons_are_sorted_into_kinds(reason: str | None, kind: str) -> None:
-    assert sweep_cases.blow_up_kind(reason) == kind
-
-
 # -- executors -------------------------------------------------------------------------
 
 

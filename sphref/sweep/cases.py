@@ -37,14 +37,13 @@ import json
 import math
 import os
 import platform
-import re
 import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from .. import __version__, backends
+from .. import __version__, backends, solver
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, get, run_scene
 from .measures import MEASURES, measures
@@ -55,8 +54,8 @@ STATUSES = ("ok", "blew-up", "error")
 #: what ``status.json`` may say for a run stopped by its own blow-up check
 _BLOW_UP_STATUSES = ("blow-up", "blew-up")
 
-#: the kinds of blow-up reason (:func:`blow_up_kind`), as the solver words them
-BLOW_UP_KINDS = ("density band", "non-finite", "escaped", "energy growth")
+#: the kinds of blow-up, as the solver records them in status.json
+BLOW_UP_KINDS = solver.BLOW_UP_KINDS
 
 #: leading columns of a row, with their meaning (docs/sweeps.md)
 COLUMNS: dict[str, str] = {
@@ -82,7 +81,7 @@ RESULT_COLUMNS: dict[str, str] = {
     "error": "the scene's main error measure (see error_measure), a fraction",
     "status": "ok, blew-up or error",
     "blow_up_time": "simulated time of the blow-up [s] (empty if none)",
-    "blow_up_kind": "density band, non-finite, escaped or energy growth (empty if none)",
+    "blow_up_kind": "non-finite, density band, escaped, energy growth or time step (empty if none)",
     "reason": "the run's one-line reason for stopping early (empty if ok)",
 }
 #: timing columns: the only ones that differ between two runs of the same sweep
@@ -128,7 +127,7 @@ class Case:
     def name(self) -> str:
         """Directory name: the part, then the swept values (readable and unique in a sweep)."""
         pieces = [self.part or self.scene] + [f"{k}={_short(v)}" for k, v in self.swept]
-        return re.sub(r"[^A-Za-z0-9_.=+-]", "_", "__".join(pieces))
+        return "".join(c if c.isascii() and (c.isalnum() or c in "_.=+-") else "_" for c in "__".join(pieces))
 
     def params(self) -> CommonParams:
         """The scene's ``Params`` for this case (``ValueError`` for an unknown option)."""
@@ -169,26 +168,6 @@ def check(cases: Sequence[Case]) -> None:
             get(case.scene).validate(case.params())
         except ValueError as error:
             raise ValueError(f"case {case.name}: {error}") from None
-
-
-def blow_up_kind(reason: str | None) -> str:
-    """The kind of a blow-up reason written by the solver (:data:`BLOW_UP_KINDS`), '' if none."""
-    if not reason:
-        return ""
-    if "non-finite" in reason or "overflows" in reason:
-        return "non-finite"
-    if "density" in reason:
-        return "density band"
-    if "left the domain" in reason:
-        return "escaped"
-    if "kinetic energy" in reason:
-        return "energy growth"
-    return "other"
-
-
-def _blow_up_time(reason: str | None) -> float:
-    found = re.search(r"blow-up at t=([0-9.eE+-]+)", reason or "")
-    return float(found.group(1)) if found else math.nan
 
 
 def wanted_config(case: Case, backend: str) -> dict[str, Any]:
@@ -290,8 +269,8 @@ def make_row(
         error_measure=main,
         error=found.get(main, math.nan),
         status=status,
-        blow_up_time=_blow_up_time(record.reason) if status == "blew-up" else math.nan,
-        blow_up_kind=blow_up_kind(record.reason) if status == "blew-up" else "",
+        blow_up_time=record.blow_up_t if status == "blew-up" else math.nan,
+        blow_up_kind=record.blow_up_kind if status == "blew-up" else "",
         reason=record.reason or "",
     )
     for name in MEASURES.get(case.scene, {}):
