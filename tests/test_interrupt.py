@@ -126,16 +126,17 @@ REPRODUCE_SCRIPT = textwrap.dedent(
     from sphref import reproduce
     from sphref.scenes import lamb_oseen
     from sphref.study.cell import Cell
+    from sphref.study.result import CellResult, Text
     from sphref.study.runs import run_case
 
     PARAMS = lamb_oseen.Params(domain_size=12.4, dx=0.2, end_time=3.0, snapshot_interval=0.5)
 
-    def cell(folder, mode):
-        record = run_case(lamb_oseen.LambOseen(), PARAMS, folder / "case", backend="numpy")
-        return {"markdown": f"status {record.status}"}
+    def cell(ctx):
+        record = run_case(lamb_oseen.LambOseen(), PARAMS, ctx.dir / "case", backend=ctx.backend)
+        return CellResult((Text(f"status {record.status}"),))
 
     reproduce.default_cells = lambda: [Cell("case", "Test", cell)]
-    sys.exit(reproduce.main(["--out", sys.argv[1]]))
+    sys.exit(reproduce.main(["--out", sys.argv[1]]))  # the default backend, as the run it is compared with
     """
 )
 
@@ -160,4 +161,7 @@ def test_reproduce_ctrl_c_exits_130_and_rerun_resumes(tmp_path, uninterrupted):
     again = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True)
     assert again.returncode == 0, again.stderr
     _same_bytes(run_dir, uninterrupted)
-    assert json.loads((out / "cells" / "case" / "result.json").read_text())["markdown"] == "status ok"
+    assert (
+        json.loads((out / "cells" / "case" / "result.json").read_text())["blocks"][0]["markdown"]
+        == "status ok"
+    )
