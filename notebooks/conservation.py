@@ -26,7 +26,7 @@
 # %% tags=["parameters"]
 # Parameters: more rings refine the disc (cost ~ N_RINGS^3: particles x steps).
 N_RINGS = 10  # fluid rings of the free disc (radius 1, dr = 1 / N_RINGS)
-VISCOSITY = 0.1  # nu (m^2/s): large, so the effect shows within a short run
+NU = 0.1  # nu (m^2/s): large, so the effect shows within a short run
 END_TIME = 0.5  # s
 TERMS = ("monaghan", "morris", "takeda")
 
@@ -74,11 +74,9 @@ positions = np.column_stack((disc.x, disc.y))
 velocities = np.column_stack((-disc.y, disc.x))  # Omega = 1
 h = rigid_rotation.H_OVER_DR / N_RINGS
 fig, axes = plt.subplots(1, len(TERMS), figsize=(4.2 * len(TERMS), 4.2), layout="constrained")
-torque_scale = 4 * VISCOSITY * 1.5  # the colour range: a few nu Omega
+torque_scale = 4 * NU * 1.5  # the colour range: a few nu Omega
 for ax, term in zip(axes, TERMS, strict=True):
-    pi = viscosity.acceleration(
-        term, positions, velocities, disc.area, np.ones(disc.n_particles), VISCOSITY, h
-    )
+    pi = viscosity.acceleration(term, positions, velocities, disc.area, np.ones(disc.n_particles), NU, h)
     torque = disc.x * pi[:, 1] - disc.y * pi[:, 0]
     shown = ax.scatter(disc.x, disc.y, c=torque, s=14, cmap="RdBu_r", vmin=-torque_scale, vmax=torque_scale)
     ax.set_aspect("equal")
@@ -112,7 +110,7 @@ params = {
         viscous_term=term,
         n_rings=N_RINGS,
         boundary_rows=0,
-        viscosity=VISCOSITY,
+        nu=NU,
         delta_rho=0.0,
         end_time=END_TIME,
         output_interval=END_TIME / 40,
@@ -234,5 +232,5 @@ assert drift["morris"] > 1e-2 and drift["takeda"] > 1e-3, drift
 assert energy["monaghan"] < 0.1 * energy["morris"], energy
 assert math.isclose(slope_k / slope_l, 2.0, rel_tol=0.05), slope_k / slope_l
 # the estimate of exercise 1, d ln L/dt = -4 nu / R^2, holds to 30 %
-assert math.isclose(slope_l, -4 * VISCOSITY, rel_tol=0.3), slope_l
+assert math.isclose(slope_l, -4 * NU, rel_tol=0.3), slope_l
 print("all checks hold")

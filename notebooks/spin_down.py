@@ -66,7 +66,7 @@ from sphref.scenes import spin_down
 from sphref.study import spin_down as spin_down_study
 
 defaults = spin_down.Params()
-NU = defaults.viscosity
+NU = defaults.nu
 R_WALL = spin_down.wall_radius(spin_down.Params(n_rings=N_RINGS))
 zeros = jn_zeros(1, 40)
 

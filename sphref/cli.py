@@ -223,7 +223,9 @@ def _resumed_values(run_dir: str, params_type: type, given: dict[str, Any]) -> d
     config_file = Path(run_dir) / "config.json"
     if not config_file.is_file():
         raise ValueError(f"--resume {run_dir!r} holds no run (no config.json)")
-    config = json.loads(config_file.read_text())
+    from .output import current_config
+
+    config = current_config(json.loads(config_file.read_text()))
     defaults = params_type()
     values = dict(given)
     for name, value in given.items():

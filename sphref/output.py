@@ -87,6 +87,26 @@ STATUSES = ("running", "ok", "blew-up", "interrupted", "error")
 WHOLE_STATUSES = ("ok", "blew-up")
 
 
+#: ``config.json`` keys renamed since runs were written: old name -> new name
+#: (the kinematic viscosity ``viscosity`` became ``nu``, the one name of the
+#: code). :func:`current_config` reads an old run's keys under their new
+#: names, so that runs written before a rename still load
+#: (:meth:`RunRecord.load`), are reused by the study and the sweeps, and resume.
+RENAMED_CONFIG_KEYS: dict[str, str] = {"viscosity": "nu"}
+
+
+def current_config(config: dict[str, Any]) -> dict[str, Any]:
+    """``config`` (a run's ``config.json``, or a checkpoint's copy of it) with
+    each old key of :data:`RENAMED_CONFIG_KEYS` under its new name (if both
+    are there, the new one's value stays)."""
+    current = dict(config)
+    for old, new in RENAMED_CONFIG_KEYS.items():
+        if old in current:
+            value = current.pop(old)
+            current.setdefault(new, value)
+    return current
+
+
 def remove_run_files(out_dir: str | os.PathLike[str]) -> None:
     """Remove the files of :data:`RUN_FILES` from ``out_dir`` (other files stay)."""
     import shutil
@@ -389,7 +409,7 @@ class RunRecord:
         if status.get("status") == "blow-up":  # the name used before 'blew-up'
             status["status"] = "blew-up"
         config_file = path / "config.json"
-        config = json.loads(config_file.read_text()) if config_file.is_file() else {}
+        config = current_config(json.loads(config_file.read_text())) if config_file.is_file() else {}
         blow_up = status.get("blow_up") if isinstance(status.get("blow_up"), dict) else {}
         return cls(
             path,
@@ -432,7 +452,8 @@ class RunRecord:
         return int(self.config.get("n_fluid", 0))
 
     def params(self, params_type: type[_P]) -> _P:
-        """The ``params_type`` dataclass instance recorded in ``config.json``."""
+        """The ``params_type`` dataclass instance recorded in ``config.json``
+        (an old run's renamed keys read as :func:`current_config` says)."""
         import dataclasses
 
         names = {f.name for f in dataclasses.fields(params_type)}

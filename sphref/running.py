@@ -39,7 +39,7 @@ import numpy as np
 from . import __version__, _checks, backends, diagnostics, guards, kernel
 from ._types import FloatArray
 from .boundaries import Wall
-from .output import RunWriter
+from .output import RunWriter, current_config
 from .particles import Particles
 from .solver import Limits, Physics, RunResult, Simulation
 
@@ -68,7 +68,7 @@ class RunParams(Protocol):
     """What :func:`run` reads of a scene's parameters
     (:class:`sphref.scenes.CommonParams`, which this layer does not import): a
     frozen dataclass (its fields go to ``config.json``) with the physics and
-    run control below; a refusal also names ``viscosity``, ``delta_rho`` and
+    run control below; a refusal also names ``nu``, ``delta_rho`` and
     the size parameters when it has them."""
 
     __dataclass_fields__: ClassVar[dict[str, dataclasses.Field[Any]]]
@@ -255,8 +255,8 @@ def _refuse_bad_start_step(sim: Simulation, params: RunParams, size_parameters: 
         return
     by_criterion = {
         "sound": ("sound_speed", "h_over_dx", "cfl", "end_time"),
-        "viscous": ("viscosity", "h_over_dx", "cfl", "end_time"),
-        "force": ("delta_rho", "sound_speed", "viscosity", "cfl", "end_time"),
+        "viscous": ("nu", "h_over_dx", "cfl", "end_time"),
+        "force": ("delta_rho", "sound_speed", "nu", "cfl", "end_time"),
         "velocity": ("cfl", "end_time"),
     }
     names = (*by_criterion.get(criterion, ("cfl",)), *size_parameters)
@@ -281,7 +281,7 @@ def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
         raise ValueError(
             f"--resume {str(path)!r} holds no checkpoint ({checkpoint.FILE}) to resume"
         ) from None
-    stored = saved["meta"]["config"]
+    stored = current_config(saved["meta"]["config"])  # a checkpoint from before a rename resumes too
     wanted = json.loads(json.dumps(config, default=str))
     differ = sorted(k for k in set(wanted) | set(stored) if wanted.get(k) != stored.get(k))
     if differ:
@@ -308,7 +308,7 @@ def resumable(out_dir: str | os.PathLike[str], params: RunParams | None = None) 
             return False
         if params is None:
             return True
-        config = json.loads((path / "config.json").read_text())
+        config = current_config(json.loads((path / "config.json").read_text()))
     except (OSError, ValueError):
         return False
     wanted = json.loads(json.dumps(dataclasses.asdict(params)))
@@ -370,7 +370,7 @@ def run(
         config = {**resolved_config(scene, params, setup), "backend": backend}
     else:  # the relaxation, if any, is in the checkpoint's state already
         after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
-        config = json.loads((path / "config.json").read_text())
+        config = current_config(json.loads((path / "config.json").read_text()))
     stops, rows, snapshots = run_times(params, setup.start_time)
     line = None if estimate is None or saved is not None else guards.announcement(estimate)
     if line is not None:

@@ -60,7 +60,7 @@ class Physics:
     @property
     def nu(self) -> float:
         """Kinematic viscosity of the viscous term (0 when inviscid)."""
-        return 0.0 if self.viscous is None else float(self.viscous.kinematic_viscosity)
+        return 0.0 if self.viscous is None else float(self.viscous.nu)
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,7 @@ class ViscousTerm(Protocol):
         ...
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         """``nu`` (for the viscous time-step limit)."""
         ...
 
@@ -106,7 +106,7 @@ class Monaghan(NamedTuple):
     ``v_ab . r_ab = 0`` makes it vanish exactly for rigid rotation.
     """
 
-    kinematic_viscosity: float
+    nu: float
 
     @property
     def key(self) -> str:
@@ -114,7 +114,7 @@ class Monaghan(NamedTuple):
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
         # eqs. 10-13: G_ab = (8 nu / rho_ab) (v_ab . r_ab / r^2) F_ab r_ab = 16 nu (...) / (rho_a + rho_b)
-        coefficient = 16.0 * self.kinematic_viscosity
+        coefficient = 16.0 * self.nu
         scalar = coefficient * v_dot_r(pair) * pair.grad_factor / (safe_r2(pair) * (pair.rho_a + pair.rho_b))
         return scalar * pair.x_ab, scalar * pair.y_ab
 
@@ -143,7 +143,7 @@ class Cleary(NamedTuple):
         return "cleary"
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         return self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
@@ -175,7 +175,7 @@ class Morris(NamedTuple):
         return "morris"
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         return self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
@@ -212,7 +212,7 @@ class Takeda(NamedTuple):
         return "takeda"
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         return self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
@@ -239,7 +239,7 @@ class TakedaShear(NamedTuple):
         return "takeda-shear"
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         return self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData) -> tuple[FloatArray, FloatArray]:
@@ -293,7 +293,7 @@ def make(model: str, mu: float, *, xi: float = 4.0, rho_ref: float = 1.0) -> Vis
     dynamic viscosity ``mu``.
 
     ``monaghan`` uses the kinematic viscosity ``nu = mu / rho_ref``; ``cleary``
-    uses ``xi``; every term reports ``kinematic_viscosity = mu / rho_ref``.
+    uses ``xi``; every term reports ``nu = mu / rho_ref``.
     Raises ``ValueError`` naming a bad argument.
     """
     _checks.choice("model", model, tuple(TERMS))

@@ -248,4 +248,4 @@ def test_physics_reads_c_and_nu_from_the_eos_and_the_term():
     assert ph.sound_speed == 7.0 and ph.nu == 0.15
     assert solver.Physics(0.1, eos.make("tait", 7.0), None).nu == 0.0
     for model in MODELS:
-        assert viscosity.make(model, 0.3, rho_ref=2.0).kinematic_viscosity == 0.15
+        assert viscosity.make(model, 0.3, rho_ref=2.0).nu == 0.15

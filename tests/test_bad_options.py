@@ -37,12 +37,12 @@ BAD_OPTIONS = [
     ("lamb-oseen", ["--h-over-dx", "1e-308"], "--h-over-dx", "1e-308", ">= 0.5"),
     ("lamb-oseen", ["--cfl", "1e-308"], "--cfl", "1e-308", "time steps"),
     ("lamb-oseen", ["--sound-speed", "1e30"], "--sound-speed", "1e+30", "time steps"),
-    ("lamb-oseen", ["--viscosity", "1e30"], "--viscosity", "1e+30", "time steps"),
+    ("lamb-oseen", ["--nu", "1e30"], "--nu", "1e+30", "time steps"),
     ("rigid-rotation", ["--boundary-rows", "1000"], "--sound-speed", "10.0", "supersonic"),
     # row 10: messages about options never given, or NumPy internals
     ("lamb-oseen", ["--dx", "12.4"], "--dx", "12.4", "allowed: --dx < 6.2"),
     ("lamb-oseen", ["--domain", "square", "--domain-size", "0.8"], "--domain-size", "0.8", "kernel support"),
-    ("lamb-oseen", ["--viscosity", "1e308"], "--viscosity", "1e+308", "time steps"),
+    ("lamb-oseen", ["--nu", "1e308"], "--nu", "1e+308", "time steps"),
     # row 11: start states that cannot work
     ("lamb-oseen", ["--dx", "6.2"], "--dx", "6.2", "too coarse"),
     ("lamb-oseen", ["--h-over-dx", "0.1"], "--h-over-dx", "0.1", ">= 0.5"),

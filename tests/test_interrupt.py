@@ -12,9 +12,10 @@ import textwrap
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from sphref import cli
+from sphref import checkpoint, cli
 from sphref.output import RunNotFinished, RunRecord
 from sphref.running import resumable
 from sphref.scenes import lamb_oseen
@@ -117,6 +118,37 @@ def test_resume_refuses_other_options_and_finished_runs(tmp_path, uninterrupted,
     assert "--dx 0.4 differs from the run being resumed (0.2)" in err
     assert cli.main(["run", "lamb-oseen", "--resume", str(tmp_path / "none")]) == 2
     assert "holds no run" in capsys.readouterr().err
+
+
+def _as_before_the_nu_rename(out: Path) -> None:
+    """Give the interrupted run in ``out`` the key its config.json and
+    checkpoint had before ``viscosity`` was renamed ``nu``."""
+    config = json.loads((out / "config.json").read_text())
+    config["viscosity"] = config.pop("nu")
+    (out / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
+    with np.load(out / checkpoint.FILE) as data:
+        arrays = {name: data[name] for name in data.files}
+    meta = json.loads(str(arrays["meta"]))
+    meta["config"]["viscosity"] = meta["config"].pop("nu")
+    arrays["meta"] = np.asarray(json.dumps(meta, sort_keys=True))
+    np.savez(out / checkpoint.FILE, **arrays)
+
+
+def test_a_run_interrupted_before_the_nu_rename_resumes(tmp_path, uninterrupted):
+    """An old run's ``viscosity`` reads as ``nu`` (sphref.output.current_config):
+    it is resumable, resumes byte-identical, and reads back with its ``nu``."""
+    out = tmp_path / "run"
+    proc = _start(out)
+    _wait_for_rows(out, 5, proc)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    _as_before_the_nu_rename(out)
+    assert "viscosity" in checkpoint.load(out)["meta"]["config"]
+    assert resumable(out, lamb_oseen.Params(domain_size=12.4, dx=0.2, end_time=3.0, snapshot_interval=0.5))
+    assert cli.main(["run", "lamb-oseen", "--resume", str(out), "--no-progress"]) == 0
+    _same_bytes(out, uninterrupted)
+    assert RunRecord.load(out).params(lamb_oseen.Params).nu == lamb_oseen.Params().nu
 
 
 #: a reproduce whose one cell runs the Lamb–Oseen case above through run_case

@@ -48,7 +48,7 @@ class MorrisTimesThree(NamedTuple):
         return "morris-times-three"
 
     @property
-    def kinematic_viscosity(self) -> float:
+    def nu(self) -> float:
         return 3.0 * self.dynamic_viscosity / self.reference_density
 
     def pair_term(self, pair: PairData):
@@ -100,7 +100,7 @@ def test_a_term_added_as_a_row_of_the_table_is_made_by_key_and_runs_a_simulation
         viscosity.TERMS, "morris-times-three", lambda mu, xi, rho_ref: MorrisTimesThree(mu, rho_ref)
     )
     term = viscosity.make("morris-times-three", 0.01, rho_ref=1.0)
-    assert isinstance(term, MorrisTimesThree) and term.kinematic_viscosity == pytest.approx(0.03)
+    assert isinstance(term, MorrisTimesThree) and term.nu == pytest.approx(0.03)
     sim = small_vortex_simulation(backend=backend, model="morris-times-three")
     assert isinstance(sim.physics.viscous, MorrisTimesThree)
     result = sim.run(0.02)
@@ -117,7 +117,7 @@ FORMULA_TRACES = {
     "Takeda's weights": r"\b(7|1)(\.0)?\s*/\s*3(\.0)?\b",
     "the kernel's factors": r"-?\b2(\.0)?\s*\*\s*inv_h2|4(\.0)?\s*\*\s*inv_h2|-?2(\.0)?\s*/\s*\(?h\s*\*\s*h",
     "Cleary's xi": r"\bxi\b",
-    "a term's or an EOS's constant": r"\.(dynamic_viscosity|kinematic_viscosity|sound_speed|gamma)\b",
+    "a term's or an EOS's constant": r"\.(dynamic_viscosity|nu|sound_speed|gamma)\b",
     "a model or EOS code": r"\b(model|eos_code|code)\s*==|MODEL_CODES|EOS_(TAIT|LINEAR)",
     "an exponential of its own": r"\b(np|math)\.exp\(",
 }
@@ -139,7 +139,7 @@ def test_the_search_would_find_the_copies_it_looks_for():
     """The patterns match the lines the backends held before each formula
     was written once."""
     old_lines = {
-        "a coefficient times a viscosity": "return 1, 16.0 * term.kinematic_viscosity",
+        "a coefficient times a viscosity": "return 1, 16.0 * term.nu",
         "Takeda's weights": "along_v = prefactor * (hess * r2 + (7.0 / 3.0) * grad)",
         "the kernel's factors": "grad_scale = -2.0 * inv_h2",
         "Cleary's xi": "return 2, 2.0 * term.xi * term.dynamic_viscosity",

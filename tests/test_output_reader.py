@@ -13,7 +13,7 @@ import pytest
 from _solver_helpers import SMALL_LAMB_OSEEN_ARGS as SMALL
 
 from sphref import cli, diagnostics, scenes
-from sphref.output import RunNotFinished, RunRecord
+from sphref.output import RENAMED_CONFIG_KEYS, RunNotFinished, RunRecord, current_config
 from sphref.scenes import lamb_oseen
 
 
@@ -44,6 +44,22 @@ def test_a_run_without_status_is_a_clear_error(tmp_path) -> None:
     (tmp_path / "half" / "config.json").write_text("{}")
     with pytest.raises(FileNotFoundError, match="still running or interrupted"):
         RunRecord.load(tmp_path / "half")
+
+
+def test_an_old_config_key_is_read_under_its_new_name(tmp_path) -> None:
+    """A run written before the kinematic viscosity ``viscosity`` was renamed
+    ``nu`` (issue 24) still loads: the one mapping of old config.json keys."""
+    assert RENAMED_CONFIG_KEYS == {"viscosity": "nu"}
+    assert current_config({"viscosity": 0.05, "dx": 0.2}) == {"nu": 0.05, "dx": 0.2}
+    assert current_config({"viscosity": 0.05, "nu": 0.1}) == {"nu": 0.1}  # the new name wins
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "status.json").write_text(json.dumps({"status": "ok", "t": 0.2, "steps": 3}))
+    (old / "config.json").write_text(json.dumps({"scene": "lamb-oseen", "dx": 0.2, "viscosity": 0.05}))
+    record = RunRecord.load(old)
+    assert record.config == {"scene": "lamb-oseen", "dx": 0.2, "nu": 0.05}
+    params = record.params(lamb_oseen.Params)
+    assert params.nu == 0.05 and params.dx == 0.2 and params == lamb_oseen.Params(dx=0.2, nu=0.05)
 
 
 def test_cli_builds_the_scene_once(tmp_path, monkeypatch) -> None:

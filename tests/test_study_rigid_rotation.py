@@ -30,7 +30,7 @@ from sphref.study.verdicts import AGREES, DIFFERS
 FREE_DISC = dict(
     n_rings=6,
     end_time=0.3,
-    viscosity=0.1,
+    nu=0.1,
     boundary_rows=0,
     delta_rho=0.0,
     output_interval=0.05,
@@ -244,7 +244,7 @@ def test_table_helpers_match_the_paper_rows() -> None:
         ({"dx": 0.3}, "--dx must be 0 or radius / n_rings"),
         ({"boundary_kind": "sliding"}, "--boundary-kind must be one of"),
         ({"viscous_term": "foo"}, "--viscous-term must be one of"),
-        ({"viscosity": -1.0}, "--viscosity must be >= 0"),
+        ({"nu": -1.0}, "--nu must be >= 0"),
     ],
 )
 def test_bad_parameters_name_the_option(tmp_path, kwargs, match) -> None:

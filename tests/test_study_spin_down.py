@@ -56,7 +56,7 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
         r = np.hypot(x[fluid], y[fluid])
         speed = np.hypot(vx[fluid], vy[fluid])
         expected = exact.tangential_velocity(
-            r, params.start_time, radius=sd.wall_radius(params), nu=params.viscosity
+            r, params.start_time, radius=sd.wall_radius(params), nu=params.nu
         )
         # same numbers, up to the rounding of the polar-to-Cartesian split
         np.testing.assert_allclose(speed, expected, rtol=1e-12, atol=1e-15)
@@ -140,7 +140,7 @@ def test_the_estimates_ask_the_scene_for_each_run_with_the_backend(mode: str) ->
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"viscosity": 0.0}, "--viscosity must be > 0"),
+        ({"nu": 0.0}, "--nu must be > 0"),
         ({"start_time": 2.0}, "--start-time must be < --end-time"),
         ({"start_time": 0.0}, "--start-time must be > 0"),
         ({"wall_offset": 5.0}, "--wall-offset must be <= --boundary-rows"),

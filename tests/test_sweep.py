@@ -136,7 +136,7 @@ def test_the_built_in_sweeps_are_valid_and_cover_every_term(name: str, mode: str
 
 def test_the_stability_sweep_sweeps_the_parameters_where_wcsph_fails() -> None:
     swept = {name for part in sweep_plans.stability("quick").parts for name in part.axes}
-    assert {"delta_rho", "eos", "cfl", "h_over_dx", "dx", "viscosity"} <= swept
+    assert {"delta_rho", "eos", "cfl", "h_over_dx", "dx", "nu"} <= swept
 
 
 # -- running, results.csv, resume ------------------------------------------------------

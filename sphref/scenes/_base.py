@@ -79,9 +79,7 @@ class CommonParams:
     dx: float = param(0.1, "initial particle spacing", units="m")
     h_over_dx: float = param(1.33, "smoothing length over spacing, h/dx")
     sound_speed: float = param(5.0, "numerical sound speed c", units="m/s")
-    viscosity: float = param(
-        0.1, "kinematic viscosity nu (mu = nu rho_ref)", units="m^2/s", check="non_negative"
-    )
+    nu: float = param(0.1, "kinematic viscosity nu (mu = nu rho_ref)", units="m^2/s", check="non_negative")
     end_time: float = param(10.0, "simulated end time", units="s")
     output_interval: float = param(0.1, "time between diagnostics rows", units="s")
     snapshot_interval: float = param(1.0, "time between particle snapshots", units="s")
@@ -181,7 +179,7 @@ class Scene(Generic[ParamsT]):
             dx=dx,
             skin=params.skin_over_h * h,
             sound_speed=params.sound_speed,
-            nu=params.viscosity,
+            nu=params.nu,
             cfl=params.cfl,
             duration=max(0.0, params.end_time - float(getattr(params, "start_time", 0.0))),
             output_interval=params.output_interval,
@@ -210,7 +208,7 @@ class Scene(Generic[ParamsT]):
             snapshot_option=named(*duration, "snapshot_interval"),
             step_options={
                 "sound": named(*duration, "cfl", "sound_speed", *size),
-                "viscous": named(*duration, "cfl", "viscosity", *size),
+                "viscous": named(*duration, "cfl", "nu", *size),
             },
         )
 
@@ -227,7 +225,7 @@ class Scene(Generic[ParamsT]):
         return Physics(
             h=h,
             eos=eos.make(params.eos, params.sound_speed, reference_density=rho_ref),
-            viscous=viscosity.make(params.viscous_term, params.viscosity * rho_ref, rho_ref=rho_ref),
+            viscous=viscosity.make(params.viscous_term, params.nu * rho_ref, rho_ref=rho_ref),
         )
 
     @staticmethod

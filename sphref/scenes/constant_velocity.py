@@ -164,7 +164,7 @@ class ConstantVelocity(Scene[Params]):
             boundary_rows=0,
             n_random=params.n_random,
             h_over_dx=params.h_over_dx,
-            mu=max(params.viscosity, 1e-300),
+            mu=max(params.nu, 1e-300),
         )
         spacing = 1.0 / params.n_rings
         layout = layouts.rings(params.n_rings, spacing)

@@ -88,7 +88,7 @@ class WalledVortexParams(Protocol):
     def sound_speed(self) -> float: ...
 
     @property
-    def viscosity(self) -> float: ...
+    def nu(self) -> float: ...
 
     @property
     def dx(self) -> float: ...
@@ -165,7 +165,7 @@ class LambOseen(Scene[Params]):
         layout = self.layout(params)
         rho0 = self.start_density(params)
         r = np.hypot(layout.x, layout.y)
-        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.nu)
         vx, vy = diagnostics.swirl_velocity(layout.x, layout.y, v_theta)
         vx[layout.is_boundary] = 0.0  # four fixed rows at rest
         vy[layout.is_boundary] = 0.0
@@ -182,7 +182,7 @@ class LambOseen(Scene[Params]):
         )
 
         def exact_max_speed(t: FloatArray) -> FloatArray:
-            return exact.max_speed(t, q=params.q, r0=params.r0, nu=params.viscosity)[0]
+            return exact.max_speed(t, q=params.q, r0=params.r0, nu=params.nu)[0]
 
         return Setup(
             p,
@@ -210,7 +210,7 @@ def balanced_density(r: FloatArray, params: WalledVortexParams, rho0: float) -> 
     state_eos = eos_module.make(params.eos, params.sound_speed)
     # v^2/r integrated on a fine grid out to 10x the domain, the tail q^2 r0^4/(2 R^2) added
     grid = np.linspace(0.0, 10.0 * params.domain_size, 200_001)
-    v = exact.tangential_velocity(grid, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+    v = exact.tangential_velocity(grid, 0.0, q=params.q, r0=params.r0, nu=params.nu)
     with np.errstate(invalid="ignore", divide="ignore"):
         integrand = np.where(grid > 0, v * v / grid, 0.0)
     pieces = 0.5 * (integrand[1:] + integrand[:-1]) * np.diff(grid)

@@ -64,7 +64,7 @@ class Params(CommonParams):
         0.0, "ring spacing dr; 0 means radius / n_rings (the paper's choice)", units="m", check="non_negative"
     )
     sound_speed: float = param(10.0, "numerical sound speed c (the paper: 10 x max speed)", units="m/s")
-    viscosity: float = param(
+    nu: float = param(
         DEFAULT_NU,
         "kinematic viscosity nu (not in the paper: documented default)",
         units="m^2/s",

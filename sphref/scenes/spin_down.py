@@ -15,7 +15,7 @@ Two things the scan does not give, chosen here and documented:
   whose wall layer has thickness ``sqrt(nu t0)``; 0.1 makes it
   ``0.071 = 1.17 h`` at nr = 22 with the default ``nu`` (resolved by the
   kernel), and leaves 91 % of the run to ``t = 1.14`` simulated.
-- **Viscosity** ``nu`` (``--viscosity``, default 0.05). At ``t = 1.14`` the
+- **Viscosity** ``nu`` (``--nu``, default 0.05). At ``t = 1.14`` the
   wall layer is then ``sqrt(nu t) = 0.24`` (5 dr at nr = 22) and the core
   has decayed by ``exp(-l1^2 nu t) = 0.43`` — a profile far from rigid
   rotation and resolved by the particles, so the comparison tests the
@@ -67,7 +67,7 @@ class Params(CommonParams):
     )
     dx: float = param(0.0, "ring spacing dr; 0 means radius / n_rings", units="m", check="non_negative")
     sound_speed: float = param(10.0, "numerical sound speed c (as the rigid rotation)", units="m/s")
-    viscosity: float = param(
+    nu: float = param(
         DEFAULT_NU, "kinematic viscosity nu (not in the paper: documented default)", units="m^2/s"
     )
     end_time: float = param(COMPARISON_TIME, "end time, the paper's comparison time 1.14", units="s")
@@ -93,7 +93,7 @@ def exact_v_theta(r: FloatArray, t: float, params: Params) -> FloatArray:
     wall (a particle pushed out by the pressure) read the wall's value."""
     radius = wall_radius(params)
     return exact.tangential_velocity(
-        np.minimum(r, radius), t, omega=params.omega, radius=radius, nu=params.viscosity
+        np.minimum(r, radius), t, omega=params.omega, radius=radius, nu=params.nu
     )
 
 
@@ -115,8 +115,8 @@ class SpinDown(Scene[Params]):
         check_ring_disc(params)
         if params.boundary_rows < 1:
             raise ValueError(f"--boundary-rows must be >= 1, got {params.boundary_rows!r}")
-        if params.viscosity <= 0:
-            raise ValueError(f"--viscosity must be > 0 for a spin-down, got {params.viscosity!r}")
+        if params.nu <= 0:
+            raise ValueError(f"--nu must be > 0 for a spin-down, got {params.nu!r}")
         if not params.start_time < params.end_time:
             raise ValueError(
                 f"--start-time must be < --end-time ({params.end_time!r}), got {params.start_time!r}"
@@ -136,7 +136,7 @@ class SpinDown(Scene[Params]):
         fluid = ~layout.is_boundary
         v_theta = np.zeros(layout.n_particles)
         v_theta[fluid] = exact.tangential_velocity(
-            r[fluid], params.start_time, omega=params.omega, radius=wall_radius(params), nu=params.viscosity
+            r[fluid], params.start_time, omega=params.omega, radius=wall_radius(params), nu=params.nu
         )
         vx, vy = diagnostics.swirl_velocity(layout.x, layout.y, v_theta)
         p = particles.from_layout(layout, rho0, vx, vy)

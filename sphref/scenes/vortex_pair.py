@@ -9,7 +9,7 @@ symmetry) whose outer four rings are fixed boundary particles at rest.
 **Viscosity: which reading.** The paper writes ``Re = Gamma/nu = 100``; with ``Gamma = pi`` that
 is ``nu = pi/100 = 0.0314`` (the default, and the reading of the shipped spectral reference
 ``analytic.vortex_pair``). Its Lamb–Oseen convention ``Re = Gamma/(pi nu)`` would give
-``nu = 0.01`` (``--viscosity 0.01``). The spectral reference solver puts the merger (the two
+``nu = 0.01`` (``--nu 0.01``). The spectral reference solver puts the merger (the two
 vorticity maxima coalescing) at ``t = 53.8`` for ``nu = pi/100`` and at ``t = 82.3`` for
 ``nu = 0.01`` (L = 80, N = 256; the study cell recomputes both). The scan describes the FEM
 snapshots as two deforming cores at ``t = 35``, a diffusive stage at 70 and 105 and merging at
@@ -79,7 +79,7 @@ class Params(CommonParams):
     """Vortex-pair parameters (defaults: the paper's §5.6 set-up; see module docstring)."""
 
     dx: float = param(PAPER_DX, "ring spacing dr (the paper's nr = 526 rings in D = 30: 30/1048)", units="m")
-    viscosity: float = param(
+    nu: float = param(
         math.pi / 100.0,
         "kinematic viscosity nu: pi/100 is Re = Gamma/nu = 100 "
         "(the paper's formula); 0.01 is its Lamb-Oseen convention Gamma/(pi nu)",
@@ -110,7 +110,7 @@ def pair_velocity(x: FloatArray, y: FloatArray, params: Params) -> tuple[FloatAr
     vy = np.zeros(np.shape(x))
     for cx in (-params.half_separation, params.half_separation):
         r = np.hypot(x - cx, y)
-        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.viscosity)
+        v_theta = exact.tangential_velocity(r, 0.0, q=params.q, r0=params.r0, nu=params.nu)
         ux, uy = diagnostics.swirl_velocity(x, y, v_theta, (cx, 0.0))
         vx += ux
         vy += uy
@@ -206,7 +206,7 @@ def matches_reference(params: Params) -> bool:
     return all(
         math.isclose(a, b, rel_tol=1e-12)
         for a, b in (
-            (params.viscosity, ref.nu),
+            (params.nu, ref.nu),
             (params.q, ref.q),
             (params.r0, ref.r0),
             (params.half_separation, ref.half_separation),

@@ -182,7 +182,7 @@ def table_v_blocks(
     blocks: list[Block] = [
         Heading("Lamb–Oseen: Table V matrix (max-speed error against the exact solution)"),
         Text(
-            f"q = {first.q:g}, r0 = {first.r0:g}, nu = {first.viscosity:g} (Re = 10), "
+            f"q = {first.q:g}, r0 = {first.r0:g}, nu = {first.nu:g} (Re = 10), "
             f"c = {first.sound_speed:g}, EOS {first.eos} with Delta rho = {first.delta_rho:g}, "
             f"{first.initial_density} start density, "
             f"{first.boundary_rows} fixed boundary rows, h = {first.h_over_dx:g} dx, CFL {first.cfl:g} (the "
@@ -417,7 +417,7 @@ def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> tuple[
         t_end = max(run.end_time for run, _ in runs)
         tt = np.linspace(0.0, t_end, 300)
         vortex = _case_params(runs[0][0])
-        exact_speed = exact.max_speed(tt, q=vortex.q, r0=vortex.r0, nu=vortex.viscosity)[0]
+        exact_speed = exact.max_speed(tt, q=vortex.q, r0=vortex.r0, nu=vortex.nu)[0]
         panel: dict[str, Any] = {"exact": {"t": _json_values(tt), "max_speed": _json_values(exact_speed)}}
         ax.plot(
             tt,
@@ -643,7 +643,7 @@ def _reynolds_params(re: float, size: float, dx: float, t_end: float) -> LambOse
         domain_size=size,
         dx=dx,
         viscous_term="monaghan",
-        viscosity=2 * vortex.q * vortex.r0**2 / re,
+        nu=2 * vortex.q * vortex.r0**2 / re,
         end_time=t_end,
         snapshot_interval=t_end,
     )
@@ -712,7 +712,7 @@ def reynolds_cell(ctx: Context) -> CellResult:
     plan = reynolds_plan(ctx.mode)
     for re, size, dx, t_end in plan:
         params = _reynolds_params(re, size, dx, t_end)
-        nu = params.viscosity
+        nu = params.nu
         out = run_case(scene, params, ctx.dir / f"re{re:g}", backend=ctx.backend)
         h = params.h_over_dx * dx
         speed = out.value_at("max_speed", t_end)

@@ -123,7 +123,7 @@ def run_table(
     cells, see :func:`paper_cells`) with that table's EOS setting and
     ``backend``, each into ``out_dir/<model>-nr<nr>-<boundary>``;
     ``overrides`` set other :class:`Params` fields (e.g. ``end_time``,
-    ``viscosity``)."""
+    ``nu``)."""
     eos_key, delta_rho = EOS_SETTINGS[_checks.choice("table", table, tuple(EOS_SETTINGS))]
     results = []
     for model, n_rings, boundary in cells if cells is not None else paper_cells(table):
@@ -448,7 +448,7 @@ def _sensitivity_runs(mode: str) -> list[Params]:
     """The runs of the viscosity-sensitivity cell in ``mode`` (before :data:`OVERRIDES`)."""
     end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
     return [
-        Params(viscous_term=term, n_rings=QUICK_RINGS, viscosity=nu, end_time=end)
+        Params(viscous_term=term, n_rings=QUICK_RINGS, nu=nu, end_time=end)
         for nu in SENSITIVITY_NUS
         for term in ("monaghan", "morris")
     ]
@@ -461,14 +461,14 @@ def viscosity_sensitivity_cell(ctx: Context) -> CellResult:
         params = dataclasses.replace(planned, **OVERRIDES)
         result = run_or_reuse(
             params,
-            ctx.dir / f"{planned.viscous_term}-nu{planned.viscosity:g}",
+            ctx.dir / f"{planned.viscous_term}-nu{planned.nu:g}",
             backend=ctx.backend,
             progress=sys.stderr.isatty(),
         )
         rows.append(
             {
                 "term": planned.viscous_term,
-                "nu": planned.viscosity,
+                "nu": planned.nu,
                 "status": result.status,
                 "re": result.max_relative_error,
                 "r": result.max_relative_error_r,

@@ -189,7 +189,7 @@ def nu_sensitivity(
             models=models,
             n_rings=(n_rings,),
             progress=progress,
-            viscosity=nu,
+            nu=nu,
             **overrides,
         )
     return results
@@ -430,7 +430,7 @@ def unknowns_cell(ctx: Context) -> CellResult:
                 {
                     "term": term,
                     "varied": label,
-                    "nu": params.viscosity,
+                    "nu": params.nu,
                     "t0": params.start_time,
                     "wall": params.wall_offset,
                     "status": result.run.status,
@@ -467,9 +467,9 @@ def _spread_sentence(rows: Sequence[dict[str, Any]]) -> str:
 
 #: the runs of the unknowns cell: (what is varied, Params overrides)
 UNKNOWNS: tuple[tuple[str, dict[str, Any]], ...] = (
-    ("nu", {"viscosity": 0.02}),
-    ("nu", {"viscosity": spin_down.DEFAULT_NU}),
-    ("nu", {"viscosity": 0.1}),
+    ("nu", {"nu": 0.02}),
+    ("nu", {"nu": spin_down.DEFAULT_NU}),
+    ("nu", {"nu": 0.1}),
     ("t0", {"start_time": 0.05}),
     ("t0", {"start_time": 0.2}),
     ("wall", {"wall_offset": 0.0}),

@@ -394,8 +394,7 @@ def terms_cell(ctx: Context) -> CellResult:
         outcomes,
         reference,
         ctx.dir / "vortex_pair_terms.png",
-        f"vortex pair, dx = {params.dx:g} m, nu = {params.viscosity:.4g} m^2/s, "
-        f"c = {params.sound_speed:g} m/s",
+        f"vortex pair, dx = {params.dx:g} m, nu = {params.nu:.4g} m^2/s, c = {params.sound_speed:g} m/s",
     )
     speed_figure = figure(
         image,

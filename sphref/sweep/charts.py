@@ -57,7 +57,7 @@ MECHANISMS: dict[str, str] = {
     "cfl": "a time step beyond the leap-frog's acoustic limit (the time-step criterion dt = CFL h/c)",
     "h_over_dx": "too few neighbours (small h/dx), or a time step too long for the kernel "
     "(the time-step criteria scale with h)",
-    "viscosity": "too little viscosity (high Reynolds number) to damp particle noise",
+    "nu": "too little viscosity (high Reynolds number) to damp particle noise",
     "dx": "the resolution",
     "sound_speed": "the Mach number and the acoustic time step",
 }

@@ -115,7 +115,7 @@ def stability(mode: str) -> Sweep:
             "background-pressure",
         ),
         Part("lamb-oseen", sparse, {**terms, "h_over_dx": h_over_dx, "cfl": cfl}, "time-step"),
-        Part("lamb-oseen", base, {**terms, "viscosity": nu, "dx": dx}, "resolution-reynolds"),
+        Part("lamb-oseen", base, {**terms, "nu": nu, "dx": dx}, "resolution-reynolds"),
     )
     return Sweep("stability", parts, "background pressure, time step, resolution and Reynolds number")
 
