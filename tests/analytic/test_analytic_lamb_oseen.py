@@ -103,7 +103,11 @@ def test_broadcasting_matches_scalar_evaluation(rs, ts):
     assert grid.shape == (len(rs), len(ts))
     for i, ri in enumerate(rs):
         for j, tj in enumerate(ts):
-            assert grid[i, j] == float(lo.tangential_velocity(ri, tj))  # same formula: bit-identical
+            # the same formula; NumPy evaluates exp/expm1 on arrays by its SIMD loops
+            # and on one value by the C library, each within about 1 ulp of the
+            # exact result, so the two may differ by a few ulp (seen: 1)
+            scalar = float(lo.tangential_velocity(ri, tj))
+            np.testing.assert_array_max_ulp(grid[i, j], scalar, maxulp=4)
 
 
 @pytest.mark.parametrize(
