@@ -253,7 +253,9 @@ def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     monkeypatch.setattr(sweep_plans, "work_precision", lambda mode: tiny_wp)
     monkeypatch.setattr(sweep_plans, "stability", lambda mode: tiny_st)
     wp_dir = tmp_path / "cells" / "work-precision"
-    wp = work_precision.work_precision_cell(Context(wp_dir, "quick", "numpy"))
+    (wp_cell,) = work_precision.cells()  # made after the patch: it runs the tiny sweep
+    (st_cell,) = stability.cells()
+    wp = wp_cell.run(Context(wp_dir, "quick", "numpy"))
     text = render.cell_markdown("work-precision", wp)
     assert "lamb-oseen, morris: converges" in text or "lamb-oseen, morris: does not converge" in text
     assert "](cells/work-precision/work-precision-lamb-oseen.png)" in text
@@ -267,7 +269,7 @@ def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     assert {r["backend"] for r in wp.data["rows"]} == {"numpy"} and wp.data["meta"]["backend"] == "numpy"
     json.dumps(dict(wp.data), allow_nan=False)
     st_dir = tmp_path / "cells" / "stability-map"
-    st = stability.stability_cell(Context(st_dir, "quick", "numpy"))
+    st = st_cell.run(Context(st_dir, "quick", "numpy"))
     text = render.cell_markdown("stability-map", st)
     assert (
         "- morris, along cfl: ran to the end at 0.125" in text
@@ -277,7 +279,7 @@ def test_the_report_cells_run_their_sweep_and_compute_their_sentences(
     assert st.reduced is not None and "two one-dimensional cuts" in st.reduced
     json.dumps(dict(st.data), allow_nan=False)
     # the full mode reduces nothing
-    assert work_precision.work_precision_cell(Context(wp_dir, "full", "numpy")).reduced is None
+    assert wp_cell.run(Context(wp_dir, "full", "numpy")).reduced is None
 
 
 def test_the_sweep_cells_estimate_their_cases_with_the_one_cost_model() -> None:

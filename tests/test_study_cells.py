@@ -128,18 +128,18 @@ def test_the_sweep_cells_run_with_the_studys_backend(cell, monkeypatch, tmp_path
     hand their context's backend to their cases (their ``config.json`` then says X)."""
     import importlib
 
+    from sphref.study import work_precision
     from sphref.study.cell import Context
 
-    module = importlib.import_module(f"sphref.study.{cell}")
+    (made,) = importlib.import_module(f"sphref.study.{cell}").cells()
     asked: list[tuple[str, object]] = []
 
     def run_serially(sweep, out, *, backend):
         asked.append((backend, out))
         raise RuntimeError("stop: the backend was asked for")
 
-    monkeypatch.setattr(module, "run_serially", run_serially)
-    function = getattr(module, f"{cell}_cell")
+    monkeypatch.setattr(work_precision, "run_serially", run_serially)  # both sweep cells run through it
     for backend in ("reference", "numpy"):
         with pytest.raises(RuntimeError, match="stop"):
-            function(Context(tmp_path, "quick", backend))
+            made.run(Context(tmp_path, "quick", backend))
     assert asked == [("reference", tmp_path), ("numpy", tmp_path)]

@@ -18,32 +18,17 @@ from __future__ import annotations
 
 from ..sweep import charts
 from ..sweep import plans as sweep_plans
-from ..sweep.cases import machine, run_serially
-from .cell import Cell, Context
-from .result import CellResult
-from .work_precision import SECTION, json_rows, plan, sweep_seconds
-
-
-def stability_cell(ctx: Context) -> CellResult:
-    sweep = sweep_plans.stability(plan(ctx.mode))
-    rows = run_serially(sweep, ctx.dir, backend=ctx.backend)
-    meta = {"backend": ctx.backend, "machine": machine()}
-    _paths, blocks = charts.stability_report(rows, meta, ctx.dir)
-    reduced = (
-        "two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
-        "one process; the three planes are `sphref sweep stability --quick`"
-        if ctx.mode == "quick"
-        else None
-    )
-    return CellResult(tuple(blocks), reduced=reduced, data={"meta": meta, "rows": json_rows(rows)})
+from .cell import Cell
+from .work_precision import sweep_cell
 
 
 def cells() -> list[Cell]:
     return [
-        Cell(
+        sweep_cell(
             "stability-map",
-            SECTION,
-            stability_cell,
-            estimate=lambda mode, backend: sweep_seconds(sweep_plans.stability(plan(mode)), backend),
+            sweep_plans.stability,
+            charts.stability_report,
+            "two one-dimensional cuts (delta_rho = -0.05, -0.02, 0; CFL = 0.5, 1, 2) at dx = 0.2, "
+            "one process; the three planes are `sphref sweep stability --quick`",
         )
     ]

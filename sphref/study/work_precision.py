@@ -15,8 +15,10 @@ sweep run serially, tens of minutes. The estimate is the cost model's
 from __future__ import annotations
 
 import math
-from typing import Any
+from pathlib import Path
+from typing import Any, Callable
 
+from ..report import ReportBlock
 from ..scenes import get
 from ..sweep import charts
 from ..sweep import plans as sweep_plans
@@ -48,26 +50,34 @@ def json_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     ]
 
 
-def work_precision_cell(ctx: Context) -> CellResult:
-    sweep = sweep_plans.work_precision(plan(ctx.mode))
-    rows = run_serially(sweep, ctx.dir, backend=ctx.backend)
-    meta = {"backend": ctx.backend, "machine": machine()}
-    _paths, blocks = charts.work_precision_report(rows, meta, ctx.dir)
-    reduced = (
-        "Lamb–Oseen only (square D = 24.8, dx = 0.4, 0.2, 0.1, to t = 1), one process; "
-        "the four flows are `sphref sweep work-precision --quick`"
-        if ctx.mode == "quick"
-        else None
+#: a sweep's report: its rows, the run's facts and the folder -> (PNGs, blocks)
+Report = Callable[[list[dict[str, Any]], dict[str, Any], Path], "tuple[list[Path], list[ReportBlock]]"]
+
+
+def sweep_cell(name: str, make_sweep: Callable[[str], Sweep], report: Report, quick_reduced: str) -> Cell:
+    """The cell that runs the built-in sweep ``make_sweep(plan(mode))``
+    serially in its folder with the cell's backend and reports it with
+    ``report``; ``quick_reduced`` says what the quick mode leaves out."""
+
+    def run(ctx: Context) -> CellResult:
+        rows = run_serially(make_sweep(plan(ctx.mode)), ctx.dir, backend=ctx.backend)
+        meta = {"backend": ctx.backend, "machine": machine()}
+        _paths, blocks = report(rows, meta, ctx.dir)
+        reduced = quick_reduced if ctx.mode == "quick" else None
+        return CellResult(tuple(blocks), reduced=reduced, data={"meta": meta, "rows": json_rows(rows)})
+
+    return Cell(
+        name, SECTION, run, estimate=lambda mode, backend: sweep_seconds(make_sweep(plan(mode)), backend)
     )
-    return CellResult(tuple(blocks), reduced=reduced, data={"meta": meta, "rows": json_rows(rows)})
 
 
 def cells() -> list[Cell]:
     return [
-        Cell(
+        sweep_cell(
             "work-precision",
-            SECTION,
-            work_precision_cell,
-            estimate=lambda mode, backend: sweep_seconds(sweep_plans.work_precision(plan(mode)), backend),
+            sweep_plans.work_precision,
+            charts.work_precision_report,
+            "Lamb–Oseen only (square D = 24.8, dx = 0.4, 0.2, 0.1, to t = 1), one process; "
+            "the four flows are `sphref sweep work-precision --quick`",
         )
     ]
