@@ -32,7 +32,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, ClassVar, Protocol, cast
+from typing import Any, Callable, ClassVar, Protocol, cast
 
 import numpy as np
 
@@ -42,9 +42,7 @@ from .boundaries import Wall
 from .output import RunWriter, current_config
 from .particles import Particles
 from .solver import Limits, Physics, RunResult, Simulation
-
-if TYPE_CHECKING:  # typing only (run imports techniques when it runs)
-    from .techniques import StateField
+from .techniques import StateField, TechniqueParams
 
 
 @dataclass
@@ -64,7 +62,7 @@ class Setup:
     initial_state: StateField | None = None
 
 
-class RunParams(Protocol):
+class RunParams(TechniqueParams, Protocol):
     """What :func:`run` reads of a scene's parameters
     (:class:`sphref.scenes.CommonParams`, which this layer does not import): a
     frozen dataclass (its fields go to ``config.json``) with the physics and
@@ -103,14 +101,7 @@ class RunParams(Protocol):
     @property
     def snapshot_interval(self) -> float: ...
 
-    @property
-    def relax(self) -> bool: ...
-
-    @property
-    def relax_damping_time(self) -> float: ...
-
-    @property
-    def reinit_every(self) -> int: ...
+    # relax, relax_damping_time, reinit_every: from TechniqueParams
 
 
 def output_times(start: float, end: float, interval: float) -> FloatArray:

@@ -212,7 +212,7 @@ def reinitialise_density(sim: Simulation, stats: DensityReinitialisation | None 
     sim.refresh()
 
 
-class _TechniqueParams(Protocol):
+class TechniqueParams(Protocol):
     """The options :func:`prepare` reads, from a scene's ``Params``
     (:class:`sphref.scenes.CommonParams`, which this layer does not import)."""
 
@@ -227,7 +227,7 @@ class _TechniqueParams(Protocol):
 
 
 def prepare(
-    sim: Simulation, params: _TechniqueParams, initial_state: StateField | None
+    sim: Simulation, params: TechniqueParams, initial_state: StateField | None
 ) -> tuple[list[Callable[[Simulation], None]], dict[str, Any]]:
     """What :func:`sphref.running.run` calls: relax ``sim`` if
     ``params.relax`` (with ``params.relax_damping_time``), and return the
