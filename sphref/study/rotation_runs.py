@@ -29,9 +29,11 @@ from .. import diagnostics
 from .._types import FloatArray
 from ..output import RunRecord
 from ..particles import Particles
-from ..scenes.rigid_rotation import CENTRE_PARTICLE
+from ..scenes import Scene, prepare
+from ..scenes.rigid_rotation import CENTRE_PARTICLE, resolved
 from . import paper, tables
 from .result import save_figure_data
+from .runs import run_case
 
 
 @dataclass
@@ -350,3 +352,15 @@ def plot_runs(
         "of the fluid (empty when the start value is 0); null: not finite",
     )
     return path
+
+
+def ring_disc_run(
+    scene: Scene[Any], params: Any, out_dir: Path, *, backend: str, progress: bool = False
+) -> RunRecord:
+    """Run a ring-disc scene (rigid rotation or spin-down) with ``params``
+    resolved (the spacing from the ring count), or read back the finished run
+    with the same parameters and ``backend`` in ``out_dir`` (an interrupted
+    cell resumes); a bad parameter is reported before anything runs, an error
+    raised by the run becomes its status (:func:`sphref.study.runs.run_case`)."""
+    prepare(scene, params)
+    return run_case(scene, resolved(params), out_dir, backend=backend, progress=progress)

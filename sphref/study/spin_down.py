@@ -40,8 +40,8 @@ from ..sweep.measures import profile_error as profile_error  # this module's nam
 from . import paper, tables, verdicts
 from .cell import Cell, Context
 from .result import Block, CellResult, Heading, Table, Text, Verdicts, figure, save_figure_data
-from .rotation_runs import RotationResult, plot_runs, rotation_result
-from .runs import estimated_seconds, run_case
+from .rotation_runs import RotationResult, plot_runs, ring_disc_run, rotation_result
+from .runs import estimated_seconds
 
 SECTION = "Vortex spin-down (Figs 6–7)"
 TERMS = ("monaghan", "morris", "takeda")
@@ -108,10 +108,10 @@ def run_or_reuse(params: Params, out_dir: Path, *, backend: str, progress: bool 
     ``backend`` already in ``out_dir`` is read back instead (an interrupted
     cell resumes); an error raised by the run becomes its status
     (:func:`sphref.study.runs.run_case`)."""
-    scene = spin_down.SpinDown()
-    prepare(scene, params)  # a bad parameter is reported before anything runs
+    result = _collect(
+        ring_disc_run(spin_down.SpinDown(), params, out_dir, backend=backend, progress=progress)
+    )
     params = resolved(params)
-    result = _collect(run_case(scene, params, out_dir, backend=backend, progress=progress))
     plot_runs(
         [result.run],
         out_dir / "spin_down.png",
