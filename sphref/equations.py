@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import pairs
-from ._types import FloatArray, IndexArray
+from ._types import BoolArray, FloatArray, IndexArray
 from .eos import EquationOfState
 from .pairs import PairData
 from .viscosity import ViscousTerm
@@ -65,6 +65,34 @@ def viscous_pair(term: ViscousTerm, pair: PairData) -> tuple[FloatArray, FloatAr
     return term.pair_term(pair)
 
 
+def viscous_weights(is_boundary: BoolArray, wall_viscosity: bool) -> FloatArray | None:
+    """The per-particle factor ``s_a`` of the viscous pair term (the
+    ``wall_viscosity`` option, docs/equations.md#boundaries): ``s_a = 1`` on
+    a fluid particle; on a boundary particle ``1`` when the viscous term acts
+    across the wall (``wall_viscosity``), ``0`` when it does not, so that the
+    wall acts on the fluid by pressure alone (the paper's setting for its
+    Figs. 3 and 5). ``None`` when every ``s_a`` is 1: nothing to weigh, the
+    plain :func:`viscous_pair` runs."""
+    flags = np.asarray(is_boundary, dtype=bool)
+    if wall_viscosity or not flags.any():
+        return None
+    weights: FloatArray = np.where(flags, 0.0, 1.0)
+    return weights
+
+
+def weighted_viscous_pair(
+    term: ViscousTerm, pair: PairData, s_a: FloatArray, s_b: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """``s_a s_b G_ab``: the viscous pair term times the two particles'
+    factors of :func:`viscous_weights`. Symmetric in ``a, b``, so the pair
+    stays antisymmetric; with the wall viscosity off a fluid-boundary pair
+    gets ``0`` (pairs of two boundary particles are never in the list), a
+    fluid-fluid pair its ``G_ab`` to the bit (``1 * 1 * G = G``)."""
+    gx, gy = term.pair_term(pair)
+    weight = s_a * s_b
+    return weight * gx, weight * gy
+
+
 def p_over_rho2(law: EquationOfState, rho: FloatArray) -> FloatArray:
     """``P_a / rho_a^2`` per particle, the pressure term's per-particle factor
     (``P`` from the equation of state ``law``)."""
@@ -84,12 +112,15 @@ def rates(
     h: float,
     eos: EquationOfState,
     viscous: ViscousTerm | None,
+    viscous_weight: FloatArray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(d rho/dt, ax, ay)`` of every particle from the half pair list ``(i, j)``.
 
     Pairs of the list farther apart than ``3h`` (a neighbour skin) have ``W =
     F = H = 0`` and contribute nothing. Boundary particles get rates like any
     other; the solver discards them (docs/equations.md#boundaries).
+    ``viscous_weight``: the per-particle ``s_a`` of :func:`viscous_weights`
+    (the viscous pair term becomes ``s_a s_b G_ab``); ``None``: all 1.
     """
     n = x.size
     pair = pairs.gather(x, y, vx, vy, rho, i, j, h)
@@ -99,7 +130,10 @@ def rates(
     rate = continuity_pair(pair)
     gx, gy = pressure_pair(pair, p[i], p[j])
     if viscous is not None:
-        vgx, vgy = viscous_pair(viscous, pair)
+        if viscous_weight is None:
+            vgx, vgy = viscous_pair(viscous, pair)
+        else:
+            vgx, vgy = weighted_viscous_pair(viscous, pair, viscous_weight[i], viscous_weight[j])
         gx, gy = gx + vgx, gy + vgy
 
     # a gets m_b times the pair value, b gets m_a times (+ for the symmetric

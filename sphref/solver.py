@@ -28,7 +28,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import backends, diagnostics, heap, kernel
+from . import backends, diagnostics, equations, heap, kernel
 from ._types import FloatArray, IndexArray
 from .boundaries import Wall, bind_all
 from .eos import EquationOfState
@@ -46,11 +46,15 @@ DEFAULT_SKIN_IN_H = 0.2
 class Physics:
     """What the right-hand side needs: smoothing length ``h``, the EOS and
     the viscous term (``None``: inviscid). The time step reads the sound
-    speed from the EOS and the kinematic viscosity from the term."""
+    speed from the EOS and the kinematic viscosity from the term.
+    ``wall_viscosity``: whether the viscous term acts between fluid and
+    boundary particles (``False``: the wall acts by pressure alone;
+    :func:`sphref.equations.viscous_weights`, docs/equations.md#boundaries)."""
 
     h: float
     eos: EquationOfState
     viscous: ViscousTerm | None
+    wall_viscosity: bool = True
 
     @property
     def sound_speed(self) -> float:
@@ -156,6 +160,8 @@ class Simulation:
         self._moving_motions = [m for m in self.motions if m.needs_update]
         self._boundary = particles.boundary
         self._any_boundary = self._boundary.size > 0
+        #: the viscous pair term's per-particle factor (None: the term acts on every pair)
+        self._viscous_weight = equations.viscous_weights(particles.is_boundary, physics.wall_viscosity)
         skin = DEFAULT_SKIN_IN_H * physics.h if skin is None else float(skin)
         self.backend = backend
         #: the backend: neighbours, rates and the leap-frog's array work
@@ -204,6 +210,7 @@ class Simulation:
             rho,
             p.mass,
             uniform_mass=self._uniform_mass,
+            viscous_weight=self._viscous_weight,
             out=(self.drho, self.ax, self.ay),
         )
         if self._any_boundary:  # boundary particles are not integrated

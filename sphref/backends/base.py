@@ -118,12 +118,16 @@ class Backend(abc.ABC):
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: FloatArray | None = None,
     ) -> Rates:
         """``(drho_dt, ax, ay)`` of every particle from the sorted half pair
         list ``(i, j)``; ``uniform_mass``: the common mass when all particles
-        have it (a backend may use it, or always use ``mass``). Pairs farther
-        apart than ``3h`` contribute nothing; boundary particles get rates
-        like any other (the solver discards them)."""
+        have it (a backend may use it, or always use ``mass``);
+        ``viscous_weight``: the per-particle factor ``s_a`` of
+        :func:`sphref.equations.viscous_weights` (the viscous pair term is
+        :func:`sphref.equations.weighted_viscous_pair`; ``None``: all 1).
+        Pairs farther apart than ``3h`` contribute nothing; boundary
+        particles get rates like any other (the solver discards them)."""
 
     def rates(
         self,
@@ -136,13 +140,26 @@ class Backend(abc.ABC):
         mass: FloatArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: FloatArray | None = None,
         out: Rates | None = None,
     ) -> Rates:
         """``(drho_dt, ax, ay)`` over the solver's list ``neighbours`` (from
         :meth:`neighbour_list`), written into ``out`` (three float64 arrays
-        of length N, returned) when given. Here :meth:`evaluate` over the
-        list's ``(i, j)``, its results copied into ``out``."""
-        found = self.evaluate(x, y, vx, vy, rho, mass, neighbours.i, neighbours.j, uniform_mass=uniform_mass)
+        of length N, returned) when given; ``viscous_weight`` as in
+        :meth:`evaluate`. Here :meth:`evaluate` over the list's ``(i, j)``,
+        its results copied into ``out``."""
+        found = self.evaluate(
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            mass,
+            neighbours.i,
+            neighbours.j,
+            uniform_mass=uniform_mass,
+            viscous_weight=viscous_weight,
+        )
         if out is None:
             return found
         for target, value in zip(out, found, strict=True):

@@ -43,7 +43,7 @@ user is kept. No result depends on it.
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
 memory: the half list as partners and run starts (4 bytes per pair, 8 per
-particle); per particle 56 bytes of state rows, 24 of the pair loop's
+particle); per particle 64 bytes of state rows, 24 of the pair loop's
 buffer (plus the bands one block writes into the next, ~15 % at 16 blocks
 of a lattice), 24 of predictions and 16 of the positions at the last build;
 the solver's particles and rates add 73. Nothing of size N is made per step
@@ -74,6 +74,9 @@ from .base import Backend, Bounds, Rates
 #: Blocks of particles the pair loop is cut into (fixed: the result does not
 #: depend on the thread count); merged pairwise when partners reach too far.
 N_BLOCKS = 16
+
+#: the viscous weights of a run where every one is 1 (the loop reads none)
+_NO_WEIGHTS = np.empty(0)
 
 #: the pair loop's buffer is made 1/BUFFER_ROOM larger than a list needs,
 #: so the next lists (a few rows more or fewer) fit in it
@@ -391,12 +394,14 @@ class NumbaBackend(Backend):
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: ArrayLike | None = None,
     ) -> Rates:
         """Return ``(drho_dt, ax, ay)`` for all particles. ``i, j``: sorted half
         pair list. ``uniform_mass`` is accepted for the shared interface (this
-        backend always uses ``mass``)."""
+        backend always uses ``mass``); ``viscous_weight``: the per-particle
+        ``s_a`` of :func:`sphref.equations.viscous_weights` (``None``: all 1)."""
         n = np.shape(x)[0]
-        return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n), j)
+        return self._rates(x, y, vx, vy, rho, mass, self._offsets(i, n), j, viscous_weight=viscous_weight)
 
     def rates(
         self,
@@ -409,18 +414,20 @@ class NumbaBackend(Backend):
         mass: FloatArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: FloatArray | None = None,
         out: Rates | None = None,
     ) -> Rates:
         """:meth:`evaluate` over the solver's neighbour list: a cell list's
         ``offsets`` and ``j`` as they are (its ``i`` is never formed), any
         other list's ``(i, j)``. ``out``: three arrays to write the rates
-        into (and return) instead of new ones."""
+        into (and return) instead of new ones; ``viscous_weight`` as in
+        :meth:`evaluate`."""
         n = np.shape(x)[0]
         if isinstance(neighbours, CellListNeighbours):
             offsets = neighbours.offsets
         else:
             offsets = self._offsets(neighbours.i, n)
-        return self._rates(x, y, vx, vy, rho, mass, offsets, neighbours.j, out)
+        return self._rates(x, y, vx, vy, rho, mass, offsets, neighbours.j, out, viscous_weight=viscous_weight)
 
     def _rates(
         self,
@@ -433,14 +440,23 @@ class NumbaBackend(Backend):
         offsets: IndexArray,
         j: IndexArray,
         out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
+        *,
+        viscous_weight: ArrayLike | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The rates of the half list given by its run starts ``offsets`` and
         partners ``j``, into ``out`` (three float64 arrays of length N) or
-        new arrays."""
+        new arrays; ``viscous_weight``: per-particle viscous weights or
+        ``None`` (all 1, passed to the loop as an empty array)."""
         xs, ys, vxs, vys, rhos, masses = (
             np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass)
         )
         n = xs.size
+        if viscous_weight is None:
+            weight = _NO_WEIGHTS
+        else:
+            weight = np.ascontiguousarray(viscous_weight, dtype=np.float64)
+            if weight.shape != (n,):
+                raise ValueError(f"viscous_weight must have shape ({n},), got {weight.shape}")
         if out is None:
             out = (np.empty(n), np.empty(n), np.empty(n))
         elif any(a.shape != (n,) or a.dtype != np.float64 or not a.flags.c_contiguous for a in out):
@@ -471,6 +487,7 @@ class NumbaBackend(Backend):
             vys,
             rhos,
             masses,
+            weight,
             self.eos,
             self.viscous,
             self.h,

@@ -9,7 +9,8 @@ Imported only when the ``numba`` backend is chosen (``pip install
 pair loop calls :func:`sphref.pairs.with_kernel`,
 :func:`sphref.kernel.value_from_r2`, :func:`sphref.equations.continuity_pair`,
 :func:`sphref.equations.pressure_pair`, :func:`sphref.equations.viscous_pair`
-and :func:`sphref.equations.p_over_rho2`, and the updates call
+(or :func:`sphref.equations.weighted_viscous_pair`, with the wall viscosity
+off) and :func:`sphref.equations.p_over_rho2`, and the updates call
 :mod:`sphref.leapfrog`, each compiled as scalar code from the same Python
 function that NumPy runs on arrays (:func:`compile_physics` registers them
 with Numba). A viscous term and an EOS are ``NamedTuple`` s of constants;
@@ -75,6 +76,7 @@ PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     equations.continuity_pair,
     equations.pressure_pair,
     equations.viscous_pair,
+    equations.weighted_viscous_pair,
     equations.p_over_rho2,
     leapfrog.half_kick,
     leapfrog.drift,
@@ -298,7 +300,7 @@ def offsets_of(i: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - compi
 
 #: columns of the per-particle state array the pair loop gathers from (one
 #: row per particle: a partner's values are read from one place)
-STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2")
+STATE_COLUMNS = ("x", "y", "vx", "vy", "rho", "mass", "p_over_rho2", "viscous_weight")
 
 #: particles whose pairs' kernel values are computed in one SIMD loop
 PARTICLES_PER_CHUNK = 64
@@ -323,6 +325,7 @@ def _particle_block(
     state: np.ndarray,
     h: float,
     term: Any,
+    weighted: bool,
     out: np.ndarray,
     max_run: int,
 ) -> None:  # pragma: no cover - compiled
@@ -335,7 +338,8 @@ def _particle_block(
     separations of all the chunk's pairs (a gather), then their kernel values
     in one loop without branches over contiguous buffers (SIMD), then the
     pair terms of :mod:`sphref.equations` (``term``: the viscous term, or
-    ``None``) and the sums."""
+    ``None``; ``weighted``: times the particles' ``viscous_weight`` column,
+    :func:`sphref.equations.weighted_viscous_pair`) and the sums."""
     size = PARTICLES_PER_CHUNK * max_run
     x_abs = np.empty(size)
     y_abs = np.empty(size)
@@ -357,6 +361,7 @@ def _particle_block(
         _kernel_values(r2s, ws, n_pairs, h)
         for a in range(c0, c1):
             vxa, vya, rhoa, ma, pa = state[a, 2], state[a, 3], state[a, 4], state[a, 5], state[a, 6]
+            sa = state[a, 7]
             sum_rho = 0.0
             sum_x = 0.0
             sum_y = 0.0
@@ -371,7 +376,10 @@ def _particle_block(
                 rate = equations.continuity_pair(pair)
                 gx, gy = equations.pressure_pair(pair, pa, state[b, 6])
                 if term is not None:
-                    vgx, vgy = equations.viscous_pair(term, pair)
+                    if weighted:
+                        vgx, vgy = equations.weighted_viscous_pair(term, pair, sa, state[b, 7])
+                    else:
+                        vgx, vgy = equations.viscous_pair(term, pair)
                     gx += vgx
                     gy += vgy
                 mb = state[b, 5]
@@ -455,12 +463,14 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
         vy: np.ndarray,
         rho: np.ndarray,
         mass: np.ndarray,
+        weight: np.ndarray,
         law: Any,
         state: np.ndarray,
     ) -> None:  # pragma: no cover - compiled
-        """Fill ``state`` (``(N, 7)``) with the per-particle inputs of the pair
+        """Fill ``state`` (``(N, 8)``) with the per-particle inputs of the pair
         loop, columns :data:`STATE_COLUMNS` (``P / rho^2`` by
-        :func:`sphref.equations.p_over_rho2` for the EOS ``law``), block by block."""
+        :func:`sphref.equations.p_over_rho2` for the EOS ``law``; the viscous
+        weight from ``weight``, or 1 when it is empty), block by block."""
         _ = stamp  # the physics' source hash: part of the compile cache's key
         for k in numba.prange(block_starts.shape[0] - 1):
             for a in range(block_starts[k], block_starts[k + 1]):
@@ -471,6 +481,7 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
                 state[a, 4] = rho[a]
                 state[a, 5] = mass[a]
                 state[a, 6] = equations.p_over_rho2(law, rho[a])
+                state[a, 7] = weight[a] if weight.shape[0] else 1.0
 
     @numba.njit(cache=cache, parallel=True)
     def pair_blocks(
@@ -481,18 +492,21 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
         state: np.ndarray,
         h: float,
         term: Any,
+        weighted: bool,
         max_run: int,
         buffer: np.ndarray,
     ) -> None:  # pragma: no cover - compiled
         """The pair loop (:func:`_particle_block`, ``term``: the viscous term
-        or ``None``), the blocks in parallel, each into its own rows of
-        ``buffer`` (rows from :func:`block_buffer_starts`)."""
+        or ``None``, ``weighted``: with the viscous weights), the blocks in
+        parallel, each into its own rows of ``buffer`` (rows from :func:`block_buffer_starts`)."""
         _ = stamp
         base = block_buffer_starts(block_starts, block_ends)
         for k in numba.prange(block_starts.shape[0] - 1):
             rows = buffer[base[k] : base[k + 1]]
             rows[:, :] = 0.0
-            _particle_block(block_starts[k], block_starts[k + 1], offsets, j, state, h, term, rows, max_run)
+            _particle_block(
+                block_starts[k], block_starts[k + 1], offsets, j, state, h, term, weighted, rows, max_run
+            )
 
     # No fast-math in the updates: each value is computed as NumPy computes it
     # (a multiply, then an add), so these give the bits of the NumPy backends.
@@ -589,6 +603,7 @@ def rates(
     vy: np.ndarray,
     rho: np.ndarray,
     mass: np.ndarray,
+    weight: np.ndarray,
     law: Any,
     term: Any,
     h: float,
@@ -600,10 +615,12 @@ def rates(
     ay: np.ndarray,
 ) -> None:
     """``(d rho/dt, ax, ay)`` over the half list into ``drho``, ``ax``,
-    ``ay``; ``law``: the EOS, ``term``: the viscous term or ``None``.
+    ``ay``; ``law``: the EOS, ``term``: the viscous term or ``None``;
+    ``weight``: the per-particle viscous weights
+    (:func:`sphref.equations.viscous_weights`), empty for all 1.
 
     Three compiled passes, each parallel over the blocks: the state rows
-    (``state``, ``(N, 7)``, a work array), the pairs, the sums. Block ``k``
+    (``state``, ``(N, 8)``, a work array), the pairs, the sums. Block ``k``
     holds the particles ``block_starts[k] <= a < block_starts[k+1]`` and
     writes only to particles below ``block_ends[k]`` (its furthest partner;
     the caller checks that it is not past ``block_starts[k+2]``), into its
@@ -611,8 +628,9 @@ def rates(
     number; each particle's rate is then its own block's sum plus what the
     previous block wrote to it, in that order: the same bits for any thread
     count."""
-    loops.state_rows(block_starts, x, y, vx, vy, rho, mass, law, state)
-    loops.pair_blocks(block_starts, block_ends, offsets, j, state, h, term, max_run, buffer)
+    loops.state_rows(block_starts, x, y, vx, vy, rho, mass, weight, law, state)
+    weighted = weight.shape[0] > 0
+    loops.pair_blocks(block_starts, block_ends, offsets, j, state, h, term, weighted, max_run, buffer)
     block_sums(block_starts, block_ends, buffer, drho, ax, ay)
 
 

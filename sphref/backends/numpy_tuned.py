@@ -177,12 +177,15 @@ class NumpyBackend(Backend):
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: ArrayLike | None = None,
     ) -> Rates:
         """Return ``(drho_dt, ax, ay)`` for all particles.
 
         ``i, j``: sorted half pair list. ``uniform_mass``: the common mass when
         all particles have it (then the mass factor is applied per particle
-        after the sums instead of per pair).
+        after the sums instead of per pair). ``viscous_weight``: the
+        per-particle ``s_a`` of :func:`sphref.equations.viscous_weights`
+        (``None``: all 1).
         """
         n = x.size
         fields = (
@@ -194,8 +197,9 @@ class NumpyBackend(Backend):
         )
         p_over_rho2 = equations.p_over_rho2(self.eos, fields[4])
         masses = None if uniform_mass is not None else np.ascontiguousarray(mass, dtype=np.float64)
+        weight = None if viscous_weight is None else np.ascontiguousarray(viscous_weight, dtype=np.float64)
         blocks = self._chunk_bounds(i, j, n)
-        jobs = [(k, chunks, fields, p_over_rho2, masses, j, n) for k, chunks in enumerate(blocks)]
+        jobs = [(k, chunks, fields, p_over_rho2, masses, weight, j, n) for k, chunks in enumerate(blocks)]
         if self.threads > 1 and sum(bool(c) for c in blocks) > 1:
             # the calling thread takes the first block, the workers the others
             if self._executor is None:
@@ -225,6 +229,7 @@ class NumpyBackend(Backend):
         fields: tuple[FloatArray, ...],
         p_over_rho2: FloatArray,
         mass: FloatArray | None,
+        weight: FloatArray | None,
         j: IndexArray,
         n: int,
     ) -> Rates:
@@ -271,7 +276,15 @@ class NumpyBackend(Backend):
                 take(p_over_rho2, b, out=v["p_b"], mode="clip"),
             )
             if viscous is not None:
-                vgx, vgy = equations.viscous_pair(viscous, pair)
+                if weight is None:
+                    vgx, vgy = equations.viscous_pair(viscous, pair)
+                else:
+                    vgx, vgy = equations.weighted_viscous_pair(
+                        viscous,
+                        pair,
+                        repeat(weight[a_particles], run_lengths),
+                        take(weight, b, mode="clip"),
+                    )
                 gx += vgx
                 gy += vgy
 

@@ -40,8 +40,11 @@ class ReferenceBackend(Backend):
         j: IndexArray,
         *,
         uniform_mass: float | None = None,
+        viscous_weight: FloatArray | None = None,
     ) -> Rates:
         """``(drho_dt, ax, ay)``; ``uniform_mass`` is accepted for the shared
-        interface (this backend always uses ``mass``)."""
+        interface (this backend always uses ``mass``); ``viscous_weight``:
+        :meth:`Backend.evaluate`'s."""
         xs, ys, vxs, vys, rhos, masses = (np.asarray(v, dtype=np.float64) for v in (x, y, vx, vy, rho, mass))
-        return equations.rates(xs, ys, vxs, vys, rhos, masses, i, j, self.h, self.eos, self.viscous)
+        weight = None if viscous_weight is None else np.asarray(viscous_weight, dtype=np.float64)
+        return equations.rates(xs, ys, vxs, vys, rhos, masses, i, j, self.h, self.eos, self.viscous, weight)

@@ -114,6 +114,23 @@ class CommonParams:
     )
 
 
+#: The settings of ``--wall-viscosity`` (docs/equations.md#boundaries).
+WALL_VISCOSITY = ("on", "off")
+
+
+@dataclass(frozen=True)
+class WalledParams(CommonParams):
+    """:class:`CommonParams` plus the physics every scene with boundary particles shares."""
+
+    wall_viscosity: str = param(
+        "on",
+        "viscous term between fluid and boundary particles: on, or off (the wall acts by pressure "
+        "alone, the paper's setting for its Figs. 3 and 5; docs/equations.md#boundaries)",
+        choices=WALL_VISCOSITY,
+        check=None,
+    )
+
+
 @dataclass
 class Setup:
     """A built scene, ready to run once (the run moves its particles)."""
@@ -293,6 +310,7 @@ class Scene(Generic[ParamsT]):
             h=h,
             eos=eos.make(params.eos, params.sound_speed, reference_density=rho_ref),
             viscous=viscosity.make(params.viscous_term, params.viscosity * rho_ref, rho_ref=rho_ref),
+            wall_viscosity=getattr(params, "wall_viscosity", "on") == "on",
         )
 
     @staticmethod

@@ -42,11 +42,11 @@ from .._types import FloatArray
 from ..boundaries import Wall
 from ..solver import RunResult
 from . import register
-from ._base import CommonParams, Scene, Setup, param, run_scene
+from ._base import Scene, Setup, WalledParams, param, run_scene
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Lamb–Oseen parameters (defaults: the paper's Table V case 5)."""
 
     delta_rho: float = param(

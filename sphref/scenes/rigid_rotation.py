@@ -35,7 +35,7 @@ from typing import Any, ClassVar, Protocol, TypeAlias, TypeVar
 from .. import diagnostics, layouts, particles, viscosity
 from ..boundaries import Wall
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import Scene, Setup, WalledParams, param
 
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33
@@ -52,7 +52,7 @@ DEFAULT_NU = 0.01
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Rigid rotation of a disc (defaults: the paper's Table II, nr = 22, fb)."""
 
     viscous_term: str = param(

@@ -46,7 +46,7 @@ from .. import diagnostics, layouts, particles, viscosity
 from .._types import FloatArray
 from ..boundaries import Wall
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import Scene, Setup, WalledParams, param
 from .rigid_rotation import BOUNDARY_ROWS, check_ring_disc, estimated_ring_disc, resolved
 
 #: The paper's comparison time.
@@ -58,7 +58,7 @@ DEFAULT_NU = 0.05
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Spin-down of the disc after its wall stops (defaults: nr = 22, MCGVT)."""
 
     viscous_term: str = param(

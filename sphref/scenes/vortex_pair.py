@@ -73,7 +73,7 @@ from .. import eos as eos_module
 from .._types import ArrayLike, FloatArray
 from ..boundaries import Wall
 from . import register
-from ._base import CommonParams, Scene, Setup, param
+from ._base import Scene, Setup, WalledParams, param
 from .lamb_oseen import balanced_density, check_domain, estimated_circle_or_square
 
 #: The paper's ring count for the pair and the spacing it implies in D = 30.
@@ -82,7 +82,7 @@ PAPER_DX = 30.0 / (2 * (PAPER_RINGS - 2))
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Vortex-pair parameters (defaults: the paper's §5.6 set-up; see module docstring)."""
 
     dx: float = param(PAPER_DX, "ring spacing dr (the paper's nr = 526 rings in D = 30: 30/1048)", units="m")
