@@ -18,13 +18,14 @@ values; for the accelerations: ``|pressure G| + |viscous G|``).
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 
 import numpy as np
 import pytest
 from _solver_helpers import jittered_cloud, small_vortex_simulation
 
-from sphref import backends, eos, equations, kernel, neighbours, pairs, solver, viscosity
+from sphref import backends, boundaries, eos, equations, kernel, neighbours, pairs, solver, viscosity
 from sphref.backends.numpy_tuned import NumpyBackend
 from sphref.backends.reference import ReferenceBackend
 from sphref.viscosity import MODELS
@@ -249,3 +250,107 @@ def test_physics_reads_c_and_nu_from_the_eos_and_the_term():
     assert solver.Physics(0.1, eos.make("tait", 7.0), None).nu == 0.0
     for model in MODELS:
         assert viscosity.make(model, 0.3, rho_ref=2.0).kinematic_viscosity == 0.15
+
+
+def _boundary_flags(seed: int = 4):
+    """The boundary flags of :func:`_state`'s layout (the same jittered cloud)."""
+    layout, *_ = jittered_cloud(n_side=14, seed=seed)
+    return layout.is_boundary
+
+
+@pytest.mark.parametrize("backend", backends.BACKENDS)
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("uniform", [False, True])
+def test_wall_viscosity_off_agrees_with_the_reference_to_round_off(backend, model, uniform):
+    """With the wall viscosity off (``viscous_weight`` of
+    :func:`sphref.equations.viscous_weights`), every backend gives the
+    reference's rates within the bound of :func:`test_tuned_equals_reference_to_round_off`
+    (``(2 n_a + 4) eps S_a``, plus the compiled ``exp``'s ulps for numba):
+    the weights only zero some pair values, which can only shrink the true scale."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    from test_kernel import SERIES_EXP_ULPS
+
+    x, y, vx, vy, rho, mass, i, j = _state()
+    if uniform:
+        mass = np.full(x.size, 0.0102)
+    weight = equations.viscous_weights(_boundary_flags(), False)
+    assert weight is not None and np.any(weight == 0.0)
+    state_eos = eos.make("tait", 5.0)
+    term = viscosity.make(model, 0.1)
+    kw = {"uniform_mass": 0.0102} if uniform else {}
+    got = backends.make(backend, H, state_eos, term).evaluate(
+        x, y, vx, vy, rho, mass, i, j, viscous_weight=weight, **kw
+    )
+    want = backends.make("reference", H, state_eos, term).evaluate(
+        x, y, vx, vy, rho, mass, i, j, viscous_weight=weight, **kw
+    )
+    s_rho, s_acc, count = _scales(x, y, vx, vy, rho, mass, i, j, state_eos, term)
+    ulps = 2 * SERIES_EXP_ULPS if backend == "numba" else 0
+    for g, w, s in zip(got, want, (s_rho, s_acc, s_acc), strict=True):
+        assert np.all(np.isfinite(g))
+        assert np.all(np.abs(g - w) <= (2 * count + 4 + ulps) * EPS * s)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_wall_viscosity_off_drops_exactly_the_viscous_part_of_fluid_boundary_pairs(model):
+    """The rates with the wall viscosity off are: continuity and pressure
+    over every pair, the viscous term over the fluid-fluid pairs only
+    (assembled here from the reference with two pair lists). Same sums in
+    the same order up to the split: within ``(2 n_a + 4) eps S_a``. And the
+    setting matters: the fluid next to the wall feels a different force
+    (the wall moves relative to it), the continuity rates are the same bits."""
+    x, y, vx, vy, rho, mass, i, j = _state(seed=4)
+    boundary = _boundary_flags()
+    weight = equations.viscous_weights(boundary, False)
+    state_eos = eos.make("tait", 5.0)
+    term = viscosity.make(model, 0.1)
+    off = equations.rates(x, y, vx, vy, rho, mass, i, j, H, state_eos, term, weight)
+    on = equations.rates(x, y, vx, vy, rho, mass, i, j, H, state_eos, term)
+    inviscid = equations.rates(x, y, vx, vy, rho, mass, i, j, H, state_eos, None)
+    inner = ~(boundary[i] | boundary[j])
+    ii, jj = i[inner], j[inner]
+    viscous_inner = np.array(equations.rates(x, y, vx, vy, rho, mass, ii, jj, H, state_eos, term))
+    pressure_inner = np.array(equations.rates(x, y, vx, vy, rho, mass, ii, jj, H, state_eos, None))
+    assembled = np.array(inviscid) + (viscous_inner - pressure_inner)
+    s_rho, s_acc, count = _scales(x, y, vx, vy, rho, mass, i, j, state_eos, term)
+    for o, a, s in zip(off[1:], assembled[1:], (s_acc, s_acc), strict=True):
+        assert np.all(np.abs(o - a) <= 4 * (2 * count + 4) * EPS * s)
+    assert np.array_equal(off[0], on[0])
+    near_wall = np.unique(np.where(boundary[i], j, i)[boundary[i] ^ boundary[j]])
+    assert np.max(np.abs(np.array(off[1:]) - np.array(on[1:]))[:, near_wall]) > 1e-3 * np.max(s_acc)
+
+
+def test_viscous_weights_are_one_on_fluid_and_zero_on_the_wall_only_when_off():
+    boundary = np.array([False, True, False, True])
+    assert equations.viscous_weights(boundary, True) is None
+    assert equations.viscous_weights(np.zeros(4, dtype=bool), False) is None  # no wall: nothing to weigh
+    assert np.array_equal(equations.viscous_weights(boundary, False), [1.0, 0.0, 1.0, 0.0])
+
+
+@pytest.mark.parametrize("backend", backends.BACKENDS)
+def test_a_simulation_without_wall_viscosity_passes_the_weights_and_differs(backend):
+    """``Physics(wall_viscosity=False)`` reaches the backend: the small vortex
+    in walls at rest gives other accelerations next to the wall, the same
+    ones away from it (beyond 3h of every wall particle) to the bit."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    on = small_vortex_simulation(backend=backend)
+    sim_off = small_vortex_simulation(backend=backend)
+    off = solver.Simulation(
+        sim_off.particles,
+        dataclasses.replace(sim_off.physics, wall_viscosity=False),
+        walls=[boundaries.Wall(sim_off.particles.boundary)],
+        backend=backend,
+    )
+    p = on.particles
+    wall = p.is_boundary
+    reach = kernel.support_radius(on.physics.h)
+    tree_i, tree_j = neighbours.pairs_within(p.x, p.y, reach * 1.01, half=False)
+    near = np.zeros(p.n, dtype=bool)
+    near[tree_i[wall[tree_j]]] = True
+    far = ~near & ~wall
+    near &= ~wall
+    assert near.any() and far.any()
+    assert np.max(np.abs(on.ax[near] - off.ax[near])) > 0
+    assert np.array_equal(on.ax[far], off.ax[far]) and np.array_equal(on.drho, off.drho)

@@ -49,6 +49,9 @@ BAD_OPTIONS = [
     ("lamb-oseen", ["--sound-speed", "0.1"], "--sound-speed", "0.1", "allowed: --sound-speed >"),
     # row 12: an empty output directory name
     ("lamb-oseen", ["--out", ""], "--out", "''", "must name a directory"),
+    # a setting that is neither of its choices (issue 25)
+    ("rigid-rotation", ["--wall-viscosity", "maybe"], "--wall-viscosity", "'maybe'", "'on', 'off'"),
+    ("spin-down", ["--wall-viscosity", "maybe"], "--wall-viscosity", "'maybe'", "'on', 'off'"),
     # the run options of this issue
     ("lamb-oseen", ["--checkpoint-every", "0"], "--checkpoint-every", "0", "> 0"),
     ("lamb-oseen", ["--checkpoint-every", "nan"], "--checkpoint-every", "nan", "> 0"),

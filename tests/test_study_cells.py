@@ -20,6 +20,7 @@ def tiny(monkeypatch):
     # nr = 6 rings and a few dozen steps: the cells' plumbing, not their physics
     monkeypatch.setattr(rigid_cells, "QUICK_RINGS", 6)
     monkeypatch.setattr(rigid_cells, "QUICK_SENSITIVITY_END", 0.05)
+    monkeypatch.setattr(rigid_cells, "FIGS_RINGS", {"quick": (6,), "full": (6, 8)})
     monkeypatch.setattr(
         rigid_cells, "OVERRIDES", {"end_time": 0.05, "output_interval": 0.025, "snapshot_interval": 0.05}
     )
@@ -92,6 +93,39 @@ def test_rigid_rotation_viscosity_cell_measures_each_nu(tmp_path: Path, tiny) ->
     text = render.cell_markdown("rigid-rotation-viscosity", result)
     assert "Measured:" in text and "| term | nu (m^2/s) | run |" in text
     assert (tmp_path / "morris-nu0.01" / "rotation.json").exists()  # each run's figure has its data
+
+
+def test_rigid_rotation_figs_cell_runs_without_wall_viscosity(tmp_path: Path, tiny) -> None:
+    cell = next(c for c in rigid_cells.cells() if c.name == "rigid-rotation-figs-3-5")
+    result = cell.run(Context(tmp_path, "quick", "reference"))
+    runs = result.data["runs"]
+    assert [run["model"] for run in runs] == ["monaghan", "morris", "takeda"]
+    assert all(run["wall_viscosity"] == "off" and run["n_rings"] == 6 for run in runs)
+    configs = [json.loads(c.read_text()) for c in sorted(tmp_path.rglob("config.json"))]
+    assert len(configs) == 3 and {c["wall_viscosity"] for c in configs} == {"off"}
+    assert _backends_of_runs(tmp_path) == {"reference"}
+    text = render.cell_markdown(cell.name, result)
+    assert text.startswith("### Figs 3 and 5 analogue: L(t) and K(t) without wall viscosity\n")
+    assert "| term | nr | bc | wall viscosity |" in text and "| MCGVT | 6 | fb | off |" in text
+    assert "the pressure force is the only reaction coming from the boundary" in text  # the quote
+    assert [v.claim.split(" (")[0] for v in result.verdicts()] == ["Fig. 3", "Fig. 5"]
+    (image,) = result.figures()
+    assert image.image == "rotation_figs_3_5.png" and (tmp_path / image.image).exists()
+    saved = json.loads((tmp_path / image.data).read_text())
+    assert all("no wall viscosity" in run["label"] for run in saved["data"]["runs"])
+    assert result.reduced is not None and "nr = 6 only" in result.reduced
+
+
+def test_the_figs_cell_estimate_is_the_cost_model_of_its_runs() -> None:
+    from sphref.scenes import rigid_rotation as scene_module
+    from sphref.study.runs import estimated_seconds
+
+    cell = next(c for c in rigid_cells.cells() if c.name == "rigid-rotation-figs-3-5")
+    scene = scene_module.RigidRotation()
+    for mode in ("quick", "full"):
+        expected = sum(estimated_seconds(scene, p, "numpy") for p in rigid_cells.figs_runs(mode))
+        assert cell.estimated_seconds(mode, "numpy") == pytest.approx(expected)
+    assert cell.estimated_seconds("full", "numpy") > 2 * cell.estimated_seconds("quick", "numpy")
 
 
 def test_spin_down_cells_run_and_vary_the_unknowns(tmp_path: Path, tiny) -> None:

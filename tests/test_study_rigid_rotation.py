@@ -11,6 +11,12 @@ visibly (observed 8 % in 0.3 s at nu = 0.1, nr = 6; required > 2 %).
 With the rotating wall the wall itself exerts torque on the fluid (all
 terms gain about 0.3-0.7 % of ``L`` as the fluid spreads outward and is
 dragged), which is why the free disc is the clean test.
+
+The rotating wall without wall viscosity (``--wall-viscosity off``, the
+paper's setting for Figs 3 and 5): the wall then acts on the fluid by
+pressure alone, so MCGVT's angular momentum changes only by the wall's
+pressure torque, while Morris' and Takeda's own spurious torque changes it
+by parts per hundred (see the tests below for the bounds).
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from sphref.study import render, runs
 from sphref.study import rigid_rotation as rr
 from sphref.study.result import CellResult, Verdicts
 from sphref.study.rotation_runs import RotationResult, angular_momentum_drift
-from sphref.study.verdicts import AGREES, DIFFERS
+from sphref.study.verdicts import AGREES, DIFFERS, NOT_REPRODUCED
 
 FREE_DISC = dict(
     n_rings=6,
@@ -114,6 +120,60 @@ def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:
     assert not any(isinstance(b, Verdicts) for b in rr.table_blocks("II", [result]))
 
 
+#: the paper's end time and the shorter one of the fast test (a quarter of it)
+PAPER_END = 4 * math.pi
+SHORT_END = math.pi
+
+
+def _wall_claim_runs(tmp_path, end_time: float, backend: str = "numpy") -> dict[str, RotationResult]:
+    """MCGVT and MVT at nr = 22, Table II's setting, fixed wall, no wall viscosity, to ``end_time``."""
+    found = {}
+    for model in ("monaghan", "morris"):
+        params = rr.Params(viscous_term=model, wall_viscosity="off", end_time=end_time)
+        found[model] = rr.run(params, tmp_path / model, backend=backend)
+        assert found[model].ok and found[model].wall_viscosity == "off"
+    return found
+
+
+def test_without_wall_viscosity_mcgvt_keeps_l_and_morris_does_not(tmp_path) -> None:
+    """The issue's claim at nr = 22 (MCGVT's relative change of L at 4 pi below
+    1e-5, MVT's above 1e-2), checked on a quarter of the paper's end time.
+    ``angular_momentum_drift`` is the largest change so far, so it never
+    falls as the run goes on: MVT above 1e-2 at pi is above 1e-2 at 4 pi too.
+    MCGVT's change is the wall's pressure torque accumulated over the run, which
+    grows no faster than the run's length (it is a sum over steps of a torque
+    that does not grow), so the bound at pi is the 4 pi bound scaled by the
+    time: 1e-5 pi / 4 pi = 2.5e-6. The paper's end time itself is the slow test
+    below. config.json records the setting."""
+    found = _wall_claim_runs(tmp_path, SHORT_END)
+    assert angular_momentum_drift(found["monaghan"]) < 1e-5 * SHORT_END / PAPER_END
+    assert angular_momentum_drift(found["morris"]) > 1e-2
+    assert json.loads((tmp_path / "monaghan" / "config.json").read_text())["wall_viscosity"] == "off"
+
+
+@pytest.mark.slow
+def test_without_wall_viscosity_at_the_papers_end_time(tmp_path) -> None:
+    """The same claim to t = 4 pi (two turns; about a minute per run on numpy)."""
+    found = _wall_claim_runs(tmp_path, PAPER_END)
+    assert angular_momentum_drift(found["monaghan"]) < 1e-5
+    assert angular_momentum_drift(found["morris"]) > 1e-2
+
+
+def test_with_wall_viscosity_the_wall_drags_mcgvts_angular_momentum(tmp_path) -> None:
+    """The default (``on``): the rotating wall's viscous term acts on the fluid
+    that lags or leads it, so MCGVT's L changes by far more than without it:
+    at t = pi/4 at least ten times the no-wall-viscosity change (the drag is a
+    viscous force of order nu |v_ab| / h^2 on the outer ring, the pressure
+    torque a residue of the layout's asymmetry)."""
+    drifts = {}
+    for wall in ("on", "off"):
+        params = rr.Params(viscous_term="monaghan", wall_viscosity=wall, end_time=math.pi / 4)
+        result = rr.run(params, tmp_path / wall)
+        assert result.ok and result.wall_viscosity == wall
+        drifts[wall] = angular_momentum_drift(result)
+    assert drifts["on"] > 10 * drifts["off"]
+
+
 def _made(model: str, *, status: str = "ok", l_end: float = 1.0, re: float = 0.05) -> RotationResult:
     """A hand-made nr = 22 fixed-wall run of ``model`` to 4 pi (no time stepping)."""
     ok = status == "ok"
@@ -146,6 +206,8 @@ def _made(model: str, *, status: str = "ok", l_end: float = 1.0, re: float = 0.0
         profile_r=[0.1, 0.5, 0.9],
         profile_v_theta=[0.1, 0.501, 0.9],
         out_dir="made",
+        max_relative_error_with_centre=2 * re if ok else None,
+        max_relative_error_with_centre_r=0.01 if ok else None,
     )
 
 
@@ -155,19 +217,24 @@ def test_table_ii_renders_its_table_setting_and_verdicts() -> None:
     text = render.cell_markdown("rigid-rotation-table-II", CellResult(tuple(blocks)))
     assert (
         "| term | nr | bc | nu (m^2/s) | run | max RE (ours) | max RE (paper) | r(max RE) (ours) (m) | "
-        "r(max RE) (paper) (m) | L(0) | max rel. change of L | max rel. change of K | "
+        "r(max RE) (paper) (m) | max RE, centre counted | r(max RE), centre counted (m) | L(0) | "
+        "max rel. change of L | max rel. change of K | "
         "max \\|v - Omega r\\| / (Omega R) (%) |"
     ) in text
     # MCGVT nr = 22 fb beside Table II's printed 0.00328 at r = 0.941
-    assert "| MCGVT | 22 | fb | 0.01 | ok | 0.05 | 0.00328 | 0.3 | 0.941 | 1.6 | 0 | 0 | 0.1 |" in text
-    assert "Setting: tait, delta_rho = 0.02, t = 4 pi; L(0) for a continuum disc at rho_0: 1.602." in text
+    row = "| MCGVT | 22 | fb | 0.01 | ok | 0.05 | 0.00328 | 0.3 | 0.941 | 0.1 | 0.01 | 1.6 | 0 | 0 | 0.1 |"
+    assert row in text
+    assert (
+        "Setting: tait, delta_rho = 0.02, t = 4 pi, wall viscosity on; L(0) for a continuum disc at "
+        "rho_0: 1.602." in text
+    )
     words = [v.verdict for b in blocks if isinstance(b, Verdicts) for v in b.items]
-    assert words == [DIFFERS, AGREES, AGREES]  # printed max RE (0.05 against 0.00328), Fig. 2, Figs 3 and 5
+    assert words == [DIFFERS, AGREES]  # printed max RE (0.05 against 0.00328), Fig. 2
     assert "**Verdict: differs** — Table II: max RE at t = 4 pi as printed — " in text
     assert (
         "**Verdict: agrees** — Fig. 2: every term keeps v_theta = Omega r (bin means at t = 4 pi) — " in text
     )
-    assert "**Verdict: agrees** — Figs 3 and 5 (nr = 22, fb): only MCGVT keeps L and K constant — " in text
+    assert "Figs 3 and 5" not in text  # judged in their own setting (the figs cell)
     assert "*The disagreement is investigated in docs/investigations.md#tables-iii-iv.*" in text
     assert "Runs that stopped early: TVT nr=22 fb: density out of band." in text
 
@@ -250,3 +317,85 @@ def test_table_helpers_match_the_paper_rows() -> None:
 def test_bad_parameters_name_the_option(tmp_path, kwargs, match) -> None:
     with pytest.raises(ValueError, match=match):
         rr.run(rr.Params(**kwargs), tmp_path)
+
+
+def _made_for(table: str, model: str, re: float, re_centre: float) -> RotationResult:
+    """A hand-made nr = 22 fixed-wall run in ``table``'s setting with both readings of max RE."""
+    made = _made(model, re=re)
+    eos_key, delta_rho = rr.EOS_SETTINGS[table]
+    made.eos, made.delta_rho = eos_key, delta_rho
+    made.max_relative_error_with_centre = re_centre
+    return made
+
+
+def test_tables_iii_and_iv_give_both_readings_and_name_the_closer_one() -> None:
+    """Table IV's printed nr = 22 values: MCGVT 0.578, MVT 0.916, TVT 0.982.
+    Left out 1/10 of them, counted within 10 %: both readings are judged
+    (differs, agrees) and the counted one is named closer."""
+    printed = {"monaghan": 0.578, "morris": 0.916, "takeda": 0.982}
+    made = [_made_for("IV", m, re=v / 10, re_centre=v * 1.1) for m, v in printed.items()]
+    blocks = rr.table_blocks("IV", made)
+    text = render.cell_markdown("rigid-rotation-table-IV", CellResult(tuple(blocks)))
+    claims = [(v.claim, v.verdict) for b in blocks if isinstance(b, Verdicts) for v in b.items]
+    assert claims == [
+        ("Table IV: max RE at t = 4 pi as printed (centre particle left out)", DIFFERS),
+        ("Table IV: max RE at t = 4 pi as printed (centre particle counted)", AGREES),
+    ]
+    assert "The reading closer to the paper's printed max RE: the centre particle counted" in text
+    assert "off by a factor 10 on average with it left out, 1.1 with it counted, over 3 cell(s)" in text
+    # the other way round: left out within 10 %, counted 10 times off
+    flipped = [_made_for("IV", m, re=v * 1.1, re_centre=v * 10) for m, v in printed.items()]
+    assert rr.better_reading(rr.table_rows("IV", flipped)).startswith(
+        "The reading closer to the paper's printed max RE: the centre particle left out"
+    )
+    # Table II keeps one reading (the centre left out), with no sentence
+    assert "closer" not in render.cell_markdown(
+        "rigid-rotation-table-II", CellResult(tuple(rr.table_blocks("II", [_made("monaghan")])))
+    )
+
+
+def _figs_row(model: str, l_drift: float, k_drift: float, wall: str = "off") -> dict[str, object]:
+    return {
+        "key": model,
+        "model": rr.paper.PAPER_NAMES[model],
+        "nr": 44,
+        "bc": "fb",
+        "wall_viscosity": wall,
+        "status": "ok",
+        "l_drift": l_drift,
+        "k_drift": k_drift,
+    }
+
+
+def test_figs_3_and_5_verdicts_flip_at_their_thresholds() -> None:
+    """Fig. 3 agrees when MCGVT's change of L is below L_CONSTANT and every other
+    term's above it; Fig. 5 likewise for K with K_CONSTANT."""
+    lo_l, lo_k = rr.L_CONSTANT / 2, rr.K_CONSTANT / 2
+    hi_l, hi_k = rr.L_CONSTANT * 2, rr.K_CONSTANT * 2
+    rows = [
+        _figs_row("monaghan", lo_l, lo_k),
+        _figs_row("morris", hi_l, hi_k),
+        _figs_row("takeda", hi_l, hi_k),
+    ]
+    found = rr.figs_verdicts(rows)
+    assert [(v.claim, v.verdict) for v in found] == [
+        ("Fig. 3 (nr = 44, fb, wall viscosity off): only MCGVT keeps L constant", AGREES),
+        ("Fig. 5 (nr = 44, fb, wall viscosity off): only MCGVT keeps K constant", AGREES),
+    ]
+    assert "constant means below 0.0001" in found[0].evidence
+    # MCGVT over the threshold, or one other term under it: not reproduced
+    drifting = [_figs_row("monaghan", hi_l, lo_k), *rows[1:]]
+    assert [v.verdict for v in rr.figs_verdicts(drifting)] == [NOT_REPRODUCED, AGREES]
+    one_constant = [*rows[:2], _figs_row("takeda", hi_l, lo_k)]
+    assert [v.verdict for v in rr.figs_verdicts(one_constant)] == [AGREES, NOT_REPRODUCED]
+    # a run that stopped early is not judged; without MCGVT there is nothing to judge
+    assert rr.figs_verdicts([{**rows[0], "status": "blow-up at t = 1"}, *rows[1:]]) == []
+
+
+def test_the_figs_runs_are_without_wall_viscosity_and_the_tables_with_it() -> None:
+    assert rr.FIGS_WALL_VISCOSITY == "off" and rr.TABLE_WALL_VISCOSITY == "on"
+    quick, full = rr.figs_runs("quick"), rr.figs_runs("full")
+    assert {(p.viscous_term, p.n_rings) for p in quick} == {(t, 44) for t in rr.QUICK_TERMS}
+    assert {p.n_rings for p in full} == {44, 88}
+    assert all(p.wall_viscosity == "off" and p.end_time == PAPER_END for p in quick + full)
+    assert all((p.eos, p.delta_rho) == rr.EOS_SETTINGS["II"] for p in quick + full)

@@ -125,8 +125,9 @@ def test_rigid_rotation_table_verdicts_flip(table: str) -> None:
     words_a = _words(rigid_rotation.table_verdicts(table, constant))
     words_b = _words(rigid_rotation.table_verdicts(table, drifting))
     assert words_a[0] == AGREES and words_b[0] == DIFFERS  # printed max RE
-    assert words_a[-1] == AGREES and words_b[-1] == NOT_REPRODUCED  # only MCGVT keeps L and K
-    assert (len(words_a) == 3) == (table == "II")  # Fig. 2's profile: Table II's setting only
+    assert (len(words_a) == 2) == (table == "II")  # Fig. 2's profile: Table II's setting only
+    # Figs 3 and 5 are judged in their own setting (rigid_rotation.figs_verdicts), not here
+    assert not any("Figs 3" in v.claim for v in rigid_rotation.table_verdicts(table, constant))
 
 
 def test_angular_momentum_level_verdict_flips_at_the_papers_axis() -> None:

@@ -1,6 +1,14 @@
 """Rigid-rotation study: the Tables II–IV analogues, Figs 2, 3 and 5, and
 the sensitivity to the viscosity, which the scan does not give.
 
+Two wall settings, each where the paper states it (:data:`TABLE_WALL_VISCOSITY`,
+:data:`FIGS_WALL_VISCOSITY`): the tables (and Fig. 2) with the viscous term
+acting across the wall, Figs 3 and 5 (L(t), K(t)) without it, the wall acting
+by pressure alone (``--wall-viscosity off``), in a cell of their own
+(:func:`figs_cell`, nr = 44; nr = 88 too in ``--full``). Tables III and IV
+give max RE both with the centre particle left out and counted
+(docs/investigations.md#tables-iii-iv).
+
 :func:`run` runs the scene (:mod:`sphref.scenes.rigid_rotation`) and reads
 it back as a :class:`~sphref.study.rotation_runs.RotationResult`, writing
 ``rotation.png``; :func:`load` reads a run already written. :func:`run_table`
@@ -64,6 +72,39 @@ SENSITIVITY_NUS = (0.005, 0.01, 0.02)
 QUICK_SENSITIVITY_END = math.pi
 #: extra Params overrides for every run of these cells (the tests shrink runs with it)
 OVERRIDES: dict[str, Any] = {}
+
+#: §5.3.1 and the text on Figs 3 and 5, quoted (the settings below follow them)
+WALL_QUOTE = (
+    '§5.3.1: "the last three rows of boundary fluid particles are placed outside the domain and '
+    "form the rotating boundary [...] In all the case studies, the density and pressure are kept "
+    'constant at the boundary particles." For Figs 3 and 5 (§5.3.2): "in the absence of viscous '
+    "interaction between the fluid particles and when the boundary fluid particles and the "
+    'pressure force is the only reaction coming from the boundary".'
+)
+#: ``--wall-viscosity`` of the Tables II-IV runs (and Fig. 2): on. §5.3.1 states no
+#: exception for the tables, and with it off MVT's and TVT's max RE at nr = 22 is
+#: 7 times Table II's printed values (docs/investigations.md#wall-viscosity)
+TABLE_WALL_VISCOSITY = "on"
+#: ``--wall-viscosity`` of the Figs 3 and 5 runs: off, as their text says
+FIGS_WALL_VISCOSITY = "off"
+#: the rings of the Figs 3/5 cell by mode (the paper's figures: nr = 44)
+FIGS_RINGS: dict[str, tuple[int, ...]] = {"quick": (44,), "full": (44, 88)}
+#: the table whose EOS setting the Figs 3/5 runs use: Table II's (Tait, delta_rho =
+#: 0.02), the stable setting of Fig. 2; the figures' text names none
+FIGS_TABLE = "II"
+#: "keeps L constant": the largest relative change of L over the run below this.
+#: With a pressure-only wall MCGVT's pair forces are central, so L changes only
+#: by the wall's pressure torque on the ring layout's small asymmetries; a
+#: viscous wall drags the fluid by parts per thousand, and a non-central term's
+#: own torque changes L by parts per hundred at nu = 0.01. 1e-4 lies between the
+#: first and the other two.
+L_CONSTANT = 1e-4
+#: "keeps K constant": the largest relative change of K below the report's accuracy
+#: threshold (verdicts.ACCURATE_PERCENT, 2 %). K is not conserved by any term
+#: exactly: the centrifugal compression the paper itself names moves it slightly.
+K_CONSTANT = verdicts.ACCURATE_PERCENT / 100.0
+#: the tables whose max RE is given both with and without the centre particle
+BOTH_WAYS_TABLES = ("III", "IV")
 
 
 #: the default of :func:`run` (a frozen dataclass: one shared instance is safe)
@@ -133,7 +174,7 @@ def run_table(
             delta_rho=delta_rho,
             n_rings=n_rings,
             boundary_kind=boundary,
-            **overrides,
+            **{"wall_viscosity": TABLE_WALL_VISCOSITY, **overrides},
         )
         results.append(
             run_or_reuse(
@@ -184,6 +225,8 @@ def table_rows(table: str, results: Sequence[RotationResult]) -> list[dict[str, 
                 "re_paper": printed[0].max_relative_error if len(printed) == 1 else None,
                 "r": res.max_relative_error_r,
                 "r_paper": printed[0].radius_of_max if len(printed) == 1 else None,
+                "re_centre": res.max_relative_error_with_centre,
+                "r_centre": res.max_relative_error_with_centre_r,
                 "l0": res.angular_momentum[0] if res.angular_momentum else None,
                 "l_drift": angular_momentum_drift(res),
                 "k_drift": kinetic_energy_drift(res),
@@ -195,13 +238,24 @@ def table_rows(table: str, results: Sequence[RotationResult]) -> list[dict[str, 
 
 def table_verdicts(table: str, rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
     """The verdicts on one table's rows (see :func:`table_rows`): the printed
-    max RE; Fig. 2's profile (Table II's setting); Figs 3 and 5 (only MCGVT
-    keeps L and K constant). Fig. 3's level of L is judged on the layout
+    max RE (Tables III and IV: with the centre particle left out and counted);
+    Fig. 2's profile (Table II's setting). Figs 3 and 5 are judged in their
+    own setting (:func:`figs_verdicts`), Fig. 3's level of L on the layout
     readings (:func:`readings_verdicts`)."""
     found: list[verdicts.Verdict] = []
     cells = [(f"{r['model']} nr={r['nr']} {r['bc']}", r["re"], r["re_paper"]) for r in rows]
     if any(o is not None and p for _, o, p in cells):
-        found.append(verdicts.printed_values(f"Table {table}: max RE at t = 4 pi as printed", cells))
+        both = table in BOTH_WAYS_TABLES
+        left_out = " (centre particle left out)" if both else ""
+        claim = f"Table {table}: max RE at t = 4 pi as printed{left_out}"
+        found.append(verdicts.printed_values(claim, cells))
+        counted = [(f"{r['model']} nr={r['nr']} {r['bc']}", r.get("re_centre"), r["re_paper"]) for r in rows]
+        if both and any(o is not None and p for _, o, p in counted):
+            found.append(
+                verdicts.printed_values(
+                    f"Table {table}: max RE at t = 4 pi as printed (centre particle counted)", counted
+                )
+            )
     profiles = {f"{r['model']} nr={r['nr']}": r["profile_err"] for r in rows if r["profile_err"] is not None}
     if profiles and table == "II":
         found.append(
@@ -211,34 +265,37 @@ def table_verdicts(table: str, rows: Sequence[dict[str, Any]]) -> list[verdicts.
                 what="largest |v_theta - Omega r| / (Omega R) over the ring bins",
             )
         )
-    groups: dict[tuple[int, str], dict[str, dict[str, Any]]] = {}
-    for r in rows:
-        if r["status"] == "ok":
-            groups.setdefault((r["nr"], r["bc"]), {})[r["key"]] = r
-    for (nr, bc), by_term in sorted(groups.items()):
-        others = [k for k in by_term if k != "monaghan"]
-        if "monaghan" not in by_term or not others:
-            continue
-        checks = []
-        for quantity, key in (("L", "l_drift"), ("K", "k_drift")):
-            mine = by_term["monaghan"][key]
-            least = min(by_term[k][key] for k in others)
-            checks.append((quantity, mine, least, mine * verdicts.FACTOR < least))
-        evidence = "; ".join(
-            f"largest relative change of {q}: MCGVT {tables.format_number(m)}, smallest of the others "
-            f"{tables.format_number(o)}" + (" (MCGVT smaller by more than the factor)" if ok else "")
-            for q, m, o, ok in checks
-        )
-        found.append(
-            verdicts.effect(
-                f"Figs 3 and 5 (nr = {nr}, {bc}): only MCGVT keeps L and K constant",
-                present=all(ok for *_, ok in checks),
-                expected=True,
-                evidence=evidence + f"; constant means {verdicts.FACTOR:g} times below every other term's "
-                "change (our wall exerts pressure and viscous torques on every term)",
-            )
-        )
     return found
+
+
+def reading_distance(rows: Sequence[dict[str, Any]], key: str) -> tuple[float, int] | None:
+    """``(mean |ln(ours / paper)|, cells)`` of max RE read as ``key`` (``re``:
+    the centre particle left out, ``re_centre``: counted) over the rows with
+    both values; ``None`` when none has both."""
+    logs = [
+        abs(math.log(float(r[key]) / float(r["re_paper"])))
+        for r in rows
+        if r.get(key) is not None and r.get("re_paper") and float(r[key]) > 0
+    ]
+    return (sum(logs) / len(logs), len(logs)) if logs else None
+
+
+def better_reading(rows: Sequence[dict[str, Any]]) -> str | None:
+    """The sentence naming the reading of max RE (centre particle left out or
+    counted) closer to the paper's printed values, by the mean distance of
+    :func:`reading_distance` (a factor ``exp(d)`` on average); ``None``
+    without a value to compare."""
+    left, counted = reading_distance(rows, "re"), reading_distance(rows, "re_centre")
+    if left is None or counted is None:
+        return None
+    names = {"re": "the centre particle left out", "re_centre": "the centre particle counted"}
+    best = "re" if left[0] <= counted[0] else "re_centre"
+    return (
+        f"The reading closer to the paper's printed max RE: {names[best]} (ours/paper off by a factor "
+        f"{math.exp(left[0]):.3g} on average with it left out, {math.exp(counted[0]):.3g} with it counted, "
+        f"over {left[1]} cell(s)). Neither reading gives every cell of Tables II-IV: see "
+        "docs/investigations.md#tables-iii-iv."
+    )
 
 
 def _continuum_l(table: str) -> float:
@@ -333,6 +390,8 @@ def table_columns() -> list[tables.Column]:
         tables.Column("max RE (paper)", "re_paper"),
         tables.Column("r(max RE) (ours)", "r", units="m"),
         tables.Column("r(max RE) (paper)", "r_paper", units="m"),
+        tables.Column("max RE, centre counted", "re_centre"),
+        tables.Column("r(max RE), centre counted", "r_centre", units="m"),
         tables.Column("L(0)", "l0", 4),
         tables.Column("max rel. change of L", "l_drift"),
         tables.Column("max rel. change of K", "k_drift"),
@@ -345,13 +404,17 @@ def table_blocks(table: str, results: Sequence[RotationResult]) -> list[Block]:
     setting, then the verdicts; blow-ups are listed with their reason."""
     rows = table_rows(table, results)
     setting = EOS_SETTINGS[table]
+    walls = sorted({res.wall_viscosity for res in results}) or [TABLE_WALL_VISCOSITY]
     blocks: list[Block] = [
         Table(tuple(table_columns()), tuple(rows)),
         Text(
-            f"Setting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi; L(0) for a continuum disc at "
-            f"rho_0: {_continuum_l(table):.4g}."
+            f"Setting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi, wall viscosity "
+            f"{', '.join(walls)}; L(0) for a continuum disc at rho_0: {_continuum_l(table):.4g}."
         ),
     ]
+    better = better_reading(rows)
+    if table in BOTH_WAYS_TABLES and better is not None:
+        blocks.append(Text(better))
     found = table_verdicts(table, rows)
     if found:
         blocks.append(Verdicts(tuple(found), investigated="docs/investigations.md#tables-iii-iv"))
@@ -516,6 +579,164 @@ def viscosity_sentence(rows: Sequence[dict[str, Any]]) -> str:
     return "Measured: " + " ".join(parts)
 
 
+def figs_runs(mode: str) -> list[Params]:
+    """The runs of the Figs 3/5 cell in ``mode`` (before :data:`OVERRIDES`): the
+    three terms at each of :data:`FIGS_RINGS`, Table II's EOS setting, the
+    fixed wall (the paper's figures: fb, its text's convention), to 4 pi,
+    without wall viscosity."""
+    eos_key, delta_rho = EOS_SETTINGS[FIGS_TABLE]
+    return [
+        Params(
+            viscous_term=term,
+            eos=eos_key,
+            delta_rho=delta_rho,
+            n_rings=rings,
+            boundary_kind="fixed",
+            wall_viscosity=FIGS_WALL_VISCOSITY,
+        )
+        for rings in FIGS_RINGS[mode]
+        for term in QUICK_TERMS
+    ]
+
+
+def figs_rows(results: Sequence[RotationResult]) -> list[dict[str, Any]]:
+    """One row per Figs 3/5 run: L and K at the start and end, their largest relative changes."""
+    return [
+        {
+            "key": res.model,
+            "model": paper.PAPER_NAMES[res.model],
+            "nr": res.n_rings,
+            "bc": paper.BOUNDARY_NAMES[res.boundary_kind],
+            "wall_viscosity": res.wall_viscosity,
+            "nu": res.nu,
+            "status": "ok" if res.ok else f"blow-up at t = {tables.format_number(res.t_reached)}",
+            "l0": res.angular_momentum[0] if res.angular_momentum else None,
+            "l_end": res.angular_momentum[-1] if res.angular_momentum else None,
+            "l_drift": angular_momentum_drift(res),
+            "k0": res.kinetic_energy[0] if res.kinetic_energy else None,
+            "k_end": res.kinetic_energy[-1] if res.kinetic_energy else None,
+            "k_drift": kinetic_energy_drift(res),
+        }
+        for res in results
+    ]
+
+
+def figs_columns() -> list[tables.Column]:
+    """The columns of the Figs 3/5 table (see :func:`figs_rows`)."""
+    return [
+        tables.Column("term", "model"),
+        tables.Column("nr", "nr"),
+        tables.Column("bc", "bc"),
+        tables.Column("wall viscosity", "wall_viscosity"),
+        tables.Column("nu", "nu", units="m^2/s"),
+        tables.Column("run", "status"),
+        tables.Column("L(0)", "l0", 4),
+        tables.Column("L(end)", "l_end", 4),
+        tables.Column("max rel. change of L", "l_drift"),
+        tables.Column("K(0)", "k0", 4),
+        tables.Column("K(end)", "k_end", 4),
+        tables.Column("max rel. change of K", "k_drift"),
+    ]
+
+
+def figs_verdicts(rows: Sequence[dict[str, Any]]) -> list[verdicts.Verdict]:
+    """Fig. 3 (L) and Fig. 5 (K) per nr and wall: ``agrees`` when MCGVT's
+    largest relative change stays below the threshold (:data:`L_CONSTANT`,
+    :data:`K_CONSTANT`) and every other term's exceeds it (the paper: "the
+    only one that keeps a constant global angular momentum [...] is the
+    MCGVT", "the MCGVT is the only viscous term capable of conserving the
+    kinetic energy"); ``not reproduced`` otherwise. Runs that stopped early
+    are not judged."""
+    found: list[verdicts.Verdict] = []
+    groups: dict[tuple[int, str, str], dict[str, dict[str, Any]]] = {}
+    for r in rows:
+        if r["status"] == "ok":
+            groups.setdefault((r["nr"], r["bc"], r["wall_viscosity"]), {})[r["key"]] = r
+    for (nr, bc, wall), by_term in sorted(groups.items()):
+        others = [k for k in by_term if k != "monaghan"]
+        if "monaghan" not in by_term or not others:
+            continue
+        for figure_name, quantity, key, threshold in (
+            ("Fig. 3", "L", "l_drift", L_CONSTANT),
+            ("Fig. 5", "K", "k_drift", K_CONSTANT),
+        ):
+            mine = by_term["monaghan"][key]
+            theirs = {paper.PAPER_NAMES[k]: by_term[k][key] for k in others}
+            present = mine < threshold and all(v > threshold for v in theirs.values())
+            listed = ", ".join(f"{name} {tables.format_number(v)}" for name, v in theirs.items())
+            found.append(
+                verdicts.effect(
+                    f"{figure_name} (nr = {nr}, {bc}, wall viscosity {wall}): only MCGVT keeps {quantity} "
+                    "constant",
+                    present=present,
+                    expected=True,
+                    evidence=f"largest relative change of {quantity} over the run: MCGVT "
+                    f"{tables.format_number(mine)}, {listed}; constant means below {threshold:g}",
+                )
+            )
+    return found
+
+
+def figs_blocks(results: Sequence[RotationResult]) -> list[Block]:
+    """The Figs 3/5 section's table, setting and verdicts."""
+    rows = figs_rows(results)
+    eos_key, delta_rho = EOS_SETTINGS[FIGS_TABLE]
+    blocks: list[Block] = [
+        Text(
+            f"Setting: {eos_key}, delta_rho = {delta_rho:g} (Table {FIGS_TABLE}'s), fixed wall, "
+            f"t = 4 pi, wall viscosity {FIGS_WALL_VISCOSITY}: the viscous term is not applied to "
+            "fluid-boundary pairs, so the wall acts on the fluid by pressure alone. The tables' runs "
+            f"keep it {TABLE_WALL_VISCOSITY}. {WALL_QUOTE}"
+        ),
+        Table(tuple(figs_columns()), tuple(rows)),
+        Text(
+            "MVT's and TVT's change of L is their own spurious torque, proportional to nu (default "
+            f"{rigid_rotation.DEFAULT_NU:g}; the paper's Fig. 3 axis suggests nu of 0.001 or below); "
+            "MCGVT's pair forces are central."
+        ),
+    ]
+    found = figs_verdicts(rows)
+    if found:
+        blocks.append(Verdicts(tuple(found), investigated="docs/investigations.md#wall-viscosity"))
+    blown = [res for res in results if not res.ok]
+    if blown:
+        blocks.append(
+            Text(
+                "Runs that stopped early: "
+                + "; ".join(f"{paper.PAPER_NAMES[r.model]} nr={r.n_rings}: {r.blow_up}" for r in blown)
+                + "."
+            )
+        )
+    return blocks
+
+
+def figs_cell(ctx: Context) -> CellResult:
+    """Figs 3 and 5: L(t) and K(t) of the three terms without wall viscosity."""
+    results = []
+    for planned in figs_runs(ctx.mode):
+        params = dataclasses.replace(planned, **OVERRIDES)
+        run_dir = ctx.dir / f"{planned.viscous_term}-nr{planned.n_rings}-fixed-wall-viscosity-off"
+        results.append(run_or_reuse(params, run_dir, backend=ctx.backend, progress=sys.stderr.isatty()))
+    image = ctx.dir / "rotation_figs_3_5.png"
+    plot_runs(results, image, title="Figs 3 and 5 setting (no wall viscosity): v_theta at the end")
+    blocks: list[Block] = [
+        Heading("Figs 3 and 5 analogue: L(t) and K(t) without wall viscosity"),
+        *figs_blocks(results),
+        figure(image, "v_theta, L and K, Figs 3 and 5 setting", image.with_suffix(".json"), cell_dir=ctx.dir),
+    ]
+    reduced = (
+        f"Figs 3 and 5: nr = {', '.join(map(str, FIGS_RINGS['quick']))} only (`--full` adds nr = 88)"
+        if ctx.mode == "quick"
+        else None
+    )
+    return CellResult(tuple(blocks), reduced=reduced, data={"runs": [res.as_dict() for res in results]})
+
+
+def figs_estimate(mode: str, backend: str) -> float:
+    """Estimated wall seconds of the Figs 3/5 cell in ``mode`` with ``backend``."""
+    return _estimate(figs_runs(mode), backend)
+
+
 def _plan(mode: str) -> list[tuple[str, int, str]]:
     """The (term, nr, wall) runs of a table cell in ``mode``."""
     if mode == "quick":
@@ -559,5 +780,6 @@ def cells() -> list[Cell]:
         table("II"),
         table("III"),
         table("IV"),
+        Cell("rigid-rotation-figs-3-5", SECTION, figs_cell, estimate=figs_estimate),
         Cell("rigid-rotation-viscosity", SECTION, viscosity_sensitivity_cell, estimate=viscosity_estimate),
     ]

@@ -44,7 +44,11 @@ class RotationResult:
     ``max_re`` (and its radius ``max_re_r``) per snapshot time ``snapshot_t``;
     ``profile_r``/``profile_v_theta``: bin-mean ``v_theta`` at the last
     snapshot (``profile_t``). RE leaves out the particle that starts at the
-    centre (:data:`sphref.scenes.rigid_rotation.CENTRE_PARTICLE`).
+    centre (:data:`sphref.scenes.rigid_rotation.CENTRE_PARTICLE`);
+    ``max_relative_error_with_centre`` (and ``..._r``) is the same maximum
+    with that particle counted (the reading that matches the paper's printed
+    radii of Tables III-IV, docs/investigations.md#tables-iii-iv).
+    ``wall_viscosity``: the run's ``--wall-viscosity`` (``on`` or ``off``).
     """
 
     scene: str
@@ -75,6 +79,9 @@ class RotationResult:
     profile_r: list[float]
     profile_v_theta: list[float]
     out_dir: str
+    wall_viscosity: str = "on"
+    max_relative_error_with_centre: float | None = None
+    max_relative_error_with_centre_r: float | None = None
 
     @property
     def ok(self) -> bool:
@@ -92,10 +99,13 @@ def _finite_or_none(value: float | None) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def max_rotation_error(p: Particles, omega: float) -> tuple[float, float]:
+def max_rotation_error(p: Particles, omega: float, *, with_centre: bool = False) -> tuple[float, float]:
     """``(max RE, its radius)`` of eq. 23 over the fluid of ``p`` about the
-    origin, the centre particle left out (``nan`` if no particle counts)."""
-    frame = diagnostics.Frame(rotation_rate=omega, rotation_error_excludes=(CENTRE_PARTICLE,))
+    origin, the centre particle left out unless ``with_centre`` (a particle
+    exactly at the centre never counts: its RE is 0/0); ``nan`` if no
+    particle counts."""
+    excludes = () if with_centre else (CENTRE_PARTICLE,)
+    frame = diagnostics.Frame(rotation_rate=omega, rotation_error_excludes=excludes)
     re, where = diagnostics.rotation_error(p, frame)
     if where < 0:
         return math.nan, math.nan
@@ -113,11 +123,16 @@ def rotation_result(record: RunRecord, *, relative_errors: bool = True) -> Rotat
     max_re: list[float] = []
     max_re_r: list[float] = []
     profile_t, profile_r, profile_v = None, [], []
+    with_centre: tuple[float, float] | None = None
     if snaps is not None:
         for k in range(len(snaps) if relative_errors else 0):
             value, radius = max_rotation_error(snaps.particles(k), float(config.get("omega", 1.0)))
             max_re.append(value)
             max_re_r.append(radius)
+        if relative_errors and len(snaps):
+            with_centre = max_rotation_error(
+                snaps.particles(len(snaps) - 1), float(config.get("omega", 1.0)), with_centre=True
+            )
         if snaps.profile_v_theta.size:
             profile_t = snapshot_t[-1]
             profile_r = [float(v) for v in snaps.profile_r]
@@ -162,6 +177,13 @@ def rotation_result(record: RunRecord, *, relative_errors: bool = True) -> Rotat
         profile_r=profile_r,
         profile_v_theta=profile_v,
         out_dir=str(record.out_dir),
+        wall_viscosity=str(config.get("wall_viscosity", "on")),
+        max_relative_error_with_centre=(
+            _finite_or_none(with_centre[0]) if reached_end and with_centre else None
+        ),
+        max_relative_error_with_centre_r=(
+            _finite_or_none(with_centre[1]) if reached_end and with_centre else None
+        ),
     )
 
 
@@ -232,6 +254,8 @@ def plot_runs(
             f"{paper.PAPER_NAMES.get(res.model, res.model)} nr={res.n_rings} "
             f"{paper.BOUNDARY_NAMES.get(res.boundary_kind, res.boundary_kind)}"
         )
+        if res.wall_viscosity == "off":
+            label += " no wall viscosity"
         if res.status != "ok":
             label += " (blow-up)"
         if res.angular_momentum:
