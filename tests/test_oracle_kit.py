@@ -325,3 +325,76 @@ def test_cli_errors_are_one_line(exported, tmp_path, capsys):
     (tmp_path / "stuff" / "x.txt").write_text("x")
     assert "not empty" in one_line_error(["oracle", "export", str(tmp_path / "stuff")])
     assert "--class" in one_line_error(["oracle", "check", "--backend", "numpy", "--class", "float16"])
+
+
+# -- the cases without wall viscosity (issue 25) -------------------------------
+
+#: SHA-256 of two case files as case set 2 first exported them: adding the
+#: cases without wall viscosity left every earlier file the same bytes
+EARLIER_FILES = {
+    "rhs-walls-tait-morris": "00e6ffe1b90f752debf0979ced95ff31dfb8f3e026a4188b67148f3d5b832307",
+    "rhs-cloud-tait-inviscid": "14ec58e275706da8a3974e8d3af8b9f9fca6ad6d5c63618bf26efe24bf4805aa",
+}
+
+
+def test_the_earlier_cases_are_the_same_bytes_and_the_new_ones_come_last(small_cases):
+    from sphref.oracle import export
+
+    arrays = dict(small_cases)
+    for name, digest in EARLIER_FILES.items():
+        assert hashlib.sha256(export.npz_bytes(arrays[name])).hexdigest() == digest
+    names = [name for name, _ in small_cases]
+    off = [f"rhs-walls-tait-{model}-wall-viscosity-off" for model in MODELS]
+    assert names[-len(off) :] == off
+    assert all("wall_viscosity" not in a for name, a in small_cases if name not in off)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_a_case_without_wall_viscosity_drops_the_viscous_part_of_the_wall_pairs(model, small_cases):
+    """Beside its wall-viscosity-on twin (same particles): the same ``d rho/dt``
+    to the bit (continuity sees every pair), another acceleration on the fluid
+    next to the wall; the boundary flags are the unchecked particles. And a
+    target that ignores the setting (the twin's answer) fails its rows."""
+    arrays = dict(small_cases)
+    on, off = arrays[f"rhs-walls-tait-{model}"], arrays[f"rhs-walls-tait-{model}-wall-viscosity-off"]
+    assert str(off["wall_viscosity"]) == "off" and np.array_equal(off["boundary"], ~off["checked"])
+    for key in ("positions", "velocities", "masses", "densities", "checked"):
+        assert np.array_equal(on[key], off[key])
+    assert np.array_equal(on["drho_dt"], off["drho_dt"])
+    moved = np.abs(on["acceleration"] - off["acceleration"])[off["checked"]]
+    assert np.max(moved / off["scale_acceleration"][off["checked"], None]) > 1e-3
+
+    def ignores_the_setting(positions, velocities, masses, densities, **kw):
+        kw.pop("wall_viscosity"), kw.pop("boundary")
+        return oracle_targets.reference_rates(positions, velocities, masses, densities, **kw)
+
+    name = f"rhs-walls-tait-{model}-wall-viscosity-off"
+    rows = check.check_rhs(ignores_the_setting, [(name, off)], FLOAT64)
+    assert [r.passed for r in rows] == [True, False]  # d rho/dt right, the acceleration not
+
+
+def test_a_target_without_the_wall_viscosity_arguments_fails_those_rows_only(small_cases):
+    """An rhs callable of the old signature gets the new keywords only on the
+    new cases: those rows fail (the target raised TypeError), the rest pass."""
+
+    def old_signature(
+        positions, velocities, masses, densities, *, h, eos, sound_speed, rho_ref, model, mu, xi
+    ):
+        return oracle_targets.reference_rates(
+            positions,
+            velocities,
+            masses,
+            densities,
+            h=h,
+            eos=eos,
+            sound_speed=sound_speed,
+            rho_ref=rho_ref,
+            model=model,
+            mu=mu,
+            xi=xi,
+        )
+
+    rows = check.check_rhs(old_signature, small_cases, FLOAT64)
+    failed = {r.case for r in rows if not r.passed}
+    assert failed == {f"rhs-walls-tait-{model}-wall-viscosity-off" for model in MODELS}
+    assert all("TypeError" in (r.reason or "") for r in rows if not r.passed)

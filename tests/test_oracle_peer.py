@@ -147,10 +147,13 @@ def peer_rates(
     model,
     mu,
     xi,
+    wall_viscosity="on",
+    boundary=None,
     dtype=np.float64,
     mistake=None,
 ):
-    """``(d rho/dt, d v/dt)`` (see the module docstring)."""
+    """``(d rho/dt, d v/dt)`` (see the module docstring); ``wall_viscosity="off"``:
+    no viscous term on a pair of which exactly one particle is ``boundary``."""
     f, i, j, dx, dy, r, dvx, dvy, rho_a, rho_b, grad, hess = _pair_state(
         positions, velocities, densities, h, dtype, mistake
     )
@@ -166,6 +169,10 @@ def peer_rates(
         vx, vy = _viscous_pairs(
             model, dx, dy, dvx, dvy, r, rho_a, rho_b, grad, hess, mu_used, nu_used, xi_used, f
         )
+        if wall_viscosity == "off":
+            flags = np.asarray(boundary, dtype=bool)
+            across = flags[i] != flags[j]
+            vx, vy = np.where(across, f(0.0), vx), np.where(across, f(0.0), vy)
         gx, gy = gx + vx, gy + vy
     drho = _sum(n, i, (dvx * dx + dvy * dy) * grad, m[j], dtype)
     return drho, np.column_stack((_sum(n, i, gx, m[j], dtype), _sum(n, i, gy, m[j], dtype)))

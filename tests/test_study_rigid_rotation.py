@@ -120,9 +120,9 @@ def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:
     assert not any(isinstance(b, Verdicts) for b in rr.table_blocks("II", [result]))
 
 
-#: the paper's end time and the shorter one of the fast test (a quarter of it)
+#: the paper's end time and the shorter one of the fast test (an eighth of it)
 PAPER_END = 4 * math.pi
-SHORT_END = math.pi
+SHORT_END = math.pi / 2
 
 
 def _wall_claim_runs(tmp_path, end_time: float, backend: str = "numpy") -> dict[str, RotationResult]:
@@ -137,13 +137,13 @@ def _wall_claim_runs(tmp_path, end_time: float, backend: str = "numpy") -> dict[
 
 def test_without_wall_viscosity_mcgvt_keeps_l_and_morris_does_not(tmp_path) -> None:
     """The issue's claim at nr = 22 (MCGVT's relative change of L at 4 pi below
-    1e-5, MVT's above 1e-2), checked on a quarter of the paper's end time.
+    1e-5, MVT's above 1e-2), checked on an eighth of the paper's end time.
     ``angular_momentum_drift`` is the largest change so far, so it never
-    falls as the run goes on: MVT above 1e-2 at pi is above 1e-2 at 4 pi too.
+    falls as the run goes on: MVT above 1e-2 at pi/2 is above 1e-2 at 4 pi too.
     MCGVT's change is the wall's pressure torque accumulated over the run, which
     grows no faster than the run's length (it is a sum over steps of a torque
     that does not grow), so the bound at pi is the 4 pi bound scaled by the
-    time: 1e-5 pi / 4 pi = 2.5e-6. The paper's end time itself is the slow test
+    time: 1e-5 (pi/2) / 4 pi = 1.25e-6. The paper's end time itself is the slow test
     below. config.json records the setting."""
     found = _wall_claim_runs(tmp_path, SHORT_END)
     assert angular_momentum_drift(found["monaghan"]) < 1e-5 * SHORT_END / PAPER_END

@@ -134,6 +134,10 @@ class Case:
     sound_speed: float = 5.0
     respects_cut_margin: bool = True
     extra: dict[str, float] = field(default_factory=dict)
+    #: ``on``: the viscous term acts on every pair; ``off``: not on pairs of a
+    #: checked (fluid) and an unchecked (boundary) particle (rhs cases only;
+    #: the solver's ``--wall-viscosity off``, docs/equations.md#boundaries)
+    wall_viscosity: str = "on"
 
     @property
     def n_particles(self) -> int:
@@ -353,6 +357,7 @@ def _case(
     eos: str | None,
     *,
     respects_margin: bool = True,
+    wall_viscosity: str = "on",
 ) -> Case:
     description, _, _ = _LAYOUTS.get(layout_key, ("", None, 0))
     if layout_key == "cut":
@@ -376,6 +381,7 @@ def _case(
         rho_ref=k.rho_ref,
         sound_speed=k.sound_speed,
         respects_cut_margin=respects_margin,
+        wall_viscosity=wall_viscosity,
     )
 
 
@@ -399,7 +405,9 @@ def all_cases(*, include_large: bool = True) -> list[Case]:
     walls, near-cut and near-zero layouts, two terms on the large one, and
     each term on the cut. Rhs cases: each term and none with each EOS on the
     cloud; each term with Tait on the walls and near-zero layouts; Tait with
-    Morris on the large one; Tait with Takeda on the cut.
+    Morris on the large one; Tait with Takeda on the cut. Last, each term with
+    Tait on the walls layout without wall viscosity (``wall_viscosity="off"``:
+    added after the others, which keep their names, order and answers).
     """
     states = _states(include_large=include_large)
     small = ("lattice", "rings", "cloud", "walls", "near-cut", "near-zero")
@@ -428,4 +436,7 @@ def all_cases(*, include_large: bool = True) -> list[Case]:
     if include_large:
         cases.append(_case("rhs-large-tait-morris", "rhs", "large", states["large"], "morris", "tait"))
     cases.append(_case("rhs-cut-tait-takeda", "rhs", "cut", cut, "takeda", "tait", respects_margin=False))
+    for model in MODELS:
+        name = f"rhs-walls-tait-{model}-wall-viscosity-off"
+        cases.append(_case(name, "rhs", "walls", states["walls"], model, "tait", wall_viscosity="off"))
     return cases

@@ -59,6 +59,12 @@ FIELDS = {
     ),
     "acceleration": ("answer: Pi_a (viscous) or d v_a/dt (rhs), shape (N, 2)", "m/s^2"),
     "drho_dt": ("answer: d rho_a/dt (rhs cases), shape (N,)", "kg/(m^2 s)"),
+    "wall_viscosity": (
+        "only in the cases without wall viscosity: 'off', the viscous term left out of every pair of "
+        "a boundary and a fluid particle (a case without this key has it on: every pair)",
+        "-",
+    ),
+    "boundary": ("only beside wall_viscosity: the boundary particles, bool (N,)", "-"),
     "scale_acceleration": ("tolerance scale S_a = sum_b m_b |G_ab| of the acceleration, (N,)", "m/s^2"),
     "scale_drho_dt": ("tolerance scale S_a = sum_b m_b |v_ab . grad_a W_ab|, (N,)", "kg/(m^2 s)"),
 }
@@ -81,6 +87,9 @@ def case_arrays(case: Case) -> dict[str, np.ndarray]:
         "model": np.str_(case.model or ""),
         "eos": np.str_(case.eos or ""),
     }
+    if case.wall_viscosity != "on":  # the other cases' files stay the bytes they were
+        arrays["wall_viscosity"] = np.str_(case.wall_viscosity)
+        arrays["boundary"] = ~case.checked
     arrays.update(answers(case))
     return {name: np.asarray(value) for name, value in arrays.items()}
 
@@ -137,6 +146,7 @@ def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
                 "n_particles": case.n_particles,
                 "n_checked": int(np.count_nonzero(case.checked)),
                 "respects_cut_margin": case.respects_cut_margin,
+                "wall_viscosity": case.wall_viscosity,
             }
         )
     manifest = {

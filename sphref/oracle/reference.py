@@ -9,7 +9,9 @@ Answers come from the plain reference code only: the viscous cases from
 The scale of particle ``a`` is the sum of the sizes of what is added up for
 it, ``S_a = sum_b m_b |g_ab|``: ``g`` is the viscous ``G_ab`` for a viscous
 case; for an rhs case the continuity value ``v_ab . grad_a W_ab`` for ``d
-rho/dt`` and ``|pressure G_ab| + |viscous G_ab|`` for ``d v/dt``. A sum of
+rho/dt`` and ``|pressure G_ab| + |viscous G_ab|`` for ``d v/dt`` (a case
+without wall viscosity leaves the viscous ``G_ab`` of its fluid-boundary
+pairs out of both, :func:`sphref.equations.viscous_weights`). A sum of
 ``n`` terms computed in another order (or with each term off by a few
 rounding errors) differs by a small multiple of ``n eps S_a`` however much
 the terms cancel, which is why errors are measured against ``S_a`` and not
@@ -88,11 +90,14 @@ def answers(case: Case) -> dict[str, FloatArray]:
         size = np.hypot(*equations.viscous_pair(term, pair))
         return {"acceleration": accel, "scale_acceleration": _both_sides(size, i, j, mass, n)}
     state_eos = case_eos(case)
-    drho, ax, ay = equations.rates(x, y, vx, vy, rho, mass, i, j, case.h, state_eos, term)
+    weight = equations.viscous_weights(~case.checked, case.wall_viscosity == "on")
+    drho, ax, ay = equations.rates(x, y, vx, vy, rho, mass, i, j, case.h, state_eos, term, weight)
     p_over_rho2 = state_eos.pressure(rho) / (rho * rho)
     size = np.hypot(*equations.pressure_pair(pair, p_over_rho2[i], p_over_rho2[j]))
-    if term is not None:
+    if term is not None and weight is None:
         size = size + np.hypot(*equations.viscous_pair(term, pair))
+    elif term is not None and weight is not None:
+        size = size + np.hypot(*equations.weighted_viscous_pair(term, pair, weight[i], weight[j]))
     rate = np.abs(equations.continuity_pair(pair))
     return {
         "drho_dt": drho,

@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .. import backends, kernel, neighbours, viscosity
+from .. import backends, equations, kernel, neighbours, viscosity
 from .. import eos as eos_module
 from .._types import ArrayLike, FloatArray
 
@@ -34,9 +34,17 @@ def backend_rates(
     model: str | None,
     mu: float,
     xi: float,
+    wall_viscosity: str = "on",
+    boundary: ArrayLike | None = None,
     threads: int | None = None,
 ) -> tuple[FloatArray, FloatArray]:
-    """``(d rho/dt, d v/dt)`` of backend ``backend`` (:data:`sphref.backends.BACKENDS`)."""
+    """``(d rho/dt, d v/dt)`` of backend ``backend`` (:data:`sphref.backends.BACKENDS`);
+    ``wall_viscosity="off"`` with the ``boundary`` flags: the viscous term left
+    out of the fluid-boundary pairs (:func:`sphref.equations.viscous_weights`)."""
+    if wall_viscosity not in ("on", "off"):
+        raise ValueError(f"wall_viscosity must be 'on' or 'off', got {wall_viscosity!r}")
+    if wall_viscosity == "off" and boundary is None:
+        raise ValueError("wall_viscosity='off' needs the boundary flags (boundary=...)")
     state_eos = eos_module.make(eos, sound_speed, reference_density=rho_ref)
     term = None if model is None else viscosity.make(model, mu, xi=xi, rho_ref=rho_ref)
     rhs = backends.right_hand_side(backend, h, state_eos, term, threads=threads)
@@ -53,7 +61,9 @@ def backend_rates(
         i, j = pair_list.i, pair_list.j
     else:
         i, j = neighbours.pairs_within(x, y, kernel.support_radius(h), half=True)
-    drho, ax, ay = rhs.evaluate(x, y, vx, vy, rho, mass, i, j)
+    flags = np.zeros(x.size, dtype=bool) if boundary is None else np.asarray(boundary, dtype=bool)
+    weight = equations.viscous_weights(flags, wall_viscosity == "on")
+    drho, ax, ay = rhs.evaluate(x, y, vx, vy, rho, mass, i, j, viscous_weight=weight)
     return drho, np.column_stack((ax, ay))
 
 

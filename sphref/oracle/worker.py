@@ -69,7 +69,7 @@ def _call_arguments(kind: str, a: Any) -> tuple[tuple[Any, ...], dict[str, Any]]
     if kind == "viscous":
         args = (str(a["model"]), a["positions"], a["velocities"], a["masses"], a["densities"])
         return (*args, float(a["mu"]), float(a["h"])), {"xi": float(a["xi"]), "rho_ref": float(a["rho_ref"])}
-    return (a["positions"], a["velocities"], a["masses"], a["densities"]), {
+    kwargs = {
         "h": float(a["h"]),
         "eos": str(a["eos"]),
         "sound_speed": float(a["sound_speed"]),
@@ -78,6 +78,9 @@ def _call_arguments(kind: str, a: Any) -> tuple[tuple[Any, ...], dict[str, Any]]
         "mu": float(a["mu"]),
         "xi": float(a["xi"]),
     }
+    if "wall_viscosity" in a:  # only the cases without wall viscosity: a target must take both
+        kwargs.update(wall_viscosity=str(a["wall_viscosity"]), boundary=np.asarray(a["boundary"], dtype=bool))
+    return (a["positions"], a["velocities"], a["masses"], a["densities"]), kwargs
 
 
 def _answers(kind: str, result: Any) -> dict[str, Any]:
