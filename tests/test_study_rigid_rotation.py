@@ -348,6 +348,11 @@ def test_tables_iii_and_iv_give_both_readings_and_name_the_closer_one() -> None:
     assert rr.better_reading(rr.table_rows("IV", flipped)).startswith(
         "The reading closer to the paper's printed max RE: the centre particle left out"
     )
+    # both readings the same (the centre particle drifted away from the maximum): said so
+    same = [_made_for("IV", m, re=v, re_centre=v) for m, v in printed.items()]
+    assert rr.better_reading(rr.table_rows("IV", same)).startswith(
+        "The two readings of max RE give the same values here"
+    )
     # Table II keeps one reading (the centre left out), with no sentence
     assert "closer" not in render.cell_markdown(
         "rigid-rotation-table-II", CellResult(tuple(rr.table_blocks("II", [_made("monaghan")])))

@@ -289,7 +289,14 @@ def better_reading(rows: Sequence[dict[str, Any]]) -> str | None:
     if left is None or counted is None:
         return None
     names = {"re": "the centre particle left out", "re_centre": "the centre particle counted"}
-    best = "re" if left[0] <= counted[0] else "re_centre"
+    if left[0] == counted[0]:
+        return (
+            "The two readings of max RE give the same values here (the maximum is not at the centre "
+            f"particle; ours/paper off by a factor {math.exp(left[0]):.3g} on average over {left[1]} "
+            "cell(s)). Neither reading gives every cell of Tables II-IV: see "
+            "docs/investigations.md#tables-iii-iv."
+        )
+    best = "re" if left[0] < counted[0] else "re_centre"
     return (
         f"The reading closer to the paper's printed max RE: {names[best]} (ours/paper off by a factor "
         f"{math.exp(left[0]):.3g} on average with it left out, {math.exp(counted[0]):.3g} with it counted, "
