@@ -21,6 +21,12 @@ symmetric continuity value). :func:`rates` is that, in a dozen lines; the
 sums are ``np.bincount`` over the pair list in its fixed order, so the same
 inputs give the same bits.
 
+The wall setting (``--wall-viscosity``, docs/equations.md#boundaries) is
+one more rule of this module: :func:`viscous_weights` gives each particle a
+factor ``s_a`` (0 on a boundary particle when the viscous term is not to act
+across the wall) and :func:`weighted_viscous_pair` scales ``G_ab`` by ``s_a
+s_b``.
+
 Every backend runs these same pair functions (:mod:`sphref.backends`:
 NumPy on arrays of pairs, Numba compiled for one pair at a time); :func:`rates`
 is the plain whole-array transcription the others are checked against

@@ -354,3 +354,26 @@ def test_a_simulation_without_wall_viscosity_passes_the_weights_and_differs(back
     assert near.any() and far.any()
     assert np.max(np.abs(on.ax[near] - off.ax[near])) > 0
     assert np.array_equal(on.ax[far], off.ax[far]) and np.array_equal(on.drho, off.drho)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_wall_viscosity_off_gives_the_same_bits_on_one_and_two_threads(backend):
+    """The weights change which pair values are zero, not the order of any sum:
+    1 and 2 worker threads still give the same bits (a list of several chunks
+    or blocks, so both threads work)."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    x, y, vx, vy, rho, mass, i, j = _state(seed=4)
+    weight = equations.viscous_weights(_boundary_flags(), False)
+    term = viscosity.make("takeda", 0.1)
+    kw = {"chunk": 97} if backend == "numpy" else {}
+    results = []
+    for threads in (1, 2):
+        rhs = (
+            NumpyBackend(H, eos.make("tait", 5.0), term, threads=threads, **kw)
+            if backend == "numpy"
+            else backends.make(backend, H, eos.make("tait", 5.0), term, threads=threads)
+        )
+        results.append(rhs.evaluate(x, y, vx, vy, rho, mass, i, j, viscous_weight=weight))
+    for one, two in zip(*results, strict=True):
+        assert np.array_equal(one, two)

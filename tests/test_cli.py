@@ -51,6 +51,27 @@ def test_help_lists_every_option_with_default_and_units():
 
 
 @pytest.mark.parametrize(
+    "scene, walled",
+    [
+        ("rigid-rotation", True),
+        ("spin-down", True),
+        ("lamb-oseen", True),
+        ("vortex-pair", True),
+        ("constant-velocity", False),
+    ],
+)
+def test_every_scene_with_boundary_particles_has_the_wall_viscosity_option(scene, walled):
+    """``--wall-viscosity {on,off}`` (default on) on the scenes with a wall;
+    constant velocity has no boundary particles and no such option."""
+    result = _sphref("run", scene, "--help")
+    assert result.returncode == 0
+    text = " ".join(result.stdout.split())
+    assert ("--wall-viscosity {on,off}" in text) == walled
+    if walled:
+        assert "pressure alone" in text and "(default: on)" in text
+
+
+@pytest.mark.parametrize(
     "bad",
     [
         ["--dx", "-0.1"],
