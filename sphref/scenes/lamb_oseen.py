@@ -43,11 +43,11 @@ from ..boundaries import Wall
 from ..running import Setup
 from ..solver import RunResult
 from . import register
-from ._base import CommonParams, Scene, param, run_scene
+from ._base import Scene, WalledParams, param, run_scene
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Lamb–Oseen parameters (defaults: the paper's Table V case 5)."""
 
     delta_rho: float = param(

@@ -37,7 +37,7 @@ from .. import diagnostics, layouts, particles, viscosity
 from ..boundaries import Wall
 from ..running import Setup
 from . import register
-from ._base import CommonParams, Scene, param
+from ._base import Scene, WalledParams, param
 
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33
@@ -54,7 +54,7 @@ DEFAULT_NU = 0.01
 
 
 @dataclass(frozen=True)
-class Params(CommonParams):
+class Params(WalledParams):
     """Rigid rotation of a disc (defaults: the paper's Table II, nr = 22, fb)."""
 
     viscous_term: str = param(
