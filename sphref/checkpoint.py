@@ -13,14 +13,22 @@ bits as one never stopped:
   count): a list rebuilt at another moment would hold the same interacting
   pairs but sum them in another order, changing the last bits;
 - the writer's state (:meth:`sphref.output.RunWriter.state`): the time
-  series' text so far, its rows, the snapshots so far;
+  series' text so far, its rows, the size and SHA-256 of each snapshot file
+  written so far (the snapshots themselves are in ``snapshots/``, so a
+  checkpoint does not grow with their number; a checkpoint of format 1
+  held them inside and is still read);
 - the run's ``config.json`` contents, which a resume must match;
 - the run's wall time and the solver's timers so far (they change no
   result: the resumed run's ``status.json`` counts the whole run).
 
-It is written to ``checkpoint.tmp.npz`` and renamed over ``checkpoint.npz``
-(a kill mid-write leaves the previous checkpoint whole). Cost: O(N + pairs)
-bytes and time per checkpoint.
+It is written atomically (:mod:`sphref.files`: a temporary file, ``fsync``,
+a rename over ``checkpoint.npz``; a kill mid-write leaves the previous
+checkpoint whole). :func:`load` validates what it reads back: an unreadable
+file, missing arrays or metadata, a non-finite time, step or particle
+state, or arrays of inconsistent lengths are refused with one line naming
+the file (:class:`sphref.files.CorruptFile`), and a resume checks that the
+snapshot files it keeps still hold the recorded bytes. Cost: O(N + pairs)
+bytes and time per checkpoint (and O(snapshots) for their records).
 """
 
 from __future__ import annotations
@@ -33,14 +41,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .output import save_npz_atomically
+from . import files
+from .output import SNAPSHOT_FOLDER, save_npz_atomically
 from .solver import Simulation
 
 #: the checkpoint's file name in the run directory
 FILE = "checkpoint.npz"
 
 #: format version (a checkpoint of another version is refused)
-VERSION = 1
+VERSION = 2
+
+#: the format versions :func:`load` reads (1: the snapshots inside the checkpoint)
+READABLE_VERSIONS = (1, 2)
 
 _PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "mass", "is_boundary")
 _RATES = ("drho", "ax", "ay")
@@ -73,9 +85,6 @@ def save(
     if built_x is not None and built_y is not None:
         arrays["neighbours_x_built"] = built_x
         arrays["neighbours_y_built"] = built_y
-    snapshots = writer_state["snapshots"]
-    for key, values in snapshots.items():
-        arrays["snapshot_" + key] = np.asarray(values)
     meta = {
         "version": VERSION,
         "t": sim.t,
@@ -86,8 +95,7 @@ def save(
         "wall_seconds": float(wall_seconds),
         "timers": {k: float(v) for k, v in sim.timers.items()},
         "has_built": has_built,
-        "writer": {k: v for k, v in writer_state.items() if k != "snapshots"},
-        "snapshot_keys": sorted(snapshots),
+        "writer": dict(writer_state),
         "config": config,
     }
     arrays["meta"] = np.asarray(json.dumps(meta, sort_keys=True))
@@ -97,28 +105,144 @@ def save(
 
 
 def load(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read the checkpoint in ``out_dir``: ``meta`` (a dict) and the arrays by
-    name; raises ``FileNotFoundError`` if there is none, ``ValueError`` if it
-    is of another format version."""
+    """Read and validate the checkpoint in ``out_dir``: ``meta`` (a dict) and
+    the arrays by name. Raises ``FileNotFoundError`` if there is none,
+    :class:`sphref.files.CorruptFile` (a ``ValueError``, one line naming the
+    file) if it is unreadable, of another format version, or inconsistent:
+    a missing array or field, a time, step count or time step that is not
+    finite, non-finite particle values, or arrays whose lengths disagree."""
+    import zipfile
+
     path = Path(out_dir) / FILE
     if not path.is_file():
         raise FileNotFoundError(f"{str(out_dir)!r} holds no {FILE}")
-    with np.load(path, allow_pickle=False) as data:
-        arrays = {name: data[name] for name in data.files}
-    meta = json.loads(str(arrays.pop("meta")))
-    if meta.get("version") != VERSION:
-        raise ValueError(f"{str(path)!r} is a checkpoint of format {meta.get('version')!r}, not {VERSION}")
+    where = repr(str(path))
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
+        raise files.CorruptFile(f"{where} is not a readable checkpoint ({type(error).__name__})") from None
+    if "meta" not in arrays:
+        raise files.CorruptFile(f"{where} holds no meta record; it is not a checkpoint")
+    try:
+        meta = json.loads(str(arrays.pop("meta")))
+    except ValueError:
+        raise files.CorruptFile(f"{where}: its meta record is not JSON") from None
+    if not isinstance(meta, dict):
+        raise files.CorruptFile(f"{where}: its meta record is not an object")
+    if meta.get("version") not in READABLE_VERSIONS:
+        raise files.CorruptFile(
+            f"{where} is a checkpoint of format {meta.get('version')!r}, not one of "
+            f"{', '.join(map(str, READABLE_VERSIONS))}"
+        )
+    _validate(where, meta, arrays)
     return {"meta": meta, "arrays": arrays}
 
 
+def _validate(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]]) -> None:
+    """:class:`sphref.files.CorruptFile` if the checkpoint's fields are missing,
+    not finite or of inconsistent lengths."""
+
+    def fail(what: str) -> files.CorruptFile:
+        return files.CorruptFile(f"{where}: {what}; allowed: a checkpoint written by a run (remove it)")
+
+    checks: tuple[tuple[str, tuple[type, ...]], ...] = (
+        ("t", (int, float)),
+        ("step_count", (int,)),
+        ("dt", (int, float)),
+        ("dt_criterion", (str,)),
+        ("n_builds", (int,)),
+        ("has_built", (bool,)),
+        ("writer", (dict,)),
+        ("config", (dict,)),
+    )
+    for key, kinds in checks:
+        value = meta.get(key)
+        if not isinstance(value, kinds) or (isinstance(value, bool) and bool not in kinds):
+            raise fail(f"{key} is {value!r}")
+    if not np.isfinite(meta["t"]):
+        raise fail(f"t is {meta['t']!r}, not finite")
+    if meta["step_count"] < 0 or meta["n_builds"] < 0:
+        raise fail(f"step_count = {meta['step_count']!r}, n_builds = {meta['n_builds']!r}, not counts")
+    if meta["step_count"] > 0 and not (np.isfinite(meta["dt"]) and meta["dt"] > 0):
+        raise fail(f"dt is {meta['dt']!r} after {meta['step_count']} step(s), not finite and > 0")
+    names = [*("particles_" + n for n in _PARTICLE_FIELDS), *("rate_" + n for n in _RATES)]
+    names += ["neighbours_i", "neighbours_j"]
+    if meta["has_built"]:
+        names += ["neighbours_x_built", "neighbours_y_built"]
+    for name in names:
+        if name not in arrays:
+            raise fail(f"the array {name} is missing")
+    n = arrays["particles_x"].size
+    for name in names:
+        array = arrays[name]
+        if name.startswith("neighbours_i") or name.startswith("neighbours_j"):
+            continue
+        if array.shape != (n,):
+            raise fail(f"{name} has shape {array.shape}, particles_x ({n},)")
+        if array.dtype.kind == "f" and not np.all(np.isfinite(array)):
+            raise fail(f"{name} holds {int(np.count_nonzero(~np.isfinite(array)))} non-finite value(s)")
+    i, j = arrays["neighbours_i"], arrays["neighbours_j"]
+    if i.shape != j.shape or i.ndim != 1 or i.dtype.kind not in "iu" or j.dtype.kind not in "iu":
+        raise fail(f"the neighbour pairs have shapes {i.shape} and {j.shape}")
+    if i.size and (min(int(i.min()), int(j.min())) < 0 or max(int(i.max()), int(j.max())) >= n):
+        raise fail(f"a neighbour pair names a particle outside 0..{n - 1}")
+    writer = meta["writer"]
+    writer_checks: tuple[tuple[str, tuple[type, ...]], ...] = (
+        ("rows", (list,)),
+        ("csv_text", (str,)),
+        ("t", (int, float)),
+    )
+    for key, kinds in writer_checks:
+        if not isinstance(writer.get(key), kinds):
+            raise fail(f"writer.{key} is {writer.get(key)!r}")
+    if meta["version"] >= 2:
+        records = writer.get("snapshot_files")
+        if not isinstance(records, list) or not all(
+            isinstance(r, dict)
+            and isinstance(r.get("name"), str)
+            and "/" not in r["name"]
+            and isinstance(r.get("size"), int)
+            and isinstance(r.get("sha256"), str)
+            and isinstance(r.get("t"), (int, float))
+            for r in records
+        ):
+            raise fail("writer.snapshot_files is not a list of file records")
+    else:
+        for key in meta.get("snapshot_keys", []):
+            if "snapshot_" + key not in arrays:
+                raise fail(f"the array snapshot_{key} is missing")
+
+
+def verify_snapshots(out_dir: str | os.PathLike[str], checkpoint: dict[str, Any]) -> None:
+    """:class:`sphref.files.CorruptFile` naming the first snapshot file the
+    checkpoint recorded that is missing or no longer holds the recorded bytes
+    (a resume continues those files). O(their bytes)."""
+    records = checkpoint["meta"]["writer"].get("snapshot_files", [])
+    folder = Path(out_dir) / SNAPSHOT_FOLDER
+    for record in records:
+        target = folder / record["name"]
+        if not target.is_file():
+            raise files.CorruptFile(f"{str(target)!r} is missing; the checkpoint recorded it")
+        if files.digest(target) != {"size": record["size"], "sha256": record["sha256"]}:
+            raise files.CorruptFile(f"{str(target)!r} differs from the checkpoint's record of it")
+
+
 def writer_state(checkpoint: dict[str, Any]) -> dict[str, Any]:
-    """The writer's state of a loaded checkpoint (for :class:`sphref.output.RunWriter`'s ``resume``)."""
+    """The writer's state of a loaded checkpoint (for :class:`sphref.output.RunWriter`'s
+    ``resume``); a format-1 checkpoint's snapshots, held inside it, are
+    handed over as arrays (``snapshots``, with ``snapshot_static``)."""
     meta, arrays = checkpoint["meta"], checkpoint["arrays"]
     state = dict(meta["writer"])
-    state["snapshots"] = {
-        key: [arrays["snapshot_" + key][k] for k in range(len(arrays["snapshot_" + key]))]
-        for key in meta["snapshot_keys"]
-    }
+    if meta["version"] == 1:
+        state["snapshots"] = {
+            key: [arrays["snapshot_" + key][k] for k in range(len(arrays["snapshot_" + key]))]
+            for key in meta.get("snapshot_keys", [])
+        }
+        state["snapshot_static"] = {
+            "mass": arrays["particles_mass"],
+            "is_boundary": arrays["particles_is_boundary"],
+        }
     return state
 
 

@@ -2,38 +2,50 @@
 
 - ``config.json``: every resolved parameter, ``n_particles``, ``n_fluid``,
   package version (written before the first step);
-- ``timeseries.csv``: one row per output time (flushed at once, so a run
+- ``timeseries.csv``: one row per output time (appended and flushed row by
+  row while the run goes, then rewritten atomically when it ends, so a run
   that blows up keeps every row already written);
-- ``snapshots.npz``: particle fields and the radial ``v_theta`` profile at
-  each snapshot time (rewritten atomically at each snapshot);
+- ``snapshots/``: one file per snapshot, ``NNNNNN.npz`` (its time ``t``, the
+  particle fields and the radial ``v_theta`` profile), ``particles.npz``
+  (``mass``, ``is_boundary``, the profile's radii; written with the first
+  snapshot) and ``index.json`` (the snapshots' times and files, written when
+  the run ends and at each checkpoint); runs written before this layout
+  hold one ``snapshots.npz`` instead, which :func:`load_snapshots` reads too;
 - ``max_speed.png``: maximum fluid speed against time, with the scene's
   exact curve when it has one (written at the end, also after a blow-up);
 - ``status.json``: how the run ended (``ok`` or the blow-up reason), steps,
   wall time, time split.
 
-:class:`RunWriter` writes these files during a run; :class:`RunRecord`
-reads a finished run back (config, status, the time series as arrays, the
-snapshots on demand) for every study module.
+Every file is written through :mod:`sphref.files` (a temporary file,
+``fsync``, a rename): a reader never sees a part, and a write that fails (a
+full disk) leaves no partial file. :class:`RunWriter` writes these files
+during a run; :class:`RunRecord` reads a finished run back (config, status,
+the time series as arrays, the snapshots on demand) for every study module,
+validating each file it reads (:class:`sphref.files.CorruptFile`, one line
+naming the file).
 
-Cost: O(N) per output time; the snapshot file is rewritten whole each time
-(fine for tens of snapshots). Reading is O(file size).
+Cost: O(N) per output time and per snapshot, whatever the number of
+snapshots before it (the index, a few bytes per snapshot, is written when
+the run ends and at each checkpoint). Reading is O(file size).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import hashlib
 import io
 import json
 import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Sequence, TypeVar
+from typing import IO, TYPE_CHECKING, Any, Callable, Sequence, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from . import __version__, diagnostics
+from . import __version__, diagnostics, files
 from ._types import BoolArray, FloatArray
 from .particles import Particles
 
@@ -71,6 +83,7 @@ RUN_FILES = (
     "status.json",
     "config.json",
     "timeseries.csv",
+    "snapshots",
     "snapshots.npz",
     "snapshots.tmp.npz",
     "max_speed.png",
@@ -80,6 +93,20 @@ RUN_FILES = (
     "paraview",
 )
 
+#: the folder of the snapshot files in a run directory, and its index
+SNAPSHOT_FOLDER = "snapshots"
+SNAPSHOT_INDEX = "index.json"
+#: the arrays every snapshot shares (written once, with the first snapshot)
+SNAPSHOT_STATIC = "particles.npz"
+#: the snapshots' layout version in ``snapshots/index.json``
+SNAPSHOT_LAYOUT = 2
+
+
+def snapshot_name(k: int) -> str:
+    """The file of snapshot ``k`` (0-based) in ``snapshots/``."""
+    return f"{k:06d}.npz"
+
+
 #: ``status.json``'s ``status`` values: while the run goes, and how it ended.
 STATUSES = ("running", "ok", "blew-up", "interrupted", "error")
 
@@ -88,10 +115,12 @@ WHOLE_STATUSES = ("ok", "blew-up")
 
 
 def remove_run_files(out_dir: str | os.PathLike[str]) -> None:
-    """Remove the files of :data:`RUN_FILES` from ``out_dir`` (other files stay)."""
+    """Remove the files of :data:`RUN_FILES` (and temporary files of
+    :mod:`sphref.files`) from ``out_dir``; other files stay."""
     import shutil
 
     path = Path(out_dir)
+    files.remove_temporaries(path)
     for name in RUN_FILES:
         target = path / name
         if target.is_dir() and not target.is_symlink():
@@ -101,13 +130,44 @@ def remove_run_files(out_dir: str | os.PathLike[str]) -> None:
 
 
 def write_status(out_dir: str | os.PathLike[str], status: dict[str, Any]) -> None:
-    """Write ``status.json`` atomically (write, then rename)."""
-    path = Path(out_dir)
-    partial = path / "status.json.partial"
-    with open(partial, "w") as f:
-        json.dump(status, f, indent=2, default=_jsonable)
-        f.write("\n")
-    os.replace(partial, path / "status.json")
+    """Write ``status.json`` atomically (:func:`sphref.files.write_json`)."""
+    files.write_json(Path(out_dir) / "status.json", status, default=_jsonable)
+
+
+def read_status(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
+    """``status.json`` of ``out_dir``, validated: an object whose ``status`` is
+    one of :data:`STATUSES` (or ``blow-up``, the old name of ``blew-up``),
+    whose ``reason`` is text or null, ``t`` and ``wall_seconds`` numbers (or
+    null) and ``steps`` a count; :class:`sphref.files.CorruptFile` naming the
+    file otherwise (``FileNotFoundError`` if missing)."""
+    path = Path(out_dir) / "status.json"
+    status: dict[str, Any] = files.read_json(path)
+    word = status.get("status")
+    if word not in (*STATUSES, "blow-up"):
+        raise files.CorruptFile(f"{str(path)!r}: status {word!r} is not one of {', '.join(STATUSES)}")
+    checks: tuple[tuple[str, tuple[type, ...]], ...] = (
+        ("reason", (str, type(None))),
+        ("t", (int, float, type(None))),
+        ("wall_seconds", (int, float, type(None))),
+        ("steps", (int,)),
+        ("blow_up", (dict, type(None))),
+    )
+    for key, kinds in checks:
+        if key in status and (not isinstance(status[key], kinds) or isinstance(status[key], bool)):
+            raise files.CorruptFile(
+                f"{str(path)!r}: {key} is {status[key]!r}, not a {' or '.join(k.__name__ for k in kinds)}"
+            )
+    if isinstance(status.get("steps"), int) and status["steps"] < 0:
+        raise files.CorruptFile(f"{str(path)!r}: steps is {status['steps']!r}, not a count >= 0")
+    return status
+
+
+def read_config(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
+    """``config.json`` of ``out_dir``, validated as a JSON object
+    (:class:`sphref.files.CorruptFile` naming the file otherwise;
+    ``FileNotFoundError`` if missing)."""
+    config: dict[str, Any] = files.read_json(Path(out_dir) / "config.json")
+    return config
 
 
 class RunWriter:
@@ -116,9 +176,10 @@ class RunWriter:
     A new run first removes the files of an earlier run (:data:`RUN_FILES`)
     and writes ``status.json`` saying ``running``; :meth:`finish` rewrites it
     with how the run ended. ``resume``: the writer state of a checkpoint
-    (:meth:`state`); the directory's files are then continued, not removed.
-    ``row_times``: the output times that get a timeseries row (default every
-    output time; the run also stops at the snapshot times).
+    (:meth:`state`); the directory's files are then continued, not removed
+    (snapshot files written after the checkpoint are removed, those before it
+    kept). ``row_times``: the output times that get a timeseries row (default
+    every output time; the run also stops at the snapshot times).
     """
 
     def __init__(
@@ -141,37 +202,56 @@ class RunWriter:
         self.snapshot_times = sorted(float(t) for t in snapshot_times)
         self.row_times = None if row_times is None else sorted(float(t) for t in row_times)
         self.rows: list[dict[str, Any]] = []
-        self._snapshots: dict[str, list[Any]] = {}
+        #: the snapshot files written so far: name, t, size, sha256
+        self._snapshot_files: list[dict[str, Any]] = []
         self._columns: list[str] | None = None
         config = dict(config)
         config.setdefault("package_version", __version__)
         self.config = json.loads(json.dumps(config, default=_jsonable))
+        self._folder = self.out_dir / SNAPSHOT_FOLDER
         if resume is None:
             remove_run_files(self.out_dir)
             write_status(self.out_dir, {"status": "running"})
-            with open(self.out_dir / "config.json", "w") as f:
-                json.dump(config, f, indent=2, sort_keys=True, default=_jsonable)
-                f.write("\n")
-            self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
+            files.write_json(self.out_dir / "config.json", config, sort_keys=True, default=_jsonable)
+            self._csv_text: list[str] = []
         else:
             write_status(self.out_dir, {"status": "running", "resumed_at_t": resume["t"]})
             self.rows = list(resume["rows"])
             self._columns = resume["columns"]
-            self._snapshots = {k: list(v) for k, v in resume["snapshots"].items()}
-            self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
-            self._csv_file.write(resume["csv_text"])
-            self._csv_file.flush()
-        self._csv = csv.writer(self._csv_file)
-        self._csv_text: list[str] = [] if resume is None else [resume["csv_text"]]
+            self._csv_text = [resume["csv_text"]]
+            self._resume_snapshots(resume)
+        self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
+        self._csv_file.write("".join(self._csv_text))
+        self._csv_file.flush()
+
+    def _resume_snapshots(self, resume: dict[str, Any]) -> None:
+        """Keep the snapshot files the checkpoint recorded; remove later ones
+        (written after it, before the run stopped); a checkpoint of the old
+        layout (the snapshots' arrays in it) has them written out as files."""
+        if "snapshot_files" in resume:
+            self._snapshot_files = [dict(f) for f in resume["snapshot_files"]]
+        kept = {f["name"] for f in self._snapshot_files} | {SNAPSHOT_STATIC}
+        if self._folder.is_dir():
+            for stray in self._folder.iterdir():
+                if stray.name not in kept:
+                    stray.unlink()
+        old = resume.get("snapshots")
+        if old:  # a checkpoint written with the whole snapshots inside (the old layout)
+            (self.out_dir / "snapshots.npz").unlink(missing_ok=True)
+            static = dict(resume["snapshot_static"])
+            profile_r = old["profile_r"][0] if len(old.get("profile_r", ())) else None
+            for k, t in enumerate(old["t"]):
+                fields = {n: np.asarray(old[n][k]) for n in old if n not in ("t", "profile_r")}
+                self._write_snapshot(float(t), fields, static, profile_r)
 
     def state(self, t: float) -> dict[str, Any]:
         """What a checkpoint at time ``t`` keeps of this writer (rows, the
-        time series' text, the snapshots so far)."""
+        time series' text, the snapshot files so far with their digests)."""
         return {
             "t": t,
             "rows": list(self.rows),
             "columns": self._columns,
-            "snapshots": {k: list(v) for k, v in self._snapshots.items()},
+            "snapshot_files": [dict(f) for f in self._snapshot_files],
             "csv_text": "".join(self._csv_text),
         }
 
@@ -224,31 +304,70 @@ class RunWriter:
 
     def _snapshot(self, sim: Simulation) -> None:
         p = sim.particles
-        snap = self._snapshots
-        for name in ("x", "y", "vx", "vy", "rho"):
-            snap.setdefault(name, []).append(getattr(p, name).copy())
-        snap.setdefault("t", []).append(sim.t)
+        fields: dict[str, Any] = {name: getattr(p, name) for name in ("x", "y", "vx", "vy", "rho")}
+        profile_r = None
         if self.frame.profile_edges is not None:
-            r, v_theta, count = diagnostics.radial_profile(p, self.frame)
-            snap.setdefault("profile_v_theta", []).append(v_theta)
-            snap.setdefault("profile_count", []).append(count)
-            snap["profile_r"] = [r]
-        arrays = {k: np.asarray(v) for k, v in snap.items()}
-        arrays["profile_r"] = arrays.get("profile_r", np.zeros((1, 0)))[0]
-        arrays["is_boundary"] = p.is_boundary
-        arrays["mass"] = p.mass
-        save_npz_atomically(self.out_dir / "snapshots.npz", arrays)
+            profile_r, v_theta, count = diagnostics.radial_profile(p, self.frame)
+            fields["profile_v_theta"] = v_theta
+            fields["profile_count"] = count
+        self._write_snapshot(sim.t, fields, {"mass": p.mass, "is_boundary": p.is_boundary}, profile_r)
+
+    def _write_snapshot(
+        self, t: float, fields: dict[str, Any], static: dict[str, Any], profile_r: Any | None
+    ) -> None:
+        """One snapshot file (and, with the first, ``particles.npz``): O(N),
+        whatever the number of snapshots before it."""
+        self._folder.mkdir(exist_ok=True)
+        if not self._snapshot_files:
+            arrays = dict(static)
+            arrays["profile_r"] = np.zeros(0) if profile_r is None else np.asarray(profile_r)
+            files.write_bytes(self._folder / SNAPSHOT_STATIC, npz_bytes(arrays))
+        name = snapshot_name(len(self._snapshot_files))
+        data = npz_bytes({"t": np.asarray(float(t)), **fields})
+        files.write_bytes(self._folder / name, data)
+        self._snapshot_files.append(
+            {"name": name, "t": float(t), "size": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+        )
+
+    def write_index(self) -> None:
+        """``snapshots/index.json``: the snapshots' times and files (at the
+        end of the run and at each checkpoint; O(snapshots))."""
+        if not self._snapshot_files:
+            return
+        index = {
+            "layout": SNAPSHOT_LAYOUT,
+            "static": SNAPSHOT_STATIC,
+            "t": [f["t"] for f in self._snapshot_files],
+            "files": [f["name"] for f in self._snapshot_files],
+        }
+        files.write_json(self._folder / SNAPSHOT_INDEX, index)
 
     def finish(self, result: RunResult, *, status: str | None = None, reason: str | None = None) -> None:
-        """Close the time series, write max_speed.png, then status.json
-        (last, so that a ``status`` other than ``running`` means every file is
-        written): ``ok`` or ``blew-up`` from ``result`` unless ``status``
-        (``interrupted``, ``error``) is given, with its ``reason``."""
-        self._csv_file.close()
+        """Close the time series and rewrite it atomically, write the snapshot
+        index, max_speed.png, then status.json (last, so that a ``status``
+        other than ``running`` means every file is written): ``ok`` or
+        ``blew-up`` from ``result`` unless ``status`` (``interrupted``,
+        ``error``) is given, with its ``reason``. After an error (``status``
+        ``error``), a file that cannot be written now either (a full disk) is
+        left out rather than raised, and the reason says so; status.json is
+        still written."""
         if status is None:
             status = "ok" if result.blow_up is None else "blew-up"
             reason = None if result.blow_up is None else str(result.blow_up)
-        self.plot_max_speed()
+        lost: list[str] = []
+        for name, write in (
+            ("timeseries.csv", self._commit_series),
+            ("snapshots/index.json", self.write_index),
+            ("max_speed.png", self.plot_max_speed),
+        ):
+            try:
+                write()
+            except OSError as error:
+                if status != "error":
+                    raise
+                lost.append(f"{name} not written ({error.strerror or error})")
+        if lost:
+            reason = "; ".join([reason or "error", *lost])
         write_status(
             self.out_dir,
             {
@@ -266,49 +385,76 @@ class RunWriter:
             },
         )
 
+    def _commit_series(self) -> None:
+        """Close the live ``timeseries.csv`` and replace it atomically by the
+        rows written (a row half-written when the disk filled is dropped)."""
+        self.close()
+        files.write_text(self.out_dir / "timeseries.csv", "".join(self._csv_text))
+
     def close(self) -> None:
         """Close the time series file (after an error, before :meth:`finish`)."""
-        self._csv_file.close()
+        with contextlib.suppress(OSError):  # a full disk fails the last flush: the rows are in memory
+            self._csv_file.close()
 
     def plot_max_speed(self) -> None:
-        """``max_speed.png``: SPH maximum fluid speed and the exact curve."""
+        """``max_speed.png``: SPH maximum fluid speed and the exact curve
+        (written atomically: no 0-byte or partial PNG is ever left)."""
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(figsize=(6, 4))
-        t = np.array([r["t"] for r in self.rows])
-        if t.size:
-            ax.plot(t, [r["max_speed"] for r in self.rows], "o", ms=3, label="SPH (fluid particles)")
-            if self.exact_max_speed is not None:
-                tt = np.linspace(0.0, max(float(t.max()), 1e-9), 400)
-                ax.plot(tt, self.exact_max_speed(tt), "-", label="exact")
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("max speed [m/s]")
-        ax.set_title(self.label)
-        if t.size:
-            ax.legend()
-        fig.tight_layout()
-        fig.savefig(self.out_dir / "max_speed.png", dpi=120)
-        plt.close(fig)
+        try:
+            t = np.array([r["t"] for r in self.rows])
+            if t.size:
+                ax.plot(t, [r["max_speed"] for r in self.rows], "o", ms=3, label="SPH (fluid particles)")
+                if self.exact_max_speed is not None:
+                    tt = np.linspace(0.0, max(float(t.max()), 1e-9), 400)
+                    ax.plot(tt, self.exact_max_speed(tt), "-", label="exact")
+            ax.set_xlabel("t [s]")
+            ax.set_ylabel("max speed [m/s]")
+            ax.set_title(self.label)
+            if t.size:
+                ax.legend()
+            fig.tight_layout()
+            save_figure(fig, self.out_dir / "max_speed.png", dpi=120)
+        finally:
+            plt.close(fig)
+
+
+def save_figure(fig: Any, path: str | os.PathLike[str], **options: Any) -> None:
+    """Save a Matplotlib figure to ``path`` atomically (its format from the
+    suffix; ``options`` go to ``savefig``)."""
+    target = Path(path)
+    with files.atomic_write(target) as handle:
+        fig.savefig(handle, format=target.suffix.lstrip(".") or "png", **options)
+
+
+def npz_bytes(arrays: dict[str, NDArray[Any]]) -> bytes:
+    """The bytes of :func:`save_npz_atomically`'s file for ``arrays``."""
+    buffer = io.BytesIO()
+    _write_npz(buffer, arrays)
+    return buffer.getvalue()
+
+
+def _write_npz(handle: IO[bytes], arrays: dict[str, NDArray[Any]]) -> None:
+    import zipfile
+
+    with zipfile.ZipFile(handle, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for name in sorted(arrays):
+            info = zipfile.ZipInfo(name + ".npy", date_time=_NPZ_TIME_STAMP)
+            with archive.open(info, "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(arrays[name]), allow_pickle=False)
 
 
 def save_npz_atomically(path: str | os.PathLike[str], arrays: dict[str, NDArray[Any]]) -> None:
     """Write ``arrays`` as an ``.npz`` (readable by ``numpy.load``) whose bytes
     depend only on the arrays: every member has the same fixed time stamp
     (``numpy.savez`` stamps the current time), keys in sorted order; written
-    to a temporary file, then renamed over ``path``."""
-    import zipfile
-
-    target = Path(path)
-    partial = target.with_name(target.stem + ".tmp.npz")
-    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
-        for name in sorted(arrays):
-            info = zipfile.ZipInfo(name + ".npy", date_time=_NPZ_TIME_STAMP)
-            with archive.open(info, "w", force_zip64=True) as member:
-                np.lib.format.write_array(member, np.asanyarray(arrays[name]), allow_pickle=False)
-    os.replace(partial, target)
+    atomically (:func:`sphref.files.atomic_write`)."""
+    with files.atomic_write(path) as handle:
+        _write_npz(handle, arrays)
 
 
 #: the time stamp of every member of the npz files written here (the earliest a zip allows)
@@ -335,6 +481,19 @@ class Snapshots:
 
     def __len__(self) -> int:
         return int(self.t.size)
+
+    def arrays(self) -> dict[str, NDArray[Any]]:
+        """The arrays by the names of the single ``snapshots.npz`` of older
+        runs (``t``, ``x`` ... ``rho`` per snapshot, ``mass``, ``is_boundary``,
+        ``profile_r``, ``profile_v_theta``)."""
+        return {
+            "t": self.t,
+            **self.fields,
+            "mass": self.mass,
+            "is_boundary": self.is_boundary,
+            "profile_r": self.profile_r,
+            "profile_v_theta": self.profile_v_theta,
+        }
 
     def particles(self, k: int) -> Particles:
         """The particle state of snapshot ``k`` (``-1``: the last)."""
@@ -372,36 +531,45 @@ class RunRecord:
     @classmethod
     def load(cls, out_dir: str | os.PathLike[str]) -> "RunRecord":
         """Read ``out_dir``; raises :class:`RunNotFinished` (a ``FileNotFoundError``)
-        if it holds no ``status.json``. ``config.json`` and ``timeseries.csv``
-        may be missing (a run that failed before its first step)."""
+        if it holds no ``status.json``, :class:`sphref.files.CorruptFile` (a
+        ``ValueError``, one line naming the file) if ``status.json``,
+        ``config.json`` or ``timeseries.csv`` is not what a run writes.
+        ``config.json`` and ``timeseries.csv`` may be missing (a run that
+        failed before its first step)."""
         path = Path(out_dir)
         status_file = path / "status.json"
         if not status_file.is_file():
             raise RunNotFinished(
                 f"{str(path)!r} holds no finished run (no status.json): missing, still running or interrupted"
             )
-        status = json.loads(status_file.read_text())
-        if status.get("status") in ("running", "interrupted"):
+        status = read_status(path)
+        if status["status"] in ("running", "interrupted"):
             raise RunNotFinished(
                 f"{str(path)!r} holds no finished run (status.json: {status['status']!r}; "
                 "resume an interrupted one with --resume)"
             )
-        if status.get("status") == "blow-up":  # the name used before 'blew-up'
+        if status["status"] == "blow-up":  # the name used before 'blew-up'
             status["status"] = "blew-up"
-        config_file = path / "config.json"
-        config = json.loads(config_file.read_text()) if config_file.is_file() else {}
-        blow_up = status.get("blow_up") if isinstance(status.get("blow_up"), dict) else {}
+        config = read_config(path) if (path / "config.json").is_file() else {}
+        blow_up: dict[str, Any] = status["blow_up"] if isinstance(status.get("blow_up"), dict) else {}
+        t, wall = status.get("t"), status.get("wall_seconds")
+        try:
+            blow_up_t = float(blow_up.get("t", math.nan))
+        except (TypeError, ValueError):
+            raise files.CorruptFile(
+                f"{str(status_file)!r}: blow_up.t is {blow_up.get('t')!r}, not a number"
+            ) from None
         return cls(
             path,
             config,
             str(status["status"]),
             status.get("reason"),
-            float(status.get("t", math.nan)),
+            math.nan if t is None else float(t),
             int(status.get("steps", 0)),
-            float(status.get("wall_seconds", math.nan)),
+            math.nan if wall is None else float(wall),
             _read_series(path / "timeseries.csv"),
             str(blow_up.get("kind", "")),
-            float(blow_up.get("t", math.nan)),
+            blow_up_t,
         )
 
     @property
@@ -455,32 +623,127 @@ class RunRecord:
         return self.ok and abs(self.t - t) <= 1e-9 * max(1.0, abs(t))
 
     def snapshots(self) -> Snapshots | None:
-        """``snapshots.npz`` (read now; ``None`` if the run wrote no snapshot)."""
-        path = self.out_dir / "snapshots.npz"
-        if not path.is_file():
-            return None
-        with np.load(path) as data:
-            if "t" not in data or len(data["t"]) == 0:
-                return None
-            fields = {name: data[name] for name in ("x", "y", "vx", "vy", "rho")}
-            profile_v = (
-                data["profile_v_theta"] if "profile_v_theta" in data else np.zeros((len(data["t"]), 0))
+        """The run's snapshots (read now, either layout: :func:`load_snapshots`;
+        ``None`` if the run wrote no snapshot)."""
+        return load_snapshots(self.out_dir)
+
+
+def load_snapshots(out_dir: str | os.PathLike[str]) -> Snapshots | None:
+    """The snapshots of the run in ``out_dir``, ``None`` if it wrote none.
+    Reads the layout of one file per snapshot (``snapshots/index.json`` and
+    its files; without the index, as a killed run leaves it, the files in
+    name order) and the older single ``snapshots.npz``;
+    :class:`sphref.files.CorruptFile` naming the file if one is unreadable or
+    inconsistent (fields of another length, a missing file). O(snapshots x N)."""
+    path = Path(out_dir)
+    folder = path / SNAPSHOT_FOLDER
+    if folder.is_dir():
+        return _load_snapshot_files(folder)
+    old = path / "snapshots.npz"
+    if not old.is_file():
+        return None
+    data = _read_npz(old)
+    if "t" not in data or len(data["t"]) == 0:
+        return None
+    n = len(data["t"])
+    for name in ("x", "y", "vx", "vy", "rho", "mass", "is_boundary", "profile_r"):
+        if name not in data:
+            raise files.CorruptFile(f"{str(old)!r} holds no {name!r} array; it is not a run's snapshots")
+    for name in ("x", "y", "vx", "vy", "rho"):
+        if data[name].shape != (n, data["mass"].size):
+            raise files.CorruptFile(
+                f"{str(old)!r}: {name} has shape {data[name].shape}, not ({n}, {data['mass'].size})"
             )
-            return Snapshots(
-                np.asarray(data["t"], dtype=float),
-                fields,
-                data["mass"],
-                data["is_boundary"],
-                data["profile_r"],
-                profile_v,
+    profile_v = data["profile_v_theta"] if "profile_v_theta" in data else np.zeros((n, 0))
+    return Snapshots(
+        np.asarray(data["t"], dtype=float),
+        {name: data[name] for name in ("x", "y", "vx", "vy", "rho")},
+        data["mass"],
+        data["is_boundary"],
+        data["profile_r"],
+        profile_v,
+    )
+
+
+def _read_npz(path: Path) -> dict[str, NDArray[Any]]:
+    """Every array of the ``.npz`` at ``path`` (:class:`sphref.files.CorruptFile` if unreadable)."""
+    import zipfile
+
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
+        raise files.CorruptFile(f"{str(path)!r} is not a readable .npz ({type(error).__name__})") from None
+
+
+def _load_snapshot_files(folder: Path) -> Snapshots | None:
+    index_file = folder / SNAPSHOT_INDEX
+    if index_file.is_file():
+        index = files.read_json(index_file)
+        names, times = index.get("files"), index.get("t")
+        if (
+            index.get("layout") != SNAPSHOT_LAYOUT
+            or not isinstance(names, list)
+            or not isinstance(times, list)
+            or len(names) != len(times)
+            or not all(isinstance(n, str) and "/" not in n for n in names)
+        ):
+            raise files.CorruptFile(
+                f"{str(index_file)!r} is not a snapshot index of layout {SNAPSHOT_LAYOUT} "
+                "(files and t: lists of one length)"
             )
+    else:
+        names = sorted(p.name for p in folder.glob("[0-9]*.npz"))
+    if not names:
+        return None
+    static_file = folder / SNAPSHOT_STATIC
+    if not static_file.is_file():
+        raise files.CorruptFile(f"{str(static_file)!r} is missing: the snapshots' mass and kinds are in it")
+    static = _read_npz(static_file)
+    for name in ("mass", "is_boundary", "profile_r"):
+        if name not in static:
+            raise files.CorruptFile(f"{str(static_file)!r} holds no {name!r} array")
+    n = static["mass"].size
+    t: list[float] = []
+    fields: dict[str, list[NDArray[Any]]] = {name: [] for name in ("x", "y", "vx", "vy", "rho")}
+    profile: list[NDArray[Any]] = []
+    for name in names:
+        snapshot_file = folder / name
+        if not snapshot_file.is_file():
+            raise files.CorruptFile(f"{str(snapshot_file)!r} is missing (listed in {SNAPSHOT_INDEX})")
+        data = _read_npz(snapshot_file)
+        for key in ("t", *fields):
+            if key not in data:
+                raise files.CorruptFile(f"{str(snapshot_file)!r} holds no {key!r} array")
+        for key in fields:
+            if data[key].shape != (n,):
+                raise files.CorruptFile(
+                    f"{str(snapshot_file)!r}: {key} has shape {data[key].shape}, not ({n},) as in "
+                    f"{SNAPSHOT_STATIC}"
+                )
+            fields[key].append(data[key])
+        t.append(float(data["t"]))
+        profile.append(data.get("profile_v_theta", np.zeros(0)))
+    return Snapshots(
+        np.asarray(t, dtype=float),
+        {key: np.stack(values) for key, values in fields.items()},
+        static["mass"],
+        static["is_boundary"],
+        static["profile_r"],
+        np.stack(profile),
+    )
 
 
 def _read_series(path: Path) -> dict[str, NDArray[Any]]:
     if not path.is_file():
         return {"t": np.zeros(0)}
-    with open(path, newline="") as handle:
-        rows = list(csv.DictReader(handle))
+    try:
+        with open(path, newline="", encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+    except (UnicodeDecodeError, csv.Error) as error:
+        raise files.CorruptFile(f"{str(path)!r} is not a run's time series ({error})") from None
+    if rows and (None in rows[0] or any(None in row.values() for row in rows)):
+        raise files.CorruptFile(f"{str(path)!r}: its rows and header have different lengths")
     if not rows:
         return {"t": np.zeros(0), "max_speed": np.zeros(0)}
     out: dict[str, NDArray[Any]] = {}

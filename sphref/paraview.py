@@ -1,6 +1,7 @@
 """ParaView output: a run's snapshots as a VTK time series (``sphref run ... --paraview``).
 
-:func:`write_run` reads ``snapshots.npz`` of a run directory and writes
+:func:`write_run` reads the snapshots of a run directory (either layout:
+:func:`sphref.output.load_snapshots`) and writes
 ``paraview/snapshot_NNNN.vtu`` (one VTK unstructured grid of vertex cells
 per snapshot, written by meshio) and ``paraview/snapshots.pvd``, the
 collection file that ParaView opens as one time series (each entry a
@@ -14,14 +15,14 @@ collection file that ParaView opens as one time series (each entry a
   consistent in the interior, biased within one support of a free edge);
 - ``kind``: 0 for fluid, 1 for boundary particles.
 
-meshio is an optional dependency (the ``paraview`` extra);
+Each file is written atomically (:mod:`sphref.files`). meshio is an
+optional dependency (the ``paraview`` extra);
 :func:`require_meshio` says so in one line. Cost: one neighbour search and
 O(pairs) work per snapshot, files of ~40 bytes per particle per snapshot.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
@@ -29,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from . import eos, kernel, neighbours
+from . import eos, files, kernel, neighbours
 from ._types import FloatArray
 
 #: folder of the VTK files inside the run directory
@@ -72,43 +73,43 @@ def write_run(run_dir: str | os.PathLike[str]) -> Path:
     """Write the VTK time series of the run in ``run_dir``; returns the
     collection file's path (``ValueError`` if meshio is missing or the run
     wrote no snapshot)."""
+    from .output import load_snapshots, read_config
+
     meshio = require_meshio()
     path = Path(run_dir)
-    snapshot_file = path / "snapshots.npz"
-    if not snapshot_file.is_file():
-        raise ValueError(f"{str(path)!r} holds no snapshots.npz to write as a ParaView series")
-    config = json.loads((path / "config.json").read_text())
+    snaps = load_snapshots(path)
+    if snaps is None:
+        raise ValueError(f"{str(path)!r} holds no snapshots to write as a ParaView series")
+    config = read_config(path)
     state_eos = eos.make(config["eos"], config["sound_speed"], reference_density=config.get("rho_ref", 1.0))
     h = float(config["smoothing_length"])
     folder = path / FOLDER
     folder.mkdir(exist_ok=True)
     collection = ElementTree.Element("VTKFile", type="Collection", version="0.1", byte_order="LittleEndian")
     datasets = ElementTree.SubElement(collection, "Collection")
-    with np.load(snapshot_file) as data:
-        times = np.asarray(data["t"], dtype=np.float64)
-        mass, is_boundary = data["mass"], data["is_boundary"]
-        for k, t in enumerate(times):
-            x, y, vx, vy, rho = (
-                np.asarray(data[n][k], dtype=np.float64) for n in ("x", "y", "vx", "vy", "rho")
-            )
-            points = np.column_stack((x, y, np.zeros_like(x)))
-            mesh = meshio.Mesh(
-                points,
-                [("vertex", np.arange(x.size).reshape(-1, 1))],
-                point_data={
-                    "velocity": np.column_stack((vx, vy, np.zeros_like(vx))),
-                    "density": rho,
-                    "pressure": state_eos.pressure(rho),
-                    "vorticity": sph_vorticity(x, y, vx, vy, rho, mass, h),
-                    "kind": is_boundary.astype(np.int32),
-                },
-            )
-            name = f"snapshot_{k:04d}.vtu"
-            meshio.write(folder / name, mesh, file_format="vtu")
-            ElementTree.SubElement(
-                datasets, "DataSet", timestep=repr(float(t)), group="", part="0", file=name
-            )
+    mass, is_boundary = snaps.mass, snaps.is_boundary
+    for k, t in enumerate(snaps.t):
+        x, y, vx, vy, rho = (
+            np.asarray(snaps.fields[n][k], dtype=np.float64) for n in ("x", "y", "vx", "vy", "rho")
+        )
+        points = np.column_stack((x, y, np.zeros_like(x)))
+        mesh = meshio.Mesh(
+            points,
+            [("vertex", np.arange(x.size).reshape(-1, 1))],
+            point_data={
+                "velocity": np.column_stack((vx, vy, np.zeros_like(vx))),
+                "density": rho,
+                "pressure": state_eos.pressure(rho),
+                "vorticity": sph_vorticity(x, y, vx, vy, rho, mass, h),
+                "kind": is_boundary.astype(np.int32),
+            },
+        )
+        name = f"snapshot_{k:04d}.vtu"
+        with files.atomic_path(folder / name) as temp:
+            meshio.write(temp, mesh, file_format="vtu")
+        ElementTree.SubElement(datasets, "DataSet", timestep=repr(float(t)), group="", part="0", file=name)
     ElementTree.indent(collection)
     target = folder / COLLECTION
-    ElementTree.ElementTree(collection).write(target, xml_declaration=True, encoding="utf-8")
+    with files.atomic_write(target) as handle:
+        ElementTree.ElementTree(collection).write(handle, xml_declaration=True, encoding="utf-8")
     return target

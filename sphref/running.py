@@ -13,7 +13,8 @@ says the estimated run time of a long run, lands on the output and snapshot
 times (:func:`run_times`), checkpoints every so many wall-clock seconds and
 after Ctrl-C (:mod:`sphref.checkpoint`), resumes from a checkpoint
 (:func:`resumable`), exports the snapshots to ParaView (:mod:`sphref.paraview`)
-and writes ``status.json`` last. It knows no scene: the caller passes the
+and writes ``status.json`` last, holding the directory's lock
+(:func:`sphref.files.locked`) throughout. It knows no scene: the caller passes the
 scene's name and the parameters that set its size (named in a refusal).
 
 Cost: that of the run (:meth:`sphref.solver.Simulation.run`); around it,
@@ -36,10 +37,10 @@ from typing import TYPE_CHECKING, Any, Callable, ClassVar, Protocol, cast
 
 import numpy as np
 
-from . import __version__, _checks, backends, diagnostics, guards, kernel
+from . import __version__, _checks, backends, diagnostics, files, guards, kernel
 from ._types import FloatArray
 from .boundaries import Wall
-from .output import RunWriter
+from .output import RunWriter, read_config, read_status
 from .particles import Particles
 from .solver import Limits, Physics, RunResult, Simulation
 
@@ -173,7 +174,10 @@ def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path
     path = Path(out_dir)
     if path.exists() and not path.is_dir():
         raise ValueError(f"--out {str(path)!r} exists and is not a directory")
-    if path.is_dir() and any(path.iterdir()) and not overwrite:
+    holder = files.holder(path) if path.is_dir() else None
+    if holder is not None:  # another writer: named before any other complaint about the directory
+        raise files.DirectoryLocked(files.locked_message(path, holder))
+    if path.is_dir() and any(p.name != files.LOCK_FILE for p in path.iterdir()) and not overwrite:
         raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
     ancestor = path.absolute()
     while not ancestor.exists() and ancestor != ancestor.parent:
@@ -266,37 +270,51 @@ def _refuse_bad_start_step(sim: Simulation, params: RunParams, size_parameters: 
     )
 
 
-def _resumable_checkpoint(path: Path, config: dict[str, Any]) -> dict[str, Any]:
-    """The checkpoint of ``path`` if it continues a run of ``config``, else ``ValueError``."""
+def _resumable_checkpoint(path: Path, config: dict[str, Any], sim: Simulation) -> dict[str, Any]:
+    """The checkpoint of ``path`` if it continues a run of ``config`` in
+    ``sim``'s scene, else ``ValueError`` (one line naming the directory and
+    the file at fault). Reads only: a refused resume leaves every file as it was."""
     from . import checkpoint
 
-    status_file = path / "status.json"
-    if status_file.is_file():
-        status = json.loads(status_file.read_text()).get("status")
-        if status not in ("running", "interrupted", "error"):  # an error (disk full) may be resumed
-            raise ValueError(f"--resume {str(path)!r}: the run there ended ({status!r}); nothing to resume")
+    where = f"--resume {str(path)!r}"
     try:
-        saved = checkpoint.load(path)
-    except FileNotFoundError:
-        raise ValueError(
-            f"--resume {str(path)!r} holds no checkpoint ({checkpoint.FILE}) to resume"
-        ) from None
+        status = read_status(path).get("status") if (path / "status.json").is_file() else None
+        if status is not None and status not in ("running", "interrupted", "error"):
+            # an error (disk full) may be resumed
+            raise ValueError(f"{where}: the run there ended ({status!r}); nothing to resume")
+        try:
+            saved = checkpoint.load(path)
+        except FileNotFoundError:
+            raise ValueError(f"{where} holds no checkpoint ({checkpoint.FILE}) to resume") from None
+        read_config(path)
+        checkpoint.verify_snapshots(path, saved)
+    except files.CorruptFile as error:
+        raise files.CorruptFile(f"{where}: {error}") from None
+    except FileNotFoundError as error:
+        raise ValueError(f"{where}: {error.filename or error} is missing") from None
     stored = saved["meta"]["config"]
     wanted = json.loads(json.dumps(config, default=str))
     differ = sorted(k for k in set(wanted) | set(stored) if wanted.get(k) != stored.get(k))
     if differ:
         k = differ[0]
         raise ValueError(
-            f"--resume {str(path)!r}: the run there has {k} = {stored.get(k)!r}, this one {wanted.get(k)!r} "
+            f"{where}: the run there has {k} = {stored.get(k)!r}, this one {wanted.get(k)!r} "
             f"({len(differ)} setting(s) differ); allowed: the same options as the interrupted run"
+        )
+    held, built = saved["arrays"]["particles_x"].size, sim.particles.n
+    if held != built:
+        raise ValueError(
+            f"{where}: {checkpoint.FILE} holds {held} particles, the scene builds {built}; "
+            "allowed: a checkpoint of this run"
         )
     return saved
 
 
 def resumable(out_dir: str | os.PathLike[str], params: RunParams | None = None) -> bool:
-    """Whether ``out_dir`` holds an unfinished run with a checkpoint (``running``
-    after a kill, or ``interrupted``), of ``params`` if given (its config.json
-    holds the same values)."""
+    """Whether ``out_dir`` holds an unfinished run with a checkpoint that
+    validates (``running`` after a kill, or ``interrupted``), of ``params`` if
+    given (its config.json holds the same values); corrupt files: ``False``.
+    O(N + pairs): the checkpoint is read."""
     from . import checkpoint
 
     path = Path(out_dir)
@@ -304,11 +322,12 @@ def resumable(out_dir: str | os.PathLike[str], params: RunParams | None = None) 
     if not (status_file.is_file() and (path / checkpoint.FILE).is_file()):
         return False
     try:
-        if json.loads(status_file.read_text()).get("status") not in ("running", "interrupted"):
+        if read_status(path).get("status") not in ("running", "interrupted"):
             return False
+        checkpoint.load(path)  # a checkpoint that does not validate is no run to resume
         if params is None:
             return True
-        config = json.loads((path / "config.json").read_text())
+        config = read_config(path)
     except (OSError, ValueError):
         return False
     wanted = json.loads(json.dumps(dataclasses.asdict(params)))
@@ -356,21 +375,71 @@ def run(
     raised. Ctrl-C stops the run at the next step boundary, writes a final
     checkpoint and ``status.json`` saying ``interrupted``, and raises
     :class:`sphref.interrupt.RunInterrupted` (a ``KeyboardInterrupt``). Any
-    other exception during the run leaves ``status.json`` saying ``error``."""
-    from . import checkpoint, interrupt, techniques
+    other exception during the run (an ``OSError`` such as a full disk
+    included) leaves ``status.json`` saying ``error`` with the reason, and no
+    partial or temporary file (:mod:`sphref.files`).
 
+    The run holds the lock of ``out_dir`` (:func:`sphref.files.locked`) from
+    before its first write to after its last: a second writer of the same
+    directory gets :class:`sphref.files.DirectoryLocked` (a ``ValueError``
+    naming the directory and this process's pid) before it writes anything.
+    A resume reads and validates ``status.json``, ``config.json``, the
+    checkpoint and the snapshot files it continues before it writes
+    anything, so a refused resume leaves the directory as it was."""
     path = prepare_out_dir(out_dir, overwrite=overwrite or resume)
     sim = simulation(setup, params, backend=backend)
     _refuse_bad_start_step(sim, params, size_parameters)
-    wanted = {**dataclasses.asdict(params), "scene": scene, "backend": backend}
-    saved = _resumable_checkpoint(path, wanted) if resume else None
+    created, checked = not path.exists(), False
+    try:
+        with files.locked(path, option="--resume" if resume else "--out"):
+            wanted = {**dataclasses.asdict(params), "scene": scene, "backend": backend}
+            saved = _resumable_checkpoint(path, wanted, sim) if resume else None
+            checked = True
+            return _run_locked(
+                setup,
+                params,
+                path,
+                sim,
+                saved,
+                wanted,
+                scene=scene,
+                estimate=estimate,
+                progress=progress,
+                checkpoint_every=checkpoint_every,
+                paraview=paraview,
+                log=log,
+            )
+    except ValueError:
+        if created and not checked and path.is_dir() and not any(path.iterdir()):
+            path.rmdir()  # a refusal leaves nothing behind
+        raise
+
+
+def _run_locked(
+    setup: Setup,
+    params: RunParams,
+    path: Path,
+    sim: Simulation,
+    saved: dict[str, Any] | None,
+    wanted: dict[str, Any],
+    *,
+    scene: str,
+    estimate: guards.Estimate | None,
+    progress: bool,
+    checkpoint_every: float | None,
+    paraview: bool,
+    log: Callable[[str], None] | None,
+) -> RunResult:
+    """:func:`run`, once its directory is locked and a resume's checkpoint validated."""
+    from . import checkpoint, interrupt, techniques
+
     if saved is None:
         after_step, technique_info = techniques.prepare(sim, params, setup.initial_state)
         setup.extra_config.update(technique_info)
-        config = {**resolved_config(scene, params, setup), "backend": backend}
+        config = {**resolved_config(scene, params, setup), "backend": backend_of(wanted)}
     else:  # the relaxation, if any, is in the checkpoint's state already
         after_step, _ = techniques.prepare(sim, dataclasses.replace(params, relax=False), setup.initial_state)
-        config = json.loads((path / "config.json").read_text())
+        config = read_config(path)
     stops, rows, snapshots = run_times(params, setup.start_time)
     line = None if estimate is None or saved is not None else guards.announcement(estimate)
     if line is not None:
@@ -395,6 +464,7 @@ def run(
 
     def save_checkpoint(s: Simulation) -> None:
         wall = before + time.perf_counter() - started
+        writer.write_index()
         checkpoint.save(path, s, writer.state(s.t), wanted, wall_seconds=wall)
 
     def maybe_checkpoint(s: Simulation) -> None:
@@ -403,6 +473,7 @@ def run(
             save_checkpoint(s)
             last_checkpoint = time.monotonic()
 
+    stage = ""  # what a failure's reason starts with
     try:
         with interrupt.stop_at_step_boundary() as stop:
             result = sim.run(
@@ -414,33 +485,40 @@ def run(
                 step_end=maybe_checkpoint,
                 stop=stop,
             )
-    except BaseException as error:  # an error, or a second Ctrl-C mid-step: say so in status.json
+        result = dataclasses.replace(result, wall_seconds=before + result.wall_seconds)  # the whole run's
+        if result.interrupted:
+            save_checkpoint(sim)
+            writer.finish(
+                result,
+                status="interrupted",
+                reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
+            )
+            raise interrupt.RunInterrupted(result, str(path))
+        if paraview:  # before status.json, which is written last
+            from . import paraview as paraview_output
+
+            stage = "--paraview: "
+            paraview_output.write_run(path)
+            stage = ""
+        writer.finish(result)
+    except interrupt.RunInterrupted:
+        raise
+    except BaseException as error:  # an error (a full disk), or a second Ctrl-C mid-step: say so
         so_far = RunResult(
             sim.t, sim.step_count, None, before + time.perf_counter() - started, dict(sim.timers)
         )
         kind = "interrupted" if isinstance(error, KeyboardInterrupt) else "error"
+        reason = f"{stage}{type(error).__name__}: {error}".rstrip(": ")
         try:
-            writer.finish(so_far, status=kind, reason=f"{type(error).__name__}: {error}".rstrip(": "))
-        except Exception:  # the original error is the one to report
+            writer.finish(so_far, status=kind, reason=reason)
+        except Exception:  # the original error is the one to report (status.json could not be written)
             writer.close()
+        files.remove_temporaries(path)
         raise
-    result = dataclasses.replace(result, wall_seconds=before + result.wall_seconds)  # the whole run's
-    if result.interrupted:
-        save_checkpoint(sim)
-        writer.finish(
-            result,
-            status="interrupted",
-            reason=f"Ctrl-C at t={result.t:.6g} (step {result.steps}); resume with --resume {path}",
-        )
-        raise interrupt.RunInterrupted(result, str(path))
-    if paraview:  # before status.json, which is written last
-        from . import paraview as paraview_output
-
-        try:
-            paraview_output.write_run(path)
-        except Exception as error:
-            writer.finish(result, status="error", reason=f"--paraview: {type(error).__name__}: {error}")
-            raise
-    writer.finish(result)
     (path / checkpoint.FILE).unlink(missing_ok=True)  # a finished run needs no checkpoint
     return result
+
+
+def backend_of(config: dict[str, Any]) -> str:
+    """The backend a run's config records (:data:`sphref.backends.DEFAULT` if none)."""
+    return str(config.get("backend", backends.DEFAULT))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from sphref import boundaries, eos, layouts, particles, solver, viscosity
@@ -52,3 +54,21 @@ def small_vortex_simulation(*, dx: float = 0.2, size: float = 3.2, model: str = 
     layout = layouts.square(size, dx)
     p = vortex_state(layout)
     return solver.Simulation(p, physics(dx, model=model), walls=[boundaries.Wall(p.boundary)], **kwargs)
+
+
+def snapshot_arrays(run_dir: Path) -> dict[str, np.ndarray]:
+    """A run's snapshots as the arrays of the old single ``snapshots.npz``
+    (``t``, ``x`` ... ``rho`` per snapshot, ``mass``, ``is_boundary``, profiles)."""
+    from sphref.output import load_snapshots
+
+    snaps = load_snapshots(run_dir)
+    assert snaps is not None, f"{run_dir} holds no snapshots"
+    return snaps.arrays()
+
+
+def output_bytes(run_dir: Path, name: str) -> dict[str, bytes]:
+    """The bytes of a run's file ``name``, or of every file under the folder ``name``, by path."""
+    target = run_dir / name
+    if target.is_dir():
+        return {p.relative_to(run_dir).as_posix(): p.read_bytes() for p in sorted(target.rglob("*"))}
+    return {name: target.read_bytes()}

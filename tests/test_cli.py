@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 from _solver_helpers import SMALL_LAMB_OSEEN_ARGS as SMALL
+from _solver_helpers import snapshot_arrays as _snapshots
 
 from sphref import backends, cli
 from sphref.scenes import lamb_oseen
@@ -33,7 +34,7 @@ def test_run_writes_every_output(tmp_path):
     need = "t,max_speed,kinetic_energy,momentum_x,momentum_y,angular_momentum,rho_min,rho_max,dt".split(",")
     assert all(c in rows[0] for c in need + ["dt_criterion"])
     assert [float(r["t"]) for r in rows] == [0.0, 0.1, 0.2]
-    snaps = np.load(out / "snapshots.npz")
+    snaps = _snapshots(out)
     assert snaps["x"].shape == (3, 841) and np.array_equal(snaps["t"], [0.0, 0.1, 0.2])
     assert snaps["profile_v_theta"].shape[0] == 3
     assert (out / "max_speed.png").read_bytes()[:4] == b"\x89PNG"

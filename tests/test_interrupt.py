@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from _solver_helpers import output_bytes
 
 from sphref import cli
 from sphref.output import RunNotFinished, RunRecord
@@ -55,8 +56,8 @@ def _wait_for_rows(out: Path, rows: int, proc: subprocess.Popen[str], timeout: f
 
 
 def _same_bytes(a: Path, b: Path) -> None:
-    for name in ("timeseries.csv", "snapshots.npz"):
-        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    for name in ("timeseries.csv", "snapshots"):
+        assert output_bytes(a, name) == output_bytes(b, name), name
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ physics (the kernel, EOS, viscous terms, pair formulas, neighbours, layouts,
 particles, boundaries, the leap-frog's formulas, diagnostics) -> backends
 (``sphref.backends``: neighbour lists, rates, updates) -> stepper (the
 time-step criteria) -> solver (the run loop, its guards, techniques,
-progress, interrupts) -> run (output, checkpoints, ParaView export, the
+progress, interrupts) -> run (atomic files and locks, output, checkpoints, ParaView export, the
 runner ``sphref.running``, markdown tables) -> scenes -> sweep (the sweep
 machinery: ``sphref.sweep`` but its command line) -> study -> entry points
 (reproduce, oracle, ``sphref.sweep.cli``, cli); and ``analytic`` (the
@@ -57,6 +57,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     (
         "run",
         (
+            "sphref.files",
             "sphref.output",
             "sphref.checkpoint",
             "sphref.paraview",

@@ -27,6 +27,7 @@ About 1-2 minutes per term: marked slow.
 
 import numpy as np
 import pytest
+from _solver_helpers import snapshot_arrays as _snapshots
 
 from analytic import lamb_oseen as exact
 from sphref.scenes import lamb_oseen
@@ -63,7 +64,7 @@ def test_lamb_oseen_max_speed(tmp_path, term):
         worst = int(np.argmax(particle_error[upto]))
         assert particle_error[upto].max() <= bound, (term, until, t[upto][worst], particle_error[upto][worst])
 
-    snaps = np.load(tmp_path / "snapshots.npz")
+    snaps = _snapshots(tmp_path)
     profile_max = np.nanmax(snaps["profile_v_theta"], axis=1)
     ts = snaps["t"]
     profile_error = np.abs(profile_max / exact.max_speed(ts, q=0.5, r0=1.0, nu=0.1)[0] - 1.0)

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _solver_helpers import SMALL_LAMB_OSEEN_ARGS
+from _solver_helpers import SMALL_LAMB_OSEEN_ARGS, output_bytes
 
 from sphref import checkpoint, cli, reproduce, solver
-from sphref.output import RunNotFinished, RunRecord, RunWriter
+from sphref.output import RunNotFinished, RunRecord, RunWriter, load_snapshots
 from sphref.scenes import lamb_oseen, run_scene
 from sphref.study.cell import Cell, Context
 from sphref.study.result import CellResult, Text
@@ -69,8 +69,8 @@ def test_force_over_a_finished_run_that_fails_leaves_error_and_no_stale_file(tmp
     assert status["status"] == "error" and "No space left" in status["reason"] and status["steps"] == 5
     assert not (out / "checkpoint.npz").exists() and not (out / "paraview").exists()
     assert (out / "notes.txt").read_text() == "mine"
-    with np.load(out / "snapshots.npz") as snaps:  # the new run's snapshot at t = 0, not the old bytes
-        assert list(snaps["t"]) == [0.0]
+    snaps = load_snapshots(out)  # the new run's snapshot at t = 0, not the old bytes
+    assert snaps is not None and list(snaps.t) == [0.0] and not (out / "snapshots.npz").exists()
 
 
 def test_snapshots_land_on_their_own_times(tmp_path):
@@ -154,8 +154,8 @@ def test_run_case_with_periodic_checkpoints_resumes_a_killed_run(tmp_path, monke
         lamb_oseen.LambOseen(), SMALL, run_dir, backend="numpy", log=lambda _: None, checkpoint_every=1e-9
     )
     assert resumed.ok and started == [30]
-    for name in ("timeseries.csv", "snapshots.npz"):
-        assert (run_dir / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+    for name in ("timeseries.csv", "snapshots"):
+        assert output_bytes(run_dir, name) == output_bytes(tmp_path / "whole", name), name
 
 
 def test_reproduce_does_not_cache_a_failed_cell(tmp_path, monkeypatch):

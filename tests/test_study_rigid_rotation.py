@@ -71,7 +71,7 @@ def test_scene_end_to_end_with_the_rotating_wall(tmp_path) -> None:
     # (1 + 1/nr)^2-like for rings (sum k^3 = n^2 (n+1)^2 / 4), within 15 % at nr = 6
     l0_continuum = continuum.angular_momentum() * 1.02
     assert result.angular_momentum[0] / l0_continuum == pytest.approx((7 / 6) ** 2, rel=0.15)
-    for name in ("config.json", "timeseries.csv", "snapshots.npz", "status.json", "rotation.png"):
+    for name in ("config.json", "timeseries.csv", "snapshots", "status.json", "rotation.png"):
         assert (tmp_path / name).exists(), name
     assert json.loads((tmp_path / "config.json").read_text())["dx"] == pytest.approx(1 / 6)
     # the figure's data beside it: the bin means drawn, the Omega r reference, L(t) / L(0) - 1 in %

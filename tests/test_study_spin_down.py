@@ -12,11 +12,13 @@ first order by a margin for the wall-layer noise.
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import json
 
 import numpy as np
 import pytest
+from _solver_helpers import snapshot_arrays as _snapshots
 
 from analytic import spin_down as exact
 from sphref.output import RunRecord
@@ -48,7 +50,7 @@ def test_morris_profile_approaches_batchelor_as_nr_grows(morris_runs) -> None:
 def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     params = sd.Params(n_rings=6, end_time=0.12, output_interval=0.02, snapshot_interval=0.02)
     result = sd.run(params, tmp_path)
-    with np.load(tmp_path / "snapshots.npz") as data:
+    with contextlib.nullcontext(_snapshots(tmp_path)) as data:
         assert data["t"][0] == pytest.approx(params.start_time)
         fluid = ~data["is_boundary"]
         x, y, vx, vy = (data[k][0] for k in ("x", "y", "vx", "vy"))
@@ -64,7 +66,7 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     assert result.wall_radius == pytest.approx(1.0 + 0.5 / 6)
     # spinning down: kinetic energy falls monotonically over the outputs
     assert all(b < a for a, b in itertools.pairwise(result.run.kinetic_energy))
-    for name in ("config.json", "timeseries.csv", "snapshots.npz", "status.json", "spin_down.png"):
+    for name in ("config.json", "timeseries.csv", "snapshots", "status.json", "spin_down.png"):
         assert (tmp_path / name).exists(), name
     # the figure's data: the bin means against the exact profile in % of Omega R
     (drawn,) = json.loads((tmp_path / "spin_down.json").read_text())["data"]["runs"]

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from _solver_helpers import snapshot_arrays as _snapshots
 
 from sphref import diagnostics, eos, layouts, particles, techniques, viscosity
 from sphref.backends.reference import ReferenceBackend
@@ -106,7 +107,7 @@ def test_relaxed_vortex_pair_restarts_from_the_exact_field_on_moved_particles(tm
     assert config["relax_kinetic_energy_end"] < 0.1 * config["relax_kinetic_energy_start"]
     assert config["relax_state"] == "scene's exact initial field"
     assert config["relax_rms_displacement"] > 0.01 * params.dx
-    snap = np.load(tmp_path / "snapshots.npz")
+    snap = _snapshots(tmp_path)
     fluid = ~snap["is_boundary"]
     x, y = snap["x"][0][fluid], snap["y"][0][fluid]
     vx, vy = vp.pair_velocity(x, y, params)
