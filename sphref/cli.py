@@ -89,9 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
             description=scene.summary,
         )
         _add_scene_options(sp, scene.Params)
-        sp.add_argument(
-            "--out", default=f"runs/{name}", metavar="DIR", help=f"output directory (default: runs/{name})"
-        )
+        sp.add_argument("--out", default=None, metavar="DIR", help=f"output directory (default: runs/{name})")
         sp.add_argument(
             "--force", action="store_true", help="write into --out even if it is not empty (default: refuse)"
         )
@@ -157,11 +155,13 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     scene = scenes.get(args.scene)
     names = [f.name for f in dataclasses.fields(scene.Params)]
     prog = f"sphref run {args.scene}"
-    out = args.out if args.resume is None else args.resume
+    out = (args.out or f"runs/{args.scene}") if args.resume is None else args.resume
     try:
         values = {n: getattr(args, n) for n in names}
+        stored_backend = None
         if args.resume is not None:
-            values = _resumed_values(args.resume, scene.Params, values)
+            _same_directory(args.out, args.resume)
+            values, stored_backend = _resumed_values(args.resume, scene.Params, values)
         params = scene.Params(**values)
         if args.checkpoint_every is not None and not (
             math.isfinite(args.checkpoint_every) and args.checkpoint_every > 0
@@ -170,7 +170,10 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
             warnings.simplefilter("ignore", RuntimeWarning)
             setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
-        backend, backend_line = backends.chosen(args.backend)
+        if args.backend is None and stored_backend is not None:  # a resume runs on the run's backend
+            backend, backend_line = stored_backend, f"backend {stored_backend} (the run's, from config.json)"
+        else:
+            backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)  # an optional backend's missing dependency, likewise
         prepare_out_dir(out, overwrite=args.force or args.resume is not None)
         print(f"{prog}: {backend_line}", flush=True)
@@ -210,20 +213,40 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     )
     from .study.end_error import end_error_line
 
-    print(end_error_line(args.out))
+    print(end_error_line(out))
     return EXIT_OK
 
 
-def _resumed_values(run_dir: str, params_type: type, given: dict[str, Any]) -> dict[str, Any]:
-    """The parameters of the run in ``run_dir`` (its config.json); an option given
-    on the command line (not at its default) must agree with them."""
-    import json
+def _same_directory(out: str | None, resume: str) -> None:
+    """``ValueError`` if ``--out`` names another directory than ``--resume``
+    (a resume continues the run where it is)."""
+    import os
+
+    if out is not None and os.path.abspath(out) != os.path.abspath(resume):
+        raise ValueError(
+            f"--out {out!r} differs from --resume {resume!r}; allowed: leave --out out (a resume "
+            "writes into the directory it resumes) or give the same directory"
+        )
+
+
+def _resumed_values(
+    run_dir: str, params_type: type, given: dict[str, Any]
+) -> tuple[dict[str, Any], str | None]:
+    """The parameters of the run in ``run_dir`` (its config.json) and the
+    backend it records (``None``: none); an option given on the command line
+    (not at its default) must agree with them."""
     from pathlib import Path
+
+    from .files import CorruptFile
+    from .output import read_config
 
     config_file = Path(run_dir) / "config.json"
     if not config_file.is_file():
         raise ValueError(f"--resume {run_dir!r} holds no run (no config.json)")
-    config = json.loads(config_file.read_text())
+    try:
+        config = read_config(run_dir)
+    except CorruptFile as error:
+        raise ValueError(f"--resume {run_dir!r}: {error}") from None
     defaults = params_type()
     values = dict(given)
     for name, value in given.items():
@@ -236,7 +259,13 @@ def _resumed_values(run_dir: str, params_type: type, given: dict[str, Any]) -> d
                 "allowed: the interrupted run's value (or leave it out)"
             )
         values[name] = config[name]
-    return values
+    backend = config.get("backend")
+    if backend is not None and backend not in backends.BACKENDS:
+        raise ValueError(
+            f"--resume {run_dir!r}: {str(config_file)!r} records backend {backend!r}, not one of "
+            f"{', '.join(backends.BACKENDS)}"
+        )
+    return values, backend
 
 
 def main(argv: Sequence[str] | None = None) -> int:

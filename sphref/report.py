@@ -18,13 +18,12 @@ Cost: negligible (records of a few hundred numbers).
 
 from __future__ import annotations
 
-import json
-import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Union
 
+from . import files
 from .markdown import Column
 
 #: what a table cell may hold
@@ -111,12 +110,11 @@ def json_ready(value: Any) -> Any:
 
 
 def write_json_atomically(path: Path, data: Any) -> None:
-    """Write ``data`` as JSON to ``path`` through a partial file renamed over
-    it, so that a reader sees the old file or the new one, never a part."""
+    """Write ``data`` as JSON to ``path`` atomically (:func:`sphref.files.write_json`:
+    a temporary file, ``fsync``, a rename), so that a reader sees the old file
+    or the new one, never a part."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(json_ready(data), indent=1, sort_keys=True) + "\n")
-    os.replace(partial, path)
+    files.write_json(path, json_ready(data), indent=1, sort_keys=True)
 
 
 def save_figure_data(image: Path, data: Mapping[str, Any], *, description: str) -> Path:

@@ -12,8 +12,11 @@ whole: its own exception, or any of its runs whose ``status.json`` says
 ``error``, ``running`` or ``interrupted``, leaves no ``result.json``, so the
 next reproduce runs it again (its whole runs are reused, an interrupted one
 resumes from its checkpoint). A ``result.json`` that does not validate is
-run again too. Ctrl-C stops the current run at a step boundary (exit status
-130); the same command resumes.
+run again too, as is a run whose ``status.json``, ``config.json``,
+checkpoint or other files do not validate. One reproduce writes into a
+directory at a time (:func:`sphref.files.locked`: a second exits with
+status 2 naming the holder's pid). Ctrl-C stops the current run at a step
+boundary (exit status 130); the same command resumes.
 
 Cost: ``--quick`` takes tens of minutes on two cores (the plan printed first
 gives the estimate of the one cost model, :mod:`sphref.guards`); ``--full``
@@ -25,13 +28,12 @@ runs the paper's resolutions (hours). Command::
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
-from . import backends, guards
+from . import backends, files, guards
 from .study import render, result
 from .study.cell import MODES, Cell, Context
 
@@ -103,13 +105,27 @@ def reproduce(
     ``only`` selects cells by name (opt-in cells run only when named here).
     ``backend``: the right-hand side of every run of every cell (each run's
     ``config.json`` records it). Returns the results of all finished cells,
-    keyed by name.
+    keyed by name. Holds the lock of ``out`` throughout
+    (:func:`sphref.files.locked`; each run locks its own folder too): a
+    second reproduce into ``out`` gets :class:`sphref.files.DirectoryLocked`.
     """
     if backend not in backends.BACKENDS:
         raise ValueError(f"backend must be one of {', '.join(backends.BACKENDS)}, got {backend!r}")
     cells = list(default_cells() if cells is None else cells)
     selected = select(cells, mode, only)
-    out.mkdir(parents=True, exist_ok=True)
+    with files.locked(out):
+        return _reproduce_locked(out, mode, cells, selected, log, backend)
+
+
+def _reproduce_locked(
+    out: Path,
+    mode: str,
+    cells: list[Cell],
+    selected: list[Cell],
+    log: Callable[[str], None],
+    backend: str,
+) -> dict[str, result.Stored]:
+    """:func:`reproduce` once ``out`` is locked."""
     results = load_results(out, cells, log)
     failed: list[str] = []
     todo = [c for c in selected if not (c.name in results and results[c.name].mode == mode)]
@@ -174,13 +190,13 @@ class CellsFailed(RuntimeError):
 def _run_statuses(cell_dir: Path) -> list[tuple[str, str, bool]]:
     """Each run folder under ``cell_dir`` as ``(folder, status, whole)``: whole
     when its ``status.json`` says ``ok`` or ``blew-up`` (a result to keep)."""
-    from .output import WHOLE_STATUSES
+    from .output import WHOLE_STATUSES, read_status
 
     found = []
     for status_file in sorted(cell_dir.rglob("status.json")):
         try:
-            status = str(json.loads(status_file.read_text()).get("status"))
-        except (OSError, ValueError):
+            status = str(read_status(status_file.parent)["status"])
+        except (OSError, ValueError):  # a corrupt status.json: not whole, so its run is run again
             status = "unreadable"
         whole = status in (*WHOLE_STATUSES, "blow-up")
         found.append((str(status_file.parent.relative_to(cell_dir)), status, whole))
@@ -263,6 +279,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
+    except files.DirectoryLocked as error:
+        print(f"sphref reproduce: error: {error}", file=sys.stderr)
+        return 2
     except CellsFailed as failure:
         print(f"sphref reproduce: {failure}; wrote {args.out / 'REPORT.md'}", file=sys.stderr)
         return 1

@@ -13,10 +13,10 @@ Cost: negligible (string formatting of a few hundred rows).
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from .. import files
 from . import tables, verdicts
 from .cell import Cell
 from .result import Block, CellResult, Figure, Heading, Stored, Table, Text, Verdicts
@@ -120,11 +120,9 @@ def report_markdown(out: Path, cells: Sequence[Cell], mode: str, results: Mappin
 
 
 def report(out: Path, cells: Sequence[Cell], mode: str, results: Mapping[str, Stored]) -> Path:
-    """Write ``out/REPORT.md`` atomically (a partial file renamed over it)."""
+    """Write ``out/REPORT.md`` atomically (:func:`sphref.files.write_text`)."""
     path = out / "REPORT.md"
-    partial = out / "REPORT.md.partial"
-    partial.write_text(report_markdown(out, cells, mode, results))
-    os.replace(partial, path)
+    files.write_text(path, report_markdown(out, cells, mode, results))
     return path
 
 

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
+from .. import files
 from ..output import RunNotFinished, RunRecord
 from ..running import resumable as _resumable
 from ..scenes import Scene, run_scene
@@ -72,7 +73,7 @@ def run_case(
     wanted = {**json.loads(json.dumps(dataclasses.asdict(params))), "backend": backend}
     try:
         done = RunRecord.load(run_dir)
-    except RunNotFinished:
+    except (RunNotFinished, ValueError):  # unfinished, or a corrupt file: run again
         done = None
     if done is not None and done.whole and all(done.config.get(k) == v for k, v in wanted.items()):
         return done  # only a whole result (ok or blew-up) of the same parameters is reused
@@ -102,7 +103,7 @@ def run_case(
             "t": math.nan,
         }
         run_dir.mkdir(parents=True, exist_ok=True)
-        (run_dir / "status.json").write_text(json.dumps(status, indent=2) + "\n")
+        files.write_json(run_dir / "status.json", status)
     return RunRecord.load(run_dir)
 
 

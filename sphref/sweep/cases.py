@@ -16,8 +16,12 @@ same cases in-process (:func:`run_serially`).
 its ``status.json`` says ``ok`` (or records the run's own blow-up:
 ``blow-up``/``blew-up``), its ``config.json`` holds exactly the parameters
 and backend asked for, and its ``row.json`` (the measured row, written last)
-is there; anything else — missing, ``running``, ``interrupted``, ``error``,
-other parameters — is run again from scratch.
+is there, whole, and still matches the case's files: ``row.json`` records
+the size and SHA-256 of every file the case produced (``files``) and the
+SHA-256 of its own contents (``row_sha256``), and reuse checks them all.
+Anything else — missing, ``running``, ``interrupted``, ``error``, other
+parameters, a file deleted, edited or corrupt — is run again from scratch
+(the case directory's lock held: :func:`sphref.files.locked`).
 
 **Cost measures.** ``cpu_seconds`` is the process CPU time of the run (all
 threads of the worker process, so it does not depend on how many runs share
@@ -25,7 +29,8 @@ the machine, unlike ``wall_seconds``); ``particle_steps`` is particles
 (fluid and boundary: both are in the pair sums) times steps, which does not
 depend on the machine at all.
 
-Cost: that of the runs; measuring a row is O(output rows + one snapshot).
+Cost: that of the runs; measuring a row is O(output rows + one snapshot);
+checking a reused case reads its files once (their SHA-256).
 """
 
 from __future__ import annotations
@@ -43,7 +48,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from .. import __version__, backends, solver
+from .. import __version__, backends, files, solver
 from ..output import RunNotFinished, RunRecord
 from ..scenes import CommonParams, get, run_scene
 from .measures import MEASURES, measures
@@ -175,57 +180,106 @@ def wanted_config(case: Case, backend: str) -> dict[str, Any]:
     return {**json.loads(json.dumps(dataclasses.asdict(case.params()))), "backend": backend}
 
 
+#: the keys row.json adds to the row: the case's file digests, its own checksum
+_ROW_RECORD_KEYS = ("files", "row_sha256")
+
+
+def _row_checksum(record: dict[str, Any]) -> str:
+    """SHA-256 of ``record`` (a row.json's contents but its checksum), canonical JSON."""
+    import hashlib
+
+    body = {k: v for k, v in record.items() if k != "row_sha256"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def read_row(case_dir: Path) -> dict[str, Any]:
+    """The row recorded in ``case_dir/row.json``, validated: its checksum and
+    every recorded file's size and SHA-256 must match.
+    :class:`sphref.files.CorruptFile` (one line naming the file) otherwise;
+    ``FileNotFoundError`` if there is none."""
+    row_file = case_dir / "row.json"
+    record: dict[str, Any] = files.read_json(row_file)
+    if record.get("row_sha256") != _row_checksum(record):
+        raise files.CorruptFile(f"{str(row_file)!r} does not match its own checksum (row_sha256)")
+    trouble = files.changed(case_dir, record.get("files"))
+    if trouble is not None:
+        raise files.CorruptFile(f"{str(row_file)!r}: {trouble}")
+    return {k: v for k, v in record.items() if k not in _ROW_RECORD_KEYS}
+
+
+def write_row(case_dir: Path, row: dict[str, Any]) -> None:
+    """``case_dir/row.json`` (atomically): ``row``, the size and SHA-256 of
+    every other file of the case (``files``) and its own checksum."""
+    record = json.loads(json.dumps(row, default=str))
+    record["files"] = files.digests(case_dir, skip=("row.json",))
+    record["row_sha256"] = _row_checksum(record)
+    files.write_json(case_dir / "row.json", record, sort_keys=True, default=str)
+
+
 def trusted_row(case: Case, case_dir: Path, backend: str) -> dict[str, Any] | None:
     """The row of a finished run of exactly ``case`` in ``case_dir``, or ``None``
-    (see the module docstring for what is trusted)."""
+    (see the module docstring for what is trusted; a corrupt file is not)."""
     try:
         record = RunRecord.load(case_dir)
-    except (RunNotFinished, ValueError, KeyError):
+    except (RunNotFinished, ValueError, KeyError, OSError):
         return None
     if record.status != "ok" and record.status not in _BLOW_UP_STATUSES:
         return None
     wanted = wanted_config(case, backend)
     if any(record.config.get(k) != v for k, v in wanted.items()):
         return None
-    row_file = case_dir / "row.json"
-    if not row_file.is_file():
+    try:
+        row = read_row(case_dir)
+    except (OSError, ValueError):  # missing, corrupt, or a file of the case deleted or edited
         return None
-    row: dict[str, Any] = json.loads(row_file.read_text())
     if row.get("case") != case.name:
         return None
     # the same case may sit elsewhere in a sweep whose axes grew
     return {**row, "index": case.index, "part": case.part}
 
 
+def _clear(path: Path) -> None:
+    """Remove everything in ``path`` but its lock file."""
+    for entry in path.iterdir():
+        if entry.name == files.LOCK_FILE:
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+
+
 def run_case(case: Case, case_dir: str, backend: str = backends.DEFAULT) -> dict[str, Any]:
     """Run ``case`` into ``case_dir`` (or reuse a trusted finished run there)
-    and return its row. Runs in whatever process the executor gives it; a
-    blow-up or an exception becomes the row's status, never an exception."""
+    and return its row. Runs in whatever process the executor gives it,
+    holding the case directory's lock; a blow-up or an exception becomes the
+    row's status, never an exception (but :class:`sphref.files.DirectoryLocked`
+    if another process holds the case directory)."""
     path = Path(case_dir)
-    row = trusted_row(case, path, backend)
-    if row is not None:
-        return {**row, "reused": True}
-    if path.exists():
-        shutil.rmtree(path)  # a stale, failed or interrupted run: start clean
-    scene = get(case.scene)
-    params = case.params()
-    import matplotlib
+    with files.locked(path, option="case directory"):
+        row = trusted_row(case, path, backend)
+        if row is not None:
+            return {**row, "reused": True}
+        _clear(path)  # a stale, failed, corrupt or interrupted run: start clean
+        scene = get(case.scene)
+        params = case.params()
+        import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot  # noqa: F401  imported once per process before the clock (the run's plot needs it)
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401  imported once per process before the clock (the run's plot needs it)
 
-    wall0, cpu0 = time.perf_counter(), time.process_time()
-    try:
-        run_scene(scene, params, path, overwrite=True, backend=backend)
-    except Exception as error:  # reported in results.csv, never hidden
-        path.mkdir(parents=True, exist_ok=True)
-        status = {"status": "error", "reason": f"{type(error).__name__}: {error}", "steps": 0, "t": math.nan}
-        (path / "status.json").write_text(json.dumps(status, indent=2) + "\n")
-    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
-    row = make_row(case, RunRecord.load(path), params, backend, wall_seconds=wall, cpu_seconds=cpu)
-    partial = path / "row.json.partial"
-    partial.write_text(json.dumps(row, indent=2, sort_keys=True, default=str) + "\n")
-    os.replace(partial, path / "row.json")
+        wall0, cpu0 = time.perf_counter(), time.process_time()
+        try:
+            run_scene(scene, params, path, overwrite=True, backend=backend)
+        except Exception as error:  # reported in results.csv, never hidden
+            path.mkdir(parents=True, exist_ok=True)
+            reason = f"{type(error).__name__}: {error}"
+            files.write_json(
+                path / "status.json", {"status": "error", "reason": reason, "steps": 0, "t": None}
+            )
+        wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+        row = make_row(case, RunRecord.load(path), params, backend, wall_seconds=wall, cpu_seconds=cpu)
+        write_row(path, row)
     return {**row, "reused": False}
 
 

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import NoReturn, Sequence
 
-from .. import backends
+from .. import backends, files
 
 EXIT_OK, EXIT_CASE_ERRORS, EXIT_USAGE = 0, 1, 2
 
@@ -120,9 +120,13 @@ def sweep_main(argv: Sequence[str]) -> int:
         backends.require(backend)
     except ImportError as error:
         return _fail(prog, str(error))
-    print(f"{prog}: {backend_line}", flush=True)
-    with engine.executor(workers, args.dask) as (pool, description):
-        rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=backend)
+    try:
+        with files.locked(args.out):  # before an executor starts: a second sweep into DIR stops here
+            print(f"{prog}: {backend_line}", flush=True)
+            with engine.executor(workers, args.dask) as (pool, description):
+                rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=backend)
+    except files.DirectoryLocked as error:
+        return _fail(prog, str(error))
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "blew-up", "error")}
     print(
         f"sphref sweep {sweep.name}: {counts['ok']} ok, {counts['blew-up']} blew up, "

@@ -16,8 +16,14 @@ so every executor gives the same rows, to the bit, apart from the timings
 (:data:`~sphref.sweep.cases.TIMING_COLUMNS`).
 
 Resume: a case whose directory holds a trusted finished run of exactly that
-case is not run again (:func:`sphref.sweep.cases.trusted_row`); the
-others (never started, interrupted, errors) are.
+case is not run again (:func:`sphref.sweep.cases.trusted_row`: its files
+still match the digests its ``row.json`` records); the others (never
+started, interrupted, errors, files deleted, edited or corrupt) are.
+
+One writer: a sweep holds the lock of ``DIR`` while it runs, and each case
+the lock of its own folder (:func:`sphref.files.locked`); a second sweep
+into ``DIR`` is refused at once with the holder's pid. Every file is
+written atomically (:mod:`sphref.files`).
 
 Cost: that of the cases, divided among the workers; the bookkeeping is
 O(cases) per finished case.
@@ -29,16 +35,14 @@ import concurrent.futures as cf
 import contextlib
 import csv
 import dataclasses
-import json
 import math
-import os
 import sys
 import time
 from concurrent.futures import Executor, Future
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence, TypeVar
 
-from .. import backends
+from .. import backends, files
 from ..scenes import get
 from .cases import COLUMNS, RESULT_COLUMNS, Case, Sweep, check, expand, machine, run_case, trusted_row
 from .measures import MEASURES
@@ -116,14 +120,12 @@ def _cell(value: Any) -> str:
 
 
 def write_results(path: Path, header: Sequence[str], rows: Sequence[dict[str, Any]]) -> None:
-    """``results.csv``: ``rows`` in case order (written whole, then moved into place)."""
-    partial = path.with_suffix(".csv.partial")
-    with open(partial, "w", newline="") as handle:
+    """``results.csv``: ``rows`` in case order (written whole, atomically: :mod:`sphref.files`)."""
+    with files.atomic_write(path, "w") as handle:
         writer = csv.writer(handle)
         writer.writerow(header)
         for row in sorted(rows, key=lambda r: int(r["index"])):
             writer.writerow([_cell(row.get(c)) for c in header])
-    os.replace(partial, path)
 
 
 def read_results(path: Path) -> list[dict[str, Any]]:
@@ -179,10 +181,26 @@ def run(
     log: Callable[[str], None] = lambda line: print(line, file=sys.stderr, flush=True),
 ) -> list[dict[str, Any]]:
     """Run every case of ``sweep`` not already done in ``out`` on ``pool``;
-    returns the rows in case order (``results.csv`` holds the same)."""
+    returns the rows in case order (``results.csv`` holds the same).
+
+    Holds the lock of ``out`` throughout (:func:`sphref.files.locked`; each
+    case also locks its own folder): a second sweep into ``out`` gets
+    :class:`sphref.files.DirectoryLocked` naming this process's pid."""
     cases = expand(sweep)
     check(cases)
-    out.mkdir(parents=True, exist_ok=True)
+    with files.locked(out):
+        return _run_locked(sweep, cases, out, pool, pool_description, backend, log)
+
+
+def _run_locked(
+    sweep: Sweep,
+    cases: list[Case],
+    out: Path,
+    pool: Executor,
+    pool_description: str,
+    backend: str,
+    log: Callable[[str], None],
+) -> list[dict[str, Any]]:
     (out / "cases").mkdir(exist_ok=True)
     meta = {
         **_describe(sweep),
@@ -190,7 +208,7 @@ def run(
         "machine": machine(),
         "executor": pool_description,
     }
-    (out / "sweep.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    files.write_json(out / "sweep.json", meta, sort_keys=True)
     header = columns(cases)
     rows: dict[int, dict[str, Any]] = {}
     reused = 0
