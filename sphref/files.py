@@ -36,6 +36,7 @@ import hashlib
 import json
 import os
 import tempfile
+import time
 from pathlib import Path
 from typing import IO, Any, Iterator
 
@@ -236,12 +237,24 @@ def holder(folder: str | os.PathLike[str]) -> int | None:
             fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
         except OSError as error:
             if error.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                return _pid_in(fd)
+                return _holder_pid(fd)
             return None
         fcntl.flock(fd, fcntl.LOCK_UN)
         return None
     finally:
         os.close(fd)
+
+
+def _holder_pid(fd: int) -> int:
+    """The pid in a held lock file (the holder writes it just after it locks:
+    read again for up to a second while it is empty; -1 if still none)."""
+    pid = _pid_in(fd)
+    for _ in range(100):
+        if pid >= 0:
+            break
+        time.sleep(0.01)
+        pid = _pid_in(fd)
+    return pid
 
 
 def _pid_in(fd: int) -> int:
@@ -284,7 +297,7 @@ def locked(folder: str | os.PathLike[str], *, option: str = "--out") -> Iterator
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as error:
-            pid = _pid_in(fd)
+            pid = _holder_pid(fd)
             os.close(fd)
             if error.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
                 raise DirectoryLocked(locked_message(folder, pid, option)) from None

@@ -223,6 +223,8 @@ class RunWriter:
         self._csv_file = open(self.out_dir / "timeseries.csv", "w", newline="")
         self._csv_file.write("".join(self._csv_text))
         self._csv_file.flush()
+        #: bytes of whole rows on disk in the live time series
+        self._flushed = len("".join(self._csv_text).encode())
 
     def _resume_snapshots(self, resume: dict[str, Any]) -> None:
         """Keep the snapshot files the checkpoint recorded; remove later ones
@@ -301,6 +303,7 @@ class RunWriter:
         self._csv_text.append(text)
         self._csv_file.write(text)
         self._csv_file.flush()
+        self._flushed += len(text.encode())
 
     def _snapshot(self, sim: Simulation) -> None:
         p = sim.particles
@@ -365,7 +368,12 @@ class RunWriter:
             except OSError as error:
                 if status != "error":
                     raise
-                lost.append(f"{name} not written ({error.strerror or error})")
+                if name == "timeseries.csv":  # the rows on disk stay, without a half-written one
+                    with contextlib.suppress(OSError):
+                        os.truncate(self.out_dir / name, self._flushed)
+                    lost.append(f"{name} holds the rows written before ({error.strerror or error})")
+                else:
+                    lost.append(f"{name} not written ({error.strerror or error})")
         if lost:
             reason = "; ".join([reason or "error", *lost])
         write_status(

@@ -70,5 +70,9 @@ def output_bytes(run_dir: Path, name: str) -> dict[str, bytes]:
     """The bytes of a run's file ``name``, or of every file under the folder ``name``, by path."""
     target = run_dir / name
     if target.is_dir():
-        return {p.relative_to(run_dir).as_posix(): p.read_bytes() for p in sorted(target.rglob("*"))}
+        return {
+            p.relative_to(run_dir).as_posix(): p.read_bytes()
+            for p in sorted(target.rglob("*"))
+            if p.is_file()
+        }
     return {name: target.read_bytes()}
