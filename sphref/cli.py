@@ -79,7 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
         "run",
         help="run one scene and write its outputs",
         description="Run one scene (docs/scenes.md) and write config.json, "
-        "timeseries.csv, snapshots.npz and max_speed.png.",
+        "timeseries.csv, snapshots/ and max_speed.png.",
     )
     scene_parsers = run.add_subparsers(dest="scene", metavar="SCENE", parser_class=_OneLineParser)
     for name, scene in sorted(scenes.SCENES.items()):
