@@ -111,7 +111,6 @@ def load(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
     file) if it is unreadable, of another format version, or inconsistent:
     a missing array or field, a time, step count or time step that is not
     finite, non-finite particle values, or arrays whose lengths disagree."""
-    import zipfile
 
     path = Path(out_dir) / FILE
     if not path.is_file():
@@ -120,7 +119,7 @@ def load(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {name: data[name] for name in data.files}
-    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
+    except Exception as error:  # any damage (zip structure, npy header, member data): not a run's file
         raise files.CorruptFile(f"{where} is not a readable checkpoint ({type(error).__name__})") from None
     if "meta" not in arrays:
         raise files.CorruptFile(f"{where} holds no meta record; it is not a checkpoint")
@@ -160,8 +159,18 @@ def _validate(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]])
         value = meta.get(key)
         if not isinstance(value, kinds) or (isinstance(value, bool) and bool not in kinds):
             raise fail(f"{key} is {value!r}")
+    for key in ("t", "dt", "wall_seconds"):
+        try:
+            float(meta.get(key, 0.0))
+        except (TypeError, ValueError, OverflowError):
+            raise fail(f"{key} is {meta.get(key)!r}, not a number") from None
     if not np.isfinite(meta["t"]):
         raise fail(f"t is {meta['t']!r}, not finite")
+    timers = meta.get("timers", {})
+    if not isinstance(timers, dict) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in timers.values()
+    ):
+        raise fail(f"timers is {timers!r}, not seconds by name")
     if meta["step_count"] < 0 or meta["n_builds"] < 0:
         raise fail(f"step_count = {meta['step_count']!r}, n_builds = {meta['n_builds']!r}, not counts")
     if meta["step_count"] > 0 and not (np.isfinite(meta["dt"]) and meta["dt"] > 0):
@@ -196,6 +205,14 @@ def _validate(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]])
     for key, kinds in writer_checks:
         if not isinstance(writer.get(key), kinds):
             raise fail(f"writer.{key} is {writer.get(key)!r}")
+    columns = writer.get("columns")
+    if not (columns is None or (isinstance(columns, list) and all(isinstance(c, str) for c in columns))):
+        raise fail(f"writer.columns is {columns!r}, not a list of names")
+    if not all(
+        isinstance(row, dict) and all(isinstance(row.get(k), (int, float)) for k in ("t", "max_speed"))
+        for row in writer["rows"]
+    ):
+        raise fail("writer.rows is not a list of rows with t and max_speed")
     if meta["version"] >= 2:
         records = writer.get("snapshot_files")
         if not isinstance(records, list) or not all(

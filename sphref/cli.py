@@ -148,14 +148,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from . import scenes
+    from . import files, scenes
     from .interrupt import RunInterrupted
     from .running import prepare_out_dir
 
     scene = scenes.get(args.scene)
     names = [f.name for f in dataclasses.fields(scene.Params)]
     prog = f"sphref run {args.scene}"
-    out = (args.out or f"runs/{args.scene}") if args.resume is None else args.resume
+    out = args.resume if args.resume is not None else f"runs/{args.scene}" if args.out is None else args.out
     try:
         values = {n: getattr(args, n) for n in names}
         stored_backend = None
@@ -175,6 +175,9 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         else:
             backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)  # an optional backend's missing dependency, likewise
+        held = files.holder(out) if args.resume is not None else None
+        if held is not None:  # named as the user wrote it (prepare_out_dir says --out)
+            raise files.DirectoryLocked(files.locked_message(out, held, "--resume"))
         prepare_out_dir(out, overwrite=args.force or args.resume is not None)
         print(f"{prog}: {backend_line}", flush=True)
         if args.paraview:

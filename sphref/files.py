@@ -56,9 +56,14 @@ class DirectoryLocked(ValueError):
 
 
 def _fsync_directory(folder: Path) -> None:
+    """Make a rename in ``folder`` durable (a file system that cannot sync a
+    directory, EINVAL, is left as it is)."""
     fd = os.open(folder, os.O_RDONLY)
     try:
         os.fsync(fd)
+    except OSError as error:
+        if error.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
     finally:
         os.close(fd)
 

@@ -157,6 +157,12 @@ def read_status(out_dir: str | os.PathLike[str]) -> dict[str, Any]:
             raise files.CorruptFile(
                 f"{str(path)!r}: {key} is {status[key]!r}, not a {' or '.join(k.__name__ for k in kinds)}"
             )
+    for key in ("t", "wall_seconds"):
+        if isinstance(status.get(key), int) and not isinstance(status[key], bool):
+            try:
+                float(status[key])
+            except OverflowError:
+                raise files.CorruptFile(f"{str(path)!r}: {key} is an integer too large for a time") from None
     if isinstance(status.get("steps"), int) and status["steps"] < 0:
         raise files.CorruptFile(f"{str(path)!r}: steps is {status['steps']!r}, not a count >= 0")
     return status
@@ -563,7 +569,7 @@ class RunRecord:
         t, wall = status.get("t"), status.get("wall_seconds")
         try:
             blow_up_t = float(blow_up.get("t", math.nan))
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise files.CorruptFile(
                 f"{str(status_file)!r}: blow_up.t is {blow_up.get('t')!r}, not a number"
             ) from None
@@ -675,12 +681,11 @@ def load_snapshots(out_dir: str | os.PathLike[str]) -> Snapshots | None:
 
 def _read_npz(path: Path) -> dict[str, NDArray[Any]]:
     """Every array of the ``.npz`` at ``path`` (:class:`sphref.files.CorruptFile` if unreadable)."""
-    import zipfile
 
     try:
         with np.load(path, allow_pickle=False) as data:
             return {name: data[name] for name in data.files}
-    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
+    except Exception as error:  # any damage (zip structure, npy header, member data): not a run's file
         raise files.CorruptFile(f"{str(path)!r} is not a readable .npz ({type(error).__name__})") from None
 
 

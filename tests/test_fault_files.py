@@ -575,3 +575,26 @@ def test_atomic_write_leaves_the_old_file_when_the_writer_fails(tmp_path):
         raise RuntimeError("stop")
     assert json.loads(target.read_text()) == {"a": 1}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.json"]
+
+
+def test_sphref_sweep_reruns_a_case_whose_row_json_is_truncated(tmp_path, capsys):
+    """Checked by: a truncated row.json in a sweep directory is re-run, not a traceback."""
+    toml = tmp_path / "s.toml"
+    toml.write_text(
+        'scene = "lamb-oseen"\n[fixed]\ndomain = "square"\ndomain_size = 4.8\nend_time = 0.1\n'
+        "output_interval = 0.1\nsnapshot_interval = 0.1\n[axes]\ndx = [0.4]\n"
+    )
+    out = tmp_path / "sweep"
+    assert cli.main(["sweep", str(toml), "--out", str(out), "--backend", "numpy"]) == 0
+    first = (out / "results.csv").read_text()
+    (row_file,) = out.glob("cases/*/row.json")
+    row_file.write_bytes(row_file.read_bytes()[:25])
+    capsys.readouterr()
+    assert cli.main(["sweep", str(toml), "--out", str(out), "--backend", "numpy"]) == 0
+    err = capsys.readouterr().err
+    assert "0 already done, 1 to run" in err and "Traceback" not in err
+    assert json.loads(row_file.read_text())["status"] == "ok"
+    header, row = first.splitlines()
+    again = (out / "results.csv").read_text().splitlines()
+    assert again[0] == header and len(again) == 2
+    assert sorted(p.name for p in out.iterdir()) == ["cases", "results.csv", "sweep.json"]  # lock released
