@@ -196,6 +196,15 @@ def _validate(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]])
         raise fail(f"the neighbour pairs have shapes {i.shape} and {j.shape}")
     if i.size and (min(int(i.min()), int(j.min())) < 0 or max(int(i.max()), int(j.max())) >= n):
         raise fail(f"a neighbour pair names a particle outside 0..{n - 1}")
+
+
+def _validate_writer(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]]) -> None:
+    """:class:`sphref.files.CorruptFile` if the writer's state a resume
+    continues (rows, time series text, snapshot records) is not one."""
+
+    def fail(what: str) -> files.CorruptFile:
+        return files.CorruptFile(f"{where}: {what}; allowed: a checkpoint written by a run (remove it)")
+
     writer = meta["writer"]
     writer_checks: tuple[tuple[str, tuple[type, ...]], ...] = (
         ("rows", (list,)),
@@ -231,10 +240,13 @@ def _validate(where: str, meta: dict[str, Any], arrays: dict[str, NDArray[Any]])
                 raise fail(f"the array snapshot_{key} is missing")
 
 
-def verify_snapshots(out_dir: str | os.PathLike[str], checkpoint: dict[str, Any]) -> None:
-    """:class:`sphref.files.CorruptFile` naming the first snapshot file the
-    checkpoint recorded that is missing or no longer holds the recorded bytes
-    (a resume continues those files). O(their bytes)."""
+def check_resumable(out_dir: str | os.PathLike[str], checkpoint: dict[str, Any]) -> None:
+    """:class:`sphref.files.CorruptFile` naming the file if a loaded
+    checkpoint cannot be resumed: its writer's state (rows, time series
+    text, snapshot records) is not one, or a snapshot file it recorded is
+    missing or no longer holds the recorded bytes (a resume continues those
+    files). O(their bytes)."""
+    _validate_writer(repr(str(Path(out_dir) / FILE)), checkpoint["meta"], checkpoint["arrays"])
     records = checkpoint["meta"]["writer"].get("snapshot_files", [])
     folder = Path(out_dir) / SNAPSHOT_FOLDER
     for record in records:

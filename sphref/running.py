@@ -287,7 +287,7 @@ def _resumable_checkpoint(path: Path, config: dict[str, Any], sim: Simulation) -
         except FileNotFoundError:
             raise ValueError(f"{where} holds no checkpoint ({checkpoint.FILE}) to resume") from None
         read_config(path)
-        checkpoint.verify_snapshots(path, saved)
+        checkpoint.check_resumable(path, saved)
     except files.CorruptFile as error:
         raise files.CorruptFile(f"{where}: {error}") from None
     except FileNotFoundError as error:
@@ -324,7 +324,8 @@ def resumable(out_dir: str | os.PathLike[str], params: RunParams | None = None) 
     try:
         if read_status(path).get("status") not in ("running", "interrupted"):
             return False
-        checkpoint.load(path)  # a checkpoint that does not validate is no run to resume
+        # a checkpoint that does not validate is no run to resume
+        checkpoint.check_resumable(path, checkpoint.load(path))
         if params is None:
             return True
         config = read_config(path)

@@ -184,6 +184,27 @@ def test_a_sweep_case_runs_inside_the_sweep_lock(tmp_path):
     assert row["status"] == "ok"
 
 
+def test_a_reproduce_holds_its_directory_while_its_runs_and_sweep_cases_lock_their_own(tmp_path):
+    """Nested writers: the reproduce's lock on DIR, a run's on its folder and
+    a sweep case's on its folder, all in one process, do not deadlock."""
+    from sphref.study.cell import Cell
+    from sphref.study.result import CellResult, Text
+    from sphref.study.runs import run_case
+
+    seen: list[str] = []
+
+    def cell(ctx):
+        assert (tmp_path / files.LOCK_FILE).read_text().strip() == str(os.getpid())
+        record = run_case(lamb_oseen.LambOseen(), SMALL, ctx.dir / "run", backend="numpy", log=lambda _: None)
+        row = sweep_cases.run_case(CASE, str(ctx.dir / "cases" / CASE.name), "numpy")
+        seen.append(f"{record.outcome} {row['status']}")
+        return CellResult((Text("nested"),))
+
+    reproduce.reproduce(tmp_path, "quick", cells=[Cell("nested", "Test", cell)], log=lambda _: None)
+    assert seen == ["ok ok"]
+    assert not list(tmp_path.rglob(files.LOCK_FILE))  # every lock released
+
+
 # -- rows 8, 9, 10, 13: files read back, --resume -----------------------------------------
 
 

@@ -129,7 +129,7 @@ def test_a_checkpoint_with_flipped_bytes_loads_or_is_refused(checkpointed, flips
     try:
         target.write_bytes(bytes(data))
         try:
-            checkpoint.load(checkpointed)
+            checkpoint.check_resumable(checkpointed, checkpoint.load(checkpointed))
         except files.CorruptFile as error:
             assert checkpoint.FILE in str(error) and "\n" not in str(error)
     finally:

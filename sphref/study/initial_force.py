@@ -43,6 +43,7 @@ import numpy as np
 
 from .. import _checks, kernel, layouts, viscosity
 from .._types import FloatArray
+from ..output import save_figure
 from ..scenes.rigid_rotation import BOUNDARY_ROWS, H_OVER_DR
 from . import paper, tables, verdicts
 from .result import Block, Table, Text, save_figure_data
@@ -433,7 +434,7 @@ def plot_initial_force_profiles(
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles=handles, labels=labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     save_figure_data(
         path,

@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..output import RunRecord
+from ..output import RunRecord, save_figure
 from . import paper, tables, verdicts
 from .cell import Cell, Context
 from .result import Block, CellResult, Figure, Heading, Table, Text, Verdicts, figure, save_figure_data
@@ -483,7 +483,7 @@ def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> tuple[
         fontsize=10,
     )
     fig.tight_layout(rect=(0, 0.06, 1, 0.96))
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     data = save_figure_data(
         path,
@@ -584,7 +584,7 @@ def _plot_domain_size(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> 
     axes[0, 0].set_ylabel("max-speed error vs exact [%]")
     fig.suptitle("Lamb–Oseen domain size (circle, dx = 0.2 m)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     data = save_figure_data(
         path,

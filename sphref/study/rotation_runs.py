@@ -27,7 +27,7 @@ from analytic import rigid_rotation as continuum_disc
 
 from .. import diagnostics
 from .._types import FloatArray
-from ..output import RunRecord
+from ..output import RunRecord, save_figure
 from ..particles import Particles
 from ..scenes.rigid_rotation import CENTRE_PARTICLE
 from . import paper, tables
@@ -326,7 +326,7 @@ def plot_runs(
     if continuum:
         fig.suptitle(continuum.lstrip("; "), fontsize=9)
     fig.tight_layout(rect=(0, 0.03 + 0.025 * math.ceil(len(labels) / 2), 1, 0.97))
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     explained = (
         "error: |v_theta / (Omega r) - 1| [-] of the bin means at error_r [m] (drawn + 1e-16 on the log "

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from .. import backends
-from ..output import RunRecord
+from ..output import RunRecord, save_figure
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
 from ..scenes.spin_down import Params, exact_v_theta, wall_radius
@@ -252,7 +252,7 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
         axis_err.axhline(0.0, color="k", lw=0.8)
         axis_err.set(xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     save_figure_data(
         path,

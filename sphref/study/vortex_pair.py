@@ -62,7 +62,7 @@ import numpy as np
 
 from .. import layouts
 from .._types import FloatArray
-from ..output import RunRecord
+from ..output import RunRecord, save_figure
 from . import paper, tables, verdicts
 from .cell import Cell, Context
 from .result import Block, CellResult, Figure, Heading, Table, Text, Verdicts, figure, save_figure_data
@@ -193,7 +193,7 @@ def _plot(
     fig.legend(loc="lower center", ncol=min(4, len(curves) + 1), fontsize=8, frameon=False)
     rows_of_legend = math.ceil((len(curves) + 1) / min(4, len(curves) + 1))
     fig.tight_layout(rect=(0, 0.05 * rows_of_legend + 0.02, 1, 1))
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)  # atomically
     plt.close(fig)
     data = save_figure_data(
         path,

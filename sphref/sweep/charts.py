@@ -38,6 +38,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..markdown import Column, format_number
+from ..output import save_figure
 from ..report import Heading, ReportBlock, Table, Text, figure, save_figure_data
 from ..scenes import get
 
@@ -237,7 +238,7 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
         )
     fig.suptitle(f"{scene}: error against cost; cost measured with {where}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)  # atomically
     plt.close(fig)
     curves = {}
     for term, group in sorted(_by(mine, "viscous_term").items()):
@@ -467,7 +468,7 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
     )
     fig.suptitle(f"stability map, {term}\n(runs: {where})", fontsize=9)
     fig.tight_layout(rect=(0, 0.1, 1, 0.93))
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)  # atomically
     plt.close(fig)
     panels_data = {}
     for part, group in parts.items():

@@ -201,6 +201,7 @@ def _run_locked(
     backend: str,
     log: Callable[[str], None],
 ) -> list[dict[str, Any]]:
+    """:func:`run` once ``out`` is locked."""
     (out / "cases").mkdir(exist_ok=True)
     meta = {
         **_describe(sweep),
