@@ -24,11 +24,12 @@ building a layout and checking its start state are O(N); a run costs what
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from dataclasses import dataclass, field
 from typing import Any, Callable, ClassVar, Generic, TypeVar
 
-from .. import _checks, backends, diagnostics, eos, guards, running, viscosity
+from .. import _checks, backends, diagnostics, eos, guards, kernel, running, viscosity
 from ..particles import Particles
 from ..running import Setup
 from ..solver import Limits, Physics, RunResult
@@ -118,6 +119,27 @@ class WalledParams(CommonParams):
         choices=WALL_VISCOSITY,
         check=None,
     )
+    allow_thin_wall: bool = param(
+        False,
+        "allow a wall of fewer --boundary-rows than the kernel support 3h spans (ceil(3 h/dx) rows): "
+        "fluid particles at the wall then miss neighbours beyond it (for showing what a thin wall does)",
+        check=None,
+    )
+
+
+def min_wall_rows(h_over_dx: float, *, even: bool = False) -> int:
+    """Fewest boundary rows a wall needs to fill the kernel's support:
+    ``ceil(3 h / dx)`` (:data:`sphref.kernel.SUPPORT_RADIUS_IN_H` = 3), the
+    next even number when the layout takes only even counts (``even``).
+    A fluid particle at the wall then finds boundary particles over its whole
+    support; a thinner wall leaves the outer part of the support empty, so the
+    pressure and viscous sums there miss neighbours (a density deficit and a
+    weaker pressure reaction at the wall). ``3 h / dx`` is rounded to 9 digits
+    before the ceiling so that float round-off does not add a row
+    (h/dx = 1.33: 3.99 -> 4; h/dx = 2: exactly 6). Cost: O(1)."""
+    reach = round(kernel.SUPPORT_RADIUS_IN_H * float(h_over_dx), 9)
+    rows = math.ceil(reach)
+    return rows + rows % 2 if even else rows
 
 
 #: A scene's parameters type: :class:`CommonParams` or a subclass.
@@ -163,9 +185,32 @@ class Scene(Generic[ParamsT]):
         # finds where the leap-frog fails; a step that is not finite is refused below
         self.refuse_if_too_big(params)
         self.check(params)
+        self.refuse_thin_wall(params)
 
     def check(self, params: ParamsT) -> None:
         """Scene-specific checks (override)."""
+
+    # -- wall thickness ---------------------------------------------------------
+
+    #: the scene's layout takes only an even number of boundary rows
+    even_wall_rows: ClassVar[bool] = False
+
+    def refuse_thin_wall(self, params: ParamsT) -> None:
+        """Raise ``ValueError`` if the wall has fewer rows than the kernel's
+        support spans (:func:`min_wall_rows`), unless ``allow_thin_wall``; a
+        scene without ``boundary_rows``, and a scene's no-wall setting
+        ``boundary_rows = 0``, pass (whether 0 is allowed is the scene's
+        :meth:`check`). Runs after the other checks, on valid numbers."""
+        rows = getattr(params, "boundary_rows", None)
+        if not rows or getattr(params, "allow_thin_wall", False) or not math.isfinite(params.h_over_dx):
+            return
+        needed = min_wall_rows(params.h_over_dx, even=self.even_wall_rows)
+        if rows < needed:
+            reach = kernel.SUPPORT_RADIUS_IN_H * params.h_over_dx
+            raise ValueError(
+                f"--boundary-rows {rows!r} is thinner than the kernel support 3h = {reach:.6g} dx "
+                f"(--h-over-dx {params.h_over_dx:g}): at least {needed} rows, or --allow-thin-wall"
+            )
 
     # -- cost guards (sphref.guards) -------------------------------------------
 

@@ -149,6 +149,7 @@ class LambOseen(Scene[Params]):
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
 
     size_parameters = ("dx", "domain_size", "boundary_rows")
+    even_wall_rows = True
 
     def check(self, params: Params) -> None:
         check_domain(params)

@@ -2,8 +2,10 @@
 Tables II–IV, Figs 2, 3, 5).
 
 The disc (``R = 1``, ``nr`` rings, ``dr = R/nr``, ``h = 1.33 dr``) rotates
-at ``v = Omega x r`` from a uniform density ``rho_0``, inside three
-boundary rows that rotate at ``Omega r`` — ``fixed`` (fb: positions fixed,
+at ``v = Omega x r`` from a uniform density ``rho_0``, inside boundary
+rows (default 4, the fewest that fill the kernel support 3h; the paper's
+three with ``allow_thin_wall``, :data:`PAPER_WALL`) that rotate at
+``Omega r`` — ``fixed`` (fb: positions fixed,
 velocity prescribed) or ``moving`` (mpb: positions rotate rigidly) — to
 ``t = 4 pi`` with ``c = 10`` and the EOS setting of each table (the paper
 tables' data, :mod:`sphref.study.paper`). ``nu`` is not in the scan: default
@@ -21,7 +23,8 @@ The radial ``v_theta`` profile is binned on the rings.
 (this one and :mod:`sphref.scenes.spin_down`).
 
 Cost: about ``4 pi / (0.125 h / c)`` steps (16600 at nr = 22, 2030
-particles; 33000 at nr = 44, 7065 particles); the time per particle-step:
+particles with the paper's three rows, 2206 with four; 33000 at nr = 44,
+7065 particles with three rows); the time per particle-step:
 benchmarks/STUDY_RESULTS.md.
 Command: ``sphref run rigid-rotation --n-rings 22 --viscous-term morris --out DIR``.
 """
@@ -37,12 +40,21 @@ from .. import diagnostics, layouts, particles, viscosity
 from ..boundaries import Wall
 from ..running import Setup
 from . import register
-from ._base import Scene, WalledParams, param
+from ._base import Scene, WalledParams, min_wall_rows, param
 
 #: The paper's ratio of smoothing length to ring spacing.
 H_OVER_DR = 1.33
-#: Boundary rows of the rotating wall (docs/equations.md#boundaries).
-BOUNDARY_ROWS = 3
+#: The paper's wall (§5.3.1): "the last three rows of boundary fluid particles
+#: are placed outside the domain and form the rotating boundary".
+PAPER_BOUNDARY_ROWS = 3
+#: Default boundary rows of the wall: the fewest that fill the kernel support
+#: at h = 1.33 dr (ceil(3.99) = 4; docs/equations.md#boundaries). The paper's
+#: three rows leave the outer 0.99 dr of a wall particle's neighbours' support empty.
+BOUNDARY_ROWS = min_wall_rows(H_OVER_DR)
+#: The paper's wall as scene options (three rows, allowed thinner than the
+#: support): the setting the study's ring-disc cells run (docs/scenes.md).
+#: (:class:`PaperParams` has it as defaults.)
+PAPER_WALL: dict[str, Any] = {"boundary_rows": PAPER_BOUNDARY_ROWS, "allow_thin_wall": True}
 #: Index of the particle that starts at the disc centre in a rings layout.
 CENTRE_PARTICLE = 0
 
@@ -91,6 +103,24 @@ class Params(WalledParams):
         False,
         "count the centre particle as the first of the nr rings: fluid rings at dr .. (nr - 1) dr, "
         "the wall's first row at R (the reading that gives the paper's Fig. 3 level of L(0))",
+        check=None,
+    )
+
+
+@dataclass(frozen=True)
+class PaperParams(Params):
+    """:class:`Params` in the paper's §5.3.1 wall setting: three boundary rows
+    (:data:`PAPER_BOUNDARY_ROWS`), allowed thinner than the kernel support
+    (4 rows at h = 1.33 dr). The study's rigid-rotation cells run these."""
+
+    boundary_rows: int = param(
+        PAPER_BOUNDARY_ROWS,
+        "rows of boundary particles rotating at Omega r (0: a free disc, no wall)",
+        check="whole",
+    )
+    allow_thin_wall: bool = param(
+        True,
+        "allow a wall of fewer rows than the kernel support 3h spans (the paper's three rows)",
         check=None,
     )
 

@@ -248,6 +248,7 @@ class VortexPair(Scene[Params]):
     Params: TypeAlias = Params  # the class attribute, also the annotations' name in the class
 
     size_parameters = ("dx", "domain_size", "boundary_rows")
+    even_wall_rows = True
 
     def estimated_particles(self, params: Params) -> float:
         return estimated_circle_or_square(params, square=False)

@@ -43,7 +43,8 @@ import numpy as np
 
 from .. import _checks, kernel, layouts, viscosity
 from .._types import FloatArray
-from ..scenes.rigid_rotation import BOUNDARY_ROWS, H_OVER_DR
+from ..scenes.rigid_rotation import H_OVER_DR
+from ..scenes.rigid_rotation import PAPER_BOUNDARY_ROWS as BOUNDARY_ROWS
 from . import paper, tables, verdicts
 from .result import Block, Table, Text, save_figure_data
 

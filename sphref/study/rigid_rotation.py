@@ -43,7 +43,7 @@ from analytic import rigid_rotation as continuum
 from .. import _checks, backends
 from ..output import RunRecord
 from ..scenes import prepare, rigid_rotation, run_scene
-from ..scenes.rigid_rotation import Params, resolved
+from ..scenes.rigid_rotation import PaperParams, Params, resolved
 from . import paper, tables, verdicts
 from .cell import Cell, Context
 from .result import Block, CellResult, Heading, Table, Text, Verdicts, figure
@@ -108,7 +108,7 @@ BOTH_WAYS_TABLES = ("III", "IV")
 
 
 #: the default of :func:`run` (a frozen dataclass: one shared instance is safe)
-_DEFAULT_PARAMS = Params()
+_DEFAULT_PARAMS = PaperParams()
 
 
 def run(
@@ -168,7 +168,7 @@ def run_table(
     eos_key, delta_rho = EOS_SETTINGS[_checks.choice("table", table, tuple(EOS_SETTINGS))]
     results = []
     for model, n_rings, boundary in cells if cells is not None else paper_cells(table):
-        params = Params(
+        params = PaperParams(
             viscous_term=model,
             eos=eos_key,
             delta_rho=delta_rho,
@@ -320,7 +320,7 @@ def initial_angular_momentum_readings(n_rings: Sequence[int] = (22, 44, 88)) -> 
     for n in n_rings:
         row: dict[str, Any] = {"nr": n}
         for centre_is_ring in (False, True):
-            params = Params(n_rings=n, delta_rho=0.0, centre_is_ring=centre_is_ring)
+            params = PaperParams(n_rings=n, delta_rho=0.0, centre_is_ring=centre_is_ring)
             setup = prepare(rigid_rotation.RigidRotation(), params)
             p = setup.particles
             fluid = ~p.is_boundary
@@ -518,7 +518,7 @@ def _sensitivity_runs(mode: str) -> list[Params]:
     """The runs of the viscosity-sensitivity cell in ``mode`` (before :data:`OVERRIDES`)."""
     end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
     return [
-        Params(viscous_term=term, n_rings=QUICK_RINGS, nu=nu, end_time=end)
+        PaperParams(viscous_term=term, n_rings=QUICK_RINGS, nu=nu, end_time=end)
         for nu in SENSITIVITY_NUS
         for term in ("monaghan", "morris")
     ]
@@ -593,7 +593,7 @@ def figs_runs(mode: str) -> list[Params]:
     without wall viscosity."""
     eos_key, delta_rho = EOS_SETTINGS[FIGS_TABLE]
     return [
-        Params(
+        PaperParams(
             viscous_term=term,
             eos=eos_key,
             delta_rho=delta_rho,
@@ -762,7 +762,7 @@ def table_estimate(table: str, mode: str, backend: str) -> float:
     eos_key, delta_rho = EOS_SETTINGS[table]
     return _estimate(
         [
-            Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
+            PaperParams(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
             for t, n, w in _plan(mode)
         ],
         backend,

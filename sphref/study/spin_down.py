@@ -34,7 +34,7 @@ from .. import backends
 from ..output import RunRecord
 from ..scenes import prepare, run_scene, spin_down
 from ..scenes.rigid_rotation import resolved
-from ..scenes.spin_down import Params, exact_v_theta, wall_radius
+from ..scenes.spin_down import PaperParams, Params, exact_v_theta, wall_radius
 from ..sweep.measures import end_profile
 from ..sweep.measures import profile_error as profile_error  # this module's name for it too
 from . import paper, tables, verdicts
@@ -75,7 +75,7 @@ class SpinDownResult:
 
 
 #: the default of :func:`run` (a frozen dataclass: one shared instance is safe)
-_DEFAULT_PARAMS = Params()
+_DEFAULT_PARAMS = PaperParams()
 
 
 def run(
@@ -161,7 +161,7 @@ def run_comparison(
     results = []
     for n in n_rings:
         for model in models:
-            params = Params(viscous_term=model, n_rings=n, **overrides)
+            params = PaperParams(viscous_term=model, n_rings=n, **overrides)
             results.append(
                 run_or_reuse(params, Path(out_dir) / f"{model}-nr{n}", backend=backend, progress=progress)
             )
@@ -422,7 +422,8 @@ def unknowns_cell(ctx: Context) -> CellResult:
     for term in _unknowns_terms(ctx.mode):
         for label, overrides in UNKNOWNS:
             name = "-".join(f"{k}{v:g}" for k, v in overrides.items())
-            params = Params(**{"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES})
+            options = {"viscous_term": term, "n_rings": UNKNOWNS_RINGS, **overrides, **OVERRIDES}
+            params = PaperParams(**options)
             result = run_or_reuse(
                 params, ctx.dir / f"{term}-{name}", backend=ctx.backend, progress=sys.stderr.isatty()
             )
@@ -485,14 +486,14 @@ def _estimate(runs: Sequence[Params], backend: str) -> float:
 
 def profiles_estimate(mode: str, backend: str) -> float:
     """Estimated wall seconds of the profiles cell in ``mode`` with ``backend``."""
-    return _estimate([Params(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS], backend)
+    return _estimate([PaperParams(viscous_term=t, n_rings=n) for n in RINGS[mode] for t in TERMS], backend)
 
 
 def unknowns_estimate(mode: str, backend: str) -> float:
     """Estimated wall seconds of the unknowns cell in ``mode`` with ``backend``."""
     return _estimate(
         [
-            dataclasses.replace(Params(viscous_term=t, n_rings=UNKNOWNS_RINGS), **o)
+            dataclasses.replace(PaperParams(viscous_term=t, n_rings=UNKNOWNS_RINGS), **o)
             for t in _unknowns_terms(mode)
             for _, o in UNKNOWNS
         ],

@@ -20,12 +20,18 @@ background pressure invites the tensile instability; the linear EOS's
 background ``c^2 rho`` is large), time step (CFL x ``h/dx``), and resolution x
 Reynolds number (``dx`` x ``nu``, Re = Gamma / (2 pi nu) = q r0^2 / nu).
 The axes were chosen to hold stable and blown-up cases for every term.
+Every case's wall fills the kernel support (``ceil(3 h/dx)`` rows, even:
+4 up to h/dx = 1.33, 6 at 1.6 and 2); the time-step plane's cases whose
+h/dx needs more than the default 4 rows are rerun with 4 rows
+(``allow_thin_wall``) as their own part, ``time-step, thin wall (4 rows)``:
+what particles reaching through a thin wall add to the failures.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from ..scenes._base import min_wall_rows
 from .cases import Part, Sweep
 
 #: the classic viscous terms the sweeps compare (takeda-shear is left out: a variant of TVT)
@@ -42,6 +48,39 @@ _LAMB_OSEEN: dict[str, Any] = {"domain": "square", "domain_size": 24.8, "snapsho
 #: wall wave reaches the core at t = 1.06 and adds about 1.5 % to the max-speed
 #: error (measured), well below the "inaccurate" threshold of the maps
 _LAMB_OSEEN_SMALL: dict[str, Any] = {**_LAMB_OSEEN, "domain_size": 12.8}
+
+
+#: the Lamb–Oseen wall of the sweeps (the scene's default) and the thin-wall part's name
+_WALL_ROWS = 4
+THIN_WALL_PART = f"time-step, thin wall ({_WALL_ROWS} rows)"
+
+
+def _wall_rows(h_over_dx: float) -> int:
+    """Rows of a wall filling the kernel support at ``h_over_dx`` (even, at least :data:`_WALL_ROWS`)."""
+    return max(_WALL_ROWS, min_wall_rows(h_over_dx, even=True))
+
+
+def _time_step_parts(fixed: dict[str, Any], h_over_dx: list[float], cfl: list[float]) -> tuple[Part, ...]:
+    """The time-step plane (``h_over_dx`` x ``cfl`` x terms), one part per wall
+    thickness (all named ``time-step``: one panel), then the cases whose
+    adequate wall is thicker than :data:`_WALL_ROWS` again with that thin wall
+    allowed (:data:`THIN_WALL_PART`)."""
+    terms = {"viscous_term": list(TERMS)}
+    rows = {h: _wall_rows(h) for h in h_over_dx}
+    parts = [
+        Part(
+            "lamb-oseen",
+            {**fixed, "boundary_rows": n},
+            {**terms, "h_over_dx": [h for h in h_over_dx if rows[h] == n], "cfl": cfl},
+            "time-step",
+        )
+        for n in sorted(set(rows.values()))
+    ]
+    thick = [h for h in h_over_dx if rows[h] > _WALL_ROWS]
+    if thick:
+        thin = {**fixed, "boundary_rows": _WALL_ROWS, "allow_thin_wall": True}
+        parts.append(Part("lamb-oseen", thin, {**terms, "h_over_dx": thick, "cfl": cfl}, THIN_WALL_PART))
+    return tuple(parts)
 
 
 def work_precision(mode: str) -> Sweep:
@@ -114,7 +153,7 @@ def stability(mode: str) -> Sweep:
             {**terms, "eos": ["tait", "linear"], "delta_rho": delta_rho},
             "background-pressure",
         ),
-        Part("lamb-oseen", sparse, {**terms, "h_over_dx": h_over_dx, "cfl": cfl}, "time-step"),
+        *_time_step_parts(sparse, h_over_dx, cfl),
         Part("lamb-oseen", base, {**terms, "nu": nu, "dx": dx}, "resolution-reynolds"),
     )
     return Sweep("stability", parts, "background pressure, time step, resolution and Reynolds number")
