@@ -116,6 +116,7 @@ def test_a_blow_up_is_reported_not_raised(tmp_path) -> None:
         "blow-up at t" in text
         and f"Runs that stopped early: {rr.paper.PAPER_NAMES[result.model]} nr=5 fb: " in text
     )
+    assert rr.WALL_ROWS_NOTE in text  # the cells' wall: the paper's three rows, allowed thin
     # one run that stopped early: no value to judge, so no verdicts block (and no empty one)
     assert not any(isinstance(b, Verdicts) for b in rr.table_blocks("II", [result]))
 

@@ -109,6 +109,7 @@ def test_the_study_runs_the_paper_wall():
         *study_rotation._sensitivity_runs("quick"),
     ]:
         assert (params.boundary_rows, params.allow_thin_wall) == (3, True)
+    assert "three boundary rows (--boundary-rows 3 --allow-thin-wall)" in study_rotation.WALL_ROWS_NOTE
     spin = study_spin_down._DEFAULT_PARAMS
     assert (spin.boundary_rows, spin.allow_thin_wall) == (3, True)
 

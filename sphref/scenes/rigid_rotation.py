@@ -23,7 +23,7 @@ The radial ``v_theta`` profile is binned on the rings.
 (this one and :mod:`sphref.scenes.spin_down`).
 
 Cost: about ``4 pi / (0.125 h / c)`` steps (16600 at nr = 22, 2030
-particles with the paper's three rows, 2206 with four; 33000 at nr = 44,
+particles with the paper's three rows, 2193 with four; 33000 at nr = 44,
 7065 particles with three rows); the time per particle-step:
 benchmarks/STUDY_RESULTS.md.
 Command: ``sphref run rigid-rotation --n-rings 22 --viscous-term morris --out DIR``.

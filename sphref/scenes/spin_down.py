@@ -31,7 +31,8 @@ spacing inside it). The exact solution uses ``R_wall`` both for the start
 field and for the comparison. The study (:mod:`sphref.study.spin_down`)
 compares the profiles and measures the sensitivity to these three choices.
 
-Cost: nr = 22 to t = 1.14 is about 1400 steps (2030 particles); the time
+Cost: nr = 22 to t = 1.14 is about 1400 steps (2193 particles with the default
+four wall rows, 2030 with the study's three); the time
 per particle-step: benchmarks/STUDY_RESULTS.md. Command: ``sphref run spin-down --n-rings 22 --out DIR``.
 """
 

@@ -81,6 +81,11 @@ WALL_QUOTE = (
     "interaction between the fluid particles and when the boundary fluid particles and the "
     'pressure force is the only reaction coming from the boundary".'
 )
+#: the wall rows of every run of these cells (:class:`PaperParams`), said in the report
+WALL_ROWS_NOTE = (
+    "Wall: the paper's three boundary rows (--boundary-rows 3 --allow-thin-wall), thinner than "
+    "the 4 that fill the kernel support 3h = 3.99 dr (the scene's default; docs/scenes.md#rigid-rotation)."
+)
 #: ``--wall-viscosity`` of the Tables II-IV runs (and Fig. 2): on. §5.3.1 states no
 #: exception for the tables, and with it off MVT's and TVT's max RE at nr = 22 is
 #: 7 times Table II's printed values (docs/investigations.md#wall-viscosity)
@@ -416,7 +421,8 @@ def table_blocks(table: str, results: Sequence[RotationResult]) -> list[Block]:
         Table(tuple(table_columns()), tuple(rows)),
         Text(
             f"Setting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi, wall viscosity "
-            f"{', '.join(walls)}; L(0) for a continuum disc at rho_0: {_continuum_l(table):.4g}."
+            f"{', '.join(walls)}; L(0) for a continuum disc at rho_0: {_continuum_l(table):.4g}. "
+            + WALL_ROWS_NOTE
         ),
     ]
     better = better_reading(rows)
@@ -693,7 +699,7 @@ def figs_blocks(results: Sequence[RotationResult]) -> list[Block]:
             f"Setting: {eos_key}, delta_rho = {delta_rho:g} (Table {FIGS_TABLE}'s), fixed wall, "
             f"t = 4 pi, wall viscosity {FIGS_WALL_VISCOSITY}: the viscous term is not applied to "
             "fluid-boundary pairs, so the wall acts on the fluid by pressure alone. The tables' runs "
-            f"keep it {TABLE_WALL_VISCOSITY}. {WALL_QUOTE}"
+            f"keep it {TABLE_WALL_VISCOSITY}. {WALL_ROWS_NOTE} {WALL_QUOTE}"
         ),
         Table(tuple(figs_columns()), tuple(rows)),
         Text(
