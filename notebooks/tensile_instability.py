@@ -19,9 +19,10 @@
 # $\rho_0 = \rho_{ref} + \Delta\rho$ and the equation of state. This
 # notebook derives when a particle arrangement is unstable, watches the
 # instability happen in the rotating disc (the paper's Table III), and maps
-# where it appears against $\Delta\rho$, the equation of state and $h/dx$.
+# where it appears against $\Delta\rho$, the equation of state and $h/dx$ —
+# and what a wall thinner than the kernel support adds to the map.
 #
-# Reading time: about 15 minutes; it runs in about twenty seconds and draws
+# Reading time: about 15 minutes; it runs in about a minute and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/tensile_instability.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -34,6 +35,7 @@ END_TIME = 2.0  # s (a third of a turn: the pairs form within it)
 DELTA_RHO = (-0.01, 0.0, 0.01, 0.02)  # start density offsets of the map (kg/m^2)
 H_OVER_DX = (1.0, 1.33, 2.0)  # smoothing lengths of the map
 TERM = "monaghan"  # MCGVT: exact for rigid rotation, so every error here is the pressure's
+THIN_WALL_ROWS = 3  # the paper's wall, run again at h = 2 dx (where 6 rows fill the support)
 
 # %% [markdown]
 # ## 1. Why tension makes particles pair
@@ -113,8 +115,13 @@ fig.tight_layout()
 # The rotating disc of `rigid_rotation_wall.py` (MCGVT, which is exact for
 # a rigid rotation, so every error here comes from the pressure), run for
 # a third of a turn at each start density and smoothing length of the map, and
-# with the other two equations of state. Each case is judged by what it
-# ends as:
+# with the other two equations of state. Every case has a wall that fills
+# the kernel support, `ceil(3 h / dx)` rows (`scenes.min_wall_rows`: 3 at
+# $h = dx$, 4 at $1.33\,dx$, 6 at $2\,dx$; a scene refuses a thinner one
+# unless `allow_thin_wall`). The $h = 2\,dx$ cases run once more with the
+# paper's three rows, allowed thin: a fluid particle at the wall then finds
+# no neighbours in the outer half of its support. Each case is judged by
+# what it ends as:
 #
 # * **blew up** — a blow-up check of the solver stopped it (density band,
 #   non-finite values, a particle escaping, kinetic energy growth);
@@ -143,8 +150,14 @@ def nearest_neighbour(particles, spacing):
 
 
 def run_case(**options):
+    """One disc run, with the wall that fills the kernel support unless ``options`` set the rows."""
+    rows = scenes.min_wall_rows(options.get("h_over_dx", 1.33))
     p = rigid_rotation.Params(
-        viscous_term=TERM, n_rings=N_RINGS, end_time=END_TIME, output_interval=END_TIME / 16, **options
+        viscous_term=TERM,
+        n_rings=N_RINGS,
+        end_time=END_TIME,
+        output_interval=END_TIME / 16,
+        **{"boundary_rows": rows, **options},
     )
     setup = scenes.prepare(scenes.get("rigid-rotation"), p)
     simulation = scenes.simulation(setup, p)
@@ -188,6 +201,15 @@ for key in ("tait-gamma1", "linear"):
     cases[(key, 0.0 if key == "linear" else 0.02, 1.33)] = run_case(
         eos=key, delta_rho=0.0 if key == "linear" else 0.02, h_over_dx=1.33
     )
+thin = {  # h = 2 dx with the paper's three rows: thinner than the support's six
+    offset: run_case(delta_rho=offset, h_over_dx=2.0, boundary_rows=THIN_WALL_ROWS, allow_thin_wall=True)
+    for offset in DELTA_RHO
+}
+for offset, case in thin.items():
+    print(
+        f"{'tait':<12} delta_rho {offset:+.2f}  h/dx 2.00, thin wall ({THIN_WALL_ROWS} rows): "
+        f"{case['verdict']:<10} closest pair {case['closest'][-1]:.2f} dr, max RE {case['re'][-1]:.3g}"
+    )
 for (key, offset, ratio), case in cases.items():
     end = case["result"]
     print(
@@ -230,14 +252,15 @@ axes[3].legend(fontsize=8)
 # %%
 marks = {"stable": ("o", "C2"), "inaccurate": ("s", "C1"), "paired": ("X", "C3"), "blew up": ("*", "k")}
 fig, (ax_map, ax_eos) = plt.subplots(1, 2, figsize=(12, 4.4), gridspec_kw={"width_ratios": (3, 1.4)})
-for (key, offset, ratio), case in cases.items():
-    if key != "tait":
-        continue
+THIN_ROW = 2.6  # where the thin-wall row sits on the map's h/dx axis
+rows_on_map = [(o, r, c) for (k, o, r), c in cases.items() if k == "tait"]
+rows_on_map += [(o, THIN_ROW, c) for o, c in thin.items()]
+for offset, y, case in rows_on_map:
     marker, colour = marks[case["verdict"]]
-    ax_map.scatter(offset, ratio, marker=marker, color=colour, s=160)
+    ax_map.scatter(offset, y, marker=marker, color=colour, s=160)
     ax_map.annotate(
         f"{case['re'][-1]:.2g}",
-        (offset, ratio),
+        (offset, y),
         textcoords="offset points",
         xytext=(0, -20),
         ha="center",
@@ -256,9 +279,12 @@ for index, key in enumerate(eos_cases):
         fontsize=8,
     )
 ax_map.set_xticks(DELTA_RHO)
-ax_map.set_yticks(H_OVER_DX)
+ax_map.set_yticks(
+    [*H_OVER_DX, THIN_ROW], [f"{r:g}" for r in H_OVER_DX] + [f"2, thin wall ({THIN_WALL_ROWS} rows)"]
+)
+ax_map.axhline(0.5 * (H_OVER_DX[-1] + THIN_ROW), color="0.6", lw=0.8, ls="--")
 ax_map.set_xlabel("start density offset delta_rho (kg/m^2), Tait")
-ax_map.set_ylabel("h / dx")
+ax_map.set_ylabel("h / dx (wall: ceil(3 h/dx) rows, or thin)")
 ax_map.set_title(
     f"{paper.PAPER_NAMES[TERM]}, rigid rotation, nr = {N_RINGS}, t = {END_TIME:.2f} s "
     "(number: max RE at the end)"
@@ -279,9 +305,13 @@ fig.tight_layout(rect=(0, 0.08, 1, 1))
 # * At the paper's $h = 1.33\,dx$ a positive background ($\Delta\rho \ge 0.01$)
 #   keeps the disc stable and $\Delta\rho \le 0$ pairs it, as the
 #   one-neighbour criterion predicts; at $h = dx$ the same, less violently.
-# * At $h = 2\,dx$ no start density gives a stable disc: with positive
-#   pressure the closest particles still close to about $0.7\,dr$ and the
-#   error stays above 5 % — the nearest neighbours now sit where $W'' < 0$.
+# * At $h = 2\,dx$ with a wall that fills the support (6 rows) a positive
+#   background ($\Delta\rho \ge 0.01$) keeps the disc stable too, and
+#   $\Delta\rho = 0$ leaves it inaccurate rather than paired. With the
+#   paper's three rows the same cases end inaccurate (error above 5 %, the
+#   closest particles at about $0.7\,dr$): that failure is the thin wall's,
+#   not the tensile instability's — the outer half of the support of a
+#   particle at the wall is empty.
 # * The linear equation of state is never in tension, but its background
 #   pressure of $c^2\rho_{ref}$ magnifies the pressure gradient's
 #   discretisation error (the paper's Table IV).
@@ -344,8 +374,11 @@ verdict = {key: case["verdict"] for key, case in cases.items()}
 # at h = 1.33 dx: positive background stable, none or negative paired
 assert verdict[("tait", 0.02, 1.33)] == "stable" and verdict[("tait", 0.01, 1.33)] == "stable", verdict
 assert verdict[("tait", 0.0, 1.33)] == "paired" and verdict[("tait", -0.01, 1.33)] == "paired", verdict
-# at h = 2 dx even delta_rho = 0.02 is not stable
-assert verdict[("tait", 0.02, 2.0)] != "stable", verdict
+# at h = 2 dx a wall filling the support (6 rows) keeps a positive background stable;
+# the paper's three rows do not (inaccurate): the failure is the thin wall's
+assert cases[("tait", 0.02, 2.0)]["particles"].boundary.size > thin[0.02]["particles"].boundary.size
+assert verdict[("tait", 0.02, 2.0)] == "stable" and verdict[("tait", 0.01, 2.0)] == "stable", verdict
+assert thin[0.02]["verdict"] != "stable" and thin[0.01]["verdict"] != "stable", thin
 # the linear EOS: no pairing, but a larger error than Tait with delta_rho = 0.02
 assert verdict[("linear", 0.0, 1.33)] != "paired", verdict
 assert cases[("linear", 0.0, 1.33)]["re"][-1] > cases[("tait", 0.02, 1.33)]["re"][-1]

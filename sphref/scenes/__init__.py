@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Any, TypeVar
 
 from ..running import Setup, simulation
-from ._base import CommonParams, Scene, param, prepare, run_scene
+from ._base import CommonParams, Scene, min_wall_rows, param, prepare, run_scene
 
 SCENES: dict[str, Scene[Any]] = {}
 
@@ -50,6 +50,7 @@ __all__ = [
     "Scene",
     "Setup",
     "get",
+    "min_wall_rows",
     "param",
     "prepare",
     "register",
