@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..scenes._base import min_wall_rows
+from ..scenes import min_wall_rows
 from .cases import Part, Sweep
 
 #: the classic viscous terms the sweeps compare (takeda-shear is left out: a variant of TVT)
