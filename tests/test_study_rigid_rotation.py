@@ -127,10 +127,11 @@ SHORT_END = math.pi / 2
 
 
 def _wall_claim_runs(tmp_path, end_time: float, backend: str = "numpy") -> dict[str, RotationResult]:
-    """MCGVT and MVT at nr = 22, Table II's setting, fixed wall, no wall viscosity, to ``end_time``."""
+    """MCGVT and MVT at nr = 22, Table II's setting (the paper's three wall rows), fixed wall, no wall
+    viscosity, to ``end_time``."""
     found = {}
     for model in ("monaghan", "morris"):
-        params = rr.Params(viscous_term=model, wall_viscosity="off", end_time=end_time)
+        params = rr.PaperParams(viscous_term=model, wall_viscosity="off", end_time=end_time)
         found[model] = rr.run(params, tmp_path / model, backend=backend)
         assert found[model].ok and found[model].wall_viscosity == "off"
     return found
@@ -168,7 +169,7 @@ def test_with_wall_viscosity_the_wall_drags_mcgvts_angular_momentum(tmp_path) ->
     torque a residue of the layout's asymmetry)."""
     drifts = {}
     for wall in ("on", "off"):
-        params = rr.Params(viscous_term="monaghan", wall_viscosity=wall, end_time=math.pi / 4)
+        params = rr.PaperParams(viscous_term="monaghan", wall_viscosity=wall, end_time=math.pi / 4)
         result = rr.run(params, tmp_path / wall)
         assert result.ok and result.wall_viscosity == wall
         drifts[wall] = angular_momentum_drift(result)
@@ -286,7 +287,7 @@ def test_the_estimates_ask_the_scene_for_each_run_with_the_backend(mode: str) ->
     scene = rr.rigid_rotation.RigidRotation()
     eos, delta_rho = rr.EOS_SETTINGS["III"]
     plan = [
-        rr.Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos, delta_rho=delta_rho)
+        rr.PaperParams(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos, delta_rho=delta_rho)
         for t, n, w in rr._plan(mode)
     ]
     assert len(plan) == (3 if mode == "quick" else 18)

@@ -129,7 +129,7 @@ def test_the_unknowns_section_renders_its_table_and_the_spread() -> None:
 def test_the_estimates_ask_the_scene_for_each_run_with_the_backend(mode: str) -> None:
     cells = {cell.name: cell for cell in sd.cells()}
     scene = sd.spin_down.SpinDown()
-    plan = [sd.Params(viscous_term=t, n_rings=n) for n in sd.RINGS[mode] for t in sd.TERMS]
+    plan = [sd.PaperParams(viscous_term=t, n_rings=n) for n in sd.RINGS[mode] for t in sd.TERMS]
     for backend in ("numpy", "reference"):
         expected = sum(runs.estimated_seconds(scene, p, backend) for p in plan)
         assert cells["spin-down-profiles"].estimated_seconds(mode, backend) == pytest.approx(expected)
