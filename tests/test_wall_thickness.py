@@ -140,3 +140,18 @@ def test_the_stability_sweep_reruns_its_thin_wall_cases_with_adequate_walls():
     assert {c.params().h_over_dx for c in thin} == {2.0} and {c.params().boundary_rows for c in thin} == {4}
     adequate = {c.swept: c.params().boundary_rows for c in quick if c.part == "time-step"}
     assert len(thin) == 24 and all(adequate[c.swept] == 6 for c in thin)
+
+
+@pytest.mark.parametrize("mode", ["quick", "full"])
+def test_every_planned_ring_disc_run_of_the_study_passes_the_scenes_checks(mode):
+    rotation, spin = get("rigid-rotation"), get("spin-down")
+    for term, rings, wall in study_rotation._plan(mode):
+        rotation.validate(study_rotation.PaperParams(viscous_term=term, n_rings=rings, boundary_kind=wall))
+    for params in [*study_rotation.figs_runs(mode), *study_rotation._sensitivity_runs(mode)]:
+        rotation.validate(params)
+    for rings in study_spin_down.RINGS[mode]:
+        for term in study_spin_down.TERMS:
+            spin.validate(study_spin_down.PaperParams(viscous_term=term, n_rings=rings))
+    for _label, options in study_spin_down.UNKNOWNS:
+        base = study_spin_down.PaperParams(n_rings=study_spin_down.UNKNOWNS_RINGS)
+        spin.validate(dataclasses.replace(base, **options))
