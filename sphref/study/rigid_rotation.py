@@ -43,7 +43,7 @@ from analytic import rigid_rotation as continuum
 from .. import _checks, backends
 from ..output import RunRecord
 from ..scenes import prepare, rigid_rotation, run_scene
-from ..scenes.rigid_rotation import Params, resolved
+from ..scenes.rigid_rotation import PaperParams, Params, resolved
 from . import paper, tables, verdicts
 from .cell import Cell, Context
 from .result import Block, CellResult, Heading, Table, Text, Verdicts, figure
@@ -81,6 +81,11 @@ WALL_QUOTE = (
     "interaction between the fluid particles and when the boundary fluid particles and the "
     'pressure force is the only reaction coming from the boundary".'
 )
+#: the wall rows of every run of these cells (:class:`PaperParams`), said in the report
+WALL_ROWS_NOTE = (
+    "Wall: the paper's three boundary rows (--boundary-rows 3 --allow-thin-wall), thinner than "
+    "the 4 that fill the kernel support 3h = 3.99 dr (the scene's default; docs/scenes.md#rigid-rotation)."
+)
 #: ``--wall-viscosity`` of the Tables II-IV runs (and Fig. 2): on. §5.3.1 states no
 #: exception for the tables, and with it off MVT's and TVT's max RE at nr = 22 is
 #: 7 times Table II's printed values (docs/investigations.md#wall-viscosity)
@@ -108,7 +113,7 @@ BOTH_WAYS_TABLES = ("III", "IV")
 
 
 #: the default of :func:`run` (a frozen dataclass: one shared instance is safe)
-_DEFAULT_PARAMS = Params()
+_DEFAULT_PARAMS = PaperParams()
 
 
 def run(
@@ -168,7 +173,7 @@ def run_table(
     eos_key, delta_rho = EOS_SETTINGS[_checks.choice("table", table, tuple(EOS_SETTINGS))]
     results = []
     for model, n_rings, boundary in cells if cells is not None else paper_cells(table):
-        params = Params(
+        params = PaperParams(
             viscous_term=model,
             eos=eos_key,
             delta_rho=delta_rho,
@@ -320,7 +325,7 @@ def initial_angular_momentum_readings(n_rings: Sequence[int] = (22, 44, 88)) -> 
     for n in n_rings:
         row: dict[str, Any] = {"nr": n}
         for centre_is_ring in (False, True):
-            params = Params(n_rings=n, delta_rho=0.0, centre_is_ring=centre_is_ring)
+            params = PaperParams(n_rings=n, delta_rho=0.0, centre_is_ring=centre_is_ring)
             setup = prepare(rigid_rotation.RigidRotation(), params)
             p = setup.particles
             fluid = ~p.is_boundary
@@ -416,7 +421,8 @@ def table_blocks(table: str, results: Sequence[RotationResult]) -> list[Block]:
         Table(tuple(table_columns()), tuple(rows)),
         Text(
             f"Setting: {setting[0]}, delta_rho = {setting[1]:g}, t = 4 pi, wall viscosity "
-            f"{', '.join(walls)}; L(0) for a continuum disc at rho_0: {_continuum_l(table):.4g}."
+            f"{', '.join(walls)}; L(0) for a continuum disc at rho_0: {_continuum_l(table):.4g}. "
+            + WALL_ROWS_NOTE
         ),
     ]
     better = better_reading(rows)
@@ -518,7 +524,7 @@ def _sensitivity_runs(mode: str) -> list[Params]:
     """The runs of the viscosity-sensitivity cell in ``mode`` (before :data:`OVERRIDES`)."""
     end = QUICK_SENSITIVITY_END if mode == "quick" else 4.0 * math.pi
     return [
-        Params(viscous_term=term, n_rings=QUICK_RINGS, nu=nu, end_time=end)
+        PaperParams(viscous_term=term, n_rings=QUICK_RINGS, nu=nu, end_time=end)
         for nu in SENSITIVITY_NUS
         for term in ("monaghan", "morris")
     ]
@@ -593,7 +599,7 @@ def figs_runs(mode: str) -> list[Params]:
     without wall viscosity."""
     eos_key, delta_rho = EOS_SETTINGS[FIGS_TABLE]
     return [
-        Params(
+        PaperParams(
             viscous_term=term,
             eos=eos_key,
             delta_rho=delta_rho,
@@ -693,7 +699,7 @@ def figs_blocks(results: Sequence[RotationResult]) -> list[Block]:
             f"Setting: {eos_key}, delta_rho = {delta_rho:g} (Table {FIGS_TABLE}'s), fixed wall, "
             f"t = 4 pi, wall viscosity {FIGS_WALL_VISCOSITY}: the viscous term is not applied to "
             "fluid-boundary pairs, so the wall acts on the fluid by pressure alone. The tables' runs "
-            f"keep it {TABLE_WALL_VISCOSITY}. {WALL_QUOTE}"
+            f"keep it {TABLE_WALL_VISCOSITY}. {WALL_ROWS_NOTE} {WALL_QUOTE}"
         ),
         Table(tuple(figs_columns()), tuple(rows)),
         Text(
@@ -762,7 +768,7 @@ def table_estimate(table: str, mode: str, backend: str) -> float:
     eos_key, delta_rho = EOS_SETTINGS[table]
     return _estimate(
         [
-            Params(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
+            PaperParams(viscous_term=t, n_rings=n, boundary_kind=w, eos=eos_key, delta_rho=delta_rho)
             for t, n, w in _plan(mode)
         ],
         backend,
