@@ -19,6 +19,15 @@ jump at the wall); for ``t > 0`` the exponential factor makes it converge fast,
 so ``t <= 0`` is rejected.  Terms are added until a rigorous bound on the
 remaining tail is below ``tol`` (see ``_terms_needed``).
 
+Work bound: the terms needed grow like ``sqrt(ln(Omega R / tol) / tau) / pi``
+with the dimensionless time ``tau = nu t / R^2``, without limit as ``tau -> 0``
+(a tiny ``nu`` or ``t``, or a huge ``R``). At most :data:`MAX_TERMS` terms are
+summed: inputs that need more (``tau`` below ``7.2e-9`` for ``2 Omega R = 2``
+at ``tol = 1e-12``),
+and an ``Omega R`` that overflows, raise ``ValueError`` before any sum
+(:func:`terms_needed` says how many an input needs). Cost: finding the count
+is ``O(terms)`` (the zeros of ``J1``, cached); the sum is ``O(points x terms)``.
+
 Source: G. K. Batchelor, *An Introduction to Fluid Dynamics* (1967), the
 diffusion of vorticity from a stopped cylinder; the paper's §5.4 (Monaghan's
 spin-down test), docs/scenes.md#spin-down.
@@ -33,13 +42,18 @@ import numpy as np
 from ._types import ArrayLike, FloatArray
 from ._validate import finite_array, finite_scalar, positive_scalar
 
-__all__ = ["tangential_velocity", "bessel_zeros", "slowest_decay_rate"]
+__all__ = ["tangential_velocity", "bessel_zeros", "slowest_decay_rate", "terms_needed", "MAX_TERMS"]
 
 # |J1(x)| <= 0.5819 for all real x (its global maximum 0.58186... at x = 1.8412);
 # 0.6 is a safe upper bound used only in the tail estimate.
 _J1_BOUND = 0.6
 # Terms are summed in blocks to bound memory (broadcast shape x block).
 _BLOCK = 256
+
+#: The most terms the series sums (the bound on its work, see the module
+#: docstring): 20000 zeros of J1 take 0.3 s to find, and the series' sum is then
+#: 20000 Bessel evaluations per point.
+MAX_TERMS = 20_000
 
 _zeros_cache: FloatArray = np.empty(0)
 
@@ -61,8 +75,28 @@ def slowest_decay_rate(*, radius: float = 1.0, nu: float) -> float:
     return float(bessel_zeros(1)[0] ** 2 * nu / radius**2)
 
 
+def terms_needed(*, t: float, omega: float = 1.0, radius: float = 1.0, nu: float, tol: float = 1e-12) -> int:
+    """The terms :func:`tangential_velocity` sums for times ``>= t`` (at most
+    :data:`MAX_TERMS`); ``ValueError`` for inputs that need more, or whose
+    velocity scale ``2 |omega| radius`` or ``tau = nu t / radius^2`` is not finite."""
+    omega = finite_scalar("omega", omega)
+    radius = positive_scalar("radius", radius)
+    nu = positive_scalar("nu", nu)
+    tol = positive_scalar("tol", tol)
+    t = positive_scalar("t", t)
+    scale = 2.0 * abs(omega) * radius
+    if not np.isfinite(scale):
+        raise ValueError(
+            f"2 |omega| radius = 2 * {abs(omega)!r} * {radius!r} overflows; allowed: a finite product"
+        )
+    if scale == 0.0:
+        return 0
+    return _terms_needed(scale, nu * t / (radius * radius), tol)
+
+
 def _terms_needed(scale: float, tau_min: float, tol: float) -> int:
-    """Smallest ``N`` such that the tail ``sum_{n>N} |term_n| <= tol`` for every ``tau >= tau_min``.
+    """Smallest ``N`` such that the tail ``sum_{n>N} |term_n| <= tol`` for every ``tau >= tau_min``
+    (``ValueError`` above :data:`MAX_TERMS`).
 
     ``|term_n| <= scale * B * p_n exp(-l_n^2 tau)`` with ``B`` bounding ``|J1|`` and
     ``p_n = 1/(l_n |J2(l_n)|)`` decreasing in ``n``.  The zeros of ``J1`` are spaced
@@ -72,8 +106,12 @@ def _terms_needed(scale: float, tau_min: float, tol: float) -> int:
     """
     from scipy.special import jv
 
+    if not (math.isfinite(tau_min) and tau_min > 0.0):
+        raise ValueError(
+            f"tau = nu t / radius^2 = {tau_min!r} is not a positive finite number; allowed: tau > 0"
+        )
     n_checked = 0
-    while True:
+    while n_checked < MAX_TERMS:
         zeros = bessel_zeros(n_checked + _BLOCK)
         l_next = zeros[n_checked:]  # candidate l_{N+1} for N = n_checked, ...
         p_next = 1.0 / (l_next * np.abs(jv(2, l_next)))
@@ -86,9 +124,14 @@ def _terms_needed(scale: float, tau_min: float, tol: float) -> int:
                 / -np.expm1(-2.0 * math.pi * l_next * tau_min)
             )
         ok = np.nonzero(tail <= tol)[0]
-        if ok.size:
+        if ok.size and n_checked + int(ok[0]) <= MAX_TERMS:
             return n_checked + int(ok[0])
         n_checked += _BLOCK
+    raise ValueError(
+        f"the series needs more than {MAX_TERMS} terms at tau = nu t / radius^2 = {tau_min:.3g} "
+        f"(2 |omega| radius = {scale:.3g}, tol = {tol:.3g}); allowed: tau large enough for "
+        f"{MAX_TERMS} terms (tau >= 7.2e-09 for 2 |omega| radius = 2 at tol = 1e-12)"
+    )
 
 
 def tangential_velocity(
@@ -104,7 +147,8 @@ def tangential_velocity(
 
     ``tol`` is an absolute bound on the truncation error (same units as the
     velocity).  Raises ValueError for ``t <= 0``, ``r`` outside ``[0, R]``,
-    ``nu <= 0``, ``radius <= 0`` or ``tol <= 0``.
+    ``nu <= 0``, ``radius <= 0`` or ``tol <= 0``, and for inputs whose series
+    needs more than :data:`MAX_TERMS` terms (:func:`terms_needed`).
     """
     omega = finite_scalar("omega", omega)
     radius = positive_scalar("radius", radius)
@@ -122,13 +166,12 @@ def tangential_velocity(
     if r_arr.size == 0:
         return np.zeros(r_arr.shape)
 
-    scale = 2.0 * abs(omega) * radius
-    tau = nu * t_arr / radius**2  # dimensionless time
-    if scale == 0.0:
+    n_terms = terms_needed(t=float(t_arr.min()), omega=omega, radius=radius, nu=nu, tol=tol)
+    if n_terms == 0:  # omega = 0: no flow
         return np.zeros(r_arr.shape)
+    tau = nu * t_arr / (radius * radius)  # dimensionless time
     from scipy.special import j1, jv
 
-    n_terms = _terms_needed(scale, float(tau.min()), tol)
     zeros = bessel_zeros(max(n_terms, 1))
     xi = (r_arr / radius)[..., None]
     tau_b = tau[..., None]

@@ -37,13 +37,28 @@ def finite(name: str, value: Any) -> float:
     return _finite_scalar(name, value)
 
 
-def is_whole(value: Any, minimum: int) -> bool:
-    """True when ``value`` is a whole number >= ``minimum`` (a bool is not);
-    never raises (``int()`` of a string, nan or inf would)."""
+#: The largest whole-number parameter: 2**53, the largest integer from which
+#: every smaller one is exact in a float64 (the cost estimates and the
+#: layouts compute with floats; a larger count would overflow or round).
+MAX_WHOLE = 2**53
+
+
+def is_whole(value: Any, minimum: int, maximum: int = MAX_WHOLE) -> bool:
+    """True when ``value`` is a whole number in ``[minimum, maximum]`` (a bool
+    is not); never raises (``int()`` of a string, nan or inf would)."""
     try:
-        return not isinstance(value, bool) and int(value) == value and value >= minimum
+        return not isinstance(value, bool) and int(value) == value and minimum <= value <= maximum
     except (TypeError, ValueError, OverflowError):
         return False
+
+
+def shown(value: Any) -> str:
+    """``repr(value)``, an integer of more than 30 digits shortened to its
+    leading digits and length (a refusal stays one readable line)."""
+    text = repr(value)
+    if isinstance(value, int) and len(text) > 30:
+        return f"{text[:6]}...({len(text)} digits)"
+    return text
 
 
 def _finite_scalar(name: str, value: Any) -> float:

@@ -167,12 +167,14 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             math.isfinite(args.checkpoint_every) and args.checkpoint_every > 0
         ):
             raise ValueError(f"--checkpoint-every must be > 0 seconds, got {args.checkpoint_every!r}")
+        option = "--out" if args.resume is None else "--resume"
+        # the output directory is checked first, before anything is built
+        prepare_out_dir(out, overwrite=args.force or args.resume is not None, option=option)
         with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
             warnings.simplefilter("ignore", RuntimeWarning)
             setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
         backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)  # an optional backend's missing dependency, likewise
-        prepare_out_dir(out, overwrite=args.force or args.resume is not None)
         print(f"{prog}: {backend_line}", flush=True)
         if args.paraview:
             from . import paraview

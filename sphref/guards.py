@@ -16,10 +16,14 @@ estimate) and the physics parameters into
   limits depend on the flow; :func:`check_time_step` checks them as the run
   goes);
 - run time: :func:`run_seconds`, the one cost model of a run's wall time
-  (steps times a per-step cost plus one per particle, by backend).
+  (steps times a per-step cost plus one per particle, by backend, plus the
+  output cadence: each diagnostics row and each snapshot costs a pass over
+  the N particles, so a tiny ``--output-interval`` or ``--snapshot-interval``
+  shows in the estimate).
 
 :func:`refuse_if_too_big` raises :class:`Refused` (a ``ValueError``) when the
-memory estimate exceeds the machine's physical memory, when the steps exceed
+memory estimate exceeds the memory available now (:func:`available_memory`:
+``MemAvailable`` of ``/proc/meminfo``, else the physical memory), when the steps exceed
 :data:`MAX_STEPS`, or when the output rows or snapshots exceed
 :data:`MAX_OUTPUT_ROWS` / :data:`MAX_SNAPSHOTS`. :func:`check_time_step`
 names a time step that is not positive and finite, or one so small that the
@@ -64,6 +68,16 @@ SECONDS_PER_PARTICLE_STEP_BY_BACKEND: dict[str, float] = {
     "numba": 4.0e-7,
 }
 
+#: Seconds per particle of one diagnostics row (timeseries.csv: the summary's
+#: passes over the particles and a time-step evaluation) and of one snapshot
+#: (copying and writing x, y, vx, vy, rho of every particle), measured with
+#: RunWriter on the default Lamb–Oseen (50209 particles, numpy; 0.023 s a row,
+#: 0.037 s the first snapshot) at load 10 on two cores. A snapshot is counted
+#: as writing its N particles once (one file per snapshot, or an appendable
+#: store); a store rewritten whole at every snapshot costs more.
+SECONDS_PER_PARTICLE_ROW = 4.6e-7
+SECONDS_PER_PARTICLE_SNAPSHOT = 7.4e-7
+
 #: The cost of a run with MLS density re-initialisation every 10 steps over
 #: the same run without (measured on the vortex pair)
 REINIT_EVERY_10_FACTOR = 1.56
@@ -73,17 +87,29 @@ REINIT_EVERY_10_FACTOR = 1.56
 BUSY_HOST_FACTOR = 2.0
 
 
-def run_seconds(particles: float, steps: float, backend: str, *, reinit_every: int = 0) -> float:
+def run_seconds(
+    particles: float,
+    steps: float,
+    backend: str,
+    *,
+    reinit_every: int = 0,
+    rows: float = 0.0,
+    snapshots: float = 0.0,
+) -> float:
     """Estimated wall seconds of ``steps`` steps of ``particles`` particles with
     ``backend`` (:data:`SECONDS_PER_PARTICLE_STEP_BY_BACKEND`), MLS density
-    re-initialisation every ``reinit_every`` steps (0: never) included."""
+    re-initialisation every ``reinit_every`` steps (0: never) included, and
+    the output cadence: ``rows`` diagnostics rows and ``snapshots`` snapshots,
+    each a pass over the particles (:data:`SECONDS_PER_PARTICLE_ROW`,
+    :data:`SECONDS_PER_PARTICLE_SNAPSHOT`)."""
     if backend not in SECONDS_PER_PARTICLE_STEP_BY_BACKEND:
         raise ValueError(
             f"backend must be one of {', '.join(SECONDS_PER_PARTICLE_STEP_BY_BACKEND)}, got {backend!r}"
         )
     per_step = SECONDS_PER_STEP + particles * SECONDS_PER_PARTICLE_STEP_BY_BACKEND[backend]
     reinit = 1.0 + (REINIT_EVERY_10_FACTOR - 1.0) * 10.0 / reinit_every if reinit_every > 0 else 1.0
-    seconds = steps * per_step * reinit
+    output = particles * (rows * SECONDS_PER_PARTICLE_ROW + snapshots * SECONDS_PER_PARTICLE_SNAPSHOT)
+    seconds = steps * per_step * reinit + output
     return seconds if not math.isnan(seconds) else math.inf
 
 
@@ -183,7 +209,9 @@ def estimate(
     output_rows = _ratio(duration, output_interval) + 1.0
     snapshots = _ratio(duration, snapshot_interval) + 1.0
     memory = pairs * BYTES_PER_PAIR + snapshots * particles * SNAPSHOT_BYTES_PER_PARTICLE
-    seconds = run_seconds(particles, steps, backend, reinit_every=reinit_every)
+    seconds = run_seconds(
+        particles, steps, backend, reinit_every=reinit_every, rows=output_rows, snapshots=snapshots
+    )
     return Estimate(
         particles=particles,
         pairs=pairs,
@@ -205,6 +233,28 @@ def physical_memory() -> float:
         return math.inf
 
 
+#: where Linux says how much memory a new process could take
+MEMINFO = "/proc/meminfo"
+
+
+def available_memory(meminfo: str = MEMINFO) -> tuple[float, str]:
+    """``(bytes, what)``: the memory a run may take now, ``MemAvailable`` of
+    ``meminfo`` (the kernel's estimate of what can be allocated without
+    swapping: free memory plus reclaimable caches), or the physical memory
+    where that file or line is missing or unreadable; ``what`` names which."""
+    try:
+        with open(meminfo, encoding="ascii") as handle:
+            for line in handle:
+                name, _, rest = line.partition(":")
+                if name == "MemAvailable":
+                    number, _, unit = rest.strip().partition(" ")
+                    if unit.strip() == "kB" and number.isdigit():
+                        return float(number) * 1024.0, "available memory"
+    except (OSError, UnicodeDecodeError):
+        pass
+    return physical_memory(), "physical memory"
+
+
 def refuse_if_too_big(
     est: Estimate,
     *,
@@ -219,7 +269,7 @@ def refuse_if_too_big(
     ``size_options``: the options that set particles and pairs, as the user
     wrote them with their values (``"--dx 0.001, --h-over-dx 1.33"``);
     ``step_options``: likewise for the time step, by criterion (``sound``,
-    ``viscous``); ``memory_limit``: bytes (default :func:`physical_memory`).
+    ``viscous``); ``memory_limit``: bytes (default :func:`available_memory`).
     """
     if not est.snapshots <= MAX_SNAPSHOTS:
         raise Refused(
@@ -237,13 +287,13 @@ def refuse_if_too_big(
             f"(dt = {est.dt:.3g} s from the {est.dt_criterion} limit), above the limit {MAX_STEPS:.3g}; "
             "allowed: runs of at most that many steps"
         )
-    limit = physical_memory() if memory_limit is None else memory_limit
+    limit, what = available_memory() if memory_limit is None else (memory_limit, "the limit given")
     if not est.bytes <= limit:
         raise Refused(
             f"{size_options}: the run would not fit in memory: {est.particles:.3g} particles, "
             f"{est.pairs:.3g} neighbour pairs and {est.snapshots:.3g} snapshot(s) need "
             f"~{est.bytes / 2**30:.3g} GiB (estimate), above the limit {limit / 2**30:.3g} GiB "
-            "(physical memory); allowed: runs whose estimate fits (a coarser spacing, a smaller "
+            f"({what}); allowed: runs whose estimate fits (a coarser spacing, a smaller "
             "domain or h/dx)"
         )
 

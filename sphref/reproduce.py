@@ -29,9 +29,10 @@ import json
 import sys
 import time
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping, NoReturn, Sequence
 
 from . import backends, guards
+from .running import prepare_out_dir
 from .study import render, result
 from .study.cell import MODES, Cell, Context
 
@@ -200,8 +201,15 @@ def runs_whole(cell_dir: Path) -> list[str]:
     return [folder for folder, _, whole in _run_statuses(cell_dir) if whole]
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr, status 2 (no usage)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="sphref reproduce",
         description="Run the paper's study and write DIR/REPORT.md with every table and figure.",
     )
@@ -216,7 +224,7 @@ def build_parser() -> argparse.ArgumentParser:
     group.add_argument(
         "--full", action="store_const", const="full", dest="mode", help="the paper's resolutions (hours)"
     )
-    parser.add_argument("--out", type=Path, help="output directory (created); required unless --list")
+    parser.add_argument("--out", help="output directory (created); required unless --list")
     parser.add_argument(
         "--only", nargs="+", metavar="CELL", help="run only these cells (opt-in cells run only when named)"
     )
@@ -243,10 +251,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if args.out is None:
         parser.error("the following arguments are required: --out")
-    if args.out.exists() and not args.out.is_dir():
-        print(f"sphref reproduce: error: --out must be a directory, got the file {args.out}", file=sys.stderr)
-        return 2
     try:
+        out = prepare_out_dir(args.out, overwrite=True)  # a reproduce directory is resumed
         select(cells, args.mode, args.only)
         backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)
@@ -255,7 +261,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         print(f"sphref reproduce: {backend_line}", flush=True)
-        reproduce(args.out, args.mode, only=args.only, backend=backend)
+        reproduce(out, args.mode, only=args.only, backend=backend)
     except KeyboardInterrupt as stopped:  # Ctrl-C: the run stopped at a step boundary, checkpointed
         where = f": {stopped}" if str(stopped) else ""
         print(
@@ -264,9 +270,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 130
     except CellsFailed as failure:
-        print(f"sphref reproduce: {failure}; wrote {args.out / 'REPORT.md'}", file=sys.stderr)
+        print(f"sphref reproduce: {failure}; wrote {out / 'REPORT.md'}", file=sys.stderr)
         return 1
-    print(f"wrote {args.out / 'REPORT.md'}")
+    print(f"wrote {out / 'REPORT.md'}")
     return 0
 
 

@@ -164,25 +164,31 @@ def resolved_config(scene: str, params: RunParams, setup: Setup) -> dict[str, An
     return config
 
 
-def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
+def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool, option: str = "--out") -> Path:
     """Check (without creating anything) that ``out_dir`` may be written:
     a non-empty name, not a file, empty unless ``overwrite``, and its nearest
-    existing ancestor a writable directory."""
+    existing ancestor a writable directory. ``option``: how the command
+    names the directory in a refusal (``--out``, ``DIR``). Every command that
+    writes a directory (run, sweep, chart, reproduce, oracle export) checks
+    it here before building anything."""
     if not str(out_dir).strip():
-        raise ValueError(f"--out must name a directory, got {str(out_dir)!r}")
+        raise ValueError(f"{option} must name a directory, got {str(out_dir)!r}")
     path = Path(out_dir)
     if path.exists() and not path.is_dir():
-        raise ValueError(f"--out {str(path)!r} exists and is not a directory")
-    if path.is_dir() and any(path.iterdir()) and not overwrite:
-        raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
+        raise ValueError(f"{option} {str(path)!r} exists and is not a directory")
+    try:
+        if path.is_dir() and any(path.iterdir()) and not overwrite:
+            raise ValueError(f"{option} {str(path)!r} is not empty (pass --force to overwrite)")
+    except PermissionError:
+        raise ValueError(f"{option} {str(path)!r} cannot be read; allowed: a writable directory") from None
     ancestor = path.absolute()
     while not ancestor.exists() and ancestor != ancestor.parent:
         ancestor = ancestor.parent
     if not ancestor.is_dir():
-        raise ValueError(f"--out {str(path)!r}: {str(ancestor)!r} is not a directory")
+        raise ValueError(f"{option} {str(path)!r}: {str(ancestor)!r} is not a directory")
     if not os.access(ancestor, os.W_OK | os.X_OK) or _is_virtual_filesystem(ancestor):
         raise ValueError(
-            f"--out {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
+            f"{option} {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
         )
     return path
 

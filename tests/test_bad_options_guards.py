@@ -41,7 +41,8 @@ def test_run_time_is_announced_only_above_a_minute():
     assert line is not None and line.startswith("estimated run time ") and "particles" in line
     for backend, rate in guards.SECONDS_PER_PARTICLE_STEP_BY_BACKEND.items():
         other = guards.estimate(particles=1e6, duration=10.0, snapshot_interval=1.0, backend=backend, **base)
-        assert other.seconds == pytest.approx(long.steps * (guards.SECONDS_PER_STEP + 1e6 * rate))
+        output = 1e6 * (101 * guards.SECONDS_PER_PARTICLE_ROW + 11 * guards.SECONDS_PER_PARTICLE_SNAPSHOT)
+        assert other.seconds == pytest.approx(long.steps * (guards.SECONDS_PER_STEP + 1e6 * rate) + output)
         assert dataclasses.replace(other, seconds=long.seconds) == long  # only the run time differs
 
 

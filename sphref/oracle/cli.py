@@ -47,9 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Write the golden cases and DIR/manifest.json (hashes, meanings, units); "
         "the same bytes on every export.",
     )
-    export.add_argument(
-        "dir", type=Path, metavar="DIR", help="output directory (new, empty, or a previous export)"
-    )
+    export.add_argument("dir", metavar="DIR", help="output directory (new, empty, or a previous export)")
     check = commands.add_parser(
         "check",
         help="compare an implementation with the golden cases",
@@ -271,17 +269,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as stop:  # a bad option (one line on stderr, status 2) or --help (0)
         return stop.code if isinstance(stop.code, int) else EXIT_USAGE
     if args.command == "export":
+        from ..running import prepare_out_dir
         from .export import check_out_dir, export
 
         try:
-            check_out_dir(args.dir)
+            prepare_out_dir(args.dir, overwrite=True, option="DIR")  # writable (emptiness: below)
+            check_out_dir(Path(args.dir))
         except ValueError as error:
             print(f"sphref oracle export: error: {error}", file=sys.stderr)
             return EXIT_USAGE
-        manifest = export(args.dir)
-        print(
-            f"sphref oracle export: {len(manifest['cases'])} cases and {args.dir / 'manifest.json'} written"
-        )
+        out = Path(args.dir)
+        manifest = export(out)
+        print(f"sphref oracle export: {len(manifest['cases'])} cases and {out / 'manifest.json'} written")
         return EXIT_OK
     if args.command == "check":
         return _check(args)

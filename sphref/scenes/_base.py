@@ -45,7 +45,8 @@ def param(
     """A scene parameter: a dataclass field carrying CLI metadata.
 
     ``check``: ``positive``, ``non_negative``, ``finite`` (those functions of
-    :mod:`sphref._checks`), ``whole`` (an int >= 0) or ``None`` (choices / booleans).
+    :mod:`sphref._checks`), ``whole`` (an int from 0 to :data:`sphref._checks.MAX_WHOLE`)
+    or ``None`` (choices / booleans).
     """
     return field(default=default, metadata={"help": help, "units": units, "choices": choices, "check": check})
 
@@ -130,7 +131,10 @@ class Scene(Generic[ParamsT]):
             if check in ("positive", "non_negative", "finite"):
                 getattr(_checks, check)(option, value)
             elif check == "whole" and not _checks.is_whole(value, 0):
-                raise ValueError(f"{option} must be a whole number >= 0, got {value!r}")
+                raise ValueError(
+                    f"{option} must be a whole number from 0 to 2**53 = {_checks.MAX_WHOLE}, "
+                    f"got {_checks.shown(value)}"
+                )
         if params.density_band >= 1.0:
             raise ValueError(f"--density-band must be < 1, got {params.density_band!r}")
         if not -1.0 < params.delta_rho <= MAX_DELTA_RHO:
@@ -250,9 +254,18 @@ class Scene(Generic[ParamsT]):
 
 def prepare(scene: Scene[ParamsT], params: ParamsT) -> Setup:
     """Validate ``params`` (``ValueError`` naming the first bad one), build the
-    scene and check its start state (:func:`sphref.running.check_start`)."""
+    scene and check its start state (:func:`sphref.running.check_start`); a
+    build that overflows (values that pass every check but whose products leave
+    the float range) is a ``ValueError`` too."""
     scene.validate(params)
-    setup = scene.build(params)
+    try:
+        setup = scene.build(params)
+    except (OverflowError, FloatingPointError, ZeroDivisionError) as error:  # values near the float range
+        physical = tuple(f.name for f in dataclasses.fields(params) if f.metadata.get("check") is not None)
+        raise ValueError(
+            f"{_checks.options_text(params, physical)}: building the start state overflowed ({error}); "
+            "allowed: parameters whose start state is finite"
+        ) from None
     running.check_start(setup, params, scene.size_parameters)
     return setup
 

@@ -42,6 +42,10 @@ from ._base import CommonParams, Scene, param, prepare, run_scene
 #: Default uniform velocity: large against every other velocity in the study.
 DEFAULT_VELOCITY = (100.0, -60.0)
 
+#: The largest |U|^2 accepted (|U| < 1e150): the kinetic energy 0.5 m |U|^2
+#: and the velocity limit of the time step stay finite and normal floats.
+MAX_SPEED_SQUARED = 1e300
+
 
 @dataclass(frozen=True)
 class ConstantVelocityRow:
@@ -156,16 +160,24 @@ class ConstantVelocity(Scene[Params]):
             raise ValueError(f"--end-time must be 0 (this scene takes no time step), got {params.end_time!r}")
         if params.n_rings < 1:
             raise ValueError(f"--n-rings must be >= 1, got {params.n_rings!r}")
+        speed = math.hypot(params.velocity_x, params.velocity_y)
+        if not speed * speed < MAX_SPEED_SQUARED:
+            raise ValueError(
+                f"{_checks.options_text(params, ('velocity_x', 'velocity_y'))}: the speed |U| = "
+                f"{speed:.3g} m/s makes the kinetic energy and the time step's velocity limit overflow; "
+                "allowed: |U| < "
+                f"{math.sqrt(MAX_SPEED_SQUARED):.3g} m/s"
+            )
 
     def build(self, params: Params) -> Setup:
-        rows = constant_velocity_forces(
-            velocity=(params.velocity_x, params.velocity_y),
-            n_rings=params.n_rings,
-            boundary_rows=0,
-            n_random=params.n_random,
-            h_over_dx=params.h_over_dx,
-            mu=max(params.viscosity, 1e-300),
-        )
+        with np.errstate(over="ignore", invalid="ignore"):
+            rows = self._forces(params)
+        if not all(math.isfinite(r.scale) and math.isfinite(r.max_relative) for r in rows):
+            names = ("viscosity", "velocity_x", "velocity_y", "h_over_dx", "n_rings", "n_random")
+            raise ValueError(
+                f"{_checks.options_text(params, names)}: the force scale mu |U| / (rho h^2) is not finite; "
+                "allowed: values whose product is a finite number"
+            )
         spacing = 1.0 / params.n_rings
         layout = layouts.rings(params.n_rings, spacing)
         p = particles.from_layout(layout, self.start_density(params), params.velocity_x, params.velocity_y)
@@ -177,6 +189,17 @@ class ConstantVelocity(Scene[Params]):
             Limits(),
             diagnostics.Frame(),
             extra_config={"viscous_force_table": [asdict(r) for r in rows], "ring_spacing": spacing},
+        )
+
+    @staticmethod
+    def _forces(params: Params) -> list[ConstantVelocityRow]:
+        return constant_velocity_forces(
+            velocity=(params.velocity_x, params.velocity_y),
+            n_rings=params.n_rings,
+            boundary_rows=0,
+            n_random=params.n_random,
+            h_over_dx=params.h_over_dx,
+            mu=max(params.viscosity, 1e-300),
         )
 
 

@@ -37,7 +37,7 @@ import numpy as np
 
 from analytic import lamb_oseen as exact
 
-from .. import diagnostics, layouts, particles
+from .. import _checks, diagnostics, layouts, particles
 from .._types import FloatArray
 from ..boundaries import Wall
 from ..running import Setup
@@ -128,6 +128,45 @@ def check_domain(params: WalledVortexParams) -> None:
     if params.r0 < params.dx:
         raise ValueError(
             f"--r0 must be >= --dx {params.dx!r} (the core must span at least one spacing), got {params.r0!r}"
+        )
+    check_vortex_start(params)
+
+
+def check_vortex_start(params: WalledVortexParams) -> None:
+    """Refuse, before anything is built, a vortex whose start cannot work:
+    a supersonic maximum speed ``0.63817 |q| r0 >= c``
+    (:data:`analytic.lamb_oseen.MAX_SPEED_FACTOR`), or, for a balanced start
+    density, a core pressure deficit ``rho_0 (q r0)^2 ln 2`` (the integral of
+    ``rho v^2 / r`` from the centre out) larger than the EOS's pressure drop
+    from ``rho_0`` to the lower edge of the blow-up band ``rho_0 (1 -
+    density_band)``: the centre's density would start outside the band (or
+    below zero), and the run could not take a step."""
+    speed = exact.MAX_SPEED_FACTOR * abs(params.q) * params.r0
+    if not speed < params.sound_speed:
+        raise ValueError(
+            f"{_checks.options_text(params, ('q', 'r0', 'sound_speed'))}: the start speed "
+            f"0.63817 |q| r0 = {speed:.3g} m/s is supersonic (Mach {speed / params.sound_speed:.3g}), where "
+            "a weakly compressible model does not hold; allowed: --sound-speed > "
+            f"{speed:.3g} (or a smaller |--q| --r0)"
+        )
+    if getattr(params, "initial_density", "uniform") == "uniform":
+        return
+    from .. import eos as eos_module
+
+    rho0 = eos_module.initial_density(1.0, float(getattr(params, "delta_rho", 0.0)))
+    band = float(getattr(params, "density_band", 0.3))
+    state_eos = eos_module.make(params.eos, params.sound_speed)
+    low, start = (float(p) for p in state_eos.pressure(np.asarray([rho0 * (1.0 - band), rho0])))
+    deficit = rho0 * params.q * params.q * params.r0 * params.r0 * math.log(2.0)
+    if not deficit < start - low:
+        names = ("q", "r0", "sound_speed", "eos", "delta_rho", "density_band", "initial_density")
+        largest = math.sqrt((start - low) / (rho0 * math.log(2.0)))
+        raise ValueError(
+            f"{_checks.options_text(params, names)}: the balanced start density needs a core pressure "
+            f"deficit rho_0 (q r0)^2 ln 2 = {deficit:.3g} Pa, more than the EOS drops from rho_0 to the "
+            f"blow-up band's lower edge rho_0 (1 - density band) ({start - low:.3g} Pa); allowed: "
+            f"|--q| --r0 < {largest:.3g} (or a larger --sound-speed or --density-band, or "
+            "--initial-density uniform)"
         )
 
 

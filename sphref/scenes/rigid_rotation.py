@@ -33,7 +33,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, TypeAlias, TypeVar
 
-from .. import diagnostics, layouts, particles, viscosity
+from .. import _checks, diagnostics, layouts, particles, viscosity
 from ..boundaries import Wall
 from ..running import Setup
 from . import register
@@ -131,9 +131,21 @@ def estimated_ring_disc(params: RingDiscParams) -> float | None:
 
 def check_ring_disc(params: RingDiscParams) -> None:
     """Checks shared by the ring-disc scenes (this one and the spin-down):
-    at least two rings, and ``--dx`` either 0 or the spacing the rings fix."""
+    at least two rings, ``--dx`` either 0 or the spacing the rings fix, and a
+    subsonic rim speed ``|Omega| R < c`` (checked before anything is built:
+    an ``Omega R`` near the float range would overflow the build; the start
+    state's own check, :func:`sphref.running.check_start`, covers the walls)."""
     if params.n_rings < (3 if getattr(params, "centre_is_ring", False) else 2):
         raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
+    omega, sound_speed = float(getattr(params, "omega", 0.0)), float(getattr(params, "sound_speed", 0.0))
+    rim_speed = abs(omega) * params.radius
+    if not rim_speed < sound_speed:
+        raise ValueError(
+            f"{_checks.options_text(params, ('omega', 'radius', 'sound_speed'))}: the rim speed "
+            f"|omega| radius = {rim_speed:.3g} m/s is supersonic (Mach {rim_speed / sound_speed:.3g}), "
+            "where a weakly compressible model does not hold; allowed: --sound-speed > "
+            f"{rim_speed:.3g} (or a smaller |--omega| --radius)"
+        )
     spacing = params.radius / params.n_rings
     if params.dx != 0 and abs(params.dx - spacing) > 1e-12 * spacing:
         raise ValueError(

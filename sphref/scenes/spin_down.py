@@ -42,7 +42,7 @@ import numpy as np
 
 from analytic import spin_down as exact
 
-from .. import diagnostics, layouts, particles, viscosity
+from .. import _checks, diagnostics, layouts, particles, viscosity
 from .._types import FloatArray
 from ..boundaries import Wall
 from ..running import Setup
@@ -126,6 +126,16 @@ class SpinDown(Scene[Params]):
                 f"--wall-offset must be <= --boundary-rows ({params.boundary_rows}), "
                 f"got {params.wall_offset!r}"
             )
+        try:  # the exact start field's series has a bound on its work (analytic.spin_down.MAX_TERMS)
+            exact.terms_needed(
+                t=params.start_time, omega=params.omega, radius=wall_radius(params), nu=params.viscosity
+            )
+        except ValueError as error:
+            names = ("viscosity", "start_time", "radius", "omega", "n_rings", "wall_offset")
+            raise ValueError(
+                f"{_checks.options_text(params, names)}: Batchelor's series for the start field "
+                f"cannot be summed: {error}"
+            ) from None
 
     def build(self, params: Params) -> Setup:
         params = resolved(params)

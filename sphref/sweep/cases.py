@@ -143,8 +143,36 @@ def _short(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
+#: The most cases a sweep may have: counted from the axes before any case is
+#: made (a grid of 10^9 cases would fill the memory with its cases alone, and
+#: 10^4 runs of even a second each are hours on a few cores).
+MAX_CASES = 10_000
+
+
+def count(sweep: Sweep) -> int:
+    """How many cases ``sweep`` expands to: the sum over its parts of the
+    product of their axes' lengths (O(axes); nothing is built)."""
+    return sum(math.prod(len(values) for values in part.axes.values()) for part in sweep.parts)
+
+
+def refuse_if_too_many(sweep: Sweep, source: str = "") -> None:
+    """``ValueError`` if ``sweep`` has more than :data:`MAX_CASES` cases (said
+    with the axes' lengths), before any case is made."""
+    total = count(sweep)
+    if total <= MAX_CASES:
+        return
+    part = max(sweep.parts, key=lambda p: math.prod(len(v) for v in p.axes.values()))
+    shape = " x ".join(f"{name} {len(values)}" for name, values in part.axes.items())
+    raise ValueError(
+        f"{source + ': ' if source else ''}[axes] {shape}: the sweep would have {total} cases, above the "
+        f"limit {MAX_CASES}; allowed: axes whose product is at most {MAX_CASES}"
+    )
+
+
 def expand(sweep: Sweep) -> list[Case]:
-    """Every case of ``sweep``: the parts in order, each the cross product of its axes."""
+    """Every case of ``sweep``: the parts in order, each the cross product of its
+    axes (``ValueError`` above :data:`MAX_CASES`, before any case is made)."""
+    refuse_if_too_many(sweep)
     cases: list[Case] = []
     for part in sweep.parts:
         names = list(part.axes)

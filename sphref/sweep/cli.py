@@ -16,13 +16,20 @@ line on stderr, nothing run or written).
 from __future__ import annotations
 
 import argparse
+import contextlib
+import csv
 import sys
 from pathlib import Path
-from typing import NoReturn, Sequence
+from typing import Any, NoReturn, Sequence
 
-from .. import backends
+from .. import _checks, backends
+from ..running import prepare_out_dir
 
 EXIT_OK, EXIT_CASE_ERRORS, EXIT_USAGE = 0, 1, 2
+
+#: The most worker processes (--workers): each is a whole interpreter running
+#: one case; more than the cores only share them
+MAX_WORKERS = 256
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,8 +54,14 @@ def sweep_parser() -> argparse.ArgumentParser:
     mode.add_argument(
         "--full", dest="mode", action="store_const", const="full", help="built-in sweeps: hours"
     )
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (resumed)")
-    parser.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default 1)")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output directory (resumed)")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"worker processes, 1 to {MAX_WORKERS} (default 1)",
+    )
     parser.add_argument(
         "--dask",
         metavar="ADDRESS",
@@ -68,11 +81,9 @@ def sweep_parser() -> argparse.ArgumentParser:
 def chart_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="sphref chart", description="Charts of a finished sweep directory.")
     parser.add_argument("kind", choices=("work-precision", "stability"), help="which chart")
+    parser.add_argument("dir", metavar="DIR", help="a sweep's output directory (holds results.csv)")
     parser.add_argument(
-        "dir", type=Path, metavar="DIR", help="a sweep's output directory (holds results.csv)"
-    )
-    parser.add_argument(
-        "--out", type=Path, default=None, metavar="PNGDIR", help="where the PNGs go (default DIR/charts)"
+        "--out", default=None, metavar="PNGDIR", help="where the PNGs go (default DIR/charts)"
     )
     return parser
 
@@ -89,10 +100,12 @@ def sweep_main(argv: Sequence[str]) -> int:
     args = sweep_parser().parse_args(argv)
     prog = "sphref sweep"
     workers = 1 if args.workers is None else args.workers
-    if workers < 1:
-        return _fail(prog, f"--workers must be >= 1, got {workers}")
+    if not 1 <= workers <= MAX_WORKERS:
+        return _fail(prog, f"--workers must be from 1 to {MAX_WORKERS}, got {_checks.shown(workers)}")
     if args.dask is not None and args.dask != "local" and args.workers is not None:
         return _fail(prog, "--workers applies to --dask local only (a scheduler has its own workers)")
+    if args.dask is not None and not args.dask.strip():
+        return _fail(prog, "--dask must be 'local' or a scheduler address (tcp://HOST:PORT), got ''")
     if args.dask == "local" and args.workers is None:
         workers = 2
     is_file = args.sweep not in plans.BUILTIN and (args.sweep.endswith(".toml") or Path(args.sweep).is_file())
@@ -103,8 +116,7 @@ def sweep_main(argv: Sequence[str]) -> int:
             sweep = definition.load(args.sweep)
         else:
             sweep = definition.builtin(args.sweep, args.mode or "quick")
-        if args.out.exists() and not args.out.is_dir():
-            raise ValueError(f"--out {str(args.out)!r} exists and is not a directory")
+        out = prepare_out_dir(args.out, overwrite=True)  # a sweep directory is resumed
         if args.dask is not None:
             import importlib.util
 
@@ -120,31 +132,37 @@ def sweep_main(argv: Sequence[str]) -> int:
         backends.require(backend)
     except ImportError as error:
         return _fail(prog, str(error))
-    print(f"{prog}: {backend_line}", flush=True)
-    with engine.executor(workers, args.dask) as (pool, description):
-        rows = engine.run(sweep, args.out, pool=pool, pool_description=description, backend=backend)
+    with contextlib.ExitStack() as stack:
+        try:  # a bad --dask address is refused here, before anything is written
+            pool, description = stack.enter_context(engine.executor(workers, args.dask))
+        except (OSError, ValueError, TimeoutError) as error:
+            return _fail(prog, f"--dask {args.dask!r}: cannot connect: {error}")
+        print(f"{prog}: {backend_line}", flush=True)
+        rows = engine.run(sweep, out, pool=pool, pool_description=description, backend=backend)
     counts = {s: sum(1 for r in rows if r.get("status") == s) for s in ("ok", "blew-up", "error")}
     print(
         f"sphref sweep {sweep.name}: {counts['ok']} ok, {counts['blew-up']} blew up, "
-        f"{counts['error']} errors; {args.out / 'results.csv'}"
+        f"{counts['error']} errors; {out / 'results.csv'}"
     )
     return EXIT_CASE_ERRORS if counts["error"] else EXIT_OK
 
 
 def chart_main(argv: Sequence[str]) -> int:
     """``sphref chart KIND DIR``; returns the exit status."""
-    from . import charts, engine
+    from . import charts
 
     args = chart_parser().parse_args(argv)
     prog = "sphref chart"
-    results = args.dir / "results.csv"
-    if not results.is_file():
-        return _fail(
-            prog, f"DIR {str(args.dir)!r} holds no results.csv (run sphref sweep --out {args.dir} first)"
-        )
-    rows = engine.read_results(results)
-    meta = charts.sweep_meta(args.dir)
-    out = args.out or args.dir / "charts"
+    directory = Path(args.dir)
+    try:  # everything is read and checked before charts/ is made
+        rows = _checked_results(directory, args.kind)
+        meta = _checked_meta(directory)
+        if args.out is None:
+            out = prepare_out_dir(directory / "charts", overwrite=True, option="DIR/charts")
+        else:
+            out = prepare_out_dir(args.out, overwrite=True)
+    except ValueError as error:
+        return _fail(prog, str(error))
     out.mkdir(parents=True, exist_ok=True)
     try:
         if args.kind == "work-precision":
@@ -161,6 +179,51 @@ def chart_main(argv: Sequence[str]) -> int:
         print(f"wrote {path}")
     print(f"wrote {summary}")
     return EXIT_OK
+
+
+def _checked_results(directory: Path, kind: str) -> list[dict[str, Any]]:
+    """The rows of ``directory/results.csv``, or ``ValueError`` naming the file:
+    missing, not UTF-8 CSV text, without the columns ``sphref sweep`` writes,
+    rows of another length than the header, or no finished case for ``kind``."""
+    from . import engine
+    from .cases import COLUMNS, RESULT_COLUMNS
+
+    results = directory / "results.csv"
+    if not results.is_file():
+        raise ValueError(
+            f"DIR {str(directory)!r} holds no results.csv (run sphref sweep --out {directory} first)"
+        )
+    try:
+        with open(results, newline="", encoding="utf-8") as handle:
+            table = list(csv.reader(handle))
+    except (OSError, UnicodeDecodeError, csv.Error) as error:
+        raise ValueError(f"{results}: cannot be read as CSV text ({error})") from None
+    header = table[0] if table else []
+    missing = [c for c in (*COLUMNS, *RESULT_COLUMNS) if c not in header]
+    if missing:
+        raise ValueError(
+            f"{results}: not the results of sphref sweep: no column {', '.join(missing[:3])}"
+            + (f" (and {len(missing) - 3} more)" if len(missing) > 3 else "")
+        )
+    for number, row in enumerate(table[1:], start=2):
+        if len(row) != len(header):
+            raise ValueError(f"{results}: line {number} has {len(row)} fields, the header {len(header)}")
+    rows = engine.read_results(results)
+    wanted = "scene" if kind == "work-precision" else "viscous_term"
+    if not any(r.get(wanted) for r in rows):
+        raise ValueError(f"{results} holds no finished case")
+    return rows
+
+
+def _checked_meta(directory: Path) -> dict[str, Any]:
+    """``directory/sweep.json`` ({} if there is none), or ``ValueError`` naming it."""
+    from . import charts
+
+    try:
+        meta = charts.sweep_meta(directory)
+    except (OSError, UnicodeDecodeError, ValueError, TypeError) as error:
+        raise ValueError(f"{directory / 'sweep.json'}: not a JSON object ({error})") from None
+    return meta
 
 
 def main(argv: Sequence[str]) -> int:

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from ..scenes import SCENES, get
-from .cases import Part, Sweep, check, expand
+from .cases import Part, Sweep, check, expand, refuse_if_too_many
 from .plans import BUILTIN
 
 if sys.version_info >= (3, 11):
@@ -92,6 +92,7 @@ def parse(text: str, source: str = "sweep file") -> Sweep:
         if not isinstance(raw, dict):
             raise ValueError(f"{source}: {table}: must be a table ([{table}]), got {raw!r}")
         tables[table] = {}
+        spelled: dict[str, str] = {}  # option -> the key that set it in this table
         for key, value in raw.items():
             option = key.replace("-", "_")
             where = f"{source}: [{table}] {key}"
@@ -99,6 +100,12 @@ def parse(text: str, source: str = "sweep file") -> Sweep:
                 raise ValueError(
                     f"{where}: not an option of sphref run {scene} (see sphref run {scene} --help)"
                 )
+            if option in spelled:
+                raise ValueError(
+                    f"{source}: [{table}] {spelled[option]} and {key}: the same option {option} set twice "
+                    "(two spellings of one name); allowed: one of them"
+                )
+            spelled[option] = key
             if option in tables.get("fixed", {}) and table == "axes":
                 raise ValueError(f"{where}: set in both [fixed] and [axes]")
             choices = fields[option].metadata.get("choices")
@@ -112,6 +119,7 @@ def parse(text: str, source: str = "sweep file") -> Sweep:
             else:
                 tables[table][option] = _value(where, value, types[option], choices)
     sweep = Sweep(name, (Part(scene, tables["fixed"], tables["axes"], scene),), f"from {source}")
+    refuse_if_too_many(sweep, source)
     cases = expand(sweep)
     try:
         check(cases)

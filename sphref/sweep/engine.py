@@ -87,8 +87,16 @@ def executor(workers: int = 1, dask: str | None = None) -> Iterator[tuple[Execut
         return
     import multiprocessing
 
-    # spawn: a fresh interpreter per worker, no threads inherited half-way
-    with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    from .workers import die_with_parent
+
+    # spawn: a fresh interpreter per worker, no threads inherited half-way; each
+    # worker ends when this process dies, even by SIGKILL (sphref.sweep.workers)
+    with cf.ProcessPoolExecutor(
+        workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=die_with_parent,
+        initargs=(os.getpid(),),
+    ) as pool:
         yield pool, f"process pool, {workers} workers"
 
 
