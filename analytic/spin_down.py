@@ -106,11 +106,7 @@ def _terms_needed(scale: float, tau_min: float, tol: float) -> int:
     """
     from scipy.special import jv
 
-    if not (math.isfinite(tau_min) and tau_min > 0.0):
-        raise ValueError(
-            f"tau = nu t / radius^2 = {tau_min!r} is not a positive finite number; allowed: tau > 0"
-        )
-    n_checked = 0
+    n_checked = 0 if math.isfinite(tau_min) and tau_min > 0.0 else MAX_TERMS  # 0: underflowed
     while n_checked < MAX_TERMS:
         zeros = bessel_zeros(n_checked + _BLOCK)
         l_next = zeros[n_checked:]  # candidate l_{N+1} for N = n_checked, ...

@@ -31,6 +31,7 @@ import dataclasses
 import json
 import os
 import signal
+import subprocess
 import sys
 import tempfile
 import time
@@ -320,23 +321,57 @@ class _Running:
         self.err.seek(0)
         out = self.out.read().decode(errors="replace")
         err = self.err.read().decode(errors="replace")
-        if status is None:
-            kind = "hang"
-        else:
-            wrote = _snapshot(self.cwd) != self.before
-            if "Traceback" in err:
-                kind = "traceback"
-            elif status == 2 and wrote:
-                kind = "wrote"
-            elif status == 2:
-                kind = "clean" if len(err.strip().splitlines()) == 1 and not out.strip() else "unclean"
-            else:
-                kind = "ran"
-        for root, dirs, _ in os.walk(self.tmp.name):  # a read-only directory made by prepare
-            for name in dirs:
-                os.chmod(os.path.join(root, name), 0o755)
-        self.tmp.cleanup()
+        kind = _kind(status, out, err, _snapshot(self.cwd) != self.before)
+        _cleanup(self.tmp)
         return Outcome(kind, status, err, out)
+
+
+def _kind(status: int | None, out: str, err: str, wrote: bool) -> str:
+    if status is None:
+        return "hang"
+    if "Traceback" in err:
+        return "traceback"
+    if status == 2 and wrote:
+        return "wrote"
+    if status == 2:
+        return "clean" if len(err.strip().splitlines()) == 1 and not out.strip() else "unclean"
+    return "ran"
+
+
+def _cleanup(tmp: tempfile.TemporaryDirectory[str]) -> None:
+    for root, dirs, _ in os.walk(tmp.name):  # a read-only directory made by prepare
+        for name in dirs:
+            os.chmod(os.path.join(root, name), 0o755)
+    tmp.cleanup()
+
+
+def classify_in_subprocess(item: Input, timeout: float) -> Outcome:
+    """The outcome of ``item`` run as ``python -m sphref.cli ...`` in a fresh
+    interpreter (the tests' way: no fork of a process that ran other tests)."""
+    tmp = tempfile.TemporaryDirectory(prefix="sphref-fuzz-")
+    cwd = Path(tmp.name) / "cwd"
+    cwd.mkdir()
+    if item.prepare is not None:
+        item.prepare(cwd)
+    before = _snapshot(cwd)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "sphref.cli", *item.argv],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,  # its own group: a timeout kills the workers it started too
+    )
+    try:
+        out_bytes, err_bytes = process.communicate(timeout=timeout)
+        status: int | None = process.returncode
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        out_bytes, err_bytes = process.communicate()
+        status = None
+    out, err = out_bytes.decode(errors="replace"), err_bytes.decode(errors="replace")
+    kind = _kind(status, out, err, _snapshot(cwd) != before)
+    _cleanup(tmp)
+    return Outcome(kind, status, err, out)
 
 
 def classify_all(items: list[Input], timeout: float, jobs: int = 1) -> list[Outcome]:

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, TypeAlias, TypeVar
 
@@ -132,13 +133,21 @@ def estimated_ring_disc(params: RingDiscParams) -> float | None:
 def check_ring_disc(params: RingDiscParams) -> None:
     """Checks shared by the ring-disc scenes (this one and the spin-down):
     at least two rings, ``--dx`` either 0 or the spacing the rings fix, and a
-    subsonic rim speed ``|Omega| R < c`` (checked before anything is built:
+    rim speed ``|Omega| R`` whose square is a normal float (the errors are
+    measured relative to it) and subsonic, ``< c`` (checked before anything is built:
     an ``Omega R`` near the float range would overflow the build; the start
     state's own check, :func:`sphref.running.check_start`, covers the walls)."""
     if params.n_rings < (3 if getattr(params, "centre_is_ring", False) else 2):
         raise ValueError(f"--n-rings must be >= 2, got {params.n_rings!r}")
     omega, sound_speed = float(getattr(params, "omega", 0.0)), float(getattr(params, "sound_speed", 0.0))
     rim_speed = abs(omega) * params.radius
+    if not rim_speed * rim_speed >= sys.float_info.min:
+        raise ValueError(
+            f"{_checks.options_text(params, ('omega', 'radius'))}: the rim speed |omega| radius = "
+            f"{rim_speed:.3g} m/s is zero or so small that its square (the kinetic energy, the errors "
+            f"measured relative to it) underflows; allowed: |--omega| --radius >= "
+            f"{math.sqrt(sys.float_info.min):.2g}"
+        )
     if not rim_speed < sound_speed:
         raise ValueError(
             f"{_checks.options_text(params, ('omega', 'radius', 'sound_speed'))}: the rim speed "
