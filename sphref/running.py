@@ -173,7 +173,25 @@ def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool, option:
     it here before building anything."""
     if not str(out_dir).strip():
         raise ValueError(f"{option} must name a directory, got {str(out_dir)!r}")
-    path = Path(out_dir)
+    try:
+        return _checked_out_dir(Path(out_dir), overwrite, option)
+    except OSError as error:  # a name too long, a loop of links, ...: the system's reason
+        raise ValueError(
+            f"{option} {str(out_dir)!r}: {error.strerror or error}; allowed: a writable directory"
+        ) from None
+
+
+#: the longest name of one path component most file systems take (bytes)
+_NAME_MAX = 255
+
+
+def _checked_out_dir(path: Path, overwrite: bool, option: str) -> Path:
+    longest = max((len(os.fsencode(part)) for part in path.parts), default=0)
+    if longest > _NAME_MAX:
+        raise ValueError(
+            f"{option} {str(path)[:40]!r}...: a name in it is {longest} bytes long; allowed: names of at "
+            f"most {_NAME_MAX} bytes"
+        )
     if path.exists() and not path.is_dir():
         raise ValueError(f"{option} {str(path)!r} exists and is not a directory")
     try:

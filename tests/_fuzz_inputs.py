@@ -169,6 +169,8 @@ def corpus() -> list[Input]:
     bad_outs: list[tuple[str, Callable[[Path], None] | None]] = [
         ("/proc/x", None),
         ("/proc/x/y", None),
+        ("a" * 300, None),
+        ("x/" + "a" * 300 + "/y", None),
         *(() if os.geteuid() == 0 else (("ro/sub", _read_only_dir), ("ro", _read_only_dir))),
         ("afile", _file),
         ("afile/sub", _file),

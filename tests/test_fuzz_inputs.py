@@ -232,10 +232,11 @@ def test_an_unwritable_out_is_one_line_for_every_command(tmp_path, capsys, monke
         (str(read_only / "sub"), "not writable"),
         (str(tmp_path / "afile"), "exists and is not a directory"),
         (str(tmp_path / "afile" / "sub"), "is not a directory"),
+        (str(tmp_path / ("a" * 300) / "b"), "a name in it is 300 bytes long"),
     ):
         for argv in _commands(out, tmp_path):
             line = _one_line_refusal(capsys, argv)
-            assert out in line and said in line, (argv, line)
+            assert out[:40] in line and said in line, (argv, line)
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted({*before, "s.toml", "d"})
     assert list(read_only.iterdir()) == [] and sorted(p.name for p in (tmp_path / "d").iterdir()) == [
         "results.csv"
