@@ -393,6 +393,8 @@ def classify_all(items: list[Input], timeout: float, jobs: int = 1) -> list[Outc
             if done:
                 outcomes[index] = job.finish(os.waitstatus_to_exitcode(status))
                 del running[pid]
+                if len(outcomes) % 100 == 0:
+                    print(f"[{len(outcomes)}/{len(items)}]", file=sys.stderr, flush=True)
             elif time.monotonic() - job.started > timeout:
                 with contextlib.suppress(ProcessLookupError):
                     os.killpg(pid, signal.SIGKILL)
