@@ -87,6 +87,15 @@ def _options() -> dict[str, dict[str, type]]:
     return found
 
 
+def viscosity_option() -> str:
+    """The kinematic viscosity's option as the CLI spells it (``--viscosity``),
+    found by its units rather than its name (a rename keeps it)."""
+    from sphref.scenes import CommonParams
+
+    field = next(f for f in dataclasses.fields(CommonParams) if f.metadata.get("units") == "m^2/s")
+    return "--" + field.name.replace("_", "-")
+
+
 def _write(name: str, text: str | bytes) -> Callable[[Path], None]:
     def make(cwd: Path) -> None:
         path = cwd / name
@@ -144,15 +153,15 @@ def corpus() -> list[Input]:
         ["run", "rigid-rotation", "--omega", "1e308"],
         ["run", "constant-velocity", "--velocity-x", "1e308", "--velocity-y", "1e308"],
         ["run", "constant-velocity", "--velocity-x", "1e308"],
-        ["run", "constant-velocity", "--viscosity", "1e308"],
+        ["run", "constant-velocity", viscosity_option(), "1e308"],
     ):
         inputs.append(Input("2", (*args, "--no-progress", "--out", "o")))
     # row 3: the Bessel series' work
     for args in (
-        ["--viscosity", "1e-308"],
+        [viscosity_option(), "1e-308"],
         ["--omega", "1e308"],
         ["--start-time", "1e-308"],
-        ["--viscosity", "1e-300", "--start-time", "1e-300"],
+        [viscosity_option(), "1e-300", "--start-time", "1e-300"],
         ["--radius", "1e-300", "--n-rings", "11"],
         ["--omega", "1e-308"],
     ):

@@ -19,13 +19,16 @@ import time
 from pathlib import Path
 
 import pytest
-from _fuzz_inputs import BIG_INT, HUGE_INT, Input, classify_in_subprocess, corpus
+from _fuzz_inputs import BIG_INT, HUGE_INT, Input, classify_in_subprocess, corpus, viscosity_option
 
 from analytic import spin_down as exact_spin_down
 from sphref import _checks, cli, guards, reproduce, running
 from sphref.scenes import lamb_oseen, spin_down
 from sphref.sweep import cases, definition
 from sphref.sweep import cli as sweep_cli
+
+#: the kinematic viscosity's option (--viscosity), through the parameter's own name
+NU = viscosity_option()
 
 #: how many inputs of each row the sample takes (all of a row not named)
 _PER_ROW = {"grid": 8, "1": 4, "6": 10, "7": 6, "16": 7}
@@ -101,7 +104,7 @@ def test_workers_beyond_the_limit_are_refused(tmp_path, capsys):
         (["run", "spin-down", "--radius", "1e308"], ["--radius 1e+308", "supersonic"]),
         (["run", "rigid-rotation", "--omega", "1e308"], ["--omega 1e+308", "supersonic"]),
         (["run", "constant-velocity", "--velocity-x", "1e308"], ["--velocity-x 1e+308", "overflow"]),
-        (["run", "constant-velocity", "--viscosity", "1e308"], ["--viscosity 1e+308", "not finite"]),
+        (["run", "constant-velocity", NU, "1e308"], [f"{NU} 1e+308", "not finite"]),
     ],
 )
 def test_an_overflowing_start_is_one_line_naming_its_option(tmp_path, capsys, args, named):
@@ -138,10 +141,10 @@ def test_the_series_refuses_inputs_beyond_its_bound():
 
 @pytest.mark.parametrize(
     "option, value",
-    [("viscosity", "1e-308"), ("omega", "1e308"), ("start_time", "1e-308")],
+    [(NU, "1e-308"), ("--omega", "1e308"), ("--start-time", "1e-308")],
 )
 def test_spin_down_series_inputs_return_within_30_s(tmp_path, option, value):
-    flag = "--" + option.replace("_", "-")  # the parameter's own name, as the CLI spells it
+    flag = option
     done = subprocess.run(
         [sys.executable, "-m", "sphref.cli", "run", "spin-down", flag, value, "--out", str(tmp_path / "o")],
         capture_output=True,
@@ -155,8 +158,8 @@ def test_spin_down_series_inputs_return_within_30_s(tmp_path, option, value):
 
 
 def test_spin_down_check_names_the_series_bound():
-    params = spin_down.Params(viscosity=1e-308)
-    with pytest.raises(ValueError, match=r"--viscosity 1e-308.*Batchelor's series.*20000 terms"):
+    params = spin_down.Params(**{NU[2:].replace("-", "_"): 1e-308})
+    with pytest.raises(ValueError, match=rf"{NU} 1e-308.*Batchelor's series.*20000 terms"):
         spin_down.SpinDown().validate(params)
 
 
