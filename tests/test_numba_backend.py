@@ -303,7 +303,11 @@ def test_the_study_estimates_a_run_with_the_backend_it_runs_on():
     assert est is not None
     for backend, rate in guards.SECONDS_PER_PARTICLE_STEP_BY_BACKEND.items():
         seconds = runs.estimated_seconds(scene, params, backend)
-        assert seconds == pytest.approx(est.steps * (guards.SECONDS_PER_STEP + est.particles * rate))
+        output = est.particles * (
+            est.output_rows * guards.SECONDS_PER_PARTICLE_ROW
+            + est.snapshots * guards.SECONDS_PER_PARTICLE_SNAPSHOT
+        )
+        assert seconds == pytest.approx(est.steps * (guards.SECONDS_PER_STEP + est.particles * rate) + output)
     assert runs.estimated_seconds(scene, params, "numba") < runs.estimated_seconds(scene, params, "numpy") / 2
 
 

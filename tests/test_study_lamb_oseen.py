@@ -113,8 +113,9 @@ def test_a_run_that_blows_up_is_a_row_not_a_crash(tmp_path, monkeypatch):
 
     def fragile(run):
         params = original(run)
-        # a density band of 1e-9 is left at the first step: a blow-up
-        return dataclasses.replace(params, density_band=1e-9) if run.term == "takeda" else params
+        # a kinetic energy allowed to grow to 1e-9 of its start is exceeded at the first step: a
+        # blow-up (a density band of 1e-9 is refused before the run: the balanced start lies outside it)
+        return dataclasses.replace(params, kinetic_energy_growth=1e-9) if run.term == "takeda" else params
 
     monkeypatch.setattr(study, "_case_params", fragile)
     cell_dir = tmp_path / "cells" / "lamb-oseen-table-v"
