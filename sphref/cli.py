@@ -148,7 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from . import files, scenes
+    from . import scenes
     from .interrupt import RunInterrupted
     from .running import prepare_out_dir
 
@@ -167,6 +167,9 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             math.isfinite(args.checkpoint_every) and args.checkpoint_every > 0
         ):
             raise ValueError(f"--checkpoint-every must be > 0 seconds, got {args.checkpoint_every!r}")
+        option = "--out" if args.resume is None else "--resume"
+        # the output directory is checked first, before anything is built
+        prepare_out_dir(out, overwrite=args.force or args.resume is not None, option=option)
         with warnings.catch_warnings():  # a bad value's overflow warnings: the check below names it
             warnings.simplefilter("ignore", RuntimeWarning)
             setup = scenes.prepare(scene, params)  # layout-level errors surface before anything is written
@@ -175,10 +178,6 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         else:
             backend, backend_line = backends.chosen(args.backend)
         backends.require(backend)  # an optional backend's missing dependency, likewise
-        held = files.holder(out) if args.resume is not None else None
-        if held is not None:  # named as the user wrote it (prepare_out_dir says --out)
-            raise files.DirectoryLocked(files.locked_message(out, held, "--resume"))
-        prepare_out_dir(out, overwrite=args.force or args.resume is not None)
         print(f"{prog}: {backend_line}", flush=True)
         if args.paraview:
             from . import paraview

@@ -156,28 +156,52 @@ def resolved_config(scene: str, params: RunParams, setup: Setup) -> dict[str, An
     return config
 
 
-def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
+def prepare_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool, option: str = "--out") -> Path:
     """Check (without creating anything) that ``out_dir`` may be written:
     a non-empty name, not a file, empty unless ``overwrite``, and its nearest
-    existing ancestor a writable directory."""
+    existing ancestor a writable directory. ``option``: how the command
+    names the directory in a refusal (``--out``, ``DIR``). Every command that
+    writes a directory (run, sweep, chart, reproduce, oracle export) checks
+    it here before building anything."""
     if not str(out_dir).strip():
-        raise ValueError(f"--out must name a directory, got {str(out_dir)!r}")
-    path = Path(out_dir)
+        raise ValueError(f"{option} must name a directory, got {str(out_dir)!r}")
+    try:
+        return _checked_out_dir(Path(out_dir), overwrite, option)
+    except OSError as error:  # a name too long, a loop of links, ...: the system's reason
+        raise ValueError(
+            f"{option} {str(out_dir)!r}: {error.strerror or error}; allowed: a writable directory"
+        ) from None
+
+
+#: the longest name of one path component most file systems take (bytes)
+_NAME_MAX = 255
+
+
+def _checked_out_dir(path: Path, overwrite: bool, option: str) -> Path:
+    longest = max((len(os.fsencode(part)) for part in path.parts), default=0)
+    if longest > _NAME_MAX:
+        raise ValueError(
+            f"{option} {str(path)[:40]!r}...: a name in it is {longest} bytes long; allowed: names of at "
+            f"most {_NAME_MAX} bytes"
+        )
     if path.exists() and not path.is_dir():
-        raise ValueError(f"--out {str(path)!r} exists and is not a directory")
+        raise ValueError(f"{option} {str(path)!r} exists and is not a directory")
     holder = files.holder(path) if path.is_dir() else None
     if holder is not None:  # another writer: named before any other complaint about the directory
-        raise files.DirectoryLocked(files.locked_message(path, holder))
-    if path.is_dir() and any(p.name != files.LOCK_FILE for p in path.iterdir()) and not overwrite:
-        raise ValueError(f"--out {str(path)!r} is not empty (pass --force to overwrite)")
+        raise files.DirectoryLocked(files.locked_message(path, holder, option))
+    try:
+        if path.is_dir() and any(p.name != files.LOCK_FILE for p in path.iterdir()) and not overwrite:
+            raise ValueError(f"{option} {str(path)!r} is not empty (pass --force to overwrite)")
+    except PermissionError:
+        raise ValueError(f"{option} {str(path)!r} cannot be read; allowed: a writable directory") from None
     ancestor = path.absolute()
     while not ancestor.exists() and ancestor != ancestor.parent:
         ancestor = ancestor.parent
     if not ancestor.is_dir():
-        raise ValueError(f"--out {str(path)!r}: {str(ancestor)!r} is not a directory")
+        raise ValueError(f"{option} {str(path)!r}: {str(ancestor)!r} is not a directory")
     if not os.access(ancestor, os.W_OK | os.X_OK) or _is_virtual_filesystem(ancestor):
         raise ValueError(
-            f"--out {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
+            f"{option} {str(path)!r}: {str(ancestor)!r} is not writable; allowed: a writable directory"
         )
     return path
 
