@@ -34,13 +34,12 @@ import fnmatch
 import hashlib
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping, Protocol, Sequence
 
 import numpy as np
 
+from .. import files
 from .._types import FloatArray
 from .cases import all_cases
 from .compare import Row, compare, describe, failed_row
@@ -278,17 +277,9 @@ def report(rows: list[Row], meta: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def write_json(path: Path, document: Mapping[str, Any]) -> None:
-    """Write ``document`` to ``path`` atomically: a temporary file in the
-    same directory, renamed over ``path`` (a reader never sees half a file)."""
-    text = json.dumps(document, indent=2, allow_nan=False) + "\n"
-    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(staging, path)
-    except BaseException:
-        Path(staging).unlink(missing_ok=True)
-        raise
+    """Write ``document`` to ``path`` atomically (:func:`sphref.files.write_text`:
+    a temporary file in the same directory, fsync, renamed over ``path``)."""
+    files.write_text(path, json.dumps(document, indent=2, allow_nan=False) + "\n")
 
 
 def finite(value: float) -> float | None:

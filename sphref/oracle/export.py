@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
+from .. import __version__, files
 from .cases import CASE_SET_VERSION, CUT_MARGIN, Case, all_cases
 from .reference import answers
 from .tolerance import CLASSES
@@ -126,7 +126,7 @@ def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
     for case in all_cases(include_large=include_large):
         data = npz_bytes(case_arrays(case))
         file_name = f"{case.name}.npz"
-        (out / file_name).write_bytes(data)
+        files.write_bytes(out / file_name, data)  # atomic: a reader never sees half a case
         entries.append(
             {
                 "name": case.name,
@@ -173,5 +173,5 @@ def export(out: Path, *, include_large: bool = True) -> dict[str, Any]:
         "drho_dt), shapes as in the case files",
         "cases": entries,
     }
-    (out / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    files.write_text(out / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     return manifest

@@ -178,7 +178,7 @@ def chart_main(argv: Sequence[str]) -> int:
     from ..study import render  # the report's one renderer; the figures sit beside the summary
 
     summary = out / f"{args.kind}.md"
-    summary.write_text("\n".join(render.block_markdown(block, ".") for block in blocks))
+    files.write_text(summary, "\n".join(render.block_markdown(block, ".") for block in blocks))
     for path in paths:
         print(f"wrote {path}")
     print(f"wrote {summary}")
