@@ -8,13 +8,31 @@ eq. 23, ``RE = sqrt(v_r^2 + (v_theta - Omega r)^2) / (Omega r)`` (centre
 particle excluded), maximum and where; and a radial profile of ``v_theta``
 (bin means) about the centre.
 
-Cost: O(N) per call, a handful of array passes.
+**Field error** (:func:`velocity_error`), for a scene whose frame carries
+its exact (or reference) velocity field ``v_e(x, y, t)``: over the fluid
+particles ``a``, with ``e_a = v_a - v_e(x_a, y_a, t)``,
+
+- relative L2: ``sqrt(sum m_a |e_a|^2 / sum m_a |v_e(x_a)|^2)`` (the
+  kinetic-energy norm of the error over that of the exact field, both
+  sampled at the particles: the mass-weighted sum is the particle
+  quadrature of ``int rho |e|^2 dA``);
+- relative Linf: ``max_a |e_a| / max_a |v_e(x_a)|``,
+
+over the fluid particles where the scene's field is defined (finite).
+
+Both compare values at the same points, so a start state that samples the
+exact field at the particles has zero field error (round-off), unlike the
+maximum speed, whose sampled maximum misses the continuous one.
+
+Cost: O(N) per call, a handful of array passes (plus one evaluation of the
+exact field at the fluid particles for the field error).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -24,6 +42,13 @@ from .particles import Particles
 #: Fluid particles closer than this fraction of the mean spacing to the
 #: centre are excluded from RE (eq. 23 divides by Omega r).
 _CENTRE_EXCLUSION = 1e-9
+
+#: ``(x, y, t) -> (vx, vy)``: a scene's exact (or reference) velocity field
+#: at the points ``(x, y)`` and time ``t`` (:func:`velocity_error`).
+VelocityField = Callable[[FloatArray, FloatArray, float], tuple[FloatArray, FloatArray]]
+
+#: The time-series columns of :func:`velocity_error`, in its order.
+VELOCITY_ERROR_COLUMNS = ("velocity_error_l2", "velocity_error_linf")
 
 
 @dataclass(frozen=True)
@@ -38,6 +63,8 @@ class Frame:
     #: centre of a rings layout (Omega r ~ 0 makes its RE meaningless even
     #: after it has drifted off the exact centre)
     rotation_error_excludes: tuple[int, ...] = ()
+    #: the scene's exact velocity field, for the field error (``None``: it has none)
+    exact_velocity: VelocityField | None = None
 
 
 def polar_velocity(
@@ -138,6 +165,35 @@ def rotation_error(p: Particles, frame: Frame, fluid: IndexArray | None = None) 
     if np.all(np.isnan(re)):
         return re, -1
     return re, int(np.nanargmax(re))
+
+
+def velocity_error(
+    p: Particles, frame: Frame, t: float, fluid: IndexArray | None = None
+) -> tuple[float, float]:
+    """``(relative L2, relative Linf)`` error of the fluid velocity against
+    ``frame.exact_velocity`` at time ``t`` (definitions: module docstring),
+    over the fluid particles where that field is finite (a scene returns
+    ``nan`` where its exact field does not describe the run, e.g. the
+    Lamb–Oseen vortex near its walls); ``nan`` if there is none, or the
+    exact field is zero on all of them."""
+    fluid = p.fluid if fluid is None else fluid
+    if frame.exact_velocity is None:
+        raise ValueError("velocity_error needs a frame with an exact_velocity field, got None")
+    ex, ey = frame.exact_velocity(p.x[fluid], p.y[fluid], float(t))
+    inside = np.isfinite(ex) & np.isfinite(ey)  # the field is nan where the scene compares nothing
+    if not np.any(inside):
+        return math.nan, math.nan
+    fluid, ex, ey = fluid[inside], ex[inside], ey[inside]
+    dx = p.vx[fluid] - ex
+    dy = p.vy[fluid] - ey
+    m = p.mass[fluid]
+    error2 = dx * dx + dy * dy
+    exact2 = ex * ex + ey * ey
+    norm2 = float(np.sum(m * exact2))
+    top2 = float(np.max(exact2))
+    l2 = math.sqrt(float(np.sum(m * error2)) / norm2) if norm2 > 0 else math.nan
+    linf = math.sqrt(float(np.max(error2)) / top2) if top2 > 0 else math.nan
+    return l2, linf
 
 
 def radial_profile(

@@ -3,7 +3,9 @@
 - ``config.json``: every resolved parameter, ``n_particles``, ``n_fluid``,
   package version (written before the first step);
 - ``timeseries.csv``: one row per output time (flushed at once, so a run
-  that blows up keeps every row already written);
+  that blows up keeps every row already written); for a scene with an exact
+  velocity field, its relative L2 / Linf field error and the first row's
+  values of both (``_t0``, repeated in every row);
 - ``snapshots.npz``: particle fields and the radial ``v_theta`` profile at
   each snapshot time (rewritten atomically at each snapshot);
 - ``max_speed.png``: maximum fluid speed against time, with the scene's
@@ -225,6 +227,8 @@ class RunWriter:
             row["max_speed_relative_error"] = (
                 row["max_speed"] / exact - 1.0 if exact != 0 and math.isfinite(exact) else math.nan
             )
+        if self.frame.exact_velocity is not None:
+            self._add_velocity_error(row, sim)
         if self._columns is None:
             rest = sorted(k for k in row if k not in TIMESERIES_COLUMNS)
             self._columns = list(TIMESERIES_COLUMNS) + rest
@@ -233,6 +237,18 @@ class RunWriter:
         self.rows.append(
             {k: _jsonable(v) if not isinstance(v, (int, float, str)) else v for k, v in row.items()}
         )
+
+    def _add_velocity_error(self, row: dict[str, Any], sim: Simulation) -> None:
+        """The field-error columns (:func:`sphref.diagnostics.velocity_error`)
+        at this row, and the same errors of the run's first row (its start
+        time: the sampling of the initial field) as the ``_t0`` columns,
+        the same value in every row."""
+        l2, linf = diagnostics.velocity_error(sim.particles, self.frame, sim.t)
+        row["velocity_error_l2"] = l2
+        row["velocity_error_linf"] = linf
+        first = self.rows[0] if self.rows else row
+        for name in diagnostics.VELOCITY_ERROR_COLUMNS:
+            row[name + "_t0"] = first[name]
 
     def _write_csv_row(self, cells: list[str]) -> None:
         buffer = io.StringIO()

@@ -5,7 +5,11 @@ Initial velocity ``v_theta = q r0^2 (1 - exp(-r^2/r0^2)) / r`` (vorticity
 (rings) or a square (lattice) of size ``D`` whose outer four rows are fixed
 boundary particles at zero velocity. The maximum fluid speed is compared
 with the exact ``0.63817 q r0^2 / s``, ``s^2 = r0^2 + 4 nu t``
-(:func:`analytic.lamb_oseen.max_speed`).
+(:func:`analytic.lamb_oseen.max_speed`), and the fluid velocity field with
+the exact one inside ``r <= min(3 s(t), R_fluid - c t)``, away from the
+walls and ahead of the sound wave they send
+(:func:`exact_velocity`; the field error of
+:func:`sphref.diagnostics.velocity_error`).
 
 Defaults: Table V case 5 (circle, ``D = 24.8``, ``dx = 0.1``, 50209
 particles), ``q = 0.5``, ``r0 = 1``, ``nu = 0.1`` (Re = 10), ``c = 5``, to
@@ -178,7 +182,9 @@ class LambOseen(Scene[Params]):
         limits = self.limits(params, p, rho0, reach)
         fluid_radius = params.domain_size / 2 - (params.boundary_rows // 2) * params.dx
         frame = diagnostics.Frame(
-            centre=(0.0, 0.0), profile_edges=np.arange(0.0, fluid_radius + 1e-9, 2 * params.dx)
+            centre=(0.0, 0.0),
+            profile_edges=np.arange(0.0, fluid_radius + 1e-9, 2 * params.dx),
+            exact_velocity=exact_velocity(params),
         )
 
         def exact_max_speed(t: FloatArray) -> FloatArray:
@@ -192,6 +198,55 @@ class LambOseen(Scene[Params]):
             frame,
             exact_max_speed=exact_max_speed,
         )
+
+
+#: The Lamb–Oseen field error is over the fluid within this many core sizes
+#: ``s(t)`` of the centre, at most (:func:`exact_velocity`).
+ERROR_RADIUS_IN_CORES = 3.0
+
+
+def error_radius(params: WalledVortexParams, t: float) -> float:
+    """Radius of the disc the Lamb–Oseen field error covers at time ``t``:
+    ``min(3 s(t), R_fluid - c t)``, with ``R_fluid`` the distance from the
+    centre to the innermost wall row and ``c`` the sound speed; ``nan``
+    once it no longer reaches the speed maximum ``r* = 1.12 s(t)`` (the
+    disc must hold the core's speeds for a relative error to mean anything)."""
+    s = float(exact.core_size(t, r0=params.r0, nu=params.nu))
+    fluid_radius = params.domain_size / 2 - (params.boundary_rows // 2) * params.dx
+    radius = min(ERROR_RADIUS_IN_CORES * s, fluid_radius - params.sound_speed * t)
+    return radius if radius >= exact.RADIUS_OF_MAX_SPEED * s else math.nan
+
+
+def exact_velocity(params: WalledVortexParams) -> diagnostics.VelocityField:
+    """The free-space Lamb–Oseen field as ``(x, y, t) -> (vx, vy)``
+    (:func:`analytic.lamb_oseen.tangential_velocity` turned about the
+    origin) inside the disc ``r <= error_radius(t)``, ``nan`` beyond, for
+    the field error (:func:`sphref.diagnostics.velocity_error` leaves the
+    ``nan`` particles out; with no disc left, the error is ``nan``).
+
+    Why a disc: the walls at rest hold the fluid next to them at zero
+    velocity where the free-space field is ``q r0^2 / r`` (0.04 m/s at the
+    default walls, 12 % of the peak speed), and their start sends a sound
+    wave inward at ``c``, so over the whole square the field error measures
+    the box, not the viscous term (benchmarks/SWEEP_RESULTS.md: at dx = 0.2
+    in the side-24.8 square at t = 1, relative L2 14 % over all fluid,
+    largest in the corners, against 0.34 % inside ``r < 3``). The disc holds
+    all but ``exp(-9) = 1.2e-4`` of the circulation while ``3 s(t)`` binds,
+    and stays ahead of the walls' wave; at the defaults (``D = 24.8``,
+    ``c = 5``) the wave reaches ``3 s`` at ``t = 1.67`` and the speed
+    maximum ``1.12 s`` at ``t = 2.13``, after which the error is ``nan`` (the
+    free-space field no longer describes the run's core)."""
+
+    def field(x: FloatArray, y: FloatArray, t: float) -> tuple[FloatArray, FloatArray]:
+        r = np.hypot(x, y)
+        v_theta = exact.tangential_velocity(r, t, q=params.q, r0=params.r0, nu=params.nu)
+        vx, vy = diagnostics.swirl_velocity(x, y, v_theta)
+        outside = ~(r <= error_radius(params, t))  # all of them once the radius is nan
+        vx[outside] = np.nan
+        vy[outside] = np.nan
+        return vx, vy
+
+    return field
 
 
 def balanced_density(r: FloatArray, params: WalledVortexParams, rho0: float) -> FloatArray:

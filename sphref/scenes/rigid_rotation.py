@@ -15,7 +15,9 @@ Diagnostics: eq. 23 about the centre with reference ``Omega``
 (:func:`sphref.diagnostics.rotation_error`), leaving out the particle that
 starts at the centre (:data:`CENTRE_PARTICLE`): once it drifts a little
 its ``Omega r`` is tiny and any velocity error would read as a huge RE.
-The radial ``v_theta`` profile is binned on the rings.
+The radial ``v_theta`` profile is binned on the rings. The field error
+(:func:`sphref.diagnostics.velocity_error`) is against ``v = Omega x r``
+(:func:`rigid_velocity`).
 
 :func:`check_ring_disc` and :func:`resolved` serve both ring-disc scenes
 (this one and :mod:`sphref.scenes.spin_down`).
@@ -33,7 +35,10 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, TypeAlias, TypeVar
 
+from analytic import rigid_rotation as exact
+
 from .. import diagnostics, layouts, particles, viscosity
+from .._types import FloatArray
 from ..boundaries import Wall
 from ..running import Setup
 from . import register
@@ -141,6 +146,16 @@ def check_ring_disc(params: RingDiscParams) -> None:
         )
 
 
+def rigid_velocity(omega: float) -> diagnostics.VelocityField:
+    """The exact field ``v = Omega x r`` about the origin, at any ``t``
+    (:func:`analytic.rigid_rotation.velocity`)."""
+
+    def field(x: FloatArray, y: FloatArray, t: float) -> tuple[FloatArray, FloatArray]:
+        return exact.velocity(x, y, omega=omega)
+
+    return field
+
+
 @register
 class RigidRotation(Scene[Params]):
     name = "rigid-rotation"
@@ -176,6 +191,7 @@ class RigidRotation(Scene[Params]):
             rotation_rate=params.omega,
             profile_edges=edges,
             rotation_error_excludes=(CENTRE_PARTICLE,),
+            exact_velocity=rigid_velocity(params.omega),
         )
         # boundary_rows = 0: a free disc (no wall; every force is internal)
         walls = [Wall(p.boundary, params.boundary_kind, params.omega)] if params.boundary_rows else []

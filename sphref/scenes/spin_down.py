@@ -97,6 +97,16 @@ def exact_v_theta(r: FloatArray, t: float, params: Params) -> FloatArray:
     )
 
 
+def exact_velocity(params: Params) -> diagnostics.VelocityField:
+    """Batchelor's field as ``(x, y, t) -> (vx, vy)`` (:func:`exact_v_theta`
+    turned about the disc's centre), for the field error."""
+
+    def field(x: FloatArray, y: FloatArray, t: float) -> tuple[FloatArray, FloatArray]:
+        return diagnostics.swirl_velocity(x, y, exact_v_theta(np.hypot(x, y), t, params))
+
+    return field
+
+
 @register
 class SpinDown(Scene[Params]):
     name = "spin-down"
@@ -143,7 +153,7 @@ class SpinDown(Scene[Params]):
         reach = (params.n_rings + params.boundary_rows + 1) * spacing
         limits = self.limits(params, p, rho0, reach)
         edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
-        frame = diagnostics.Frame(centre=(0.0, 0.0), profile_edges=edges)
+        frame = diagnostics.Frame(centre=(0.0, 0.0), profile_edges=edges, exact_velocity=exact_velocity(params))
         return Setup(
             p,
             [Wall(p.boundary, "fixed")],

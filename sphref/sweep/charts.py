@@ -3,8 +3,10 @@
 The rows are those of ``results.csv`` (:mod:`sphref.sweep.cases`), as
 dicts. Two charts, each with its table and its computed sentences:
 
-- **work precision** (:func:`work_precision_report`): per scene, the main
-  error measure against cost, log-log, cost once as CPU seconds and once as
+- **work precision** (:func:`work_precision_report`): per scene, the
+  field error (:func:`work_precision_rows`: the relative L2 velocity error
+  at the end time minus its own t = 0 value, the axis label says so; the
+  scene's main error measure where it has no exact velocity field) against cost, log-log, cost once as CPU seconds and once as
   particle-steps (which does not depend on the machine); one curve per
   viscous term, each point labelled by its resolution, the convergence
   order fitted by least squares to ``log error = p log spacing + c``
@@ -40,6 +42,7 @@ import numpy as np
 from ..markdown import Column, format_number
 from ..report import Heading, ReportBlock, Table, Text, figure, save_figure_data
 from ..scenes import get
+from .measures import WORK_PRECISION_MEASURE
 
 #: an order below this is "does not converge" (an error that falls by less
 #: than 2^0.5 = 1.4 per halving of the spacing is not converging in any useful sense)
@@ -175,6 +178,8 @@ def _by(rows: Sequence[Mapping[str, Any]], key: str) -> dict[Any, list[Mapping[s
 
 def _error_label(row: Mapping[str, Any]) -> str:
     return {
+        "field_error_l2": "relative L2 velocity error at the end minus its t = 0 value",
+        "field_error_linf": "relative Linf velocity error at the end minus its t = 0 value",
         "max_speed_error": "max-speed error (largest over the run)",
         "rotation_error": "eq. 23 max RE (largest over the run)",
         "profile_error_rms": "RMS profile error / (Omega R) at the end",
@@ -189,8 +194,25 @@ def _two_and_five(value: float, _position: object) -> str:
     return f"{value:g}" if min(abs(mantissa - 2), abs(mantissa - 5)) < 1e-6 else ""
 
 
+def work_precision_rows(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """``rows`` with ``error`` and ``error_measure`` set to the field error
+    (:data:`~sphref.sweep.measures.WORK_PRECISION_MEASURE`: the relative L2
+    velocity error at the end time minus its own t = 0 value) where a row
+    has a finite one; a row without (the vortex pair, an older sweep) keeps
+    its scene's main measure."""
+    out: list[Mapping[str, Any]] = []
+    for row in rows:
+        value = row.get(WORK_PRECISION_MEASURE)
+        if value is not None and _finite(value):
+            out.append({**row, "error": float(value), "error_measure": WORK_PRECISION_MEASURE})
+        else:
+            out.append(row)
+    return out
+
+
 def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: str, path: Path) -> Path:
     """The work-precision PNG of one scene (see the module docstring)."""
+    rows = work_precision_rows(rows)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -262,7 +284,9 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
 
 
 def work_precision_summary(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Per scene and term: fitted order, finest resolution's error and cost, CPU s to :data:`TARGET_ERROR`."""
+    """Per scene and term: fitted order, finest resolution's error and cost, CPU s to :data:`TARGET_ERROR`
+    (the error of :func:`work_precision_rows`)."""
+    rows = work_precision_rows(rows)
     out: list[dict[str, Any]] = []
     for scene, scene_rows in _by(rows, "scene").items():
         for term, group in sorted(_by(scene_rows, "viscous_term").items()):

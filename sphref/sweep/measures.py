@@ -4,8 +4,17 @@ reference solution: the measure columns of a sweep's row (docs/sweeps.md).
 :data:`MEASURES` says, per scene, what each measure is (the first is the
 scene's main one, copied into the row's ``error``); :func:`measures`
 computes them from a run's record. Most are read from ``timeseries.csv``
-(the maximum speed against the exact or reference curve, eq. 23's error);
-the spin-down's compares the fluid's end profile with Batchelor's series
+(the maximum speed against the exact or reference curve, eq. 23's error,
+the field errors of :func:`sphref.diagnostics.velocity_error`). Each
+scene with an exact velocity field (Lamb-Oseen, rigid rotation, spin-down)
+also has ``field_error_l2``: the relative L2 field error at the end time
+minus its own t = 0 value (the start's sampling), the measure the
+work-precision charts and orders use (:data:`WORK_PRECISION_MEASURE`; the
+main measure stays the scene's own, which the stability map reads). The
+difference, not the ratio: errors of the start and of the run add, and a
+start that samples the exact field at the particles has a t = 0 error of
+zero (round-off), where a ratio is undefined. The spin-down's profile
+measures compare the fluid's end profile with Batchelor's series
 (:func:`end_profile`, :func:`profile_error`), which the study's spin-down
 cells (:mod:`sphref.study.spin_down`) compare as well.
 
@@ -25,10 +34,27 @@ from ..output import RunRecord
 from ..scenes import spin_down
 
 #: per scene: its error measures (column: meaning) and the main one (first)
+#: the field-error measures (sphref.diagnostics.velocity_error), the same for every scene that has them
+FIELD_MEASURES: dict[str, str] = {
+    "field_error_l2": "relative L2 velocity error at the end time minus its own t = 0 value "
+    "(velocity_error_l2 - velocity_error_l2_t0 of timeseries.csv)",
+    "field_error_linf": "relative Linf velocity error at the end time minus its own t = 0 value",
+    "velocity_error_l2_end": "relative L2 velocity error at the end time",
+    "velocity_error_l2_t0": "relative L2 velocity error at t = 0 (the start's sampling)",
+    "velocity_error_linf_end": "relative Linf velocity error at the end time",
+    "velocity_error_linf_t0": "relative Linf velocity error at t = 0",
+}
+
+#: the measure of the work-precision charts and orders, where a scene has it (else its main one)
+WORK_PRECISION_MEASURE = "field_error_l2"
+
 MEASURES: dict[str, dict[str, str]] = {
     "lamb-oseen": {
         "max_speed_error": "largest |max speed / exact - 1| over the output times (exact: Lamb-Oseen)",
         "max_speed_error_end": "|max speed / exact - 1| at the end time",
+        "max_speed_error_end_minus_t0": "|(max speed / exact - 1) at the end minus its t = 0 value| "
+        "(the lattice's sampling of the peak taken out)",
+        **FIELD_MEASURES,
     },
     "vortex-pair": {
         "max_speed_error": "largest |max speed / reference - 1| over the output times up to t = 14 "
@@ -38,10 +64,12 @@ MEASURES: dict[str, dict[str, str]] = {
     "rigid-rotation": {
         "rotation_error": "largest eq. 23 max RE over the output times (exact: v = Omega x r)",
         "rotation_error_end": "eq. 23 max RE at the end time",
+        **FIELD_MEASURES,
     },
     "spin-down": {
         "profile_error_rms": "RMS of (v_theta - Batchelor) / (Omega R) over the fluid at the end time",
         "profile_error_max": "max of |v_theta - Batchelor| / (Omega R) at the end time",
+        **FIELD_MEASURES,
     },
     "constant-velocity": {
         "velocity_error": "largest |max speed / U - 1| over the output times (exact: uniform U)",
@@ -66,16 +94,23 @@ def measures(scene: str, record: RunRecord) -> dict[str, float]:
     """The scene's error measures (:data:`MEASURES`) from a finished run
     (``nan`` where the run did not produce them)."""
     series = record.series
+    field = field_measures(series) if "field_error_l2" in MEASURES.get(scene, {}) else {}
     if scene in ("lamb-oseen", "vortex-pair"):
         err = series.get("max_speed_relative_error")
-        return {"max_speed_error": _finite_max(err), "max_speed_error_end": _last_finite(err)}
+        found = {"max_speed_error": _finite_max(err), "max_speed_error_end": _last_finite(err)}
+        if scene == "lamb-oseen":
+            start = math.nan if err is None or err.size == 0 else float(err[0])
+            end = math.nan if err is None or err.size == 0 else float(err[-1])
+            found["max_speed_error_end_minus_t0"] = abs(end - start)
+        return {**field, **found}
     if scene == "rigid-rotation":
         err = series.get("max_relative_error")
-        return {"rotation_error": _finite_max(err), "rotation_error_end": _last_finite(err)}
+        return {**field, "rotation_error": _finite_max(err), "rotation_error_end": _last_finite(err)}
     if scene == "spin-down":
         rms, largest, *_ = end_profile(record, record.params(spin_down.Params))
         nan = math.nan
         return {
+            **field,
             "profile_error_rms": nan if rms is None else rms,
             "profile_error_max": nan if largest is None else largest,
         }
@@ -86,6 +121,22 @@ def measures(scene: str, record: RunRecord) -> dict[str, float]:
         )
         return {"velocity_error": _finite_max(None if speed is None else speed / u - 1.0)}
     return {}
+
+
+def field_measures(series: dict[str, np.ndarray[Any, Any]]) -> dict[str, float]:
+    """:data:`FIELD_MEASURES` from a time series: the last row's field errors,
+    the ``_t0`` columns, and the end error minus its own t = 0 value (the
+    measure the work-precision charts use; ``nan`` without the columns)."""
+    out: dict[str, float] = {}
+    for norm in ("l2", "linf"):
+        column = series.get(f"velocity_error_{norm}")
+        start = series.get(f"velocity_error_{norm}_t0")
+        end = math.nan if column is None or column.size == 0 else float(column[-1])
+        zero = math.nan if start is None or start.size == 0 else float(start[-1])
+        out[f"field_error_{norm}"] = end - zero
+        out[f"velocity_error_{norm}_end"] = end
+        out[f"velocity_error_{norm}_t0"] = zero
+    return out
 
 
 def profile_error(
