@@ -90,7 +90,8 @@ def test_t0_sampling_field_error_zero_and_max_speed_bias_second_order() -> None:
     v_star = float(exact.max_speed(0.0, q=Q, r0=R0, nu=NU)[0])
     r_star = exact.RADIUS_OF_MAX_SPEED * R0
     step = 1e-4  # central second difference: error O(step^2 v'''') ~ 1e-9 relative
-    speeds = exact.tangential_velocity(np.array([r_star - step, r_star, r_star + step]), 0.0, q=Q, r0=R0, nu=NU)
+    radii = np.array([r_star - step, r_star, r_star + step])
+    speeds = exact.tangential_velocity(radii, 0.0, q=Q, r0=R0, nu=NU)
     curvature = abs(float(speeds[0] - 2 * speeds[1] + speeds[2])) / step**2
     frame = _frame()
     for dx in (0.4, 0.2, 0.1):
@@ -139,7 +140,10 @@ def _series(path: Path) -> list[dict[str, str]]:
             lamb_oseen.LambOseen(),
             lamb_oseen.Params(domain="square", domain_size=6.4, dx=0.4, end_time=0.2, output_interval=0.1),
         ),
-        (rigid_rotation.RigidRotation(), rigid_rotation.Params(n_rings=6, end_time=0.1, output_interval=0.05)),
+        (
+            rigid_rotation.RigidRotation(),
+            rigid_rotation.Params(n_rings=6, end_time=0.1, output_interval=0.05),
+        ),
         (spin_down.SpinDown(), spin_down.Params(n_rings=6, end_time=0.2, output_interval=0.05)),
     ],
 )
@@ -154,8 +158,9 @@ def test_time_series_has_field_error_and_t0_columns(scene, params, tmp_path: Pat
         assert starts == {rows[0][column]}  # the first row's value, in every row
         assert values[0] < 1e-14  # the start samples the exact field at the particles
         assert 0.0 < values[-1] < 0.5  # the run moved away from it, by a bounded amount
-    found = field_measures({k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "dt_criterion"})
-    assert found["field_error_l2"] == float(rows[-1]["velocity_error_l2"]) - float(rows[0]["velocity_error_l2"])
+    numbers = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "dt_criterion"}
+    end, start = float(rows[-1]["velocity_error_l2"]), float(rows[0]["velocity_error_l2"])
+    assert field_measures(numbers)["field_error_l2"] == end - start
 
 
 def test_lamb_oseen_field_error_disc_stops_before_the_wall_wave() -> None:

@@ -153,7 +153,9 @@ class SpinDown(Scene[Params]):
         reach = (params.n_rings + params.boundary_rows + 1) * spacing
         limits = self.limits(params, p, rho0, reach)
         edges = diagnostics.ring_bin_edges(params.n_rings, spacing)
-        frame = diagnostics.Frame(centre=(0.0, 0.0), profile_edges=edges, exact_velocity=exact_velocity(params))
+        frame = diagnostics.Frame(
+            centre=(0.0, 0.0), profile_edges=edges, exact_velocity=exact_velocity(params)
+        )
         return Setup(
             p,
             [Wall(p.boundary, "fixed")],

@@ -6,10 +6,11 @@ dicts. Two charts, each with its table and its computed sentences:
 - **work precision** (:func:`work_precision_report`): per scene, the
   field error (:func:`work_precision_rows`: the relative L2 velocity error
   at the end time minus its own t = 0 value, the axis label says so; the
-  scene's main error measure where it has no exact velocity field) against cost, log-log, cost once as CPU seconds and once as
-  particle-steps (which does not depend on the machine); one curve per
-  viscous term, each point labelled by its resolution, the convergence
-  order fitted by least squares to ``log error = p log spacing + c``
+  scene's main error measure where it has no exact velocity field) against
+  cost, log-log, cost once as CPU seconds and once as particle-steps
+  (which does not depend on the machine); one curve per viscous term,
+  each point labelled by its resolution, the convergence order fitted by
+  least squares to ``log error = p log spacing + c``
   (:func:`fit_order`) in the legend; the backend and machine the cost was
   measured on in the title. :func:`cost_at_error` interpolates (log-log,
   between measured points, never extrapolated) the CPU seconds at which a
