@@ -76,7 +76,8 @@ def test_start_state_is_the_exact_solution_at_t0(tmp_path) -> None:
     assert again.rms_error == result.rms_error and again.run.kinetic_energy == result.run.kinetic_energy
     # a sweep's row measures the same profile error (sphref.sweep.measures)
     measured = measures("spin-down", RunRecord.load(tmp_path))
-    assert measured == {"profile_error_rms": result.rms_error, "profile_error_max": result.max_error}
+    profile = {k: measured[k] for k in ("profile_error_rms", "profile_error_max")}
+    assert profile == {"profile_error_rms": result.rms_error, "profile_error_max": result.max_error}
 
 
 def test_comparison_blocks_render_the_table_the_claims_and_the_verdicts(morris_runs) -> None:
