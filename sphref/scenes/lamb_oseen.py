@@ -228,9 +228,8 @@ def exact_velocity(params: WalledVortexParams) -> diagnostics.VelocityField:
     velocity where the free-space field is ``q r0^2 / r`` (0.04 m/s at the
     default walls, 12 % of the peak speed), and their start sends a sound
     wave inward at ``c``, so over the whole square the field error measures
-    the box, not the viscous term (benchmarks/SWEEP_RESULTS.md: at dx = 0.2
-    in the side-24.8 square at t = 1, relative L2 14 % over all fluid,
-    largest in the corners, against 0.34 % inside ``r < 3``). The disc holds
+    the box, not the viscous term (the largest error sits in the corners;
+    measured in benchmarks/SWEEP_RESULTS.md). The disc holds
     all but ``exp(-9) = 1.2e-4`` of the circulation while ``3 s(t)`` binds,
     and stays ahead of the walls' wave; at the defaults (``D = 24.8``,
     ``c = 5``) the wave reaches ``3 s`` at ``t = 1.67`` and the speed
