@@ -394,9 +394,11 @@ def test_sweep_reuse_reruns_a_case_whose_files_were_deleted_edited_or_corrupted(
     again = sweep_cases.run_case(CASE, str(case_dir), "numpy")
     assert not again["reused"] and again["status"] == "ok"
     drop = (*sweep_cases.TIMING_COLUMNS, "reused")
-    assert {k: v for k, v in again.items() if k not in drop} == {
-        k: v for k, v in first.items() if k not in drop
-    }
+
+    def same(row):  # NaN (a measure with nothing to measure) compares equal to itself here
+        return {k: "nan" if isinstance(v, float) and v != v else v for k, v in row.items() if k not in drop}
+
+    assert same(again) == same(first)
     assert sweep_cases.run_case(CASE, str(case_dir), "numpy")["reused"]
 
 
