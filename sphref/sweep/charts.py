@@ -479,7 +479,10 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
         for label, (m, c) in (
             (f"stable (error <= {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["stable"]),
             (f"inaccurate (error > {100 * INACCURATE_ERROR:g} %)", _STATUS_STYLE["inaccurate"]),
-            ("blew up (time; energy growth, density band, non-finite, escaped)", _STATUS_STYLE["blew-up"]),
+            (
+                "blew up (time; energy growth, density band, non-finite, escaped, time step)",
+                _STATUS_STYLE["blew-up"],
+            ),
             ("error", _STATUS_STYLE["error"]),
         )
     ]
