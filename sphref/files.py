@@ -69,26 +69,13 @@ def _fsync_directory(folder: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_write(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO[Any]]:
-    """A file object to write ``path`` through: a temporary file in the same
-    folder, flushed, ``fsync``-ed and renamed over ``path`` when the block
-    ends; if the block (or the flush) raises, the temporary file is removed
-    and ``path`` stays as it was. ``mode``: ``"wb"`` or ``"w"`` (text, UTF-8,
-    ``newline=""``)."""
-    if mode not in ("wb", "w"):
-        raise ValueError(f"mode must be 'wb' or 'w', got {mode!r}")
-    target = Path(path)
+def _beside(target: Path) -> Iterator[tuple[int, str]]:
+    """A temporary file in ``target``'s folder (its descriptor and name):
+    renamed over ``target`` when the block ends (the block writes and
+    ``fsync``-s it), removed if the block raises, ``target`` then as it was."""
     fd, temp = tempfile.mkstemp(prefix=TEMP_PREFIX + target.name + ".", dir=target.parent)
     try:
-        handle: IO[Any]
-        if mode == "wb":
-            handle = os.fdopen(fd, "wb")
-        else:
-            handle = os.fdopen(fd, "w", encoding="utf-8", newline="")
-        with handle:
-            yield handle
-            handle.flush()
-            os.fsync(handle.fileno())
+        yield fd, temp
         os.chmod(temp, 0o644)  # mkstemp makes 0600; the files of a run are as open() makes them
         os.replace(temp, target)
     except BaseException:
@@ -99,27 +86,39 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO[
 
 
 @contextlib.contextmanager
+def atomic_write(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO[Any]]:
+    """A file object to write ``path`` through: a temporary file in the same
+    folder, flushed, ``fsync``-ed and renamed over ``path`` when the block
+    ends; if the block (or the flush) raises, the temporary file is removed
+    and ``path`` stays as it was. ``mode``: ``"wb"`` or ``"w"`` (text, UTF-8,
+    ``newline=""``)."""
+    if mode not in ("wb", "w"):
+        raise ValueError(f"mode must be 'wb' or 'w', got {mode!r}")
+    with _beside(Path(path)) as (fd, _):
+        handle: IO[Any]
+        if mode == "wb":
+            handle = os.fdopen(fd, "wb")
+        else:
+            handle = os.fdopen(fd, "w", encoding="utf-8", newline="")
+        with handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+
+
+@contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """A temporary path beside ``path`` for a writer that opens files by name
     (meshio): when the block ends the file written there is ``fsync``-ed and
     renamed over ``path``; if the block raises it is removed."""
-    target = Path(path)
-    fd, temp = tempfile.mkstemp(prefix=TEMP_PREFIX + target.name + ".", dir=target.parent)
-    os.close(fd)
-    try:
+    with _beside(Path(path)) as (fd, temp):
+        os.close(fd)
         yield Path(temp)
         fd = os.open(temp, os.O_RDONLY)
         try:
             os.fsync(fd)
         finally:
             os.close(fd)
-        os.chmod(temp, 0o644)
-        os.replace(temp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temp)
-        raise
-    _fsync_directory(target.parent)
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
