@@ -100,7 +100,10 @@ def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout:
 
     notebook = jupytext.read(path)
     notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    env = dict(os.environ, MPLBACKEND=INLINE_BACKEND)
+    # the notebooks import their exercises from ``teaching`` beside them, as
+    # they do when Jupyter is opened in this folder
+    python_path = os.pathsep.join(filter(None, [str(NOTEBOOK_DIR), os.environ.get("PYTHONPATH", "")]))
+    env = dict(os.environ, MPLBACKEND=INLINE_BACKEND, PYTHONPATH=python_path)
     if temp_dir is not None:
         env["TMPDIR"] = str(temp_dir)
     client = nbclient.NotebookClient(

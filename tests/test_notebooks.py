@@ -88,3 +88,42 @@ def test_render_without_the_extra_says_so_in_one_line(
     assert render.main(["--out", "unused"]) == 2
     error = capsys.readouterr().err
     assert error.count("\n") == 1 and "nbclient" in error and "[notebooks]" in error
+
+
+def _teaching_modules() -> list[str]:
+    return sorted(path.stem for path in (NOTEBOOK_DIR / "teaching").glob("*.py") if path.stem != "__init__")
+
+
+def _exercises() -> list[tuple[str, object]]:
+    import importlib
+    import sys
+
+    if str(NOTEBOOK_DIR) not in sys.path:
+        sys.path.insert(0, str(NOTEBOOK_DIR))
+    found = []
+    for name in _teaching_modules():
+        module = importlib.import_module(f"teaching.{name}")
+        for exercise in module.EXERCISES:
+            found.append((f"{name}.{exercise.name}", exercise))
+    return found
+
+
+def test_every_teaching_module_belongs_to_a_notebook() -> None:
+    assert set(_teaching_modules()) <= set(render.ORDER)
+
+
+@pytest.mark.parametrize(("key", "exercise"), _exercises(), ids=[key for key, _ in _exercises()])
+def test_exercise_passes_the_right_answer_and_fails_the_typical_mistake(key: str, exercise: object) -> None:
+    from teaching import Exercise
+
+    assert isinstance(exercise, Exercise)
+    notebook, name = key.split(".")
+    assert exercise.name == name
+    source = render.notebook_path(notebook).read_text()
+    assert f"exercises.{name}.check(" in source, "the notebook asks this exercise"
+    right = exercise.value()
+    assert str(right) not in source or isinstance(right, str), "the answer is not printed in the notebook"
+    assert exercise.is_right(right)
+    wrong = exercise.mistake()
+    assert not exercise.is_right(wrong), f"the typical mistake ({exercise.mistake_is}) passes: {wrong}"
+    assert exercise.why.strip(), "the tolerance says what sets it"
