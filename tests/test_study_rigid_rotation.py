@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+import pathlib
 
 import pytest
 
@@ -406,3 +407,29 @@ def test_the_figs_runs_are_without_wall_viscosity_and_the_tables_with_it() -> No
     assert {p.n_rings for p in full} == {44, 88}
     assert all(p.wall_viscosity == "off" and p.end_time == PAPER_END for p in quick + full)
     assert all((p.eos, p.delta_rho) == rr.EOS_SETTINGS["II"] for p in quick + full)
+
+
+def test_rotation_figure_names_the_paper_marker_only_when_it_draws_one(
+    tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from sphref.study.rotation_runs import plot_runs
+
+    legends: list[list[str]] = []
+    original = Figure.savefig
+
+    def save_and_read_legends(fig: Figure, *args: object, **kwargs: object) -> None:
+        texts = [ax.get_legend() for ax in fig.axes]
+        legends.append([t.get_text() for legend in texts if legend is not None for t in legend.get_texts()])
+        original(fig, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", save_and_read_legends)
+    plot_runs([_made("monaghan")], tmp_path / "without.png", paper_points=[None])
+    plot_runs([_made("monaghan")], tmp_path / "with.png", paper_points=[(0.941, 0.00328)])
+    without, with_point = legends
+    assert "max RE printed by the paper" not in without
+    assert "max RE printed by the paper" in with_point

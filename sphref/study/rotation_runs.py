@@ -327,7 +327,8 @@ def plot_runs(
     else:
         ax_v.plot(rr, reference, "k-", lw=2.2, alpha=0.35, label="Omega r")
         ax_e.plot([], [], "ko", mfc="none", ms=8, ls="none", label="max RE of eq. 23 (ours, per particle)")
-        ax_e.plot([], [], "k*", ms=10, ls="none", label="max RE printed by the paper")
+        if any(point is not None for point in points):
+            ax_e.plot([], [], "k*", ms=10, ls="none", label="max RE printed by the paper")
         ax_e.legend(fontsize=7, loc="upper right", frameon=False)
         ax_e.set(
             xlabel="r [m]",
