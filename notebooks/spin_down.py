@@ -17,7 +17,7 @@
 # series, shows how fast it converges, and measures three SPH viscous terms
 # against it (the paper's §5.4, Monaghan's test, Figs 6–7).
 #
-# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
+# Reading time: about 15 minutes; it runs in under ten seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/spin_down.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -59,6 +59,7 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 from scipy.special import j1, jn_zeros, jv
+from teaching import spin_down as exercises
 
 from analytic import spin_down as batchelor
 from sphref import diagnostics, scenes
@@ -103,8 +104,9 @@ for ax in (ax_sum, ax_time):
 fig.tight_layout()
 
 # %% [markdown]
-# At the start time $t_0 = 0.1$ five terms already draw the profile; the
-# wall layer has thickness $\sqrt{\nu t_0} = 0.07$. Later the layer spreads
+# At the start time $t_0 = 0.1$ five terms draw the profile's shape but
+# still wiggle by a few per cent of $\Omega R$; ten are within $10^{-3}$, twenty
+# within $10^{-9}$. The wall layer has thickness $\sqrt{\nu t_0} = 0.07$ m. Later the layer spreads
 # inward and the core decays, slowest mode last, at the rate $l_1^2\nu/R^2$.
 #
 # ## 2. The SPH run
@@ -167,7 +169,7 @@ ax_v.legend(fontsize=8, markerscale=3)
 ax_e.axhline(0.0, color="k", lw=0.8)
 ax_e.set_ylabel("v_theta - Batchelor (m/s)")
 ax_e.set_title("error of each particle (Omega R = 1 m/s)")
-ax_e.legend(fontsize=8, markerscale=3, loc="lower left")
+ax_e.legend(fontsize=8, markerscale=3, loc="upper left")
 for ax in (ax_v, ax_e):
     ax.set_xlabel("r (m)")
 fig.tight_layout()
@@ -196,7 +198,7 @@ fig, ax = plt.subplots(figsize=(5.5, 4))
 ax.loglog(spacing, convergence, "o-", label=f"MCGVT, fitted order {order:.2f}")
 ax.loglog(spacing, np.exp(log_constant) * spacing**order, "k:", lw=0.8, label="fit")
 ax.set_xlabel("ring spacing dr (m)")
-ax.set_ylabel("RMS |v_theta - Batchelor| / (Omega R)")
+ax.set_ylabel("RMS (v_theta - Batchelor) / (Omega R)  (-)")
 ax.set_title(f"spin-down at t = {END_TIME} s")
 ax.legend()
 fig.tight_layout()
@@ -205,10 +207,12 @@ for n_rings, error in zip(CONVERGENCE_RINGS, convergence, strict=True):
 
 # %% [markdown]
 # What to read off: all three terms follow Batchelor's profile to a few per
-# cent of $\Omega R$ at this resolution, MCGVT and Morris alike, Takeda a
-# little worse. All three spin the fluid down too slowly: the error is
-# positive and grows towards the wall, and the largest errors sit in the wall layer, where the profile
-# bends most and the kernel reaches into the boundary rows. The error falls
+# cent of $\Omega R$ at this resolution, MCGVT and Morris alike; Takeda's
+# RMS error is about one and a half times theirs (the paper's Fig. 6 also
+# finds TVT the worst). All three spin the fluid down too slowly: the error
+# is positive in the outer half and grows towards the wall, and the largest
+# errors sit in the wall layer, where the profile bends most and the kernel
+# reaches into the boundary rows. The error falls
 # about like $dr$ (the fitted order). A likely reason is the wall: where
 # the no-slip surface lies between the last fluid ring and the first
 # boundary ring is uncertain by $O(dr)$ (`sphref.study.spin_down` measures
@@ -216,36 +220,29 @@ for n_rings, error in zip(CONVERGENCE_RINGS, convergence, strict=True):
 #
 # ## Exercises
 #
-# Put your number in place of `None` and run the cell after the list.
+# Put your number in place of `None` in the cell after the list and run it;
+# `exercises.NAME.solution()` prints the worked answer when you are stuck.
+# The answers are for the default run ($n_r$ = 16, the scene's default $\nu$;
+# `R_WALL` and `NU` are printed below).
 #
-# 1. **The slowest mode.** At late times only the first term is left. Give
-#    its decay rate $l_1^2\nu/R^2$ (1/s) for the default $\nu$ and the wall
-#    radius of the default run (printed below as `R_WALL`).
-# 2. **The first coefficient.** Give $a_1/(\Omega R) = 2/(l_1 J_2(l_1))$.
-# 3. **The thickness of the wall layer.** The layer is thin while
-#    $\sqrt{\nu t}\ll R$. At what time does $\sqrt{\nu t}$ reach a quarter of
-#    the radius ($R = 1$)?
-
+# 1. **The slowest mode** (`slowest_mode`). At late times only the first
+#    term of the series is left. Give its decay rate (1/s).
+# 2. **The first coefficient** (`first_coefficient`). Give $a_1/(\Omega R)$,
+#    the amplitude of the slowest mode in the rigid rotation at $t = 0$,
+#    from the orthogonality relation of §1.
+# 3. **The thickness of the wall layer** (`layer_time`). The layer is thin
+#    while $\sqrt{\nu t}$ is small against the radius it grows from. At what
+#    time (s) does $\sqrt{\nu t}$ reach a quarter of that radius? Compare it
+#    with the comparison time.
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
-
-
-print(f"R_WALL = {R_WALL:.6g} m, nu = {NU} m^2/s")
-answer_1 = None  # l1^2 nu / R_WALL^2 (1/s)
-answer_2 = None  # 2 / (l1 J2(l1))
-answer_3 = None  # t with sqrt(nu t) = 1/4 (s)
-
-check("exercise 1", answer_1, batchelor.slowest_decay_rate(radius=R_WALL, nu=NU))
-check("exercise 2", answer_2, 2.0 / (zeros[0] * jv(2, zeros[0])))
-check("exercise 3", answer_3, 0.25**2 / NU)
+print(f"R_WALL = {R_WALL:.6g} m, NU = {NU} m^2/s")
+answer = None  # the decay rate of the slowest mode (1/s)
+exercises.slowest_mode.check(answer)
+answer = None  # a_1 / (Omega R)
+exercises.first_coefficient.check(answer)
+answer = None  # the time at which sqrt(nu t) is a quarter of the radius (s)
+exercises.layer_time.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -265,4 +262,22 @@ for term, (_, _, _, rms, _) in profiles.items():
 # MCGVT's error falls with the ring spacing
 assert all(later < earlier for earlier, later in zip(convergence, convergence[1:], strict=False)), convergence
 assert order > 0.5, order
+# five terms of the series are off by a few per cent of Omega R at t0, ten by less than 1e-3
+# and twenty by less than 1e-9 (the truncation error falls like exp(-l_n^2 nu t0 / R^2))
+exact_t0 = batchelor.tangential_velocity(r, defaults.start_time, radius=R_WALL, nu=NU)
+for n_terms, low, high in ((5, 0.01, 0.1), (10, 0.0, 1e-3), (20, 0.0, 1e-9)):
+    miss = np.abs(partial_sum(r, defaults.start_time, n_terms) - exact_t0).max()
+    assert low < miss < high, (n_terms, miss)
+# the wall layer at t0 is 0.07 m thick (to the two figures quoted)
+assert round(math.sqrt(NU * defaults.start_time), 2) == 0.07
+# Takeda's RMS error is between 1.2 and 2 times the larger of MCGVT's and Morris'
+worse = profiles["takeda"][3] / max(profiles["monaghan"][3], profiles["morris"][3])
+assert 1.2 < worse < 2.0, worse
+# every term spins down too slowly: its error is positive on every particle of the outer half,
+# and largest in the outer quarter (the wall layer)
+for term, (radius, v_theta, exact, _, _) in profiles.items():
+    outer = radius > 0.5 * R_WALL
+    assert np.all(v_theta[outer] > exact[outer]), term
+    error = v_theta - exact
+    assert radius[np.argmax(error)] > 0.75 * R_WALL, term
 print("all checks hold")
