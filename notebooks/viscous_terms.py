@@ -460,7 +460,7 @@ for model in viscosity.MODELS:
 # %%
 answer = None  # CVT's relative error on (y^2, 0) with xi = 4.9633, e.g. 0.2 for +20 %
 exercises.cleary_xi.check(answer)
-answer = None  # relative change of Morris on (y^2, 0) with eta^2 = 0.01 h^2, e.g. -0.01 for -1 %
+answer = None  # relative change of Morris on (y^2, 0) with eta^2 = 0.01 h^2, e.g. -0.05 for -5 %
 exercises.eta_regulariser.check(answer)
 answer = None  # the h/dx above which Takeda's diagonal pairs in the shear are anti-dissipative
 exercises.diagonal_pairs.check(answer)
