@@ -13,10 +13,12 @@
 # This notebook derives the viscous terms of the study (docs/equations.md#viscous-terms; the paper's
 # eqs. 10–21) for the truncated Gaussian kernel, and then measures, with the
 # code in `sphref.viscosity`, what each one approximates — on a lattice and
-# on the paper's rings — and what each makes of a rigid rotation, which
-# should feel no viscosity at all (the paper's Table I).
+# on the paper's rings — what each makes of a rigid rotation, which
+# should feel no viscosity at all (the paper's Table I), and, pair by pair
+# in a shear flow, where Takeda's term creates kinetic energy instead of
+# dissipating it.
 #
-# Reading time: about 15 minutes; it runs in about ten seconds and draws 4 figures.
+# Reading time: about 20 minutes; it runs in about ten seconds and draws 4 figures.
 # Open it in Jupyter (`jupytext --to ipynb notebooks/viscous_terms.py`) or
 # read the rendered page (`python notebooks/render.py`). The notebook
 # before it, `kernel_consistency.py`, measures the kernel sums these terms
@@ -292,8 +294,9 @@ for model, summary in summaries.items():
 # **The simple shear** $\mathbf u = (\gamma y, 0)$ has $\nabla\cdot\mathbf u = 0$ and the exact
 # dissipation rate $\Phi = \nu\,\partial_j u_i\,\partial_j u_i = \nu\gamma^2$ per unit mass. For a pair
 # at angle $\theta$ from the $x$ axis, $\mathbf v_{ab} = \gamma y_{ab}\hat{\mathbf x}$, so
-# $|\mathbf v_{ab}| = \gamma r|\sin\theta|$ and $\cos\varphi = \pm\cos\theta$: the shares are largest on
-# the $y$ axis and vanish on the $x$ axis. Replacing the sum by $\int\rho\,dA$ and using the Gaussian's
+# $|\mathbf v_{ab}| = \gamma r|\sin\theta|$ and $\cos\varphi = \pm\cos\theta$: every share vanishes on the
+# $x$ axis ($\mathbf v_{ab} = 0$); Morris' and Takeda's are largest on the $y$ axis, where MCGVT's
+# vanish too ($\mathbf v_{ab}\perp\mathbf r_{ab}$), so MCGVT's lie on the diagonals. Replacing the sum by $\int\rho\,dA$ and using the Gaussian's
 # moments $\int W y^2 dA = h^2/2$, $\int W x^2y^2/r^2\, dA = h^2/8$, $\int W r^2 y^2 dA = h^4$,
 # $\int W x^2 y^2 dA = h^4/4$, every term gives the exact rate:
 # $$D^{\rm MCGVT} = \frac{8\nu\gamma^2}{h^2}\frac{h^2}{8}, \quad D^{\rm Morris} = \frac{2\nu\gamma^2}{h^2}\frac{h^2}{2}, \quad
@@ -409,11 +412,12 @@ ax.set_ylabel("dissipation rate D_a / (nu gamma^2)  (-)")
 ax.set_title("summed outward: continuum (lines), lattice (steps)")
 ax.legend(loc="lower right", fontsize=8)
 
-print("dissipation rate of the shear / (nu gamma^2): continuum (cut at 3h) and lattice (h = 1.33 dx)")
+print(f"dissipation rate of the shear / (nu gamma^2): continuum (cut at 3h) and lattice (h = {H_OVER_DX} dx)")
+print(f"{'term':<14}{'continuum':>10}{'lattice':>10}   lowest continuum partial sum")
 for model in viscosity.MODELS:
     print(
         f"{model:<14}{continuum_rate[model]:10.4f}{lattice_rate[model]:10.4f}"
-        f"   lowest partial sum {continuum_cumulative[model].min():+.3f}"
+        f"   {continuum_cumulative[model].min():+.3f}"
     )
 
 # %% [markdown]
