@@ -16,9 +16,12 @@
 # ($h/dx$), on where it is cut off, and on how the particles are arranged.
 # This notebook derives the three conditions a kernel sum must meet,
 # shows them on a square lattice, on the concentric rings the paper uses and
-# on a disordered lattice, and measures how each falls with $h/dx$.
+# on a disordered lattice, and measures how each falls with $h/dx$; then it
+# shows the gradient of a constant, which a full lattice gets exactly right
+# and a free surface, the rings and disorder do not, and what that does to a
+# uniform pressure.
 #
-# Reading time: about 10 minutes; it runs in about ten seconds and draws 3 figures.
+# Reading time: about 15 minutes; it runs in about ten seconds and draws 4 figures.
 # Open it in Jupyter (`jupytext --to ipynb notebooks/kernel_consistency.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -39,10 +42,11 @@ SEED = 1  # of the disordered lattice
 # Indeed $\int_0^{R} 2\pi r\, e^{-r^2/h^2}\,dr = \pi h^2 (1 - e^{-R^2/h^2})$,
 # which at $R = 3h$ is $\pi h^2(1 - e^{-9})$. The cut removes the fraction
 # $e^{-9} = 1.2\times10^{-4}$ of the Gaussian; renormalising puts it back in
-# the *value*, but not in the higher moments. The second moment, by the same
-# substitution $u = r^2/h^2$,
-# $$\langle r^2\rangle = \int W r^2\, dA = h^2\,\frac{1 - 10\,e^{-9}}{1 - e^{-9}}$$
-# (exercise 1 below), is short of the Gaussian's $h^2$ by $9e^{-9} = 1.1\times10^{-3}$.
+# the *value*, but not in the higher moments. The second moment
+# $\langle r^2\rangle = \int W r^2\, dA$ (the Gaussian's is $h^2$) loses a larger
+# fraction of itself to the cut (right panel: the same substitution
+# $u = r^2/h^2$ gives $\int_R^\infty 2\pi r\, r^2 e^{-r^2/h^2}\,dr = \pi h^4 (1 + R^2/h^2)\,e^{-R^2/h^2}$),
+# of which renormalising gives only part back: exercise 1 asks what is left.
 # The code's kernel is `sphref.kernel`; it uses $W$ only through its value
 # and the radial factors $F$ ($\nabla_a W_{ab} = F_{ab}\,\mathbf r_{ab}$,
 # $F = -2W/h^2$) and $H$ of its Hessian.
@@ -52,7 +56,7 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy import integrate
+from teaching import kernel_consistency as exercises
 
 from sphref import kernel, layouts, neighbours, viscosity
 
@@ -65,21 +69,18 @@ ax_w.plot(r, -kernel.gradient(r, np.zeros_like(r), h)[0] * math.pi * h**3, label
 ax_w.plot(r, kernel.laplacian(r, h) * math.pi * h**4, label=r"$\pi h^4\, \nabla^2 W$")
 ax_w.axvline(cut, color="grey", lw=0.8, ls=":")
 ax_w.text(cut, 0.6, " cut at 3h", color="grey")
-ax_w.set_xlabel("r / h")
-ax_w.set_ylabel("kernel and derivatives (scaled, dimensionless)")
+ax_w.set_xlabel("r / h (-)")
+ax_w.set_ylabel("kernel and derivatives, scaled (-)")
 ax_w.legend(loc="lower right")
 ax_w.set_title("the truncated Gaussian")
 
 cut_radius = np.linspace(1.0, 4.0, 61)
-ax_tail.semilogy(cut_radius, np.exp(-(cut_radius**2)), label=r"value lost, $e^{-R^2/h^2}$")
-ax_tail.semilogy(
-    cut_radius,
-    (cut_radius**2) * np.exp(-(cut_radius**2)),
-    label=r"second moment lost, $(R/h)^2 e^{-R^2/h^2}$",
-)
-ax_tail.axvline(3.0, color="grey", lw=0.8, ls=":")
-ax_tail.set_xlabel("cut radius R / h")
-ax_tail.set_ylabel("fraction of the Gaussian lost")
+# each curve and its legend come from one place (teaching/kernel_consistency.py), so they agree
+for curve, style in zip(exercises.CUT_LOSSES, ("-", "--"), strict=True):
+    ax_tail.semilogy(cut_radius, curve.of_q(cut_radius), style, label=curve.label)
+ax_tail.axvline(cut / h, color="grey", lw=0.8, ls=":")
+ax_tail.set_xlabel("cut radius R / h (-)")
+ax_tail.set_ylabel("fraction of the Gaussian's integral lost (-)")
 ax_tail.legend(loc="lower left")
 ax_tail.set_title("what the cut removes (before renormalising)")
 fig.tight_layout()
@@ -104,8 +105,8 @@ fig.tight_layout()
 #   for $f = y^2$.
 #
 # In the continuum ($\sum_b V_b \to \int dA$) the first two hold up to the
-# cut: $M_0 = 1$ exactly and $\mathsf M_1 = (\langle r^2\rangle / h^2)\,\mathsf I$,
-# short by $9e^{-9}$ (exercise 3). On particles they hold only approximately;
+# cut: $M_0 = 1$ exactly, and $\mathsf M_1 = c\,\mathsf I$ with $c$ a little
+# below 1 (exercise 3). On particles they hold only approximately;
 # how well is the subject of the rest of this notebook.
 
 
@@ -222,7 +223,6 @@ for ratio in ratios:
         measured[name]["lap"].append(np.abs(laplacian_error(x, y, area, h_r, inside)).max())
 
 aliasing = 4.0 * np.exp(-(math.pi**2) * ratios**2)
-truncation_m1 = 1.0 - (1.0 - 10.0 * math.exp(-9.0)) / (1.0 - math.exp(-9.0))
 fig, axes = plt.subplots(1, 3, figsize=(13, 4))
 titles = {
     "M0": "zeroth moment  max |M0 - 1|",
@@ -232,71 +232,179 @@ titles = {
 for ax, key in zip(axes, ("M0", "M1", "lap"), strict=True):
     for name, style in zip(measured, ("o-", "s-", "^-"), strict=True):
         ax.semilogy(ratios, measured[name][key], style, ms=4, label=name)
-    ax.set_xlabel("h / dx")
+    ax.set_xlabel("h / dx (-)")
     ax.set_title(titles[key])
     ax.grid(True, which="major", alpha=0.3)
 axes[0].semilogy(ratios, aliasing, "k:", label=r"lattice, aliasing: $4 e^{-\pi^2 (h/dx)^2}$")
 axes[0].set_ylim(1e-6, 1.0)
-axes[1].axhline(truncation_m1, color="k", ls="--", lw=0.8, label=r"continuum, the cut: $9e^{-9}$")
-axes[0].set_ylabel("largest error over the interior (dimensionless)")
-handles = [*axes[0].get_lines(), axes[1].get_lines()[-1]]  # the layouts, aliasing, the cut
-fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=9, frameon=False)
+axes[0].set_ylabel("largest error over the interior (-)")
+fig.legend(handles=axes[0].get_lines(), loc="lower center", ncol=4, fontsize=9, frameon=False)
 fig.tight_layout(rect=(0, 0.08, 1, 1))
+
+# how much worse than the lattice the rings and the disorder are at the paper's h/dx
+at_paper = int(np.argmin(np.abs(ratios - H_OVER_DX)))
+worse = {
+    (name, key): measured[name][key][at_paper] / measured["lattice"][key][at_paper]
+    for name in ("rings", "disordered lattice")
+    for key in ("M0", "M1", "lap")
+}
+print(f"error / lattice error at h/dx = {ratios[at_paper]}:")
+for (name, key), ratio in worse.items():
+    print(f"  {name:<19} {key:<4} {ratio:8.1f}")
+print(f"smallest ratio: {min(worse.values()):.1f}")
 
 # %% [markdown]
 # What to read off:
 #
 # * On the **lattice** the zeroth moment follows the aliasing line down to
 #   $\sim 10^{-4}$ near $h/dx = 1.1$, then sits on the cut's floor; the first
-#   moment settles on the continuum value $9e^{-9} = 1.1\times10^{-3}$ that
-#   the cut fixes (more neighbours cannot fix a property of the kernel).
-# * On **rings** and the **disordered lattice** the errors are one to two
-#   orders larger and fall only slowly with $h/dx$: a wider kernel averages
-#   more particles, but the area each one stands for is not exactly $dx^2$
-#   where they are not on a lattice.
+#   moment stops falling at about $10^{-3}$: that is the continuum value
+#   $|c - 1|$ of the cut kernel (exercise 3), which more neighbours cannot
+#   change, since it is a property of the kernel.
+# * On **rings** and the **disordered lattice** the errors are much larger:
+#   at the paper's $h/dx$ the table above divides each by the lattice's, and
+#   even its smallest entry (the rings' first moment) is more than ten
+#   (checked below). They fall only slowly with $h/dx$: a wider kernel
+#   averages more particles, but the area each one stands for is not exactly
+#   $dx^2$ where they are not on a lattice.
 # * The Laplacian, a second-order condition, is the most sensitive. This is
 #   why the viscous terms (next notebook, `viscous_terms.py`) behave so
 #   differently on the lattice and on the rings.
 
 # %% [markdown]
-# ## Exercises
+# ## 5. The gradient of a constant
 #
-# Each answer is checked by the cell after it: put your number in place of
-# `None` and run the cell.
+# Section 2 wrote the gradient with the difference $f_b - f_a$, which is
+# exact for a constant by construction. The momentum equation does not: its
+# pressure term (the paper's eq. 6) sums the pressures themselves,
+# $$\frac{d\mathbf v_a}{dt} = -\sum_b m_b\left(\frac{p_a}{\rho_a^2} + \frac{p_b}{\rho_b^2}\right)\nabla_a W_{ab},$$
+# so that each pair pushes its two particles equally and oppositely
+# (momentum is conserved exactly, `docs/equations.md`). For a *uniform*
+# pressure $p_0$ and density $\rho$ this is
+# $$\frac{d\mathbf v_a}{dt} = -\frac{2p_0}{\rho}\,\mathbf G_a, \qquad
+#   \mathbf G_a = \sum_b V_b \nabla_a W_{ab} = \sum_b V_b F_{ab}\,\mathbf r_{ab},$$
+# and a uniform pressure must push nothing: the zeroth-order condition on
+# the gradient is $\mathbf G_a = 0$. (The plain form
+# $\langle\nabla p\rangle_a = \sum_b V_b p_b \nabla_a W_{ab}$ gives the
+# spurious acceleration $-(p_0/\rho)\,\mathbf G_a$; the difference form has no
+# such error but its pairs do not cancel, so it does not conserve momentum.
+# With the symmetric form, momentum is exact and $\mathbf G_a$ is the error.)
 #
-# 1. Derive the second moment of the truncated kernel,
-#    $\langle r^2\rangle / h^2 = \int W\, r^2\, dA / h^2$, as a number.
-# 2. From the Poisson-summation argument, predict $M_0 - 1$ on the lattice at
-#    $h = dx$ (the four shortest reciprocal vectors are enough).
-# 3. The first-moment matrix of the truncated kernel in the continuum is
-#    $c\,\mathsf I$; derive $c - 1$ (integrate $-F x^2$ by parts, or use exercise 1).
+# * On a **full lattice** $\mathbf G_a = 0$ to round-off: $F_{ab}\mathbf r_{ab}$
+#   is odd in $\mathbf r_{ab}$, and every neighbour $b$ has a mirror image
+#   $b'$ with $\mathbf r_{ab'} = -\mathbf r_{ab}$, so the terms cancel in
+#   pairs. No moment of the kernel enters: this holds at any $h/dx$.
+# * At a **free surface** half of the support is missing and nothing cancels
+#   the half that remains. In the continuum, $\mathbf G_a$ is minus the
+#   integral over the missing half; it points into the fluid, has size
+#   $g(d/h)/h$ with $d$ the depth below the surface, and $g$ falls off within
+#   about $2h$ (exercise 4 computes it at the surface). The symmetric pressure
+#   term then pushes a surface particle outward with
+#   $2 p_0 g/(\rho h)$: correct in sign (outside the fluid the pressure is
+#   zero, so a fluid at $p_0 > 0$ with a free surface expands), and of the
+#   size of a jump from $p_0$ to $0$ spread over $h$.
+# * On **rings** and on a **disordered lattice** the mirror images are
+#   missing inside the fluid too: $\mathbf G_a \ne 0$ in the interior, and a
+#   uniform background pressure pushes particles about. (This is why a
+#   background pressure rearranges disordered particles, and why it costs
+#   accuracy in the Lamb–Oseen runs, `docs/equations.md`.)
+#
+# The measurement: $|\mathbf G_a|\,h$ on the three discs of section 3 at the
+# paper's $h/dx$, against the depth $d = R_{\rm fluid} - |\mathbf r_a|$, with
+# $R_{\rm fluid} = \sqrt{\sum_b V_b/\pi}$ the radius of the disc the particles'
+# areas fill.
 
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+def gradient_sum(x, y, area, h):
+    """G_a = sum_b V_b grad_a W_ab at every particle (components x, y)."""
+    i, j = neighbours.pairs_within(x, y, kernel.support_radius(h), half=False)
+    rx, ry = x[i] - x[j], y[i] - y[j]
+    weight = area[j] * kernel.gradient_factor_from_r2(rx * rx + ry * ry, h)
+    n = x.size
+    return np.bincount(i, weights=weight * rx, minlength=n), np.bincount(i, weights=weight * ry, minlength=n)
 
 
-answer_1 = None  # <r^2> / h^2
-answer_2 = None  # M0 - 1 on the lattice at h = dx
-answer_3 = None  # c - 1, first moment of the truncated kernel
+# |G| h is dimensionless; a round-off zero (the lattice's interior) is drawn at this floor
+ROUND_OFF_FLOOR = 1e-17
+fig, ax = plt.subplots(figsize=(8, 4.6))
+gradient_error = {}
+for (name, (x, y)), marker, colour in zip(
+    layouts_by_name.items(), ("o", "s", "^"), ("C0", "C1", "C2"), strict=True
+):
+    area = np.full(x.size, SPACING**2)
+    gx, gy = gradient_sum(x, y, area, h_map)
+    depth = (math.sqrt(area.sum() / math.pi) - np.hypot(x, y)) / h_map
+    size = np.hypot(gx, gy) * h_map
+    inward = -(gx * x + gy * y) / np.maximum(np.hypot(x, y), SPACING)  # radial component, + inward
+    gradient_error[name] = {"depth": depth, "size": size, "inward": inward}
+    ax.semilogy(
+        depth,
+        np.maximum(size, ROUND_OFF_FLOOR),
+        marker,
+        ms=3,
+        mfc="none",
+        color=colour,
+        alpha=0.6,
+        label=name,
+    )
+ax.axhline(np.finfo(float).eps, color="grey", ls=":", lw=0.8, label="machine epsilon")
+ax.axvline(kernel.support_radius(1.0), color="k", ls="--", lw=0.8, label="one support (3h) below the surface")
+ax.set_xlabel("depth below the free surface d / h (-)")
+ax.set_ylabel(r"$|\sum_b V_b \nabla_a W_{ab}|\, h$  (-)")
+ax.set_title(f"the SPH gradient of a constant on a free disc, h = {H_OVER_DX} dx")
+ax.set_ylim(ROUND_OFF_FLOOR / 3, 3.0)
+ax.legend(loc="center right", fontsize=9)
+fig.tight_layout()
 
-second_moment, _ = integrate.quad(lambda s: 2 * math.pi * s**3 * kernel.value(s, 1.0), 0.0, 3.0)
-check("exercise 1", answer_1, second_moment)
-index = np.arange(-5, 6)
-lx, ly = (a.ravel() for a in np.meshgrid(index * 1.0, index * 1.0))
-lattice_m0_at_h_eq_dx = float(np.sum(kernel.value(np.hypot(lx, ly), 1.0)))
-check("exercise 2", answer_2, lattice_m0_at_h_eq_dx - 1.0, rel_tol=0.02)
-first_moment, _ = integrate.quad(
-    lambda s: -math.pi * s**3 * kernel.gradient_factor_from_r2(np.array(s * s), 1.0), 0.0, 3.0
-)
-check("exercise 3", answer_3, first_moment - 1.0, rel_tol=0.01)
+# %% [markdown]
+# Within one support of the surface the three layouts agree: the error is
+# the missing half, of order one in units of $1/h$, whatever the
+# arrangement. Deeper, the lattice drops to round-off (the mirror images are
+# all there), the rings keep a small error that is largest near the centre
+# (where the rings are most curved), and the disordered lattice keeps an
+# error of order a tenth of the surface value everywhere. Because the error
+# scales like $1/h$ at a fixed $h/dx$, refining does not remove it: the
+# spurious push of a uniform pressure on a particle grows like $p_0/(\rho h)$,
+# and only a layout with mirror symmetry (or a corrected kernel gradient)
+# avoids it. The same sum reappears in `conservation.py`: Morris' viscous term
+# of a rigid rotation is $2\nu$ times $\mathbf G_a$ turned by 90°.
+
+# %% [markdown]
+# ## Exercises
+#
+# Put your number in place of `None` and run the cell; `exercises.NAME.check`
+# says whether it is right (or too high, too low), and
+# `exercises.NAME.solution()` shows the worked answer if you are stuck.
+#
+# 1. Derive the second moment of the truncated, renormalised kernel,
+#    $\langle r^2\rangle / h^2 = \int W\, r^2\, dA / h^2$, as a number.
+# 2. Section 4's Poisson-summation argument on another lattice: particles on
+#    a *triangular* lattice of spacing $dx$ (each standing for its cell,
+#    $\sqrt3\,dx^2/2$). Predict $M_0 - 1$ at $h = 0.7\,dx$ (find the
+#    reciprocal lattice and its shortest vectors).
+# 3. The first-moment matrix of the truncated kernel in the continuum is
+#    $c\,\mathsf I$; derive $c - 1$ (rewrite $-F x^2$ with $F = -2W/h^2$).
+# 4. Section 5: a particle on the straight free surface of a half-plane of
+#    fluid, in the continuum ($\sum_b V_b \to \int dA$ over the fluid).
+#    Derive $|\sum_b V_b \nabla_a W_{ab}|\, h$ (the Gaussian's closed form is
+#    close enough).
+
+# %%
+answer = None  # <r^2> / h^2
+exercises.second_moment.check(answer)
+
+# %%
+answer = None  # M0 - 1 on the triangular lattice at h = 0.7 dx
+exercises.triangular_aliasing.check(answer)
+
+# %%
+answer = None  # c - 1, the first moment of the truncated kernel
+exercises.first_moment.check(answer)
+
+# %%
+answer = None  # |sum_b V_b grad W_ab| h at a free surface
+exercises.free_surface.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -310,15 +418,24 @@ lattice = measured["lattice"]
 # the lattice's zeroth moment follows the aliasing formula where aliasing dominates (h/dx <= 1)
 small = ratios <= 1.0
 assert np.allclose(np.array(lattice["M0"])[small], aliasing[small], rtol=0.1), lattice["M0"]
-# beyond h/dx = 2 the first moment is the cut's continuum value 9 e^-9 to 10 %
-assert math.isclose(lattice["M1"][-1], truncation_m1, rel_tol=0.1), lattice["M1"][-1]
-assert math.isclose(first_moment - 1.0, -truncation_m1, rel_tol=1e-6)
-# the answers of exercises 1 and 2 follow from the derivations
-assert math.isclose(second_moment, (1 - 10 * math.exp(-9)) / (1 - math.exp(-9)), rel_tol=1e-9)
-assert math.isclose(lattice_m0_at_h_eq_dx - 1.0, 4 * math.exp(-(math.pi**2)), rel_tol=0.02)
-# rings and disorder are at least ten times worse than the lattice at the paper's h/dx
-at_paper = int(np.argmin(np.abs(ratios - 1.33)))
-for name in ("rings", "disordered lattice"):
-    for key in ("M0", "lap"):
-        assert measured[name][key][at_paper] > 10 * lattice[key][at_paper], (name, key)
+# beyond h/dx = 2 the lattice's first moment is the cut kernel's continuum value, to 10 %
+# (the lattice quadrature error falls far below it there)
+for k in np.flatnonzero(ratios >= 2.0):
+    assert math.isclose(lattice["M1"][k], abs(exercises.first_moment.value()), rel_tol=0.1), lattice["M1"]
+# rings and disorder are more than ten times worse than the lattice at the paper's h/dx,
+# in each of the three measures (the table printed in section 4)
+assert min(worse.values()) > 10, worse
+# section 5: the lattice's interior has G = 0 to round-off (a few eps per 1/h: sums of ~50 terms
+# of size 1/h), the surface layer an O(1) error in units of 1/h pointing into the fluid, and
+# the disordered interior an error well above round-off
+deep = {name: e["depth"] > kernel.support_radius(1.0) for name, e in gradient_error.items()}
+surface = {name: np.abs(e["depth"]) < 0.25 for name, e in gradient_error.items()}
+assert gradient_error["lattice"]["size"][deep["lattice"]].max() < 100 * np.finfo(float).eps
+for name, e in gradient_error.items():
+    near = e["size"][surface[name]]
+    # near the surface (d < h/4) |G| h lies within 20 % of the half-plane value of exercise 4
+    # (the disc's curvature, h/R ~ 0.07, and the staircase of its edge make up the rest)
+    assert np.all(np.abs(near / exercises.free_surface.value() - 1.0) < 0.2), (name, near.min(), near.max())
+    assert np.all(e["inward"][surface[name]] > 0), name
+assert np.median(gradient_error["disordered lattice"]["size"][deep["disordered lattice"]]) > 1e-2
 print("all checks hold")
