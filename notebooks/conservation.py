@@ -192,11 +192,11 @@ fig.tight_layout()
 # turned by 90° and scaled by $2\nu\Omega$. On a full lattice $\mathbf G_a = 0$
 # and the rotation feels nothing. At a free edge the neighbours beyond the
 # surface are missing. They do not count as fluid at rest (that would add
-# $-2\nu F_{ab}\mathbf v_a$ each, a drag of order $\nu\Omega R/h^2$, which is
-# what a wall at rest really exerts); they count as nothing, as if they
-# moved with particle $a$ itself. What is left is a one-sided difference of
-# a linear field: $|\mathbf v_{ab}| \sim \Omega h$ over a distance $h$, weighed by
-# $|F| \sim 1/h^2$ over an area $h^2$, so
+# $2\nu V_b F_{ab}\mathbf v_a$ each, against $\mathbf v_a$ since $F < 0$: a drag of
+# order $\nu\Omega R/h^2$, which is what a wall at rest really exerts); they
+# count as nothing, as if they moved with particle $a$ itself. What is left
+# is a one-sided difference of a linear field: $|\mathbf v_{ab}| \sim \Omega h$,
+# weighed by $|F| = 2W/h^2 \sim 1/h^4$ over an area $\sim h^2$, so
 # $$|\Pi_a| = \frac{2\nu\Omega}{h}\, g\!\left(\frac dh\right),$$
 # $g$ being the profile of $|\mathbf G_a|\,h$ with the depth $d$ below the surface,
 # the same function at every resolution when $h/dx$ is fixed. Takeda's term
