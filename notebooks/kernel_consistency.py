@@ -305,9 +305,9 @@ print(f"smallest ratio: {min(worse.values()):.1f}")
 #   size of a jump from $p_0$ to $0$ spread over $h$.
 # * On **rings** and on a **disordered lattice** the mirror images are
 #   missing inside the fluid too: $\mathbf G_a \ne 0$ in the interior, and a
-#   uniform background pressure pushes particles about. (This is why a
-#   background pressure rearranges disordered particles, and why it costs
-#   accuracy in the Lamb–Oseen runs, `docs/equations.md`.)
+#   uniform background pressure pushes particles about, one reason a
+#   background pressure is not free (`docs/equations.md`: in the Lamb–Oseen
+#   runs the error grows with it).
 #
 # The measurement: $|\mathbf G_a|\,h$ on the three discs of section 3 at the
 # paper's $h/dx$, against the depth $d = R_{\rm fluid} - |\mathbf r_a|$, with
