@@ -71,9 +71,10 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
+from teaching import vortex_pair as exercises
 
 from analytic import vortex_pair as spectral
-from sphref import diagnostics, scenes
+from sphref import diagnostics, paraview, scenes
 from sphref.scenes import vortex_pair
 
 reference = spectral.reference()  # the shipped series, N = 256, L = 80, dt = 0.1, to t = 14 s
@@ -104,16 +105,44 @@ for n_points in SPECTRAL_POINTS:
     )
 
 # %% [markdown]
-# ## 2. Show: the vorticity, and the SPH particles
+# ## 2. Show: the speed of both solutions, side by side
 #
 # The SPH scene (`sphref.scenes.vortex_pair`) puts the same two vortices in
 # a disc of diameter 30 built from rings, with four rings of boundary
 # particles at rest, and starts from the exact incompressible pressure of
 # the initial field (a Poisson solve), so that no sound waves are launched.
+#
+# **Which quantity to compare.** The reference is computed in vorticity, but
+# the particles carry *velocity*; their vorticity is a derived quantity, the
+# SPH curl $\omega_a = \sum_b V_b\,\nabla_a W_{ab}\times(\mathbf v_b - \mathbf v_a)$
+# (`sphref.paraview.sph_vorticity`), which is the curl of the kernel-smoothed
+# velocity. Smoothing a Gaussian core of radius $r_0$ with the Gaussian kernel
+# $e^{-r^2/h^2}$ widens it to $\sqrt{r_0^2 + h^2}$ and lowers its peak by the
+# factor $r_0^2/(r_0^2 + h^2)$ — about 0.7 at this spacing ($h = 1.33\,dx$).
+# A vorticity panel would show that smoothing of the *measurement* as if the
+# SPH flow had lost a third of its core, already at $t = 0$ (the cell below
+# computes it). So both panels show the **speed**, on one colour scale, and
+# the third panel their difference at the particles (the reference
+# interpolated there): that is the quantity section 4 measures, too.
+#
+# The spectral image is drawn with each grid value filling the cell
+# *centred* on its grid point (`teaching.vortex_pair.cell_extent`), so that
+# a feature sits where the grid puts it and not half a cell off.
 
 # %%
 p = vortex_pair.Params(dx=DX, viscous_term=TERM, end_time=END_TIME, output_interval=END_TIME / 16)
 setup = scenes.prepare(scenes.get("vortex-pair"), p)
+start = setup.particles
+h = p.h_over_dx * p.dx
+curl_peak = paraview.sph_vorticity(start.x, start.y, start.vx, start.vy, start.rho, start.mass, h)[
+    start.fluid
+].max()
+peak_vorticity = 2 * config.q / config.r0**2
+smoothing_factor = config.r0**2 / (config.r0**2 + h**2)
+print(
+    f"t = 0: the SPH curl peaks at {curl_peak / peak_vorticity:.3f} of the exact peak vorticity; "
+    f"kernel smoothing alone: r0^2 / (r0^2 + h^2) = {smoothing_factor:.3f}"
+)
 simulation = scenes.simulation(setup, p)
 rows = []
 result = simulation.run(
@@ -128,35 +157,44 @@ print(f"SPH: {setup.particles.n} particles, {result.steps} steps")
 
 finest = recomputed[max(SPECTRAL_POINTS)]
 grid = finest["x"]
-extent = (grid[0], grid[-1] + grid[1] - grid[0], grid[0], grid[-1] + grid[1] - grid[0])
-fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), layout="constrained")
-for ax, t in zip(axes[:2], (0.0, END_TIME), strict=True):
-    shown = ax.imshow(
-        finest["snapshots"][t],
-        origin="lower",
-        extent=extent,
-        cmap="viridis",
-        vmin=0,
-        vmax=1,
-        interpolation="bilinear",
-    )
-    ax.set_title(f"spectral vorticity, t = {t:g} s (N = {max(SPECTRAL_POINTS)})")
-fig.colorbar(shown, ax=axes[:2], label="vorticity (1/s)", shrink=0.8)
 particles = simulation.particles
+panels = exercises.speed_panels(finest["snapshots"][END_TIME], grid, config.box, particles)
 fluid = particles.fluid
-speed = np.hypot(particles.vx[fluid], particles.vy[fluid])
-dots = axes[2].scatter(particles.x[fluid], particles.y[fluid], c=speed, s=4, cmap="magma", vmin=0, vmax=0.4)
-axes[2].plot(reference["x1"][end], reference["y1"][end], "c+", ms=14, mew=2, label="reference centres")
-axes[2].plot(reference["x2"][end], reference["y2"][end], "c+", ms=14, mew=2)
-axes[2].set_title(f"SPH ({TERM}, dx = {DX}) at t = {END_TIME:g} s")
-axes[2].legend(loc="lower left", fontsize=8)
-fig.colorbar(dots, ax=axes[2], label="speed (m/s)", shrink=0.8)
+top = max(panels.reference.max(), panels.sph.max())
+fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), layout="constrained")
+shown = axes[0].imshow(
+    panels.reference,
+    origin="lower",
+    extent=exercises.cell_extent(grid, grid),
+    cmap="magma",
+    vmin=0,
+    vmax=top,
+    interpolation="nearest",
+)
+axes[0].set_title(f"spectral reference (N = {max(SPECTRAL_POINTS)}), t = {END_TIME:g} s")
+axes[1].scatter(particles.x[fluid], particles.y[fluid], c=panels.sph, s=9, cmap="magma", vmin=0, vmax=top)
+axes[1].set_title(f"SPH ({TERM}, dx = {DX} m), t = {END_TIME:g} s")
+fig.colorbar(shown, ax=axes[:2], label=f"{panels.quantity} ({panels.unit})", shrink=0.8)
+difference = panels.sph - panels.reference_at_particles
+spread = np.abs(difference).max()
+dots = axes[2].scatter(
+    particles.x[fluid], particles.y[fluid], c=difference, s=9, cmap="RdBu_r", vmin=-spread, vmax=spread
+)
+axes[2].set_title("SPH minus reference at the particles")
+fig.colorbar(dots, ax=axes[2], label=f"{panels.quantity} difference ({panels.unit})", shrink=0.8)
 for ax in axes:
+    ax.plot(reference["x1"][end], reference["y1"][end], "c+", ms=14, mew=2, label="reference centres")
+    ax.plot(reference["x2"][end], reference["y2"][end], "c+", ms=14, mew=2)
     ax.set_xlim(-6, 6)
     ax.set_ylim(-6, 6)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
 axes[0].set_ylabel("y (m)")
+axes[0].legend(loc="lower left", fontsize=8)
+print(
+    f"largest speed difference at t = {END_TIME:g} s: {spread:.3g} m/s "
+    f"({spread / panels.reference.max():.1%} of the reference's grid maximum)"
+)
 
 # %% [markdown]
 # ## 3. Measure: has the reference converged?
@@ -180,7 +218,7 @@ angle_errors = [
     abs(angle_difference(recomputed[n]["angle"][-1], reference["angle"][end])) for n in SPECTRAL_POINTS
 ]
 fig, ax = plt.subplots(figsize=(6.5, 4.2))
-ax.semilogy(points, speed_errors, "o-", label="max speed, relative")
+ax.semilogy(points, speed_errors, "o-", label="max speed, relative (-)")
 ax.semilogy(points, angle_errors, "s-", label="angle of the pair (rad)")
 ax.set_xlabel(f"grid points N per side (box {config.box:g} m)")
 ax.set_ylabel(f"difference from N = {config.n} at t = {END_TIME:g} s")
@@ -195,7 +233,7 @@ fig.tight_layout()
 fig, (ax_s, ax_e) = plt.subplots(1, 2, figsize=(11, 4))
 within = reference["t"] <= END_TIME + 1e-9
 ax_s.plot(reference["t"][within], reference["max_speed"][within], "k-", lw=2, label="spectral reference")
-ax_s.plot(sph_t, sph_speed, "o--", ms=3, label=f"SPH, {TERM}, dx = {DX}")
+ax_s.plot(sph_t, sph_speed, "o--", ms=3, label=f"SPH, {TERM}, dx = {DX} m")
 reference_at_sph = vortex_pair.reference_max_speed()(sph_t)
 relative = sph_speed / reference_at_sph - 1.0
 ax_e.plot(sph_t, 100 * relative, "o-", ms=3, color="C0")
@@ -223,39 +261,30 @@ print(f"largest relative error of the SPH max speed up to t = {END_TIME:g} s: {n
 #
 # ## Exercises
 #
-# Put your number in place of `None` and run the cell after the list.
+# Put your number in place of `None` and run the cell;
+# `exercises.NAME.solution()` prints the worked answer.
 #
 # 1. **The turning rate.** Outside its core each vortex moves with the
-#    other's velocity $\Gamma/(2\pi b)$, so the pair turns at
-#    $\Omega = \Gamma/(\pi b^2)$. Give $\Omega$ (rad/s) for $\Gamma = \pi$,
-#    $b = 5$. The check reads the reference's angle over its first second (to 5 %).
+#    velocity the other induces, $\Gamma/(2\pi b)$. Give the rate $\Omega$
+#    (rad/s) at which the pair turns about its centre, for $\Gamma = \pi$ and
+#    $b = 5$ m. The check compares with the reference's angle over its first second.
 # 2. **The image correction.** Give the rate $\Gamma_{tot}/(2L^2)$ (rad/s) of
-#    the spurious rotation a periodic box of side $L = 80$ adds.
-# 3. **The 2/3 rule.** Give the largest wavenumber (1/m) that the $N = 64$
-#    grid of the 80 m box keeps.
-
+#    the spurious rotation the periodic box of side $L = 80$ m adds.
+# 3. **The 2/3 rule.** The grid's modes are $k_x = m\,2\pi/L$ with whole $m$.
+#    Give the largest $k_x$ (1/m) among the modes the $N = 64$ grid of the
+#    80 m box keeps.
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+answer = None  # turning rate of the pair (rad/s)
+exercises.turning_rate.check(answer)
 
+# %%
+answer = None  # Gamma_tot / (2 L^2) (rad/s)
+exercises.image_rotation.check(answer)
 
-answer_1 = None  # turning rate of the pair (rad/s)
-answer_2 = None  # Gamma_tot / (2 L^2) (rad/s)
-answer_3 = None  # largest kept wavenumber at N = 64 (1/m)
-
-first_second = reference["t"] <= 1.0 + 1e-9
-turning_rate = np.polyfit(reference["t"][first_second], np.unwrap(reference["angle"][first_second]), 1)[0]
-check("exercise 1", answer_1, turning_rate, rel_tol=0.05)
-total_circulation = 2 * 2 * math.pi * config.q * config.r0**2
-check("exercise 2", answer_2, total_circulation / (2 * config.box**2))
-check("exercise 3", answer_3, (2.0 / 3.0) * math.pi * 64 / config.box)
+# %%
+answer = None  # largest kept wavenumber at N = 64 (1/m)
+exercises.kept_wavenumber.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -267,8 +296,13 @@ check("exercise 3", answer_3, (2.0 / 3.0) * math.pi * 64 / config.box)
 # grid to the finest, and within 1e-4 at the finest
 for errors in (speed_errors, angle_errors):
     assert errors[-1] < 1e-2 * errors[0] and errors[-1] < 1e-4, errors
-# the point-vortex turning rate holds to 5 %
-assert math.isclose(turning_rate, math.pi / (math.pi * 5.0**2), rel_tol=0.05), turning_rate
+# the SPH curl of the initial particles is the kernel-smoothed vorticity: its peak is lowered by
+# r0^2 / (r0^2 + h^2) to 3 % (the particle sum is not the continuous convolution: 2 % at dx = 0.5)
+assert math.isclose(curl_peak / peak_vorticity, smoothing_factor, rel_tol=0.03), curl_peak
+# both panels show one quantity in one unit, and the SPH speed at the end differs from the reference
+# by less than 10 % of its maximum (section 4 measures the maxima to 5 %)
+assert (panels.quantity, panels.unit) == ("speed", "m/s")
+assert spread < 0.1 * panels.reference.max(), spread
 # the SPH maximum speed follows the reference to 5 % at dx = 0.5
 assert np.abs(relative).max() < 0.05, np.abs(relative).max()
 print("all checks hold")
