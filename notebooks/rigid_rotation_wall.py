@@ -19,8 +19,8 @@
 # particles that stay where they are while carrying the wall's velocity
 # (*fixed*, the paper's fb) or that turn with the wall (*moving*, mpb).
 #
-# Reading time: about 10 minutes; it runs in about fifteen seconds and draws
-# 2 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/rigid_rotation_wall.py`)
+# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
+# 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/rigid_rotation_wall.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
 # %% tags=["parameters"]
@@ -32,6 +32,7 @@ N_RINGS = 10  # fluid rings (radius 1, dr = 1 / N_RINGS, h = 1.33 dr)
 END_TIME = math.pi  # half a turn (s)
 TERMS = ("monaghan", "morris")
 SOUND_SPEED = 10.0  # c (m/s): ten times the fastest fluid speed, Omega R = 1
+THIN_WALL_RINGS = 8  # fluid rings of the wall-thickness runs (section "How thick a wall")
 
 # %% [markdown]
 # ## What the rotation needs: a pressure gradient
@@ -40,10 +41,12 @@ SOUND_SPEED = 10.0  # c (m/s): ten times the fastest fluid speed, Omega R = 1
 # $\Omega^2 r$, and only a pressure gradient can supply it:
 # $$\frac{dp}{dr} = \rho\,\Omega^2 r \quad\Rightarrow\quad p(r) = p(0) + \tfrac12\rho\,\Omega^2 r^2 .$$
 # Weakly compressible SPH gets pressure from density through the Tait
-# equation $p = (\rho_{ref}c^2/\gamma)((\rho/\rho_{ref})^\gamma - 1)$, so
-# $dp \approx c^2 d\rho$ and the disc needs a density that rises outward by
-# $\Delta\rho/\rho \approx \Omega^2 r^2/(2c^2)$ — half a per cent at the rim
-# for $c = 10$. The run starts from uniform density $\rho_0 = \rho_{ref} + 0.02$
+# equation $p = (\rho_{ref}c^2/\gamma)((\rho/\rho_{ref})^\gamma - 1)$, whose
+# slope $dp/d\rho = c^2(\rho/\rho_{ref})^{\gamma-1}$ is $c^2$ only at
+# $\rho_{ref}$: the $\gamma = 7$ fluid stiffens as it is compressed. So the
+# disc needs a density that rises outward by
+# $\Delta\rho \approx \rho\,\Omega^2 r^2 / (2\,dp/d\rho)$ — about half a per cent
+# at the rim for $c = 10$. The run starts from uniform density $\rho_0 = \rho_{ref} + 0.02$
 # (the paper's Table II), so the fluid is not in balance: it settles by
 # sending radial sound waves across the disc, and those waves are velocity
 # errors.
@@ -58,9 +61,13 @@ SOUND_SPEED = 10.0  # c (m/s): ten times the fastest fluid speed, Omega R = 1
 #
 # ## The wall
 #
-# Three rings of boundary particles outside the fluid take part in every
+# Rings of boundary particles outside the fluid take part in every
 # sum with their prescribed velocity $\Omega r$, which imposes no-slip, and
-# keep their start density. A *fixed* wall keeps its particles in place: the
+# keep their start density. The runs here use the scene's default of four
+# rings, the fewest that fill the kernel's support (section "How thick a
+# wall" below); the paper's §5.3.1 has "the last three rows", and the
+# study (`sphref reproduce`) keeps three rows for the comparison with the
+# paper's tables (`--boundary-rows 3 --allow-thin-wall`). A *fixed* wall keeps its particles in place: the
 # fluid slides past a wall whose particles never move, although they carry
 # the wall's velocity. A *moving* wall turns its particles with the fluid,
 # so fluid and wall keep their relative positions, as in a real solid-body
@@ -69,9 +76,10 @@ SOUND_SPEED = 10.0  # c (m/s): ten times the fastest fluid speed, Omega R = 1
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+from teaching import rigid_rotation_wall as exercises
 
-from sphref import diagnostics, scenes
-from sphref.scenes import rigid_rotation
+from sphref import diagnostics, eos, scenes
+from sphref.scenes import min_wall_rows, rigid_rotation
 from sphref.study import paper
 
 SNAPSHOT_TIME = math.pi / 2  # a quarter turn: where the particles are drawn
@@ -194,14 +202,18 @@ ax_v.set_ylabel("v_theta / (Omega r) - 1")
 ax_v.set_title(f"angular velocity error at t = {END_TIME:.2f} s")
 ax_v.set_ylim(-0.15, 0.05)
 ax_v.legend(fontsize=8, markerscale=4, loc="lower right")
-# the balance, fitted: rho = rho(0) + b r^2, against b = rho(0) Omega^2 / (2 c^2)
+# the balance, fitted: rho = rho(0) + b r^2, against the continuum's b = rho(0) Omega^2 / (2 dp/drho)
 curvature, rho_centre = np.polyfit(ring_radius**2, mean_density, 1)
+state = eos.make(params.eos, SOUND_SPEED)  # the runs' equation of state (Tait, gamma 7)
+step = 1e-6 * rho_centre  # central difference for dp/drho: truncation ~1e-12 relative
+slope = (state.pressure(rho_centre + step) - state.pressure(rho_centre - step)) / (2 * step)
+balance_curvature = rho_centre / (2 * slope)  # Omega = R = 1
 r_line = np.linspace(0.0, 1.0, 50)
 ax_rho.plot(
     r_line,
-    rho_centre * (1 + r_line**2 / (2 * SOUND_SPEED**2)),
+    rho_centre + balance_curvature * r_line**2,
     "k-",
-    label="balance: rho(0) (1 + Omega^2 r^2 / 2c^2)",
+    label="continuum balance: rho(0) + rho(0) Omega^2 r^2 / (2 dp/drho)",
 )
 ax_rho.set_xlabel("r (m)")
 ax_rho.set_ylabel("density (kg/m^2)")
@@ -215,6 +227,10 @@ for (term, kind), (series, _, _, _) in runs.items():
     print(
         f"  {term:<9} {kind:<7} {series['max_relative_error'][-1]:.3g} at r = {series['max_relative_error_r'][-1]:.3f}"
     )
+print(
+    f"density rise fitted to the ring densities: b = {curvature:.3g} kg/m^2, "
+    f"{curvature / balance_curvature:.2f} times the continuum balance"
+)
 print("the paper's Table II (nr = 22, t = 4 pi, Tait, delta_rho = 0.02), for scale:")
 for row in paper.TABLE_II:
     if row.n_rings == 22 and row.model in TERMS:
@@ -236,41 +252,178 @@ for row in paper.TABLE_II:
 #   Table II (fb and mpb agree to two or three digits): the error lives at
 #   the centre, far from the wall.
 # * Averaged over the second half of the run, the ring densities rise
-#   outward as the balance requires, with ring-to-ring steps of a few
-#   $10^{-3}$ on top: the pressure gradient's particle sum is not exact on
-#   rings (`kernel_consistency.py`), so the fluid settles where the
-#   *discrete* forces balance. The thin lines (each output) show what is
-#   left of the sound waves.
+#   outward as the balance requires, but by more than the continuum
+#   balance (the fitted $b$ against it is printed below the figure), with
+#   ring-to-ring steps of a few $10^{-3}$ on top: the pressure gradient's
+#   particle sum is not exact on rings (`kernel_consistency.py`), so the
+#   fluid settles where the *discrete* forces balance, and that excess
+#   shrinks as the rings get finer. The thin lines (each output) show what
+#   is left of the sound waves.
+
+# %% [markdown]
+# ## How thick a wall: at least the kernel's support
+#
+# The kernel is a Gaussian $W \propto e^{-r^2/h^2}$ cut off at $r = 3h$
+# (`sphref.kernel`), so a fluid particle feels every particle within $3h$
+# of it. Next to the wall, half of that disc lies inside the wall, and only
+# the boundary particles can fill it. A fluid particle *at the wall's
+# surface* reaches $3h$ deep into it; each row of boundary particles
+# stands for a band one spacing $dx$ thick, so the wall must be
+# $$N_{rows} \ge \frac{3h}{dx}\quad\Rightarrow\quad N_{min} = \left\lceil \frac{3h}{dx} \right\rceil$$
+# rows thick — $\lceil 3 \times 1.33 \rceil = \lceil 3.99 \rceil = 4$ here
+# (`sphref.scenes.min_wall_rows`). Counted particle by particle: a fluid
+# particle at distance $d$ from the first row sees the rows at
+# $d, d + dx, d + 2dx, \dots$, all of them closer than $3h$ must be there,
+# and as $d \to 0$ (a particle pressed against the wall) that is
+# $\lceil 3h/dx \rceil$ rows. A particle resting one spacing from the wall
+# ($d = dx$, the outermost ring here) needs only the rows closer than $3h$,
+# $\lceil 3h/dx \rceil - 1 = 3$ at $h = 1.33\,dx$.
+#
+# A thinner wall leaves the outer part of the support empty (*particle
+# deficiency*): the particle sums near the wall see fewer neighbours than
+# the interior, so a density sum reads low, the pressure term's
+# $\sum_b m_b (p_a/\rho_a^2 + p_b/\rho_b^2)\nabla_a W_{ab}$ no longer
+# cancels for uniform pressure but pushes the fluid outward, into and
+# through the wall (*leakage*), and the viscous term sees a truncated
+# wall, so the no-slip condition is imposed only in part. The scenes
+# therefore refuse a wall thinner than $\lceil 3h/dx \rceil$ rows unless
+# asked for one (`allow_thin_wall`, on the command line `--allow-thin-wall`).
+#
+# The paper's §5.3.1 builds its wall from "the last three rows", thinner
+# than the 4-row support at $h = 1.33\,dx$; the study keeps three rows so
+# that its numbers compare with the paper's tables. How much that costs:
+# below, the missing part of the kernel sum $\sum_b V_b W_{ab}$
+# ($V_b = m_b/\rho_b$, the Shepard sum, 1 in a full support;
+# `teaching.rigid_rotation_wall.missing_kernel_sum`) at a fluid
+# particle next to walls of different thickness, and the velocity error of
+# short runs (fixed wall, `THIN_WALL_RINGS` rings, to `END_TIME`) with walls
+# of 1 to 6 rows, for $h = 1.33\,dx$ and for $h = 2\,dx$ (support $6\,dx$).
+
+# %%
+WALL_ROWS = {1.33: (1, 2, 3, 4, 6), 2.0: (1, 2, 3, 4, 5, 6, 8)}  # rows tried at each h/dx
+
+
+def wall_params(h_over_dx, rows):
+    return rigid_rotation.Params(
+        viscous_term=TERMS[0],
+        n_rings=THIN_WALL_RINGS,
+        h_over_dx=h_over_dx,
+        boundary_kind="fixed",
+        boundary_rows=rows,
+        allow_thin_wall=True,  # the scene refuses the thin walls otherwise
+        sound_speed=SOUND_SPEED,
+        end_time=END_TIME,
+        output_interval=END_TIME / 16,
+    )
+
+
+def time_mean_error(p):
+    """Run `p` and return the time mean of its relative L2 velocity error (the scene's
+    `velocity_error_l2`, against Omega x r) over the output times."""
+    setup = scenes.prepare(scenes.get("rigid-rotation"), p)
+    errors = []
+    result = scenes.simulation(setup, p).run(
+        p.end_time,
+        p.output_interval * np.arange(17),
+        lambda sim: errors.append(diagnostics.velocity_error(sim.particles, setup.frame, sim.t)[0]),
+    )
+    if not result.ok:
+        raise RuntimeError(f"the run blew up: {result.blow_up}")  # reported, never hidden
+    return float(np.mean(errors))
+
+
+deficiency, wall_error = {}, {}
+for h_over_dx, row_counts in WALL_ROWS.items():
+    for distance in (1.0, 0.05):
+        deficiency[(h_over_dx, distance)] = [
+            exercises.missing_kernel_sum(h_over_dx, k, distance, THIN_WALL_RINGS) for k in row_counts
+        ]
+    for rows in row_counts:
+        wall_error[(h_over_dx, rows)] = time_mean_error(wall_params(h_over_dx, rows))
+
+FLOOR = 1e-7  # where a kernel sum with nothing missing (exactly 0) is drawn on the log axis
+fig, (ax_k, ax_e) = plt.subplots(1, 2, figsize=(12, 5.4), layout="constrained")
+for colour, (h_over_dx, row_counts) in zip(("C0", "C1"), WALL_ROWS.items(), strict=True):
+    support = 3 * h_over_dx
+    x = np.array(row_counts) / support
+    for marker, line, distance, where in (
+        ("o", "-", 1.0, "one spacing from the wall"),
+        ("s", ":", 0.05, "touching it"),
+    ):
+        missing = np.maximum(np.array(deficiency[(h_over_dx, distance)]), FLOOR)
+        ax_k.semilogy(
+            x, missing, marker + line, color=colour, label=f"h = {h_over_dx:g} dx, particle {where}"
+        )
+    ax_e.semilogy(
+        x, [wall_error[(h_over_dx, k)] for k in row_counts], "o-", color=colour, label=f"h = {h_over_dx:g} dx"
+    )
+ax_k.axhspan(FLOOR / 3, 2 * FLOOR, color="0.85", zorder=0)
+ax_k.text(0.2, FLOOR * 0.75, "nothing missing (0)", fontsize=8, va="center")
+ax_k.set_ylim(FLOOR / 3, 1.0)
+ax_k.set_ylabel("missing part of the kernel sum (-)")
+ax_k.set_title("particle deficiency next to the wall (t = 0)")
+ax_e.set_ylabel("relative L2 velocity error, time mean (-)")
+ax_e.set_title(f"rigid rotation, fixed wall, nr = {THIN_WALL_RINGS}, to t = {END_TIME:.2f} s")
+paper_rows = rigid_rotation.PAPER_BOUNDARY_ROWS / (3 * rigid_rotation.H_OVER_DR)
+for ax in (ax_k, ax_e):
+    ax.axvline(1.0, color="k", lw=1.0, label="wall as thick as the support 3h")
+    ax.axvline(paper_rows, color="0.5", ls="--", lw=1.0, label="the paper's 3 rows at h = 1.33 dx")
+    ax.set_xlabel("wall rows / (3h/dx) (-)")
+for ax in (ax_k, ax_e):
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
+for h_over_dx, row_counts in WALL_ROWS.items():
+    needed = min_wall_rows(h_over_dx)
+    print(
+        f"h = {h_over_dx:g} dx: support {3 * h_over_dx:.2f} dx, at least {needed} rows; time-mean error "
+        + ", ".join(f"{k} rows {wall_error[(h_over_dx, k)]:.3g}" for k in row_counts)
+    )
+
+# %% [markdown]
+# What to read off:
+#
+# * A one-row wall misses a large part of the kernel sum (left) and its
+#   runs have several times the velocity error of a full wall (right): the
+#   fluid is pushed into the wall and the no-slip reaches it only partly.
+# * Both measures stop changing once the wall covers the support: beyond
+#   $\lceil 3h/dx \rceil$ rows (right of the black line) nothing is missing
+#   for any particle, and extra rows change nothing (they lie out of every
+#   fluid particle's reach).
+# * In these runs the fluid stays on its rings, one spacing from the wall,
+#   so the error already levels off at $\lceil 3h/dx\rceil - 1$ rows
+#   (the circles on the left reach 0 there); a particle pressed against
+#   the wall (squares) needs the full $\lceil 3h/dx \rceil$. The paper's
+#   three rows at $h = 1.33\,dx$ are that case: nearly as good as four for
+#   this flow, because the Gaussian's tail between $3\,dx$ and $3h$ carries
+#   little weight, but not a safe rule for a flow that pushes fluid
+#   against its wall.
 #
 # ## Exercises
 #
-# Put your number in place of `None` and run the cell after the list.
+# Put your number in place of `None` and run the cell;
+# `exercises.NAME.solution()` prints the worked answer. The exercises are
+# about the default parameters ($n_r = 10$, `END_TIME` $= \pi$ s, $c = 10$ m/s).
 #
-# 1. **The pressure balance.** Predict $\rho(R) - \rho(0)$ at the fluid's
-#    rim $R = 1$ for the default run. The check fits $\rho(0) + b r^2$ to
-#    the ring densities of the MCGVT run with the fixed wall, averaged over
-#    the second half of the run (to 30 %: the sound waves are still there).
+# 1. **The pressure balance.** Predict $\rho(R) - \rho(0)$ (kg/m²) at the
+#    fluid's rim $R = 1$ m from the continuum balance, with the Tait
+#    equation's slope $dp/d\rho$ at the start density $\rho_0 = 1.02$ kg/m²
+#    ($\gamma = 7$, $\rho_{ref} = 1$). Compare with the fit printed above.
 # 2. **The cost of a turn.** The time step is limited by sound,
-#    $dt = 0.125\,h/c$ (`sphref.integrator`). Predict the number of steps of
-#    one run (the output times shorten a few steps; to 3 %).
-
+#    $dt = 0.125\,h/c$ (`sphref.integrator`). Predict the number of steps
+#    that half a turn takes (from the sound limit alone).
+# 3. **The wall for a wider kernel.** With $h = 2\,dx$, how many rows of
+#    boundary particles must the wall have at least?
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+answer = None  # rho(R) - rho(0) (kg/m^2)
+exercises.pressure_balance.check(answer)
 
+# %%
+answer = None  # steps of half a turn
+exercises.steps_per_run.check(answer)
 
-answer_1 = None  # rho(R) - rho(0) (kg/m^2)
-answer_2 = None  # number of steps of one run
-
-check("exercise 1", answer_1, curvature * 1.0**2, rel_tol=0.3)  # b R^2, from the fit above
-check("exercise 2", answer_2, runs[(TERMS[0], "fixed")][3].steps, rel_tol=0.03)
+# %%
+answer = None  # boundary rows at h = 2 dx
+exercises.wall_rows.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -285,9 +438,28 @@ for kind in ("fixed", "moving"):
 # the wall kind changes the final max RE by less than 10 %
 for term in TERMS:
     assert abs(final[(term, "fixed")] / final[(term, "moving")] - 1.0) < 0.1, final
-# the density rises outward by the balance's Omega^2 R^2 / (2 c^2) to 30 %
-assert math.isclose(curvature, rho_centre / (2 * SOUND_SPEED**2), rel_tol=0.3), curvature
-# exercise 2: the sound limit binds, END_TIME / (0.125 h / c) steps plus a few to land on outputs
+# the density rises outward by more than the continuum balance, by the discrete excess of the
+# pressure sum on rings: a third at nr = 10 (a fifth at nr = 16), so between 1 and 1.5 times it
+assert 1.0 < curvature / balance_curvature < 1.5, (curvature, balance_curvature)
+# the sound limit binds: END_TIME / (0.125 h / c) steps, plus at most one per output time to land on it
 sound_limited = END_TIME / (0.125 * rigid_rotation.H_OVER_DR / N_RINGS / SOUND_SPEED)
-assert math.isclose(runs[(TERMS[0], "fixed")][3].steps, sound_limited, rel_tol=0.03)
+n_outputs = round(END_TIME / (END_TIME / 64)) + 1
+assert sound_limited <= runs[(TERMS[0], "fixed")][3].steps <= sound_limited + n_outputs + 1
+# the wall: from ceil(3h/dx) rows on, the kernel sum misses nothing and the error is the thick
+# wall's (the extra rows are out of every fluid particle's reach: equal to round-off)
+for h_over_dx, row_counts in WALL_ROWS.items():
+    needed = min_wall_rows(h_over_dx)
+    thick = wall_error[(h_over_dx, row_counts[-1])]
+    for k, missing_touching, missing_resting in zip(
+        row_counts, deficiency[(h_over_dx, 0.05)], deficiency[(h_over_dx, 1.0)], strict=True
+    ):
+        if k >= needed:
+            assert abs(missing_touching) < 1e-12 and abs(missing_resting) < 1e-12, (h_over_dx, k)
+            assert math.isclose(wall_error[(h_over_dx, k)], thick, rel_tol=1e-9), (h_over_dx, k)
+        else:
+            assert missing_touching > 1e-4, (h_over_dx, k)  # a particle against the wall misses neighbours
+    # a one-row wall has at least twice the full wall's error (several times, in the figure)
+    assert wall_error[(h_over_dx, 1)] > 2 * thick, (h_over_dx, wall_error)
+# the paper's three rows at h = 1.33 dx: within 1 % of the four-row error in this flow
+assert math.isclose(wall_error[(1.33, 3)], wall_error[(1.33, 4)], rel_tol=0.01), wall_error
 print("all checks hold")

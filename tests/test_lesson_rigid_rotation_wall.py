@@ -1,0 +1,57 @@
+"""The rigid-rotation notebook's wall-thickness lesson (notebooks/teaching/rigid_rotation_wall.py):
+a wall of ceil(3h/dx) rows fills the kernel support of a fluid particle at any
+distance from it, one row fewer leaves a particle pressed against the wall
+short of neighbours, and a particle resting one spacing from the wall needs
+only the rows closer than 3h; the exercises' worked answers are the ones the
+markdown derives."""
+
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "notebooks"))
+
+from teaching import rigid_rotation_wall as lesson  # noqa: E402
+
+from sphref.scenes import min_wall_rows  # noqa: E402
+
+RINGS = 6  # small discs: the kernel sum at the rim does not depend on the disc's size
+
+
+@pytest.mark.parametrize("h_over_dx", [1.33, 1.6, 2.0])
+@pytest.mark.parametrize("distance", [0.02, 0.5, 1.0])
+def test_the_minimum_wall_fills_the_support_at_any_distance(h_over_dx, distance):
+    rows = min_wall_rows(h_over_dx)
+    assert abs(lesson.missing_kernel_sum(h_over_dx, rows, distance, RINGS)) < 1e-12
+
+
+@pytest.mark.parametrize("h_over_dx", [1.33, 1.6, 2.0])
+def test_one_row_fewer_leaves_a_particle_at_the_wall_short(h_over_dx):
+    rows = min_wall_rows(h_over_dx) - 1
+    assert lesson.missing_kernel_sum(h_over_dx, rows, 0.02, RINGS) > 1e-5
+
+
+def test_a_particle_one_spacing_from_the_wall_needs_only_the_rows_closer_than_3h():
+    """At h = 1.33 dx the rows closer than 3h = 3.99 dx to the outermost ring are 3: the paper's
+    wall is complete for it, and a thinner one is not."""
+    assert abs(lesson.missing_kernel_sum(1.33, 3, 1.0, RINGS)) < 1e-12
+    assert lesson.missing_kernel_sum(1.33, 2, 1.0, RINGS) > 1e-4
+
+
+def test_the_deficiency_grows_as_the_wall_thins():
+    missing = [lesson.missing_kernel_sum(2.0, rows, 0.5, RINGS) for rows in range(1, 7)]
+    assert all(a > b for a, b in zip(missing, missing[1:], strict=False)), missing
+    assert missing[0] > 0.1  # a one-row wall misses a tenth or more of the sum
+
+
+def test_the_worked_answers_pass():
+    # the continuum balance with the Tait slope c^2 (rho_0 / rho_ref)^6 at rho_0 = 1.02
+    rho0, c = 1.02, lesson.SOUND_SPEED
+    assert lesson.pressure_balance.is_right(rho0 / 2 / (c**2 * rho0**6))
+    # half a turn at dt = 0.125 x 1.33 (1 / 10) / 10
+    assert lesson.steps_per_run.is_right(math.pi / (0.125 * 1.33 * 0.1 / 10))
+    # ceil(3 x 2) rows, not the paper's 3
+    assert lesson.wall_rows.is_right(6)
+    assert not lesson.wall_rows.is_right(3) and not lesson.wall_rows.is_right(5)
