@@ -19,7 +19,7 @@
 # particles that stay where they are while carrying the wall's velocity
 # (*fixed*, the paper's fb) or that turn with the wall (*moving*, mpb).
 #
-# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
+# Reading time: about 15 minutes; it runs in about twenty seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/rigid_rotation_wall.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -190,15 +190,15 @@ for (term, kind), (series, snapshots, _, _) in runs.items():
         for row in series["ring_density"][late]:
             ax_rho.plot(ring_radius, row, "-", color="C0", lw=0.5, alpha=0.25)
         mean_density = series["ring_density"][late].mean(axis=0)
-        ax_rho.plot(ring_radius, mean_density, "o", color="C0", label="mean over the second half of the run")
+        ax_rho.plot(ring_radius, mean_density, "o", color="C0", label="mean, second half of the run")
 ax_t.set_ylim(1e-4, 2.0)
 ax_t.set_xlabel("t (s)")
-ax_t.set_ylabel("max RE over the fluid (eq. 23)")
+ax_t.set_ylabel("max RE over the fluid, eq. 23 (-)")
 ax_t.set_title("largest relative error in time")
 ax_t.legend(fontsize=8)
 ax_v.axhline(0.0, color="k", lw=0.8)
 ax_v.set_xlabel("r (m)")
-ax_v.set_ylabel("v_theta / (Omega r) - 1")
+ax_v.set_ylabel("v_theta / (Omega r) - 1 (-)")
 ax_v.set_title(f"angular velocity error at t = {END_TIME:.2f} s")
 ax_v.set_ylim(-0.15, 0.05)
 ax_v.legend(fontsize=8, markerscale=4, loc="lower right")
@@ -213,12 +213,12 @@ ax_rho.plot(
     r_line,
     rho_centre + balance_curvature * r_line**2,
     "k-",
-    label="continuum balance: rho(0) + rho(0) Omega^2 r^2 / (2 dp/drho)",
+    label="continuum balance, Tait slope dp/drho",
 )
 ax_rho.set_xlabel("r (m)")
 ax_rho.set_ylabel("density (kg/m^2)")
 ax_rho.set_title(f"ring densities ({TERMS[0]}, fixed; thin: each output)")
-ax_rho.legend(fontsize=8, loc="upper left")
+ax_rho.legend(fontsize=8, loc="lower right")
 fig.tight_layout()
 
 # %%
@@ -273,11 +273,12 @@ for row in paper.TABLE_II:
 # rows thick — $\lceil 3 \times 1.33 \rceil = \lceil 3.99 \rceil = 4$ here
 # (`sphref.scenes.min_wall_rows`). Counted particle by particle: a fluid
 # particle at distance $d$ from the first row sees the rows at
-# $d, d + dx, d + 2dx, \dots$, all of them closer than $3h$ must be there,
-# and as $d \to 0$ (a particle pressed against the wall) that is
+# $d, d + dx, d + 2dx, \dots$; all of them within $3h$ must be there, and
+# as $d \to 0$ (a particle pressed against the wall) that is
 # $\lceil 3h/dx \rceil$ rows. A particle resting one spacing from the wall
-# ($d = dx$, the outermost ring here) needs only the rows closer than $3h$,
-# $\lceil 3h/dx \rceil - 1 = 3$ at $h = 1.33\,dx$.
+# ($d = dx$, the outermost ring here) needs only the rows within $3h$ of
+# it, $\lfloor 3h/dx \rfloor$: 3 at $h = 1.33\,dx$, one fewer than
+# $\lceil 3h/dx \rceil$ (the same when $3h/dx$ is whole, as at $h = 2\,dx$).
 #
 # A thinner wall leaves the outer part of the support empty (*particle
 # deficiency*): the particle sums near the wall see fewer neighbours than
@@ -388,14 +389,16 @@ for h_over_dx, row_counts in WALL_ROWS.items():
 #   $\lceil 3h/dx \rceil$ rows (right of the black line) nothing is missing
 #   for any particle, and extra rows change nothing (they lie out of every
 #   fluid particle's reach).
-# * In these runs the fluid stays on its rings, one spacing from the wall,
-#   so the error already levels off at $\lceil 3h/dx\rceil - 1$ rows
-#   (the circles on the left reach 0 there); a particle pressed against
-#   the wall (squares) needs the full $\lceil 3h/dx \rceil$. The paper's
-#   three rows at $h = 1.33\,dx$ are that case: nearly as good as four for
-#   this flow, because the Gaussian's tail between $3\,dx$ and $3h$ carries
-#   little weight, but not a safe rule for a flow that pushes fluid
-#   against its wall.
+# * In these runs the fluid stays on its rings, about one spacing from
+#   the wall, and what it misses there is what counts: at $h = 1.33\,dx$
+#   the circles on the left reach 0 at $\lfloor 3h/dx \rfloor = 3$ rows and
+#   the error levels off there; at $h = 2\,dx$ a fifth row leaves only the
+#   sixth row's $W(3h) \approx 10^{-4}\,W(0)$ missing, and the error is
+#   nearly level from five rows. A particle pressed against the wall
+#   (squares) needs the full $\lceil 3h/dx \rceil$. The paper's three rows
+#   at $h = 1.33\,dx$ are the first case: as good as four for this flow,
+#   because its fluid keeps its distance from the wall, but not a safe rule
+#   for a flow that pushes fluid against it.
 #
 # ## Exercises
 #
@@ -403,14 +406,15 @@ for h_over_dx, row_counts in WALL_ROWS.items():
 # `exercises.NAME.solution()` prints the worked answer. The exercises are
 # about the default parameters ($n_r = 10$, `END_TIME` $= \pi$ s, $c = 10$ m/s).
 #
-# 1. **The pressure balance.** Predict $\rho(R) - \rho(0)$ (kg/m²) at the
-#    fluid's rim $R = 1$ m from the continuum balance, with the Tait
-#    equation's slope $dp/d\rho$ at the start density $\rho_0 = 1.02$ kg/m²
-#    ($\gamma = 7$, $\rho_{ref} = 1$). Compare with the fit printed above.
+# 1. **The pressure balance.** Had the run started from $\rho_0 = 1.1$ kg/m²
+#    (`delta_rho = 0.1` instead of 0.02), what density rise
+#    $\rho(R) - \rho(0)$ (kg/m²) to the rim $R = 1$ m would the continuum
+#    balance need? Use the Tait equation's slope $dp/d\rho$ at $\rho_0$
+#    ($\gamma = 7$, $\rho_{ref} = 1$ kg/m², $c = 10$ m/s).
 # 2. **The cost of a turn.** The time step is limited by sound,
 #    $dt = 0.125\,h/c$ (`sphref.integrator`). Predict the number of steps
 #    that half a turn takes (from the sound limit alone).
-# 3. **The wall for a wider kernel.** With $h = 2\,dx$, how many rows of
+# 3. **The wall for a wider kernel.** With $h = 1.7\,dx$, how many rows of
 #    boundary particles must the wall have at least?
 
 # %%
@@ -422,7 +426,7 @@ answer = None  # steps of half a turn
 exercises.steps_per_run.check(answer)
 
 # %%
-answer = None  # boundary rows at h = 2 dx
+answer = None  # boundary rows at h = 1.7 dx
 exercises.wall_rows.check(answer)
 
 # %% [markdown]

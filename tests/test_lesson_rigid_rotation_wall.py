@@ -2,7 +2,7 @@
 a wall of ceil(3h/dx) rows fills the kernel support of a fluid particle at any
 distance from it, one row fewer leaves a particle pressed against the wall
 short of neighbours, and a particle resting one spacing from the wall needs
-only the rows closer than 3h; the exercises' worked answers are the ones the
+only the floor(3h/dx) rows within 3h of it; the exercises' worked answers are the ones the
 markdown derives."""
 
 import math
@@ -33,11 +33,14 @@ def test_one_row_fewer_leaves_a_particle_at_the_wall_short(h_over_dx):
     assert lesson.missing_kernel_sum(h_over_dx, rows, 0.02, RINGS) > 1e-5
 
 
-def test_a_particle_one_spacing_from_the_wall_needs_only_the_rows_closer_than_3h():
-    """At h = 1.33 dx the rows closer than 3h = 3.99 dx to the outermost ring are 3: the paper's
-    wall is complete for it, and a thinner one is not."""
+def test_a_particle_one_spacing_from_the_wall_needs_the_rows_within_3h_of_it():
+    """floor(3h/dx) rows: at h = 1.33 dx the rows within 3h = 3.99 dx of the outermost ring are 3
+    (the paper's wall is complete for it, a thinner one is not); at h = 2 dx the sixth row, at
+    exactly 3h, still counts (the kernel is cut off beyond 3h, W(3h) = 1.2e-4 W(0))."""
     assert abs(lesson.missing_kernel_sum(1.33, 3, 1.0, RINGS)) < 1e-12
     assert lesson.missing_kernel_sum(1.33, 2, 1.0, RINGS) > 1e-4
+    assert abs(lesson.missing_kernel_sum(2.0, 6, 1.0, RINGS)) < 1e-12
+    assert lesson.missing_kernel_sum(2.0, 5, 1.0, RINGS) > 1e-6
 
 
 def test_the_deficiency_grows_as_the_wall_thins():
@@ -47,11 +50,11 @@ def test_the_deficiency_grows_as_the_wall_thins():
 
 
 def test_the_worked_answers_pass():
-    # the continuum balance with the Tait slope c^2 (rho_0 / rho_ref)^6 at rho_0 = 1.02
-    rho0, c = 1.02, lesson.SOUND_SPEED
+    # the continuum balance with the Tait slope c^2 (rho_0 / rho_ref)^6 at rho_0 = 1.1
+    rho0, c = 1.1, lesson.SOUND_SPEED
     assert lesson.pressure_balance.is_right(rho0 / 2 / (c**2 * rho0**6))
     # half a turn at dt = 0.125 x 1.33 (1 / 10) / 10
     assert lesson.steps_per_run.is_right(math.pi / (0.125 * 1.33 * 0.1 / 10))
-    # ceil(3 x 2) rows, not the paper's 3
+    # ceil(3 x 1.7) = ceil(5.1) rows, not 5 (rounded), the paper's 3 or ceil(h/dx) = 2
     assert lesson.wall_rows.is_right(6)
-    assert not lesson.wall_rows.is_right(3) and not lesson.wall_rows.is_right(5)
+    assert not any(lesson.wall_rows.is_right(rows) for rows in (2, 3, 5, 7))

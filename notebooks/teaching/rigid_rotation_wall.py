@@ -5,6 +5,7 @@ figure draws."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -19,23 +20,28 @@ N_RINGS = 10
 END_TIME = math.pi
 SOUND_SPEED = 10.0
 #: the smoothing length of the wall-rows exercise, in spacings
-WALL_H_OVER_DX = 2.0
+WALL_H_OVER_DX = 1.7
+#: the start density offset of the pressure-balance exercise (the runs' is 0.02)
+BALANCE_DELTA_RHO = 0.1
 
-_PARAMS = rigid_rotation.Params()  # the scene's start density, Omega, R and h/dr
+#: the scene (Omega, R, h/dr, the EOS) with the exercise's start density
+_PARAMS = dataclasses.replace(rigid_rotation.Params(), delta_rho=BALANCE_DELTA_RHO)
+
+
+def _start_density() -> float:
+    return rigid_rotation.RigidRotation().start_density(_PARAMS)
 
 
 def _rim_rise(derivative: float) -> float:
     """rho(R) - rho(0) = (rho_0 Omega^2 R^2 / 2) / (dp/drho) of the continuum balance dp/dr = rho Omega^2 r."""
-    rho0 = rigid_rotation.RigidRotation().start_density(_PARAMS)
-    return rho0 * (_PARAMS.omega * _PARAMS.radius) ** 2 / 2 / derivative
+    return _start_density() * (_PARAMS.omega * _PARAMS.radius) ** 2 / 2 / derivative
 
 
 def _tait_derivative() -> float:
     """dp/drho of the scene's Tait equation at the start density (a central difference;
     its truncation, ~1e-10 relative, is far below the tolerance)."""
     state = eos.make(_PARAMS.eos, SOUND_SPEED)
-    rho0 = rigid_rotation.RigidRotation().start_density(_PARAMS)
-    step = 1e-5
+    rho0, step = _start_density(), 1e-5
     return float((state.pressure(rho0 + step) - state.pressure(rho0 - step)) / (2 * step))
 
 
@@ -75,14 +81,14 @@ pressure_balance = Exercise(
     mistake_is="taking dp = c^2 drho, the Tait equation's slope at rho_ref, instead of its slope at rho_0",
     solution_text="""
 The balance dp/dr = rho Omega^2 r integrates to p(R) - p(0) = rho Omega^2 R^2 / 2 (rho varies
-by half a per cent, so rho = rho_0 = 1.02 kg/m^2 is close enough). The Tait equation's slope is
-dp/drho = c^2 (rho/rho_ref)^(gamma - 1) = 100 x 1.02^6 = 112.6 m^2/s^2 at rho_0, so
-rho(R) - rho(0) = (1.02 x 1 / 2) / 112.6 = 4.5e-3 kg/m^2. (With dp = c^2 drho you would get
-5.1e-3, 13 % more: at rho_0 = rho_ref + 0.02 the gamma = 7 fluid is already 13 % stiffer.)
+by a few tenths of a per cent, so rho = rho_0 = 1.1 kg/m^2 is close enough). The Tait equation's
+slope is dp/drho = c^2 (rho/rho_ref)^(gamma - 1) = 100 x 1.1^6 = 177 m^2/s^2 at rho_0, so
+rho(R) - rho(0) = (1.1 x 1 / 2) / 177 = 3.1e-3 kg/m^2. (With dp = c^2 drho you would get
+5.5e-3, 77 % more: at rho_0 = 1.1 rho_ref the gamma = 7 fluid is 1.77 times stiffer.)
 """,
     rel_tol=0.04,
-    why="the slope dp/drho changes by 3 % between rho(0) and rho_0, the densities where it could be "
-    "taken; 4 % admits that, while the slope at rho_ref is 13 % off",
+    why="the slope dp/drho changes by 2 % across the densities where it could be taken (rho(0) "
+    "to rho(R), about rho_0); 4 % admits that, while the slope at rho_ref is 77 % off",
 )
 
 steps_per_run = Exercise(
@@ -103,12 +109,13 @@ sound sets the step; the run takes a few more steps than this, to land on its ou
 wall_rows = Exercise(
     name="wall_rows",
     expected=lambda: float(min_wall_rows(WALL_H_OVER_DX)),
-    mistake=lambda: float(math.ceil(WALL_H_OVER_DX)),
-    mistake_is="filling a depth h instead of the kernel's support 3h",
+    mistake=lambda: float(round(3 * WALL_H_OVER_DX)),
+    mistake_is="rounding 3h/dx to the nearest whole row instead of up",
     solution_text="""
-The kernel reaches 3h = 6 dx into the wall from a fluid particle at its surface, and each row
-fills a band dx thick, so the wall needs ceil(3h / dx) = ceil(6) = 6 rows. (h alone would give
-2 rows; the paper's 3 rows fill only half the support at h = 2 dx.)
+The kernel reaches 3h = 5.1 dx into the wall from a fluid particle at its surface, and each row
+fills a band dx thick, so the wall needs ceil(3h / dx) = ceil(5.1) = 6 rows. Five rows leave the
+deepest 0.1 dx of the support empty, and a particle pressed against the wall misses the sixth
+row; taking h for the support (ceil(1.7) = 2 rows) or the paper's 3 rows leaves far more empty.
 """,
     abs_tol=0.5,
     why="rows are whole numbers: half a row either side accepts exactly the right count",
