@@ -385,10 +385,10 @@ for h_over_dx, row_counts in WALL_ROWS.items():
 # * A one-row wall misses a large part of the kernel sum (left) and its
 #   runs have several times the velocity error of a full wall (right): the
 #   fluid is pushed into the wall and the no-slip reaches it only partly.
-# * Both measures stop changing once the wall covers the support: beyond
-#   $\lceil 3h/dx \rceil$ rows (right of the black line) nothing is missing
-#   for any particle, and extra rows change nothing (they lie out of every
-#   fluid particle's reach).
+# * Both measures stop changing once the wall covers the support: from
+#   $\lceil 3h/dx \rceil$ rows on (on and right of the black line) nothing
+#   is missing for any particle, and extra rows change nothing (they lie
+#   out of every fluid particle's reach).
 # * In these runs the fluid stays on its rings, about one spacing from
 #   the wall, and what it misses there is what counts: at $h = 1.33\,dx$
 #   the circles on the left reach 0 at $\lfloor 3h/dx \rfloor = 3$ rows and

@@ -19,7 +19,7 @@
 # converged by recomputing it at lower resolutions, and runs the SPH pair
 # against it.
 #
-# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
+# Reading time: about 15 minutes; it runs in about ten seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/vortex_pair.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
