@@ -119,10 +119,18 @@ def test_exercise_passes_the_right_answer_and_fails_the_typical_mistake(key: str
     assert isinstance(exercise, Exercise)
     notebook, name = key.split(".")
     assert exercise.name == name
+    import jupytext
+
     source = render.notebook_path(notebook).read_text()
     assert f"exercises.{name}.check(" in source, "the notebook asks this exercise"
+    code = [
+        cell.source
+        for cell in jupytext.read(render.notebook_path(notebook)).cells
+        if cell.cell_type == "code"
+    ]
+    shown = [line for text in code for line in text.splitlines() if ".solution()" in line.split("#")[0]]
+    assert not shown, f"the notebook prints a worked answer unasked: {shown}"
     right = exercise.value()
-    assert str(right) not in source or isinstance(right, str), "the answer is not printed in the notebook"
     assert exercise.is_right(right)
     wrong = exercise.mistake()
     assert not exercise.is_right(wrong), f"the typical mistake ({exercise.mistake_is}) passes: {wrong}"
