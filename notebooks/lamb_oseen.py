@@ -17,9 +17,10 @@
 # can be judged by one curve. This notebook derives the solution and its
 # constant 0.63817, sets up the WCSPH equations the solver integrates, runs
 # the vortex with three viscous terms and measures the error against the
-# particle spacing (the paper's §5.5, Table V).
+# particle spacing (the paper's §5.5, Table V), with the start's sampling
+# bias kept out of the measure that is fitted.
 #
-# Reading time: about 15 minutes; it runs in about fifteen seconds and draws
+# Reading time: about 15 minutes; it runs in about five seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/lamb_oseen.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -31,6 +32,7 @@ DX = 0.2  # particle spacing of the three-term comparison (m)
 TERMS = ("morris", "monaghan", "takeda")
 CONVERGENCE_DX = (0.31, 0.2, 0.155)  # the Morris runs of the convergence plot (D/dx = 40, 62, 80)
 END_TIME = 1.0  # s
+FIT_TIME = 0.5  # s: the time the convergence is read at, before the walls' sound wave reaches the core
 
 # %% [markdown]
 # ## 1. Deriving the solution
@@ -62,7 +64,8 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy import integrate, optimize
+from scipy import optimize
+from teaching import lamb_oseen as exercises
 
 from analytic import lamb_oseen as exact
 from sphref import diagnostics, scenes
@@ -117,26 +120,66 @@ fig.tight_layout()
 # at rest, $q = 0.5$, $r_0 = 1$, $\nu = 0.1$ ($Re = 10$). The start density
 # balances the vortex's pressure field ($dP/dr = \rho v_\theta^2/r$,
 # exercise 3), so no sound waves are launched. Each run is made in memory
-# (`sphref.scenes.simulation`), its maximum fluid speed measured by
-# `sphref.diagnostics.summary` at each output time.
+# (`sphref.scenes.simulation`) and measured at each output time.
+#
+# **Two ways to measure the error.** The *maximum speed* over the particles
+# against the exact $0.63817\,q r_0^2/s$ is the paper's reading. It carries a
+# sampling bias: the particles sit on rings $r_k = k\,dx$, and the ring
+# nearest $r^*$ samples the smooth peak from below, so the error is not zero
+# at $t = 0$, before anything has run, and that bias changes as $r^*(t)$
+# moves across the rings. The *field error*
+# (`sphref.diagnostics.velocity_error`) compares each particle's velocity
+# with the exact field at the same point, inside a disc
+# $r \le \min(3s, R_{fluid} - ct)$ that keeps away from the walls and ahead of
+# the sound wave they send (`sphref.scenes.lamb_oseen.error_radius`; `nan`
+# once the disc no longer reaches the speed maximum):
+# $$E_2 = \sqrt{\frac{\sum_a m_a |\mathbf v_a - \mathbf v_e(\mathbf r_a)|^2}{\sum_a m_a |\mathbf v_e(\mathbf r_a)|^2}} .$$
+# A start that sets each particle to the exact field has $E_2 = 0$ at $t = 0$.
+# Each run below records both at every output time, together with the
+# sampling bias itself, $b(t) = \max_a |\mathbf v_e(\mathbf r_a, t)| / v^*(t) - 1$
+# (the exact field at the particles' positions: what a perfect solver would
+# read as its maximum speed).
 
 
 # %%
-def max_speed_run(p):
-    """Run the Lamb–Oseen scene in memory; returns (t, max speed, particles, steps)."""
+def vortex_run(p):
+    """Run the Lamb–Oseen scene in memory. Returns its time series (output times ``t``, the
+    max-speed error ``speed_error``, the sampling bias ``bias``, the field errors ``field_l2``,
+    ``field_linf``), the end state's ``particles`` and the ``steps`` taken."""
     setup = scenes.prepare(scenes.get("lamb-oseen"), p)
     simulation = scenes.simulation(setup, p)
     n_outputs = round(p.end_time / p.output_interval)
     rows = []
-    result = simulation.run(
-        p.end_time,
-        p.output_interval * np.arange(n_outputs + 1),
-        lambda sim: rows.append((sim.t, diagnostics.summary(sim.particles, setup.frame)["max_speed"])),
-    )
+
+    def record(sim):
+        fluid = sim.particles.fluid
+        r = np.hypot(sim.particles.x[fluid], sim.particles.y[fluid])
+        exact_peak = float(exact.max_speed(sim.t, q=p.q, r0=p.r0, nu=p.nu)[0])
+        sampled_peak = float(np.max(np.abs(exact.tangential_velocity(r, sim.t, q=p.q, r0=p.r0, nu=p.nu))))
+        speed = diagnostics.summary(sim.particles, setup.frame)["max_speed"]
+        l2, linf = diagnostics.velocity_error(sim.particles, setup.frame, sim.t)
+        rows.append((sim.t, speed / exact_peak - 1.0, sampled_peak / exact_peak - 1.0, l2, linf))
+
+    result = simulation.run(p.end_time, p.output_interval * np.arange(n_outputs + 1), record)
     if not result.ok:
         raise RuntimeError(f"the run blew up: {result.blow_up}")  # reported, never hidden
-    t, speed = (np.array(column) for column in zip(*rows, strict=True))
-    return t, speed, simulation.particles, result.steps
+    columns = (np.array(column) for column in zip(*rows, strict=True))
+    series = dict(zip(("t", "speed_error", "bias", "field_l2", "field_linf"), columns, strict=True))
+    return series, simulation.particles, result.steps
+
+
+def at_time(series, name, t):
+    """The value of column ``name`` at the output time ``t``."""
+    k = int(np.argmin(np.abs(series["t"] - t)))
+    if not math.isclose(series["t"][k], t, abs_tol=1e-9):
+        raise ValueError(f"t = {t} is not an output time")
+    return float(series[name][k])
+
+
+def field_error_change(series, t):
+    """The measure the convergence fit uses: the relative L2 field error at ``t`` minus its own
+    t = 0 value (the start's sampling; the sweep's ``field_error_l2`` is the same at the end time)."""
+    return at_time(series, "field_l2", t) - at_time(series, "field_l2", 0.0)
 
 
 def params(term, dx):
@@ -152,115 +195,186 @@ def params(term, dx):
 
 curves = {}
 for term in TERMS:
-    curves[term] = max_speed_run(params(term, DX))
-    print(f"{term:<9} {curves[term][2].n} particles, {curves[term][3]} steps")
+    curves[term] = vortex_run(params(term, DX))
+    print(f"{term:<9} {curves[term][1].n} particles, {curves[term][2]} steps")
 
 # %% [markdown]
-# ## 4. Show: the maximum speed and the profile
+# ## 4. Show: the maximum speed, both errors and the profile
 
 # %%
 t_exact = np.linspace(0.0, END_TIME, 101)
-fig, (ax_s, ax_e, ax_p) = plt.subplots(1, 3, figsize=(15, 4))
+fig, ((ax_s, ax_e), (ax_f, ax_p)) = plt.subplots(2, 2, figsize=(12, 8))
 ax_s.plot(t_exact, exact.max_speed(t_exact)[0], "k-", lw=2, label="exact, 0.63817 q r0^2 / s")
-for term, (t, speed, _, _) in curves.items():
-    ax_s.plot(t, speed, "--", label=term)
-    ax_e.plot(t, 100 * (speed / exact.max_speed(t)[0] - 1.0), "o-", ms=3, label=term)
+for k, (term, (series, _, _)) in enumerate(curves.items()):
+    t = series["t"]
+    ax_s.plot(t, exact.max_speed(t)[0] * (1.0 + series["speed_error"]), "--", color=f"C{k}", label=term)
+    ax_e.plot(t, 100 * series["speed_error"], "o-", ms=3, color=f"C{k}", label=term)
+    ax_f.plot(t, 100 * series["field_l2"], "o-", ms=3, color=f"C{k}", label=term)
+bias = curves[TERMS[0]][0]
+ax_e.plot(bias["t"], 100 * bias["bias"], "k:", lw=1.5, label="sampling bias b(t) of the rings")
 ax_s.set_ylabel("max speed (m/s)")
 ax_s.set_title(f"maximum fluid speed, dx = {DX} m")
-ax_e.axhline(0.0, color="k", lw=0.8)
+ax_e.axhline(0.0, color="k", lw=0.6)
 ax_e.set_ylabel("max speed / exact - 1 (%)")
-ax_e.set_title("its relative error")
-for ax in (ax_s, ax_e):
+ax_e.set_title("its relative error, and the bias a perfect solver would read")
+ax_f.set_ylabel("relative L2 field error E2 (%)")
+ax_f.set_title("the field error (zero at t = 0; nan once the walls' wave reaches r*)")
+for ax in (ax_s, ax_e, ax_f):
     ax.set_xlabel("t (s)")
-    ax.legend(fontsize=8)
-_, _, end_particles, _ = curves["morris"]
+    ax.set_xlim(-0.02, END_TIME + 0.02)
+ax_s.legend(fontsize=8, loc="upper right")
+ax_e.legend(fontsize=8, loc="upper left")
+ax_f.legend(fontsize=8, loc="upper left")
+_, end_particles, _ = curves["morris"]
 fluid = end_particles.fluid
 radius, _, v_theta = diagnostics.polar_velocity(
     end_particles.x[fluid], end_particles.y[fluid], end_particles.vx[fluid], end_particles.vy[fluid]
 )
 ax_p.plot(radius, v_theta, ".", ms=2, color="C0", label="Morris, every fluid particle")
 r_line = np.linspace(0.0, DOMAIN_SIZE / 2, 300)
-ax_p.plot(r_line, exact.tangential_velocity(r_line, END_TIME), "k-", label="exact")
+ax_p.plot(r_line, exact.tangential_velocity(r_line, END_TIME), "k-", label="exact (unbounded plane)")
 ax_p.set_xlabel("r (m)")
 ax_p.set_ylabel("v_theta (m/s)")
 ax_p.set_title(f"the profile at t = {END_TIME:g} s")
-ax_p.legend(fontsize=8, markerscale=4)
+ax_p.legend(fontsize=8, markerscale=4, loc="upper right")
 fig.tight_layout()
 
 # %% [markdown]
-# All three terms follow the exact decay within about a per cent. The error
-# is mostly particle-scale velocity noise, which the maximum over particles
-# picks up, plus each term's consistency error on this coarse layout; the
-# particles that sit near $r^*$ sample the smooth maximum from below (hence
-# the $-0.35\,\%$ at $t = 0$, before anything has run). The profile agrees
-# except near the wall: the exact solution is for the unbounded plane, the
-# run has boundary particles at rest at $r = D/2$, which brake the fluid next
-# to them.
+# All three terms follow the exact decay within about a per cent. At $t = 0$
+# the maximum-speed error is not zero: it is the rings' sampling bias (the
+# dotted curve, which the first point of every term sits on), and the bias
+# changes as $r^*$ moves outward across the rings. The field error starts at
+# zero, grows as the run's errors build up, and stops (`nan`) once the disc
+# it is measured in no longer reaches the speed maximum: the fixed walls send
+# a sound wave inward at $c$, and after it arrives the free-space solution no
+# longer describes the run's core. The profile agrees except near the wall,
+# where the boundary particles at rest brake the fluid next to them.
 #
 # ## 5. Measure: the error against the particle spacing
+#
+# The question is how the *solver's* error falls with $dx$, so the measure must
+# not contain the start's sampling. Two candidates:
+#
+# * the max-speed error with its $t = 0$ value subtracted, $e(T) - e(0)$: this
+#   removes the bias at $t = 0$, but the bias at $T$ is another one, $b(T)$,
+#   because $r^*$ has moved (the dotted curve above), so it over- or
+#   under-corrects by $b(T) - b(0)$;
+# * the field error at $T$ minus its $t = 0$ value (zero here), which compares
+#   values at the same points at every time and has no sampling bias at all.
+#
+# The fit uses the second (`field_error_change`, the sweep's `field_error_l2`
+# read at $T$), at `FIT_TIME`, before the walls' wave reaches the core. The
+# table prints the $t = 0$ offsets separately, and the old measure (the largest
+# $|e(t)|$ over the run, which contains $e(0)$) beside it.
 
 # %%
-convergence = []
+convergence = {}
 for dx in CONVERGENCE_DX:
-    if dx == DX and "morris" in curves:
-        t, speed, particles, _ = curves["morris"]
-    else:
-        t, speed, particles, _ = max_speed_run(params("morris", dx))
-    convergence.append(np.abs(speed / exact.max_speed(t)[0] - 1.0).max())
+    convergence[dx] = (
+        curves["morris"] if dx == DX and "morris" in curves else vortex_run(params("morris", dx))
+    )
+print(
+    f"{'dx':>6}{'particles':>10}{'e(0)':>9}{'E2(0)':>8}{'b(T)':>9}{'e(T)-e(0)':>11}{'e(T)-b(T)':>11}"
+    f"{'E2(T)-E2(0)':>13}{'max|e|':>9}   (T = {FIT_TIME:g} s, per cent)"
+)
+measured = {"offset": [], "field": [], "minus_t0": [], "minus_bias": [], "old": []}
+for dx, (series, particles, _) in convergence.items():
+    offset = at_time(series, "speed_error", 0.0)
+    end = at_time(series, "speed_error", FIT_TIME)
+    end_bias = at_time(series, "bias", FIT_TIME)
+    measured["offset"].append(offset)
+    measured["field"].append(field_error_change(series, FIT_TIME))
+    measured["minus_t0"].append(abs(end - offset))
+    measured["minus_bias"].append(abs(end - end_bias))
+    measured["old"].append(float(np.abs(series["speed_error"]).max()))
     print(
-        f"dx = {dx:5.3f}: {particles.n:5d} particles, largest relative error of the max speed {convergence[-1]:.3%}"
+        f"{dx:6.3f}{particles.n:10d}{100 * offset:+9.3f}{100 * at_time(series, 'field_l2', 0.0):8.3f}"
+        f"{100 * end_bias:+9.3f}{100 * measured['minus_t0'][-1]:11.3f}{100 * measured['minus_bias'][-1]:11.3f}"
+        f"{100 * measured['field'][-1]:13.3f}{100 * measured['old'][-1]:9.3f}"
     )
 spacing = np.array(CONVERGENCE_DX)
-order, log_constant = np.polyfit(np.log(spacing), np.log(convergence), 1)
+orders = {
+    name: float(np.polyfit(np.log(spacing), np.log(np.abs(values)), 1)[0])
+    for name, values in measured.items()
+}
+first_output = [float(series["field_l2"][1]) for series, _, _ in convergence.values()]
+print(
+    f"field error at the first output, t = {END_TIME / 20:g} s: "
+    + ", ".join(f"{e:.2%}" for e in first_output)
+)
 
-fig, ax = plt.subplots(figsize=(5.5, 4))
-ax.loglog(spacing, convergence, "o-", label=f"Morris, fitted order {order:.2f}")
-ax.loglog(spacing, np.exp(log_constant) * spacing**order, "k:", lw=0.8, label="fit")
+fig, ax = plt.subplots(figsize=(11, 4.8))
+shown = (
+    ("field", "o-", f"field error E2(T) - E2(0), T = {FIT_TIME:g} s: fitted order {orders['field']:.2f}"),
+    (
+        "minus_bias",
+        "s--",
+        f"|e(T) - b(T)|, max speed against the sampled peak: order {orders['minus_bias']:.2f}",
+    ),
+    ("minus_t0", "^--", f"|e(T) - e(0)|, the t = 0 offset subtracted: order {orders['minus_t0']:.2f}"),
+    ("old", "v:", f"old measure: max over t <= {END_TIME:g} s of |e(t)|: order {orders['old']:.2f}"),
+    ("offset", "kx-", "the t = 0 offset |e(0)| alone (the rings' sampling)"),
+)
+for name, style, label in shown:
+    ax.loglog(spacing, np.abs(measured[name]), style, ms=6, label=label)
 ax.set_xlabel("particle spacing dx (m)")
-ax.set_ylabel(f"max over t <= {END_TIME:g} s of |max speed / exact - 1|")
-ax.set_title(f"Lamb–Oseen in a circle, D = {DOMAIN_SIZE} m")
-ax.legend()
+ax.set_ylabel("relative error (-)")
+ax.set_title(f"Morris, Lamb–Oseen in a circle, D = {DOMAIN_SIZE} m")
+ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+ax.grid(True, which="both", alpha=0.2)
 fig.tight_layout()
 
 # %% [markdown]
-# The error falls as the spacing shrinks. At larger $D$ and longer times
-# (the paper's Table V, `sphref reproduce --only table-v`) the boundary and
-# the noise of the particles matter more; `work_precision.py` puts such
-# errors against their cost.
+# The old measure's steep "order" came largely from the start: at the two
+# coarser spacings its largest $|e(t)|$ is (nearly all) the $t = 0$ offset,
+# at the finest much less of it (the rings at $k\,dx$ happen to straddle $r^*$
+# badly at the coarse spacings and well at the finest), and the offset has
+# nothing to do with the viscous term. Subtracting $e(0)$ does not cure it,
+# because the bias at $T$ is not the bias at 0. Against the sampled peak
+# ($e - b$) or in the field error, the solver's own error falls more slowly
+# with $dx$. The field error falls slowest: it jumps within the first output
+# interval to nearly the same value at every spacing (printed above), a
+# start-up transient of the ring layout, whose kernel sums are off by about a
+# per cent (`kernel_consistency.py`), so the particles are not quite in
+# balance at $t = 0$; the maximum speed hardly feels it. At larger $D$ and longer times (the
+# paper's Table V, `sphref reproduce --only table-v`) the boundary and the
+# noise of the particles matter more; `work_precision.py` puts such errors
+# against their cost, with the sweep machinery.
 #
 # ## Exercises
 #
-# Put your number in place of `None` and run the cell after the list.
+# Put your number in place of `None` and run the cell. If you are stuck,
+# `exercises.NAME.solution()` prints the worked answer.
 #
-# 1. **The constant.** Solve $(1 + 2x^2)e^{-x^2} = 1$ (by Newton's method
-#    or Lambert's $W$) and give $g(x^*) = (1 - e^{-x^{*2}})/x^*$.
-# 2. **Where the maximum is.** Give $r^*$ at $t = 10$ s for the default
+# 1. **Circulation inside the maximum.** What fraction of the vortex's
+#    circulation $\Gamma$ lies inside the radius of the speed maximum $r^*$?
+# 2. **Where the maximum is.** Give $r^*$ (m) at $t = 10$ s for the default
 #    vortex ($r_0 = 1$, $\nu = 0.1$).
 # 3. **The pressure deficit.** The balanced start needs
-#    $P(\infty) - P(0) = \rho\int_0^\infty v_\theta^2/r\,dr$. Show that for
-#    $t = 0$, $r_0 = 1$ this is $\rho q^2\ln 2$ and give the number for
+#    $P(\infty) - P(0) = \rho\int_0^\infty v_\theta^2/r\,dr$. Do the integral
+#    at $t = 0$, $r_0 = 1$ in closed form and give the number (Pa m, 2D) for
 #    $q = 0.5$, $\rho = 1$.
-
+# 4. **The start's offset.** The circle's fluid particles sit on rings at
+#    $r_k = k\,dx$. At $dx = 0.31$, which ring carries the largest speed at
+#    $t = 0$, and what is $e(0) = \max_a |\mathbf v_a| / v^* - 1$ there (a
+#    fraction, with its sign)? Work it out from the exact profile, not from
+#    the table.
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
+answer = None  # Gamma(r*) / Gamma
+exercises.circulation_inside.check(answer)
 
+# %%
+answer = None  # r* at t = 10 s (m)
+exercises.r_star_at_10.check(answer)
 
-answer_1 = None  # g(x*)
-answer_2 = None  # r* at t = 10 s (m)
-answer_3 = None  # the pressure deficit (Pa m, 2D)
+# %%
+answer = None  # P(inf) - P(0) (Pa m)
+exercises.pressure_deficit.check(answer)
 
-check("exercise 1", answer_1, exact.MAX_SPEED_FACTOR, rel_tol=1e-4)
-check("exercise 2", answer_2, exact.RADIUS_OF_MAX_SPEED * float(exact.core_size(10.0)))
-deficit, _ = integrate.quad(lambda s: float(exact.tangential_velocity(s, 0.0)) ** 2 / s, 1e-12, np.inf)
-check("exercise 3", answer_3, deficit)
+# %%
+answer = None  # e(0) at dx = 0.31 (a fraction)
+exercises.ring_offset.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -269,12 +383,30 @@ check("exercise 3", answer_3, deficit)
 
 # %%
 assert math.isclose(x_star, exact.RADIUS_OF_MAX_SPEED, rel_tol=1e-9)
-assert math.isclose(deficit, 0.5**2 * math.log(2.0), rel_tol=1e-6)
 # each term follows the exact decay to 2 % at dx = 0.2 (tests/test_study_lamb_oseen.py holds the
 # same case to the same bound)
-for term, (t, speed, _, _) in curves.items():
-    error = np.abs(speed / exact.max_speed(t)[0] - 1.0).max()
+for term, (series, _, _) in curves.items():
+    error = np.abs(series["speed_error"]).max()
     assert error < 0.02, (term, error)
-# the error falls as the spacing shrinks
-assert convergence[-1] < convergence[0], convergence
+for dx, (series, _, _) in convergence.items():
+    # the start samples the exact field at the particles: zero field error, to round-off
+    assert at_time(series, "field_l2", 0.0) < 1e-14, (dx, series["field_l2"][0])
+    # the t = 0 max-speed error is the rings' sampling bias of the exact field, to round-off
+    assert math.isclose(series["speed_error"][0], series["bias"][0], rel_tol=1e-9, abs_tol=1e-15), dx
+    # and the bias moves: at T it differs from that at t = 0 by more than a tenth of the offset
+    assert abs(at_time(series, "bias", FIT_TIME) - series["bias"][0]) > 0.1 * abs(series["bias"][0]), dx
+    # the field error is defined at FIT_TIME and becomes nan once the walls' wave reaches r*
+    assert math.isfinite(at_time(series, "field_l2", FIT_TIME)) and not math.isfinite(series["field_l2"][-1])
+# the t = 0 offset is at least 90 % of the old measure at the two coarser spacings, under half at the finest
+assert all(
+    abs(off) >= 0.9 * old for old, off in zip(measured["old"][:2], measured["offset"][:2], strict=True)
+), measured
+assert abs(measured["offset"][-1]) < 0.5 * measured["old"][-1], measured
+# the field error's start-up transient: within 20 % at every spacing at the first output time
+assert max(first_output) < 1.2 * min(first_output), first_output
+# the clean measure converges, more slowly than the confounded one said
+assert 0.3 < orders["field"] < orders["old"] - 0.5, orders
+assert all(
+    later < earlier for earlier, later in zip(measured["field"], measured["field"][1:], strict=False)
+), measured
 print("all checks hold")
