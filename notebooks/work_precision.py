@@ -34,9 +34,8 @@ TARGET_ERROR = 0.005  # the accuracy the chart is read at (a fraction)
 # (`sphref.integrator`), so it takes $T/dt \propto 1/dx$ steps. The work is
 # proportional to the *particle-steps*,
 # $$\text{cost} \propto N\cdot\frac{T}{dt} \propto dx^{-3},$$
-# each particle-step a fixed number of pair interactions (about 25
-# neighbours at $h = 1.33\,dx$). Particle-steps are the machine-independent
-# measure of cost; CPU seconds are the same thing times this machine's
+# each particle-step a fixed number of pair interactions (counted below).
+# Particle-steps are the machine-independent measure of cost; CPU seconds are the same thing times this machine's
 # speed, and vary with its load.
 #
 # **Error.** A method of order $p$ has $\text{error} \propto dx^p$.
@@ -76,8 +75,8 @@ for p_order, constant, style in ((1, 1.0, "-"), (2, 30.0, "-"), (2, 100.0, "--")
         style,
         label=f"order {p_order}: error = {constant:g} cost^(-{p_order}/3)",
     )
-ax.set_xlabel("cost (particle-steps)")
-ax.set_ylabel("error")
+ax.set_xlabel("cost (particle-steps, -)")
+ax.set_ylabel("error (-)")
 ax.set_title("ideal work-precision lines: slope -p/3 in 2D")
 ax.legend(fontsize=8)
 ax.grid(True, which="both", alpha=0.2)
