@@ -450,28 +450,25 @@ class RunWriter:
     def plot_max_speed(self) -> None:
         """``max_speed.png``: SPH maximum fluid speed and the exact curve
         (written atomically: no 0-byte or partial PNG is ever left)."""
-        import matplotlib
+        # a Figure of its own, not pyplot's: drawing it needs no backend, so a
+        # run in a notebook or a GUI session leaves the caller's backend alone
+        from matplotlib.figure import Figure
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6, 4))
-        try:
-            t = np.array([r["t"] for r in self.rows])
-            if t.size:
-                ax.plot(t, [r["max_speed"] for r in self.rows], "o", ms=3, label="SPH (fluid particles)")
-                if self.exact_max_speed is not None:
-                    tt = np.linspace(0.0, max(float(t.max()), 1e-9), 400)
-                    ax.plot(tt, self.exact_max_speed(tt), "-", label="exact")
-            ax.set_xlabel("t [s]")
-            ax.set_ylabel("max speed [m/s]")
-            ax.set_title(self.label)
-            if t.size:
-                ax.legend()
-            fig.tight_layout()
-            save_figure(fig, self.out_dir / "max_speed.png", dpi=120)
-        finally:
-            plt.close(fig)
+        fig = Figure(figsize=(6, 4))
+        ax = fig.subplots()
+        t = np.array([r["t"] for r in self.rows])
+        if t.size:
+            ax.plot(t, [r["max_speed"] for r in self.rows], "o", ms=3, label="SPH (fluid particles)")
+            if self.exact_max_speed is not None:
+                tt = np.linspace(0.0, max(float(t.max()), 1e-9), 400)
+                ax.plot(tt, self.exact_max_speed(tt), "-", label="exact")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("max speed [m/s]")
+        ax.set_title(self.label)
+        if t.size:
+            ax.legend()
+        fig.tight_layout()
+        save_figure(fig, self.out_dir / "max_speed.png", dpi=120)
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str], **options: Any) -> None:

@@ -291,10 +291,9 @@ def run_case(case: Case, case_dir: str, backend: str = backends.DEFAULT) -> dict
         _clear(path)  # a stale, failed, corrupt or interrupted run: start clean
         scene = get(case.scene)
         params = case.params()
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401  imported once per process before the clock (the run's plot needs it)
+        # imported once per process before the clock (the run's max_speed.png needs it); a
+        # Figure of its own draws without a backend, so the caller's (a notebook's) stays as it is
+        import matplotlib.figure  # noqa: F401
 
         wall0, cpu0 = time.perf_counter(), time.process_time()
         try:
