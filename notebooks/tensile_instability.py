@@ -19,23 +19,26 @@
 # $\rho_0 = \rho_{ref} + \Delta\rho$ and the equation of state. This
 # notebook derives when a particle arrangement is unstable, watches the
 # instability happen in the rotating disc (the paper's Table III), and maps
-# where it appears against $\Delta\rho$, the equation of state and $h/dx$ —
-# and what a wall thinner than the kernel support adds to the map.
+# where it appears against $\Delta\rho$, $h/dx$ and the equation of state,
+# one cause at a time — and, as a part of its own, what a wall thinner than
+# the kernel support adds.
 #
-# Reading time: about 15 minutes; it runs in about a minute and draws
+# Reading time: about 15 minutes; it runs in about half a minute and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/tensile_instability.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
 # %% tags=["parameters"]
-# Parameters: the paper's Table III is nr = 22, 44, 88 to t = 4 pi; cost ~ N_RINGS^3 x cases.
+# Parameters: the paper's Table III is nr = 22, 44, 88 to t = 4 pi; cost ~ N_RINGS^3 x cases (28 here).
 import math
 
 N_RINGS = 10  # fluid rings of the disc (radius 1)
 END_TIME = 2.0  # s (a third of a turn: the pairs form within it)
 DELTA_RHO = (-0.01, 0.0, 0.01, 0.02)  # start density offsets of the map (kg/m^2)
 H_OVER_DX = (1.0, 1.33, 2.0)  # smoothing lengths of the map
+OTHER_EOS = ("tait-gamma1", "linear")  # compared with Tait at h = 1.33 dx
+EOS_DELTA_RHO = (0.0, 0.02)  # the offsets they run at (kg/m^2)
 TERM = "monaghan"  # MCGVT: exact for rigid rotation, so every error here is the pressure's
-THIN_WALL_ROWS = 3  # the paper's wall, run again at h = 2 dx (where 6 rows fill the support)
+THIN_WALL_ROWS = 3  # the paper's wall (its section 5.3.1), thinner than the support where 3 h/dx > 3
 
 # %% [markdown]
 # ## 1. Why tension makes particles pair
@@ -51,7 +54,8 @@ THIN_WALL_ROWS = 3  # the paper's wall, run again at h = 2 dx (where 6 rows fill
 # grow for the arrangement to resist, so a neighbour at distance $r$ is stable when
 # $$P\,W''(r) > 0 .$$
 # (This is the one-neighbour form of Swegle's criterion.) For the Gaussian,
-# $W'' = (4r^2/h^4 - 2/h^2)\,W$, which changes sign at $r = h/\sqrt2 = 0.707h$.
+# $W'' = (4r^2/h^4 - 2/h^2)\,W$, which changes sign once, at a radius
+# below $h$ (exercise 1 asks where; the left panel of the figure shows it).
 # At the paper's $h = 1.33\,dx$ the nearest neighbours sit at $dx = 0.75h$,
 # just beyond that point, where $W'' > 0$: positive pressure is stable and
 # negative pressure is not. At $h = 2\,dx$ the nearest neighbours sit at
@@ -73,14 +77,20 @@ THIN_WALL_ROWS = 3  # the paper's wall, run again at h = 2 dx (where 6 rows fill
 # pressure, so too much of it costs accuracy.
 
 # %%
+import tempfile
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy import integrate, optimize
 from scipy.spatial import cKDTree
+from teaching import tensile_instability as exercises
 
-from sphref import diagnostics, eos, kernel, scenes
-from sphref.scenes import rigid_rotation
+from sphref import eos, kernel, scenes
+from sphref.output import RunRecord
 from sphref.study import paper
+from sphref.sweep import cases as sweep_cases
+from sphref.sweep import charts
+from sphref.sweep.cases import Part, Sweep
 
 h = 1.0
 r = np.linspace(0.0, 3.0, 301)
@@ -92,9 +102,9 @@ ax_w.plot(r, second_derivative * math.pi, label=r"$\pi h^4 W''$")
 ax_w.axhline(0.0, color="k", lw=0.6)
 for ratio, colour in zip(H_OVER_DX, ("C3", "C2", "C4"), strict=True):
     ax_w.axvline(1.0 / ratio, color=colour, ls=":", label=f"nearest neighbour at h = {ratio} dx")
-ax_w.set_xlabel("r / h")
-ax_w.set_ylabel("kernel and its second derivative (scaled)")
-ax_w.set_title("where W'' changes sign: r = h / sqrt(2)")
+ax_w.set_xlabel("r / h (-)")
+ax_w.set_ylabel("kernel and its second derivative, scaled (-)")
+ax_w.set_title("the Gaussian kernel and its curvature W''")
 ax_w.legend(fontsize=8)
 density = np.linspace(0.98, 1.04, 200)
 for key in ("tait", "tait-gamma1"):  # linear: P = c^2 rho = 100 here, off the scale
@@ -110,119 +120,154 @@ ax_p.legend(fontsize=8)
 fig.tight_layout()
 
 # %% [markdown]
-# ## 3. Watch it happen, and map it
+# ## 3. The map, one cause at a time
 #
 # The rotating disc of `rigid_rotation_wall.py` (MCGVT, which is exact for
-# a rigid rotation, so every error here comes from the pressure), run for
-# a third of a turn at each start density and smoothing length of the map, and
-# with the other two equations of state. Every case has a wall that fills
-# the kernel support, `ceil(3 h / dx)` rows (`scenes.min_wall_rows`: 3 at
-# $h = dx$, 4 at $1.33\,dx$, 6 at $2\,dx$; a scene refuses a thinner one
-# unless `allow_thin_wall`). The $h = 2\,dx$ cases run once more with the
-# paper's three rows, allowed thin: a fluid particle at the wall then finds
-# no neighbours in the outer half of its support. Each case is judged by
-# what it ends as:
+# a rigid rotation, so every error here comes from the pressure) runs for a
+# third of a turn. The cases are a sweep of `sphref.sweep` (the machinery
+# behind `sphref sweep stability`, docs/sweeps.md), in three parts, each
+# varying one thing against the same reference cases:
+#
+# * **background pressure** — Tait, $\Delta\rho$ x $h/dx$, every wall filling
+#   the kernel support: `ceil(3 h / dx)` rows (`scenes.min_wall_rows`: 3 at
+#   $h = dx$, 4 at $1.33\,dx$, 6 at $2\,dx$; a scene refuses a thinner one
+#   unless `allow_thin_wall` is set). One part per wall thickness, all three
+#   under the same name: one plane of the map.
+# * **equation of state** — the other two equations of state at
+#   $h = 1.33\,dx$, each case the twin of a Tait case but for the EOS.
+# * **thin wall** — the paper's three rows at each $h/dx$ where they are
+#   thinner than the support ($1.33\,dx$: the outer $0.99\,dx$ of a wall
+#   particle's neighbours' support is empty; $2\,dx$: the outer $3\,dx$), each
+#   case the twin of a background-pressure case but for the wall.
+#
+# Each case is judged by what it ends as:
 #
 # * **blew up** — a blow-up check of the solver stopped it (density band,
-#   non-finite values, a particle escaping, kinetic energy growth);
+#   non-finite values, a particle escaping, kinetic energy growth, time step);
 # * **paired** — it finished, but some fluid particles have closed to less
 #   than half a spacing of a neighbour: the tensile instability;
 # * **inaccurate** — finished unpaired, but eq. 23's max RE at the end is
-#   above 5 %;
+#   above 5 % (`sphref.sweep.charts.classify`'s threshold);
 # * **stable** — none of these.
 #
-# At the scale of the paper's studies the sweep machinery of `sphref sweep`
-# makes such maps (`sphref sweep stability --quick --out DIR`, then
-# `sphref chart stability DIR`); here a loop over direct runs of the scene,
-# in memory, does the same at a small size.
+# The sweep's own error column (`rotation_error`) is the largest max RE
+# over the run; here that is set by the start, where the uniform start
+# density settles towards the rotating balance and the innermost rings,
+# whose $\Omega r$ is small, see the sound wave as a large relative error.
+# The map judges the end (`rotation_error_end`) instead. The pairing test
+# reads the particles of each case's snapshots.
 
 # %%
+BACKGROUND, OTHER_EOS_PART = "background pressure", "equation of state"
+THIN_WALL_PART = f"thin wall ({THIN_WALL_ROWS} rows)"
 PAIRED_BELOW = 0.5  # nearest-neighbour distance, in spacings, that counts as paired
-INACCURATE_ABOVE = 0.05  # eq. 23 max RE at the end
-
-
-def nearest_neighbour(particles, spacing):
-    """The smallest distance between two fluid particles, in units of the spacing."""
-    fluid = particles.fluid
-    points = np.column_stack((particles.x[fluid], particles.y[fluid]))
-    distance, _ = cKDTree(points).query(points, k=2)
-    return float(distance[:, 1].min() / spacing)
-
-
-def run_case(**options):
-    """One disc run, with the wall that fills the kernel support unless ``options`` set the rows."""
-    rows = scenes.min_wall_rows(options.get("h_over_dx", 1.33))
-    p = rigid_rotation.Params(
-        viscous_term=TERM,
-        n_rings=N_RINGS,
-        end_time=END_TIME,
-        output_interval=END_TIME / 16,
-        **{"boundary_rows": rows, **options},
-    )
-    setup = scenes.prepare(scenes.get("rigid-rotation"), p)
-    simulation = scenes.simulation(setup, p)
-    spacing = 1.0 / N_RINGS
-    history = []
-
-    def record(sim):
-        history.append(
-            (
-                sim.t,
-                nearest_neighbour(sim.particles, spacing),
-                diagnostics.summary(sim.particles, setup.frame)["max_relative_error"],
-            )
-        )
-
-    result = simulation.run(p.end_time, p.output_interval * np.arange(17), record)
-    t, closest, rotation_error = (np.array(column) for column in zip(*history, strict=True))
-    if not result.ok:
-        verdict = "blew up"
-    elif closest[-1] < PAIRED_BELOW:
-        verdict = "paired"
-    elif rotation_error[-1] > INACCURATE_ABOVE:
-        verdict = "inaccurate"
-    else:
-        verdict = "stable"
-    return {
-        "verdict": verdict,
-        "t": t,
-        "closest": closest,
-        "re": rotation_error,
-        "particles": simulation.particles,
-        "result": result,
-    }
-
-
-cases = {}
-for ratio in H_OVER_DX:
-    for offset in DELTA_RHO:
-        cases[("tait", offset, ratio)] = run_case(delta_rho=offset, h_over_dx=ratio)
-for key in ("tait-gamma1", "linear"):
-    cases[(key, 0.0 if key == "linear" else 0.02, 1.33)] = run_case(
-        eos=key, delta_rho=0.0 if key == "linear" else 0.02, h_over_dx=1.33
-    )
-thin = {  # h = 2 dx with the paper's three rows: thinner than the support's six
-    offset: run_case(delta_rho=offset, h_over_dx=2.0, boundary_rows=THIN_WALL_ROWS, allow_thin_wall=True)
-    for offset in DELTA_RHO
+FIXED = {
+    "viscous_term": TERM,
+    "n_rings": N_RINGS,
+    "end_time": END_TIME,
+    "output_interval": END_TIME / 16,
+    "snapshot_interval": END_TIME / 16,
 }
-for offset, case in thin.items():
-    print(
-        f"{'tait':<12} delta_rho {offset:+.2f}  h/dx 2.00, thin wall ({THIN_WALL_ROWS} rows): "
-        f"{case['verdict']:<10} closest pair {case['closest'][-1]:.2f} dr, max RE {case['re'][-1]:.3g}"
+thin_h = [ratio for ratio in H_OVER_DX if scenes.min_wall_rows(ratio) > THIN_WALL_ROWS]
+MAP = Sweep(
+    "tensile-instability",
+    (
+        *(
+            Part(
+                "rigid-rotation",
+                {**FIXED, "boundary_rows": scenes.min_wall_rows(ratio)},
+                {"h_over_dx": [ratio], "delta_rho": list(DELTA_RHO)},
+                BACKGROUND,
+            )
+            for ratio in H_OVER_DX
+        ),
+        Part(
+            "rigid-rotation",
+            {**FIXED, "h_over_dx": 1.33, "boundary_rows": scenes.min_wall_rows(1.33)},
+            {"eos": list(OTHER_EOS), "delta_rho": list(EOS_DELTA_RHO)},
+            OTHER_EOS_PART,
+        ),
+        Part(
+            "rigid-rotation",
+            {**FIXED, "boundary_rows": THIN_WALL_ROWS, "allow_thin_wall": True},
+            {"h_over_dx": thin_h, "delta_rho": list(DELTA_RHO)},
+            THIN_WALL_PART,
+        ),
+    ),
+    "tensile instability: background pressure, EOS and a thin wall, one at a time",
+)
+for part in MAP.parts:
+    print(f"{part.name:<22} boundary_rows {part.fixed['boundary_rows']}, axes {dict(part.axes)}")
+print(f"{sweep_cases.count(MAP)} cases")
+
+
+# %%
+def closest_pairs(snapshots, spacing):
+    """Per snapshot, the smallest distance between two fluid particles, in spacings."""
+    fluid = ~snapshots.is_boundary
+    closest = []
+    for k in range(len(snapshots)):
+        points = np.column_stack((snapshots.fields["x"][k][fluid], snapshots.fields["y"][k][fluid]))
+        distance, _ = cKDTree(points).query(points, k=2)
+        closest.append(distance[:, 1].min() / spacing)
+    return np.array(closest)
+
+
+def verdict(row, closest):
+    """The sweep's outcome (judged on the end error), with 'paired' told apart."""
+    outcome = charts.classify({**row, "error": row["rotation_error_end"]})
+    if outcome in ("stable", "inaccurate") and closest[-1] < PAIRED_BELOW:
+        return "paired"
+    return outcome
+
+
+runs = {}
+with tempfile.TemporaryDirectory() as work:
+    rows = sweep_cases.run_serially(MAP, Path(work))  # the default backend, one case after the other
+    for row in rows:
+        snapshots = RunRecord.load(Path(work) / "cases" / row["case"]).snapshots()
+        closest = closest_pairs(snapshots, row["spacing"])
+        runs[row["case"]] = {
+            "row": row,
+            "t": snapshots.t,
+            "closest": closest,
+            "end": snapshots.particles(-1),
+            "verdict": verdict(row, closest),
+        }
+# the work directory and every case in it are gone now; what is kept is in memory
+
+
+def find(part, **options):
+    """The run of ``part`` whose options are ``options``."""
+    (run,) = (
+        r
+        for r in runs.values()
+        if r["row"]["part"] == part and all(r["row"][k] == v for k, v in options.items())
     )
-for (key, offset, ratio), case in cases.items():
-    end = case["result"]
+    return run
+
+
+for run in runs.values():
+    row = run["row"]
     print(
-        f"{key:<12} delta_rho {offset:+.2f}  h/dx {ratio:4.2f}: {case['verdict']:<10} "
-        f"closest pair {case['closest'][-1]:.2f} dr, max RE {case['re'][-1]:.3g}"
-        + ("" if end.ok else f"  ({end.blow_up.reason} at t = {end.blow_up.time:.2f})")
+        f"{row['part']:<20} {row['eos']:<12} delta_rho {row['delta_rho']:+.2f}  h/dx {row['h_over_dx']:4.2f}  "
+        f"rows {row['boundary_rows']}: {run['verdict']:<10} closest pair {run['closest'][-1]:.2f} dr, "
+        f"max RE at the end {row['rotation_error_end']:.3g}"
+    )
+summary = charts.stability_summary(
+    [{**r["row"], "error": r["row"]["rotation_error_end"]} for r in runs.values()]
+)
+for line in summary:
+    print(
+        f"  {line['part']:<20} stable {line['stable']}, inaccurate or paired {line['inaccurate']}, "
+        f"blew up {line['blew-up']}"
     )
 
 # %%
 fig, axes = plt.subplots(1, 4, figsize=(16, 4.4), layout="constrained")
-watched = [("tait", offset, 1.33) for offset in (0.02, 0.0, -0.01)]
-for ax, key in zip(axes[:3], watched, strict=True):
-    particles = cases[key]["particles"]
+watched = [find(BACKGROUND, h_over_dx=1.33, delta_rho=offset) for offset in (0.02, 0.0, -0.01)]
+for ax, run in zip(axes[:3], watched, strict=True):
+    particles = run["end"]
     fluid = particles.fluid
     ax.scatter(particles.x[particles.boundary], particles.y[particles.boundary], s=4, color="0.7")
     ax.scatter(particles.x[fluid], particles.y[fluid], s=6, color="C0")
@@ -230,15 +275,18 @@ for ax, key in zip(axes[:3], watched, strict=True):
     ax.set_ylim(-0.6, 0.6)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
-    ax.set_title(f"delta_rho = {key[1]:+.2f}, t = {END_TIME:.2f} s\n{cases[key]['verdict']}", fontsize=10)
+    ax.set_title(
+        f"delta_rho = {run['row']['delta_rho']:+.2f} kg/m^2, t = {END_TIME:.2f} s\n{run['verdict']}",
+        fontsize=10,
+    )
 axes[0].set_ylabel("y (m) (the centre of the disc)")
-for key in watched:
-    axes[3].plot(cases[key]["t"], cases[key]["closest"], "o-", ms=3, label=f"delta_rho = {key[1]:+.2f}")
+for run, style in zip(watched, ("o-", "s--", "^:"), strict=True):
+    axes[3].plot(run["t"], run["closest"], style, ms=3, label=f"delta_rho = {run['row']['delta_rho']:+.2f}")
 axes[3].axhline(PAIRED_BELOW, color="k", ls=":", lw=0.8, label="paired below")
 axes[3].set_xlabel("t (s)")
-axes[3].set_ylabel("closest pair of fluid particles / dr")
-axes[3].set_title("the pairs forming")
-axes[3].legend(fontsize=8)
+axes[3].set_ylabel("closest pair of fluid particles / dr (-)")
+axes[3].set_title("the pairs forming, h = 1.33 dx")
+axes[3].legend(fontsize=8, loc="center left")
 
 # %% [markdown]
 # With $\Delta\rho = 0.02$ the rings stay rings. With $\Delta\rho = 0$ the
@@ -247,55 +295,62 @@ axes[3].legend(fontsize=8)
 # its Table III. With $\Delta\rho = -0.01$ the whole disc is in tension and
 # the particles clump everywhere. The solver's blow-up checks do not catch
 # this: nothing diverges, the answer is just wrong. The map over the
-# parameters:
+# parameters, a panel per part:
 
 # %%
-marks = {"stable": ("o", "C2"), "inaccurate": ("s", "C1"), "paired": ("X", "C3"), "blew up": ("*", "k")}
-fig, (ax_map, ax_eos) = plt.subplots(1, 2, figsize=(12, 4.4), gridspec_kw={"width_ratios": (3, 1.4)})
-THIN_ROW = 2.6  # where the thin-wall row sits on the map's h/dx axis
-rows_on_map = [(o, r, c) for (k, o, r), c in cases.items() if k == "tait"]
-rows_on_map += [(o, THIN_ROW, c) for o, c in thin.items()]
-for offset, y, case in rows_on_map:
-    marker, colour = marks[case["verdict"]]
-    ax_map.scatter(offset, y, marker=marker, color=colour, s=160)
-    ax_map.annotate(
-        f"{case['re'][-1]:.2g}",
-        (offset, y),
+marks = {"stable": ("o", "C2"), "inaccurate": ("s", "C1"), "paired": ("X", "C3"), "blew-up": ("*", "k")}
+fig, (ax_map, ax_thin, ax_eos) = plt.subplots(
+    1, 3, figsize=(15, 4.6), gridspec_kw={"width_ratios": (3, 2.2, 1.6)}, sharex=False
+)
+
+
+def mark(ax, x, y, run):
+    marker, colour = marks[run["verdict"]]
+    ax.scatter(x, y, marker=marker, color=colour, s=160)
+    ax.annotate(
+        f"{run['row']['rotation_error_end']:.2g}",
+        (x, y),
         textcoords="offset points",
         xytext=(0, -20),
         ha="center",
         fontsize=8,
     )
-eos_cases = [("tait", 0.02, 1.33), ("tait-gamma1", 0.02, 1.33), ("linear", 0.0, 1.33)]
-for index, key in enumerate(eos_cases):
-    marker, colour = marks[cases[key]["verdict"]]
-    ax_eos.scatter(index, 0, marker=marker, color=colour, s=160)
-    ax_eos.annotate(
-        f"{cases[key]['re'][-1]:.2g}",
-        (index, 0),
-        textcoords="offset points",
-        xytext=(0, -20),
-        ha="center",
-        fontsize=8,
-    )
-ax_map.set_xticks(DELTA_RHO)
-ax_map.set_yticks(
-    [*H_OVER_DX, THIN_ROW], [f"{r:g}" for r in H_OVER_DX] + [f"2, thin wall ({THIN_WALL_ROWS} rows)"]
-)
-ax_map.axhline(0.5 * (H_OVER_DX[-1] + THIN_ROW), color="0.6", lw=0.8, ls="--")
-ax_map.set_xlabel("start density offset delta_rho (kg/m^2), Tait")
-ax_map.set_ylabel("h / dx (wall: ceil(3 h/dx) rows, or thin)")
-ax_map.set_title(
-    f"{paper.PAPER_NAMES[TERM]}, rigid rotation, nr = {N_RINGS}, t = {END_TIME:.2f} s "
-    "(number: max RE at the end)"
-)
-ax_map.margins(0.15)
-ax_eos.set_xticks(range(len(eos_cases)), [f"{k}\ndelta_rho {o:g}" for k, o, _ in eos_cases], fontsize=8)
-ax_eos.set_yticks([])
-ax_eos.set_xlim(-0.6, len(eos_cases) - 0.4)
-ax_eos.set_title("the equation of state, h = 1.33 dx")
-handles = [plt.Line2D([], [], marker=m, color=c, ls="", ms=10, label=name) for name, (m, c) in marks.items()]
+
+
+for ax, part, ratios in ((ax_map, BACKGROUND, H_OVER_DX), (ax_thin, THIN_WALL_PART, thin_h)):
+    for run in runs.values():
+        if run["row"]["part"] == part:
+            mark(ax, run["row"]["delta_rho"], ratios.index(run["row"]["h_over_dx"]), run)
+    ax.set_xticks(DELTA_RHO)
+    ax.set_yticks(range(len(ratios)), [f"{ratio:g}" for ratio in ratios])
+    ax.set_xlabel("start density offset delta_rho (kg/m^2), Tait")
+    ax.margins(0.15)
+ax_map.set_ylabel("h / dx (-)")
+ax_map.set_title("background pressure: walls of ceil(3 h/dx) rows", fontsize=10)
+ax_thin.set_title(f"thin wall: the paper's {THIN_WALL_ROWS} rows", fontsize=10)
+eos_keys = ["tait", *OTHER_EOS]
+for run in runs.values():
+    row = run["row"]
+    if row["part"] == OTHER_EOS_PART:
+        mark(ax_eos, eos_keys.index(row["eos"]), EOS_DELTA_RHO.index(row["delta_rho"]), run)
+for offset in EOS_DELTA_RHO:  # Tait's twins, from the background-pressure plane
+    mark(ax_eos, 0, EOS_DELTA_RHO.index(offset), find(BACKGROUND, h_over_dx=1.33, delta_rho=offset))
+ax_eos.set_xticks(range(len(eos_keys)), eos_keys, fontsize=8)
+ax_eos.set_yticks(range(len(EOS_DELTA_RHO)), [f"{offset:g}" for offset in EOS_DELTA_RHO])
+ax_eos.set_xlabel("equation of state, h = 1.33 dx")
+ax_eos.set_ylabel("delta_rho (kg/m^2)")
+ax_eos.set_title("equation of state", fontsize=10)
+ax_eos.margins(0.3)
+handles = [
+    plt.Line2D([], [], marker=m, color=c, ls="", ms=10, label=name.replace("-", " "))
+    for name, (m, c) in marks.items()
+]
 fig.legend(handles=handles, loc="lower center", ncol=4, frameon=False)
+fig.suptitle(
+    f"{paper.PAPER_NAMES[TERM]}, rigid rotation, nr = {N_RINGS}, t = {END_TIME:.2f} s "
+    "(the number below a mark: eq. 23 max RE at the end, -)",
+    fontsize=11,
+)
 fig.tight_layout(rect=(0, 0.08, 1, 1))
 
 # %% [markdown]
@@ -305,15 +360,18 @@ fig.tight_layout(rect=(0, 0.08, 1, 1))
 # * At the paper's $h = 1.33\,dx$ a positive background ($\Delta\rho \ge 0.01$)
 #   keeps the disc stable and $\Delta\rho \le 0$ pairs it, as the
 #   one-neighbour criterion predicts; at $h = dx$ the same, less violently.
-# * At $h = 2\,dx$ with a wall that fills the support (6 rows) a positive
-#   background ($\Delta\rho \ge 0.01$) keeps the disc stable too, and
-#   $\Delta\rho = 0$ leaves it inaccurate rather than paired. With the
-#   paper's three rows the same cases end inaccurate (error above 5 %, the
-#   closest particles at about $0.7\,dr$): that failure is the thin wall's,
-#   not the tensile instability's — the outer half of the support of a
-#   particle at the wall is empty.
-# * The linear equation of state is never in tension, but its background
-#   pressure of $c^2\rho_{ref}$ magnifies the pressure gradient's
+# * At $h = 2\,dx$, with a wall that fills the support (6 rows), a positive
+#   background keeps the disc stable too, and $\Delta\rho = 0$ leaves it
+#   inaccurate rather than paired.
+# * The thin wall, on its own: at $h = 1.33\,dx$ the paper's three rows
+#   change nothing visible. At $h = 2\,dx$ the same start densities end
+#   inaccurate (error above 5 %, the closest particles well apart): that
+#   failure is the thin wall's, not the tensile instability's — the outer
+#   half of the support of a particle at the wall is empty.
+# * The equation of state, on its own: $\gamma = 1$ behaves as Tait does (the
+#   same background $c^2\Delta\rho$ to first order). The linear equation of
+#   state is never in tension and never pairs, whatever $\Delta\rho$, but its
+#   background pressure of $c^2\rho_{ref}$ magnifies the pressure gradient's
 #   discretisation error (the paper's Table IV).
 # * The paper's Table III (Tait, $\Delta\rho = 0$) at $n_r = 22$, for scale:
 
@@ -328,40 +386,34 @@ for row in paper.TABLE_III:
 # %% [markdown]
 # ## Exercises
 #
-# Put your number in place of `None` and run the cell after the list.
+# Put your number in place of `None` and run the cell. A wrong answer says
+# whether it is too high or too low; `exercises.NAME.solution()` prints the
+# worked answer.
 #
 # 1. **The sign change.** Give the $r/h$ at which the Gaussian's $W''$
-#    changes sign.
-# 2. **The background pressure.** Give the Tait pressure at
-#    $\Delta\rho = 0.02$ for $c = 10$, $\gamma = 7$, $\rho_{ref} = 1$.
+#    changes sign (`sign_change`).
+# 2. **The background pressure.** Give the Tait pressure (Pa m) at
+#    $\Delta\rho = 0.02$ for $c = 10$, $\gamma = 7$, $\rho_{ref} = 1$
+#    (`background_pressure`).
 # 3. **Just enough background.** When the disc has settled, its density is
 #    $\rho_c(1 + \Omega^2 r^2/(2c^2))$ while its mass, so its mean density
 #    over the disc of radius $R$, is still $\rho_0$. For the centre to stay
 #    out of tension ($\rho_c \ge \rho_{ref}$), how large must $\Delta\rho$ be
-#    at least ($R = 1$, $\Omega = 1$, $c = 10$)? (Linearise in $\Omega^2R^2/c^2$.)
-
+#    at least (kg/m^2; $R = 1$, $\Omega = 1$, $c = 10$; linearise in
+#    $\Omega^2R^2/c^2$)? (`least_offset`)
+# 4. **A wall that fills the support.** How many boundary rows does a wall
+#    need at $h = 1.4\,dx$ so that a fluid particle at the wall finds
+#    neighbours over its whole support? (`wall_rows`)
 
 # %%
-def check(name, answer, computed, rel_tol=1e-3):
-    """Compare an answer with the value the code computes (printed only once answered)."""
-    if answer is None:
-        print(f"{name}: not answered yet — replace None above and run this cell again")
-    elif math.isclose(answer, computed, rel_tol=rel_tol):
-        print(f"{name}: right ({answer:.6g})")
-    else:
-        print(f"{name}: {answer:.6g} is not it yet (off by {answer / computed - 1:+.1%})")
-
-
-answer_1 = None  # r / h where W'' = 0
-answer_2 = None  # Tait pressure at delta_rho = 0.02 (Pa m)
-answer_3 = None  # the smallest delta_rho (kg/m^2)
-
-root = optimize.brentq(lambda s: float(kernel.hessian(s, 0.0, h)[0]), 0.3, 1.5)  # W''(r) = 0
-check("exercise 1", answer_1, root)
-check("exercise 2", answer_2, float(eos.make("tait", 10.0).pressure(np.array([1.02]))[0]))
-# mean of rho_c (1 + r^2/(2c^2)) over the unit disc = rho_c (1 + 1/(4 c^2)); rho_c = rho_ref at the limit
-mean_over_disc, _ = integrate.quad(lambda s: 2.0 * s * (1.0 + s * s / (2 * 10.0**2)), 0.0, 1.0)
-check("exercise 3", answer_3, mean_over_disc - 1.0, rel_tol=0.01)
+answer = None  # r / h where W'' = 0
+exercises.sign_change.check(answer)
+answer = None  # Tait pressure at delta_rho = 0.02 (Pa m)
+exercises.background_pressure.check(answer)
+answer = None  # the smallest delta_rho (kg/m^2)
+exercises.least_offset.check(answer)
+answer = None  # rows
+exercises.wall_rows.check(answer)
 
 # %% [markdown]
 # ## Checks
@@ -369,22 +421,41 @@ check("exercise 3", answer_3, mean_over_disc - 1.0, rel_tol=0.01)
 # The claims above, checked (the test suite runs this cell).
 
 # %%
-assert math.isclose(root, 1.0 / math.sqrt(2.0), rel_tol=1e-9), root
-verdict = {key: case["verdict"] for key, case in cases.items()}
+verdicts = {
+    (r["row"]["part"], r["row"]["eos"], r["row"]["h_over_dx"], r["row"]["delta_rho"]): r["verdict"]
+    for r in runs.values()
+}
+
+
+def outcome(part, h_over_dx, delta_rho, key="tait"):
+    return verdicts[(part, key, h_over_dx, delta_rho)]
+
+
+# every wall but the thin-wall part's fills the support; the thin part's does not
+for run in runs.values():
+    row = run["row"]
+    adequate = row["boundary_rows"] >= scenes.min_wall_rows(row["h_over_dx"])
+    assert adequate == (row["part"] != THIN_WALL_PART), row["case"]
 # at h = 1.33 dx: positive background stable, none or negative paired
-assert verdict[("tait", 0.02, 1.33)] == "stable" and verdict[("tait", 0.01, 1.33)] == "stable", verdict
-assert verdict[("tait", 0.0, 1.33)] == "paired" and verdict[("tait", -0.01, 1.33)] == "paired", verdict
-# at h = 2 dx a wall filling the support (6 rows) keeps a positive background stable;
-# the paper's three rows do not (inaccurate): the failure is the thin wall's
-assert cases[("tait", 0.02, 2.0)]["particles"].boundary.size > thin[0.02]["particles"].boundary.size
-assert verdict[("tait", 0.02, 2.0)] == "stable" and verdict[("tait", 0.01, 2.0)] == "stable", verdict
-assert thin[0.02]["verdict"] != "stable" and thin[0.01]["verdict"] != "stable", thin
-# the linear EOS: no pairing, but a larger error than Tait with delta_rho = 0.02
-assert verdict[("linear", 0.0, 1.33)] != "paired", verdict
-assert cases[("linear", 0.0, 1.33)]["re"][-1] > cases[("tait", 0.02, 1.33)]["re"][-1]
-# the answers of exercises 2 and 3 follow from the derivations
-assert math.isclose(
-    float(eos.make("tait", 10.0).pressure(np.array([1.02]))[0]), 100 / 7 * (1.02**7 - 1), rel_tol=1e-12
-)
-assert math.isclose(mean_over_disc - 1.0, 1.0 / (4 * 10.0**2), rel_tol=1e-9)
+assert outcome(BACKGROUND, 1.33, 0.02) == "stable" and outcome(BACKGROUND, 1.33, 0.01) == "stable", verdicts
+assert outcome(BACKGROUND, 1.33, 0.0) == "paired" and outcome(BACKGROUND, 1.33, -0.01) == "paired", verdicts
+# at h = 2 dx a wall filling the support keeps a positive background stable; the paper's
+# three rows do not, and the particles there are not paired: the failure is the thin wall's
+for offset in (0.01, 0.02):
+    assert outcome(BACKGROUND, 2.0, offset) == "stable", verdicts
+    assert outcome(THIN_WALL_PART, 2.0, offset) == "inaccurate", verdicts
+    assert find(THIN_WALL_PART, h_over_dx=2.0, delta_rho=offset)["closest"][-1] > PAIRED_BELOW
+# at h = 1.33 dx the thin wall changes no outcome
+for offset in DELTA_RHO:
+    assert outcome(THIN_WALL_PART, 1.33, offset) == outcome(BACKGROUND, 1.33, offset), verdicts
+# gamma = 1 as Tait; the linear EOS: no pairing, a larger error than Tait at delta_rho = 0.02,
+# and the same whatever delta_rho (its background c^2 rho_ref is 5000 times c^2 delta_rho)
+for offset in EOS_DELTA_RHO:
+    assert outcome(OTHER_EOS_PART, 1.33, offset, "tait-gamma1") == outcome(BACKGROUND, 1.33, offset), verdicts
+    assert outcome(OTHER_EOS_PART, 1.33, offset, "linear") == "inaccurate", verdicts
+linear_errors = [
+    find(OTHER_EOS_PART, eos="linear", delta_rho=o)["row"]["rotation_error_end"] for o in EOS_DELTA_RHO
+]
+assert min(linear_errors) > 10 * find(BACKGROUND, h_over_dx=1.33, delta_rho=0.02)["row"]["rotation_error_end"]
+assert max(linear_errors) - min(linear_errors) < 1e-3 * min(linear_errors), linear_errors
 print("all checks hold")

@@ -1,0 +1,114 @@
+"""Exercises of ``notebooks/tensile_instability.py`` (see :mod:`teaching`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import integrate, optimize
+
+from sphref import eos, kernel, scenes
+from sphref.scenes import rigid_rotation
+
+from . import Exercise
+
+#: the start density offset of the background-pressure exercise (kg/m^2)
+DELTA_RHO = 0.02
+#: the smoothing length of the wall exercise, in spacings
+WALL_H_OVER_DX = 1.4
+
+
+def _sign_change() -> float:
+    """r/h where the Gaussian's radial second derivative W''(r) changes sign."""
+    return float(optimize.brentq(lambda s: float(kernel.hessian(s, 0.0, 1.0)[0]), 0.3, 1.5))
+
+
+def _laplacian_zero() -> float:
+    """r/h where the 2D Laplacian W'' + W'/r changes sign (the wrong second derivative)."""
+    return float(optimize.brentq(lambda s: float(kernel.laplacian(s, 1.0)), 0.3, 1.8))
+
+
+def _disc() -> rigid_rotation.Params:
+    return rigid_rotation.Params()
+
+
+def _tait_pressure() -> float:
+    p = _disc()
+    return float(eos.make("tait", p.sound_speed).pressure(np.array([1.0 + DELTA_RHO]))[0])
+
+
+def _linear_pressure() -> float:
+    return _disc().sound_speed ** 2 * DELTA_RHO
+
+
+def _least_offset(weight: str) -> float:
+    """The smallest delta_rho keeping the settled disc's centre at rho_ref, linearised:
+    the mean of rho_c (1 + Omega^2 r^2 / (2 c^2)) - rho_ref over the disc (``area``) or,
+    wrongly, the rise from centre to rim (``rim``)."""
+    p = _disc()
+    rise = (p.omega * p.radius / p.sound_speed) ** 2 / 2.0  # rho / rho_c - 1 at the rim
+    if weight == "rim":
+        return rise
+    # mean over the disc of radius R: (2 / R^2) int r rise (r/R)^2 dr
+    mean, _ = integrate.quad(lambda s: 2.0 * s * rise * s * s, 0.0, 1.0)
+    return float(mean)
+
+
+sign_change = Exercise(
+    name="sign_change",
+    expected=_sign_change,
+    mistake=_laplacian_zero,
+    mistake_is="the zero of the 2D Laplacian W'' + W'/r (at r = h) instead of the radial W''",
+    solution_text=r"""
+$W = e^{-r^2/h^2}/(\pi h^2)$, so $W' = -(2r/h^2)W$ and
+$W'' = (4r^2/h^4 - 2/h^2)\,W$, zero at $r^2 = h^2/2$: $r = h/\sqrt2$.
+(The 2D Laplacian $W'' + W'/r = (4r^2/h^4 - 4/h^2)W$ vanishes at $r = h$
+instead: it is not the stiffness of one pair.)
+""",
+    rel_tol=1e-3,
+    why="a root given to three figures (0.707) is within 1e-3; the Laplacian's zero is 41 % away",
+)
+
+background_pressure = Exercise(
+    name="background_pressure",
+    expected=_tait_pressure,
+    mistake=_linear_pressure,
+    mistake_is="the linearised P = c^2 delta_rho, 6 % low at this offset",
+    solution_text=r"""
+$P = (\rho_{ref}c^2/\gamma)\big((\rho_0/\rho_{ref})^\gamma - 1\big)
+   = (100/7)(1.02^7 - 1)$ with $c = 10$, $\gamma = 7$, $\rho_{ref} = 1$.
+The linearisation $c^2\Delta\rho = 2$ misses the $\tfrac{\gamma-1}{2}\Delta\rho = 6\,\%$ of the next term.
+""",
+    rel_tol=0.01,
+    why="the linearised answer is 6 % low; 1 % separates them and allows rounding to three figures",
+)
+
+least_offset = Exercise(
+    name="least_offset",
+    expected=lambda: _least_offset("area"),
+    mistake=lambda: _least_offset("rim"),
+    mistake_is="the centre-to-rim rise Omega^2 R^2 / (2 c^2) instead of its mean over the disc's area",
+    solution_text=r"""
+Mass is conserved, so the settled density's mean over the disc is $\rho_0$:
+$\rho_0 = \rho_c\,\big(1 + \tfrac{\Omega^2}{2c^2}\,\overline{r^2}\big)$ with
+$\overline{r^2} = \tfrac{2}{R^2}\int_0^R r^3\,dr = R^2/2$. With $\rho_c = \rho_{ref}$ at the limit,
+$\Delta\rho = \rho_0 - \rho_{ref} = \rho_{ref}\,\Omega^2R^2/(4c^2)$ to first order
+($R = 1$, $\Omega = 1$, $c = 10$).
+""",
+    rel_tol=0.01,
+    why="the mistake (the rim's rise) is a factor 2 off; 1 % allows rounding to three figures",
+)
+
+wall_rows = Exercise(
+    name="wall_rows",
+    expected=lambda: float(scenes.min_wall_rows(WALL_H_OVER_DX)),
+    mistake=lambda: float(round(kernel.SUPPORT_RADIUS_IN_H * WALL_H_OVER_DX)),
+    mistake_is="rounding 3 h/dx to the nearest row instead of up: the outer 0.2 dx of the support stays empty",
+    solution_text=r"""
+The support reaches $3h = 4.2\,dx$ beyond a fluid particle at the wall, so
+the wall must reach that far too: $\lceil 3h/dx\rceil = \lceil 4.2\rceil$ rows
+(`sphref.scenes.min_wall_rows`). Four rows reach only $4\,dx$.
+""",
+    abs_tol=0.4,
+    why="a number of rows is a whole number; 0.4 accepts it written as a float and nothing else",
+)
+
+EXERCISES = (sign_change, background_pressure, least_offset, wall_rows)
