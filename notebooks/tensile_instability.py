@@ -326,6 +326,7 @@ for ax, part, ratios in ((ax_map, BACKGROUND, H_OVER_DX), (ax_thin, THIN_WALL_PA
     ax.set_xlabel("start density offset delta_rho (kg/m^2), Tait")
     ax.margins(0.15)
 ax_map.set_ylabel("h / dx (-)")
+ax_thin.set_ylabel("h / dx (-)")
 ax_map.set_title("background pressure: walls of ceil(3 h/dx) rows", fontsize=10)
 ax_thin.set_title(f"thin wall: the paper's {THIN_WALL_ROWS} rows", fontsize=10)
 eos_keys = ["tait", *OTHER_EOS]
