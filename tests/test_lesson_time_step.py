@@ -68,7 +68,7 @@ def _solver_growth_per_step(theta: float, steps: int) -> float:
 
 @pytest.mark.parametrize("theta", [0.2, 0.5, 0.9])
 def test_the_step_matrix_is_the_solvers_step(notebook: dict[str, Any], theta: float) -> None:
-    from teaching import time_step  # noqa: PLC0415  (beside the notebooks: sys.path above)
+    from teaching import time_step  # beside the notebooks: sys.path above
 
     measured = _solver_growth_per_step(theta, 400)
     # the smaller eigenvalue (|mu| about theta / 2 / |mu_1|) has died out to round-off after 300 steps
