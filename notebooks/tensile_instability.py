@@ -23,7 +23,7 @@
 # one cause at a time — and, as a part of its own, what a wall thinner than
 # the kernel support adds.
 #
-# Reading time: about 15 minutes; it runs in about half a minute and draws
+# Reading time: about 15 minutes; it runs in about twenty seconds and draws
 # 3 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/tensile_instability.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
@@ -365,8 +365,9 @@ fig.tight_layout(rect=(0, 0.08, 1, 1))
 #   background keeps the disc stable too, and $\Delta\rho = 0$ leaves it
 #   inaccurate rather than paired.
 # * The thin wall, on its own: at $h = 1.33\,dx$ the paper's three rows
-#   change nothing visible. At $h = 2\,dx$ the same start densities end
-#   inaccurate (error above 5 %, the closest particles well apart): that
+#   change nothing visible. At $h = 2\,dx$ the positive backgrounds that
+#   were stable with six rows end inaccurate (error above 5 %, the closest
+#   particles well apart, unpaired): that
 #   failure is the thin wall's, not the tensile instability's — the outer
 #   half of the support of a particle at the wall is empty.
 # * The equation of state, on its own: $\gamma = 1$ behaves as Tait does (the
