@@ -87,3 +87,25 @@ def test_each_part_varies_one_option_of_a_reference_case(
     assert others
     for case in others:
         assert _options(case, *differs_in) in reference, f"{case.name} has no twin but for {differs_in}"
+
+
+def test_a_sweep_run_in_process_leaves_the_callers_matplotlib_backend(tmp_path: Path) -> None:
+    """The notebook runs its sweep in its own kernel: the runs' max_speed.png must not
+    switch the kernel's backend (it did, to Agg, and the figures after the sweep vanished)."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    from sphref.sweep.cases import Part, Sweep
+
+    before = matplotlib.get_backend()
+    plt.switch_backend("svg")  # any backend but Agg, as the notebook's inline one is
+    try:
+        tiny = Sweep(
+            "tiny", (Part("rigid-rotation", {"n_rings": 5, "end_time": 0.05, "output_interval": 0.05}),)
+        )
+        (row,) = sweep_cases.run_serially(tiny, tmp_path)
+        assert row["status"] == "ok"
+        assert (tmp_path / "cases" / row["case"] / "max_speed.png").read_bytes()[:4] == b"\x89PNG"
+        assert matplotlib.get_backend() == "svg"
+    finally:
+        plt.switch_backend(before)
