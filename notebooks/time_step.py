@@ -18,14 +18,14 @@
 # why the sound limit is the one that matters and where a run should fail,
 # and then runs the rotating disc with the time step at fractions of that
 # limit and beyond it: below, stable and as accurate as ever; above, blown
-# up within a second or two.
+# up within a few seconds.
 #
 # Reading time: about 15 minutes; it runs in about twenty seconds and draws
 # 2 figures. Open it in Jupyter (`jupytext --to ipynb notebooks/time_step.py`)
 # or read the rendered page (`python notebooks/render.py`).
 
 # %% tags=["parameters"]
-# Parameters: a small disc (about 450 particles), 16 runs of a few hundred to 2400 steps each.
+# Parameters: a small disc (341 fluid and 312 wall particles), 16 runs of 12 to 2400 steps each.
 N_RINGS = 10  # fluid rings of the disc (radius 1 m, h = 1.33 dr)
 END_TIME = 4.0  # s (two thirds of a turn)
 TERM = "morris"  # MVT, the paper's Morris term
@@ -330,7 +330,7 @@ fig.tight_layout()
 #   the unstable sound waves, until the density band or the kinetic-energy
 #   bound stops the run.
 # * The limit moves with the viscosity as the estimate says: ten times the
-#   viscosity roughly doubles the stable step. The estimate lands between
+#   viscosity nearly doubles the stable step. The estimate lands between
 #   the largest factor that ran and the smallest that blew up.
 # * sphref's $C = 1/8$ is three to six times below the limit of this flow:
 #   the margin covers what the linear estimate leaves out (moving particles,
@@ -379,8 +379,8 @@ for nu in NU:
     assert set(finished) | set(blown) == set(CFL), "no run raised"
     # a sharp boundary: every factor below it finishes, every one above it blows up
     assert max(finished) < min(blown), (nu, finished, blown)
-    # the estimate lies between the last factor that ran and the first that blew up (10 % slack)
-    assert max(finished) < 1.1 * predicted[nu] and predicted[nu] < 1.1 * min(blown), (nu, predicted[nu])
+    # the estimate lies between the last factor that ran and the first that blew up
+    assert max(finished) < predicted[nu] < min(blown), (nu, predicted[nu], finished, blown)
     # the finished runs' end errors grow with the step (at nu = 0.01) or stay within 2 % (at nu = 0.1)
     errors = [runs[(nu, cfl)]["row"]["velocity_error_l2_end"] for cfl in sorted(finished)]
     if nu == NU[1]:
@@ -393,7 +393,7 @@ for nu in NU:
     times = [runs[(nu, cfl)]["row"]["blow_up_time"] for cfl in sorted(blown)]
     assert all(later >= sooner for later, sooner in zip(times, times[1:], strict=False)), times
 # ten times the viscosity allows a longer step: the measured boundary and the estimate both move up
-assert predicted[NU[1]] > 1.5 * predicted[NU[0]]
+assert 1.5 < predicted[NU[1]] / predicted[NU[0]] < 2, predicted
 stable_max = {nu: max(cfl for cfl in CFL if runs[(nu, cfl)]["row"]["status"] == "ok") for nu in NU}
 assert stable_max[NU[1]] > stable_max[NU[0]], stable_max
 print("all checks hold")
