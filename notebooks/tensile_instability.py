@@ -28,7 +28,7 @@
 # or read the rendered page (`python notebooks/render.py`).
 
 # %% tags=["parameters"]
-# Parameters: the paper's Table III is nr = 22, 44, 88 to t = 4 pi; cost ~ N_RINGS^3 x cases (28 here).
+# Parameters: the paper's Table III is nr = 22, 44, 88 to t = 4 pi; cost ~ N_RINGS^3 x cases (24 here).
 import math
 
 N_RINGS = 10  # fluid rings of the disc (radius 1)
