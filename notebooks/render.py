@@ -47,6 +47,7 @@ ORDER = (
     "spin_down",
     "lamb_oseen",
     "tensile_instability",
+    "time_step",
     "vortex_pair",
     "work_precision",
 )
