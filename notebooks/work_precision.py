@@ -150,9 +150,6 @@ print(
     f"{len(expand(sweep))} cases; the built-in quick sweep has {len(expand(definition.builtin('work-precision', 'quick')))}"
 )
 
-# the sweep's runs and its chart select matplotlib's Agg backend (as the command line does);
-# the notebook's own backend is put back after them
-kernel_backend = plt.get_backend()
 with tempfile.TemporaryDirectory() as out:
     rows = run_serially(sweep, Path(out), backend=backends.DEFAULT)
     for row in rows:  # the signed max-speed error at t = 0, from each case's time series
@@ -163,7 +160,6 @@ with tempfile.TemporaryDirectory() as out:
     where = f"backend {backends.DEFAULT}, this machine"
     chart_png = charts.work_precision_chart(chart_rows, "lamb-oseen", where, Path(out) / "chart.png")
     chart = Image(filename=str(chart_png))
-plt.switch_backend(kernel_backend)
 
 print(
     f"{'part':<12}{'term':<10}{'dx':>5}{'particles':>10}{'steps':>6}{'particle-steps':>15}{'CPU s':>7}"

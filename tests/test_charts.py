@@ -302,3 +302,27 @@ def test_the_sweep_cells_estimate_their_cases_with_the_one_cost_model() -> None:
         assert cells[name].estimated_seconds("quick", "reference") > cells[name].estimated_seconds(
             "quick", "numba"
         )
+
+
+def test_the_charts_leave_the_callers_matplotlib_backend_alone(tmp_path: Path) -> None:
+    """A notebook (or any program) that draws a chart keeps its own backend:
+    the package draws on Figure objects and never calls ``matplotlib.use``
+    or pyplot, so the figures a notebook shows after a chart still show."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    before = matplotlib.get_backend()
+    plt.switch_backend("svg")  # any backend but Agg, as a notebook's inline one is
+    try:
+        charts.work_precision_report(_wp_rows(), {"backend": "numpy"}, tmp_path)
+        charts.stability_report(_stability_rows(), {"backend": "numpy"}, tmp_path)
+        assert matplotlib.get_backend() == "svg"
+    finally:
+        plt.switch_backend(before)
+    package = Path(__file__).resolve().parents[1] / "sphref"
+    switching = [
+        str(path.relative_to(package))
+        for path in package.rglob("*.py")
+        if "matplotlib.use(" in path.read_text() or "import matplotlib.pyplot" in path.read_text()
+    ]
+    assert not switching, switching

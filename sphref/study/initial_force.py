@@ -400,14 +400,12 @@ def plot_initial_force_profiles(
     the same colour; values below 1e-17 (round-off zeros) drawn at 1e-17.
     The profiles are saved beside it (``initial_force_profile.json``,
     :func:`sphref.study.result.save_figure_data`)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
 
     path.parent.mkdir(parents=True, exist_ok=True)
     models = [m for m in ("morris", "takeda") if any(key[1] == m for key in profiles)]
-    fig, axes = plt.subplots(1, max(1, len(models)), figsize=(5.5 * max(1, len(models)), 4.4), squeeze=False)
+    fig = MplFigure(figsize=(5.5 * max(1, len(models)), 4.4))
+    axes = fig.subplots(1, max(1, len(models)), squeeze=False)
     styles = ("o", "s", "^", "v", "D")
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
     rings = sorted({n for n, _ in profiles})
@@ -436,7 +434,6 @@ def plot_initial_force_profiles(
     fig.legend(handles=handles, labels=labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     save_figure_data(
         path,
         {

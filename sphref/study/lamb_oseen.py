@@ -399,18 +399,14 @@ def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> tuple[
     marker per term; legend below the panels. Saves the curves beside the PNG
     (:func:`sphref.study.result.save_figure_data`); returns the PNG's and the
     data's paths."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
 
     from analytic import lamb_oseen as exact
 
     cases = sorted({run.case.case_id for run, _ in outcomes})
     drawn: dict[str, Any] = {}
-    fig, axes = plt.subplots(
-        2, len(cases), figsize=(3.6 * len(cases), 5.6), squeeze=False, sharex=True, height_ratios=(3, 2)
-    )
+    fig = MplFigure(figsize=(3.6 * len(cases), 5.6))
+    axes = fig.subplots(2, len(cases), squeeze=False, sharex=True, height_ratios=(3, 2))
     for column, cid in enumerate(cases):
         ax, ax_err = axes[0, column], axes[1, column]
         runs = [(run, out) for run, out in outcomes if run.case.case_id == cid]
@@ -484,7 +480,6 @@ def _plot_cases(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> tuple[
     )
     fig.tight_layout(rect=(0, 0.06, 1, 0.96))
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     data = save_figure_data(
         path,
         drawn,
@@ -543,16 +538,12 @@ def _plot_domain_size(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> 
     """Per term (a panel): the max-speed error against time of the circle runs
     at dx = 0.2, one line style and marker per D. Saves the curves beside the
     PNG; returns the PNG's and the data's paths."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
 
     circles = _circles(outcomes)
     terms = sorted({run.term for run, _ in circles})
-    fig, axes = plt.subplots(
-        1, max(1, len(terms)), figsize=(4.2 * max(1, len(terms)), 3.8), squeeze=False, sharey=True
-    )
+    fig = MplFigure(figsize=(4.2 * max(1, len(terms)), 3.8))
+    axes = fig.subplots(1, max(1, len(terms)), squeeze=False, sharey=True)
     drawn: dict[str, Any] = {}
     for ax, term in zip(axes[0], terms, strict=False):
         drawn[term] = {}
@@ -585,7 +576,6 @@ def _plot_domain_size(outcomes: list[tuple[CaseRun, RunRecord]], path: Path) -> 
     fig.suptitle("Lamb–Oseen domain size (circle, dx = 0.2 m)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     data = save_figure_data(
         path,
         drawn,

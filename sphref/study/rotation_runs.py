@@ -237,14 +237,12 @@ def plot_runs(
     the legend: the discrete disc's L(0) lies ``(1 + 1/nr)^2``-like above the
     continuum's). The curves drawn are saved beside the PNG
     (``<stem>.json``, :func:`sphref.study.result.save_figure_data`)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig, grid = plt.subplots(2, 2, figsize=(12, 8.4))
+    fig = MplFigure(figsize=(12, 8.4))
+    grid = fig.subplots(2, 2)
     ax_v, ax_e, ax_l, ax_k = grid.ravel()
     r_max = 0.0
     points = list(paper_points) if paper_points is not None else [None] * len(results)
@@ -354,7 +352,6 @@ def plot_runs(
         fig.suptitle(continuum.lstrip("; "), fontsize=9)
     fig.tight_layout(rect=(0, 0.03 + 0.025 * math.ceil(len(labels) / 2), 1, 0.97))
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     explained = (
         "error: |v_theta / (Omega r) - 1| [-] of the bin means at error_r [m] (drawn + 1e-16 on the log "
         "axis); max_re [-] at max_re_r [m]: eq. 23's max RE at the end time (null: not reached); "

@@ -201,17 +201,13 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
     each particle's error ``(v_theta - v_exact) / (Omega R)`` in per cent
     (bottom). The points drawn are saved beside the PNG (``<stem>.json``,
     :func:`sphref.study.result.save_figure_data`)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     rings = sorted({res.run.n_rings for res in results})
-    fig, axes = plt.subplots(
-        2, len(rings), figsize=(5.8 * len(rings), 7.0), squeeze=False, sharex=True, height_ratios=(3, 2)
-    )
+    fig = MplFigure(figsize=(5.8 * len(rings), 7.0))
+    axes = fig.subplots(2, len(rings), squeeze=False, sharex=True, height_ratios=(3, 2))
     markers = {"monaghan": "o", "morris": "s", "takeda": "^"}
     colours = {"monaghan": "tab:blue", "morris": "tab:orange", "takeda": "tab:green"}
     drawn: dict[str, dict[str, Any]] = {}
@@ -253,7 +249,6 @@ def plot_profiles(results: Sequence[SpinDownResult], path: str | Path) -> Path:
         axis_err.set(xlabel="r [m]", ylabel="(v_theta - v_exact) / (Omega R) [%]")
     fig.tight_layout()
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     save_figure_data(
         path,
         drawn,

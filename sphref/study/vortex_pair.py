@@ -157,12 +157,10 @@ def _plot(
     legend below the panels. Saves the curves beside the PNG
     (:func:`sphref.study.result.save_figure_data`); returns the PNG's and the
     data's paths."""
-    import matplotlib
+    from matplotlib.figure import Figure as MplFigure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(12, 4.6))
+    fig = MplFigure(figsize=(12, 4.6))
+    (ax, ax_err) = fig.subplots(1, 2)
     ax.plot(reference["t"], reference["max_speed"], "k-", lw=2.4, alpha=0.35, label="spectral reference")
     drawn: dict[str, Any] = {
         "spectral reference": {
@@ -194,7 +192,6 @@ def _plot(
     rows_of_legend = math.ceil((len(curves) + 1) / min(4, len(curves) + 1))
     fig.tight_layout(rect=(0, 0.05 * rows_of_legend + 0.02, 1, 1))
     save_figure(fig, path, dpi=110)  # atomically
-    plt.close(fig)
     data = save_figure_data(
         path,
         drawn,

@@ -215,16 +215,14 @@ def work_precision_rows(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, 
 def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: str, path: Path) -> Path:
     """The work-precision PNG of one scene (see the module docstring)."""
     rows = work_precision_rows(rows)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
     from matplotlib.ticker import FuncFormatter
 
     mine = [
         r for r in rows if r.get("scene") == scene and r.get("status") == "ok" and _finite(r.get("error"))
     ]
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5.2))
+    fig = MplFigure(figsize=(12, 5.2))
+    axes = fig.subplots(1, 2)
     markers = "osD^v<>"
     for k, (term, group) in enumerate(sorted(_by(mine, "viscous_term").items())):
         group = sorted(group, key=lambda r: -float(r["spacing"]))  # coarse to fine
@@ -262,7 +260,6 @@ def work_precision_chart(rows: Sequence[Mapping[str, Any]], scene: str, where: s
     fig.suptitle(f"{scene}: error against cost; cost measured with {where}", fontsize=10)
     fig.tight_layout()
     save_figure(fig, path, dpi=120)  # atomically
-    plt.close(fig)
     curves = {}
     for term, group in sorted(_by(mine, "viscous_term").items()):
         group = sorted(group, key=lambda r: -float(r["spacing"]))  # coarse to fine, as drawn
@@ -442,15 +439,13 @@ def _mark_text(row: Mapping[str, Any]) -> str:
 
 def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, path: Path) -> Path:
     """One term's stability map: a panel per part over its swept parameters."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure as MplFigure
     from matplotlib.lines import Line2D
 
     parts = _by([r for r in rows if r.get("viscous_term") == term], "part")
     panels = max(1, len(parts))
-    fig, axes = plt.subplots(1, panels, figsize=(max(9.0, 5.0 * panels), 5.2), squeeze=False)
+    fig = MplFigure(figsize=(max(9.0, 5.0 * panels), 5.2))
+    axes = fig.subplots(1, panels, squeeze=False)
     for ax, (part, group) in zip(axes[0], parts.items(), strict=False):
         names = _plane_axes(group)
         scene = str(group[0]["scene"])
@@ -497,7 +492,6 @@ def stability_chart(rows: Sequence[Mapping[str, Any]], term: str, where: str, pa
     fig.suptitle(f"stability map, {term}\n(runs: {where})", fontsize=9)
     fig.tight_layout(rect=(0, 0.1, 1, 0.93))
     save_figure(fig, path, dpi=120)  # atomically
-    plt.close(fig)
     panels_data = {}
     for part, group in parts.items():
         names = _plane_axes(group)
