@@ -236,8 +236,12 @@ ax_s.plot(reference["t"][within], reference["max_speed"][within], "k-", lw=2, la
 ax_s.plot(sph_t, sph_speed, "o--", ms=3, label=f"SPH, {TERM}, dx = {DX} m")
 reference_at_sph = vortex_pair.reference_max_speed()(sph_t)
 relative = sph_speed / reference_at_sph - 1.0
-ax_e.plot(sph_t, 100 * relative, "o-", ms=3, color="C0")
+ax_e.plot(sph_t, 100 * relative, "o-", ms=3, color="C0", label="SPH / reference - 1")
 ax_e.axhline(0.0, color="k", lw=0.8)
+# the measure is not zero for the exact start: the maximum over particles
+# under-samples the smooth maximum, so its t = 0 value is shown on its own
+ax_e.axhline(100 * relative[0], color="C1", ls=":", label="its t = 0 offset (sampling of the maximum)")
+ax_e.legend(fontsize=8, loc="upper left")
 ax_s.set_ylabel("max speed (m/s)")
 ax_s.set_title("maximum speed of the pair")
 ax_s.legend()
@@ -246,7 +250,9 @@ ax_e.set_title("relative error")
 for ax in (ax_s, ax_e):
     ax.set_xlabel("t (s)")
 fig.tight_layout()
+print(f"t = 0 offset of the max-speed error (the particles' sampling of the maximum): {relative[0]:+.2%}")
 print(f"largest relative error of the SPH max speed up to t = {END_TIME:g} s: {np.abs(relative).max():.2%}")
+print(f"largest change of that error from its t = 0 value: {np.abs(relative - relative[0]).max():.2%}")
 
 # %% [markdown]
 # At $t = 0$ the SPH maximum is 0.4 % low: it is taken over particles and
