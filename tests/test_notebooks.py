@@ -135,3 +135,15 @@ def test_exercise_passes_the_right_answer_and_fails_the_typical_mistake(key: str
     wrong = exercise.mistake()
     assert not exercise.is_right(wrong), f"the typical mistake ({exercise.mistake_is}) passes: {wrong}"
     assert exercise.why.strip(), "the tolerance says what sets it"
+
+
+def test_the_lessons_add_up_to_ten_notebooks_and_thirty_figures_each_with_exercises() -> None:
+    """The set the documentation promises: at least ten notebooks, at least
+    thirty figures in all, and every notebook asks its exercises through its
+    ``teaching`` module (at least one each)."""
+    assert len(render.ORDER) >= 10
+    assert sum(render.promised_figures(render.notebook_path(name)) for name in render.ORDER) >= 30
+    asked: dict[str, int] = {name: 0 for name in render.ORDER}
+    for key, _ in _exercises():
+        asked[key.split(".")[0]] += 1
+    assert all(count >= 1 for count in asked.values()), asked
