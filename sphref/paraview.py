@@ -1,4 +1,4 @@
-"""ParaView output: a run's snapshots as a VTK time series (``sphref run ... --paraview``).
+"""ParaView output: a run's snapshots as a VTK time series (``sphref run SCENE --paraview``).
 
 :func:`write_run` reads the snapshots of a run directory (either layout:
 :func:`sphref.output.load_snapshots`) and writes

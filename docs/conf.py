@@ -1,0 +1,86 @@
+"""Sphinx configuration of the documentation site (``python docs/build.py`` builds it).
+
+The source directory is the repository root and this file's directory
+``docs/`` the configuration directory (``sphinx-build -c docs . build/docs``);
+only these sources are read (``include_patterns``):
+
+- the pages ``docs/*.md`` (MyST Markdown), ``docs/index.md`` the root;
+- the API reference ``docs/api/*.md``, whose ``automodule`` directives render
+  the modules' docstrings (plain reStructuredText with Sphinx roles, no
+  NumPy-style sections, so ``sphinx.ext.napoleon`` is not needed);
+- the teaching notebooks ``notebooks/NAME.py`` (jupytext percent format) for
+  each ``NAME`` of ``notebooks/render.py``'s ``ORDER``, read by MyST-NB and
+  executed at build time (``nb_execution_mode``; the fast test turns it off).
+
+With the repository root as the source directory, the relative links the
+pages use on GitHub resolve unchanged: ``docs/notebooks.md`` links
+``../notebooks/spin_down.py``, which is the source of that notebook's page.
+The little that GitHub and Sphinx read differently is handled, openly, by the
+local extension ``docs/_ext/sphref_docs.py`` (the notebooks' toctree, raw
+HTML anchors, links to repository files that are not pages, the MathJax copy).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = ROOT / "notebooks"
+sys.path[:0] = [str(ROOT), str(NOTEBOOKS), str(ROOT / "docs" / "_ext")]
+
+from render import INLINE_BACKEND, ORDER  # noqa: E402  (notebooks/render.py)
+
+import sphref  # noqa: E402
+
+# -- the notebooks' kernel: ``teaching`` beside them, figures inline (as notebooks/render.py's execute)
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    filter(None, [str(NOTEBOOKS), str(ROOT), os.environ.get("PYTHONPATH", "")])
+)
+os.environ["MPLBACKEND"] = INLINE_BACKEND
+
+project = "sphref"
+author = "the sphref authors"
+copyright = "the sphref authors, MIT licence"
+release = version = getattr(sphref, "__version__", "0.1.0")
+
+extensions = [
+    "myst_nb",  # also sets up myst_parser for the .md pages
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+    "sphref_docs",  # docs/_ext/sphref_docs.py
+]
+
+root_doc = "docs/index"
+include_patterns = ["docs/*.md", "docs/api/*.md", *(f"notebooks/{name}.py" for name in ORDER)]
+exclude_patterns = ["build", ".venv*", "**/.ipynb_checkpoints"]
+
+# -- MyST: GitHub-style heading anchors, so links like scenes.md#spin-down resolve
+myst_heading_anchors = 4
+myst_enable_extensions = ["dollarmath", "amsmath"]
+# the MathJax 2 below finds the \( \) that MyST writes; the MathJax 3/4 options MyST would set do not apply
+myst_update_mathjax = False
+
+# -- MyST-NB: the notebooks as jupytext percent files, executed in a temporary directory
+nb_custom_formats = {".py": "sphref_docs.read_notebook"}
+nb_execution_mode = "force"
+nb_execution_in_temp = True
+nb_execution_timeout = 600  # per cell (s), notebooks/render.py's CELL_TIMEOUT_S
+nb_execution_raise_on_error = True
+
+# -- autodoc
+autodoc_default_options = {"members": True, "show-inheritance": True}
+autodoc_member_order = "bysource"
+autodoc_typehints = "signature"
+autosummary_generate = False
+
+# -- HTML
+html_theme = "furo"
+html_title = "sphref"
+html_static_path: list[str] = []
+html_extra_path = ["_extra"]
+# MathJax 2, copied into _static/mathjax by sphref_docs.copy_mathjax (no network)
+mathjax_path = "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML"
