@@ -81,6 +81,7 @@ def test_site_builds_and_every_internal_link_resolves(site: Path) -> None:
     broken = []
     checked = 0
     for page, links in parsed.items():
+        where = page.relative_to(site.resolve())
         for tag, attribute, value in links.links:
             parts = urlsplit(value)
             if parts.scheme or value.startswith("//") or not (parts.path or parts.fragment):
@@ -88,7 +89,7 @@ def test_site_builds_and_every_internal_link_resolves(site: Path) -> None:
             target = (page.parent / unquote(parts.path)).resolve() if parts.path else page
             checked += 1
             if not target.is_file():
-                broken.append(f"{page.relative_to(site.resolve())}: <{tag} {attribute}={value!r}> (no file)")
+                broken.append(f"{where}: <{tag} {attribute}={value!r}> (no file)")
             elif parts.fragment and target.suffix == ".html":
                 ids = parsed[target].ids if target in parsed else _parse(target).ids
                 if unquote(parts.fragment) not in ids:
