@@ -2,11 +2,11 @@
 
 For 2D flow whose vorticity is only diffused (no advection; exact for
 axisymmetric vortices such as Lamb--Oseen, where ``u . grad omega = 0``), the
-vorticity at time ``t`` is the heat-kernel convolution
+vorticity at time ``t`` is the heat-kernel convolution::
 
     omega(x, t) = (1 / (4 pi nu t)) int exp(-|x - y|^2 / (4 nu t)) omega0(y) dy
 
-and the velocity follows from the free-space Biot--Savart law
+and the velocity follows from the free-space Biot--Savart law::
 
     u(x) = (1 / 2 pi) int (-(x2 - y2), x1 - y1) / |x - y|^2 omega(y) dy.
 

@@ -31,7 +31,7 @@ Numerical method
   ``Gamma_tot/L^2``.  The periodic Green's function of the square box is
   ``G_p(x) = -(1/2pi) log|x| + |x|^2/(4 L^2) + const + O(|x|^4/L^4)`` (the
   quadratic term is the uniform background; the ``x^2 - y^2`` and ``xy`` terms
-  vanish by the square's symmetry), so
+  vanish by the square's symmetry), so::
 
       psi_periodic = psi_free + (1/4L^2) int |x - y|^2 omega(y) dy + O(L^-4),
 

@@ -72,10 +72,15 @@ nb_execution_timeout = 600  # per cell (s), notebooks/render.py's CELL_TIMEOUT_S
 nb_execution_raise_on_error = True
 
 # -- autodoc
-autodoc_default_options = {"members": True, "show-inheritance": True}
+# each object once, on the page of the module that defines it: a package's or module's __all__ also
+# lists names it re-exports (sphref.study.result re-exports sphref.report's blocks), so it is not followed
+autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
 autodoc_typehints = "signature"
 autosummary_generate = False
+# [source] links to the module that documents an object (following an object to its __module__ sends
+# module constants such as floats to "builtins", a page viewcode lists but cannot write)
+viewcode_follow_imported_members = False
 
 # -- HTML
 html_theme = "furo"
@@ -83,4 +88,4 @@ html_title = "sphref"
 html_static_path: list[str] = []
 html_extra_path = ["_extra"]
 # MathJax 2, copied into _static/mathjax by sphref_docs.copy_mathjax (no network)
-mathjax_path = "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML"
+mathjax_path = "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe"  # as notebooks/render.py

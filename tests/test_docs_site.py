@@ -109,7 +109,15 @@ def test_site_loads_nothing_from_the_network(site: Path) -> None:
             if fetched and (urlsplit(value).scheme in ("http", "https") or value.startswith("//")):
                 loaded.append(f"{page.relative_to(site)}: <{tag} {attribute}={value!r}>")
     assert not loaded, "pages load from the network:\n" + "\n".join(sorted(set(loaded))[:20])
-    assert (site / "_static" / "mathjax" / "MathJax.js").is_file()
+    # the local MathJax 2 and the combined configurations its address asks for
+    page = site / "notebooks" / f"{ORDER[0]}.html"  # a page with formulas (MathJax is only on those)
+    scripts = [value for tag, _, value in _parse(page).links if tag == "script"]
+    (mathjax,) = [value for value in scripts if "MathJax.js" in value]
+    address = urlsplit(mathjax)
+    assert (page.parent / address.path).resolve().is_file(), mathjax
+    configs = address.query.removeprefix("config=").split(",")
+    for config in configs:
+        assert (site / "_static" / "mathjax" / "config" / f"{config}.js").is_file(), f"{mathjax}: no {config}"
 
 
 def test_every_notebook_of_the_reading_order_has_a_page(site: Path) -> None:
@@ -136,7 +144,7 @@ def test_api_pages_document_every_public_module_once() -> None:
     documented: dict[str, list[str]] = {}
     for page in sorted(API.glob("*.md")):
         for module in re.findall(
-            r"^```\{automodule\} (\S+)$", page.read_text(encoding="utf-8"), re.MULTILINE
+            r"^\.\. automodule:: (\S+)$", page.read_text(encoding="utf-8"), re.MULTILINE
         ):
             documented.setdefault(module, []).append(page.name)
     modules = _modules("sphref") | _modules("analytic")

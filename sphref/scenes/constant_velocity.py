@@ -42,7 +42,7 @@ from ._base import CommonParams, Scene, param, prepare, run_scene
 #: Default uniform velocity: large against every other velocity in the study.
 DEFAULT_VELOCITY = (100.0, -60.0)
 
-#: The largest |U|^2 accepted (|U| < 1e150): the kinetic energy 0.5 m |U|^2
+#: The largest ``|U|^2`` accepted (``|U| < 1e150``): the kinetic energy ``0.5 m |U|^2``
 #: and the velocity limit of the time step stay finite and normal floats.
 MAX_SPEED_SQUARED = 1e300
 

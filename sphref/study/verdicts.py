@@ -188,7 +188,7 @@ def printed_values(
 def accuracy(
     claim: str, errors_percent: Mapping[str, float | None], *, what: str = "largest |error|"
 ) -> Verdict:
-    """``agrees`` when every labelled curve's largest |error| (in %) is within
+    """``agrees`` when every labelled curve's largest ``|error|`` (in %) is within
     :data:`ACCURATE_PERCENT`, ``differs`` otherwise."""
     known = {k: float(v) for k, v in errors_percent.items() if v is not None and math.isfinite(float(v))}
     if not known:

@@ -58,6 +58,8 @@ class InProcessExecutor(Executor):
     """An executor that runs each call at once, here (one worker, no processes)."""
 
     def submit(self, fn: Callable[..., _T], /, *args: Any, **kwargs: Any) -> Future[_T]:
+        """Call ``fn(*args, **kwargs)`` now, in this process, and return a done
+        future holding its result or the exception it raised."""
         future: Future[_T] = Future()
         try:
             future.set_result(fn(*args, **kwargs))
