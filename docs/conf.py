@@ -74,7 +74,12 @@ nb_execution_raise_on_error = True
 # -- autodoc
 # each object once, on the page of the module that defines it: a package's or module's __all__ also
 # lists names it re-exports (sphref.study.result re-exports sphref.report's blocks), so it is not followed
-autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
+autodoc_default_options = {
+    "members": True,
+    "undoc-members": True,
+    "show-inheritance": True,
+    "ignore-module-all": True,
+}
 autodoc_member_order = "bysource"
 autodoc_typehints = "signature"
 autosummary_generate = False
