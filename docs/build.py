@@ -18,7 +18,7 @@ from the repository root, whatever the current directory:
   executed again and a build never shows the outputs of older code.
 
 ``--no-execute`` adds ``-D nb_execution_mode=off``: the notebooks are rendered
-without outputs, in a few seconds instead of a few minutes (what
+without outputs, in well under a minute instead of minutes (what
 ``tests/test_docs_site.py`` builds). ``--out DIR`` writes elsewhere. Any
 further arguments go to ``sphinx-build`` unchanged.
 

@@ -3,7 +3,7 @@ warning an error, its internal links resolve, it loads nothing from the
 network, and its API pages cover every module.
 
 The build here renders the notebooks without executing them
-(``--no-execute``, about 10 s); the full build executes them (a few minutes,
+(``--no-execute``, under a minute); the full build executes them (minutes,
 ``benchmarks/SUITE_RESULTS.md``). Sphinx's own warnings already cover MyST
 links to missing pages, anchors and files; the built HTML is then read and
 every relative ``href`` and ``src`` checked to name an existing file (and,
