@@ -23,6 +23,9 @@ on GitHub and still build with every warning an error:
 
   A link whose target does not exist is left alone, so Sphinx still warns
   about it (and the build fails).
+- :func:`setup` adds the docstrings' "eq." and "Fig." to the abbreviations
+  at which ``autosummary`` does not end a module's one-line summary
+  ("continuity (the paper's eq. 5), ..." is not cut after "eq.").
 - :func:`copy_mathjax` copies MathJax 2 (``jupyter-server-mathjax``, the
   copy ``notebooks/render.py`` uses) into ``_static/mathjax``, which
   ``mathjax_path`` points at: the pages load nothing from the network.
@@ -129,7 +132,17 @@ def copy_mathjax(app: Any, exception: Exception | None) -> None:
         shutil.copytree(_mathjax_source(), target, dirs_exist_ok=True)
 
 
+#: abbreviations of the docstrings that end no sentence
+ABBREVIATIONS = tuple(f"{before}{word}." for before in " (" for word in ("eq", "eqs", "Fig", "Figs"))
+
+
 def setup(app: Any) -> dict[str, Any]:
+    from sphinx.ext import autosummary
+
+    # a module constant of autosummary, read when a summary is cut (not a configuration value)
+    known = getattr(autosummary, "WELL_KNOWN_ABBREVIATIONS", None)
+    if isinstance(known, tuple):
+        autosummary.WELL_KNOWN_ABBREVIATIONS = known + tuple(a for a in ABBREVIATIONS if a not in known)
     app.connect("source-read", rewrite_source)
     app.connect("source-read", add_notebook_toctree)
     app.connect("build-finished", copy_mathjax)
