@@ -16,6 +16,7 @@ core and the tensile instability can appear (the paper's Table III).
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple, TypeVar
 
 from . import _checks
@@ -23,6 +24,26 @@ from ._types import FloatArray
 
 #: a float (one particle, in a compiled loop) or an array of floats
 Real = TypeVar("Real", float, FloatArray)
+
+#: the largest whole Tait exponent raised by repeated multiplication
+#: (:func:`whole_power`); a larger or fractional one takes the general power
+WHOLE_POWER_MAX = 16
+
+
+def whole_power(base: Real, exponent: int) -> Real:
+    """``base ** exponent`` for a whole ``1 <= exponent``, as ``exponent - 1``
+    multiplications from the left.
+
+    One fixed sequence of correctly rounded multiplications, so NumPy on an
+    array and a compiled loop on one value give the same bits on every host.
+    A general power does not: NumPy's SIMD ``pow`` (AVX-512 hosts) is not
+    correctly rounded and differs from the C library's, which Numba calls, in
+    the last bit of about one value in twenty. Exact to within ``exponent - 1``
+    roundings, ``(exponent - 1) eps/2`` relative."""
+    result = base
+    for _ in range(exponent - 1):
+        result = result * base
+    return result
 
 
 class _TaitConstants(NamedTuple):
@@ -61,7 +82,11 @@ class Tait(_TaitConstants):
             powered = ratio2 * ratio2 * ratio2 * ratio
         elif self.gamma == 1.0:
             powered = ratio
+        elif self.gamma == math.floor(self.gamma) and self.gamma <= WHOLE_POWER_MAX:
+            # the same bits on every backend and host (whole_power's docstring)
+            powered = whole_power(ratio, int(self.gamma))
         else:
+            # a fractional exponent: backends agree to a few ulp, not to the bit
             powered = ratio**self.gamma
         return stiffness * (powered - 1.0)
 

@@ -89,6 +89,24 @@ def test_the_compiled_eos_is_the_eos_modules_own_and_gives_its_bits(law):
     assert np.array_equal(got, equations.p_over_rho2(law, rho))
 
 
+def test_a_fractional_tait_exponent_agrees_to_a_few_ulp():
+    """A fractional gamma takes the general power, which NumPy's SIMD loops
+    (AVX-512 hosts) and the C library Numba calls round differently: the
+    compiled and the array values agree to within a few ulp of the pressure
+    factor: the power's 1 ulp (up to 2 eps of its value) is amplified by
+    ``A = r^g / |r^g - 1|`` through the ``- 1``, and an ulp of the result is
+    between eps/2 and eps of it, so ``(3 + 4 A)`` ulp of the result, the 3 for
+    the product and quotient's roundings."""
+    law = eos.Tait(5.0, 2.5)
+    rho = np.random.default_rng(5).uniform(0.5, 2.0, size=10_001)
+    rho = rho[np.abs(rho - 1.0) > 0.05]  # away from the cancellation at rho_ref
+    got = np.empty_like(rho)
+    _compiled_p_over_rho2(law, rho, got)
+    want = equations.p_over_rho2(law, rho)
+    amplification = (rho**2.5) / np.abs(rho**2.5 - 1.0)
+    assert np.all(np.abs(got - want) <= (3 + 4 * amplification) * np.spacing(np.abs(want)))
+
+
 def test_needs_rebuild_decides_as_the_kd_tree_list_does():
     rng = np.random.default_rng(11)
     x, y = rng.uniform(0, 3, size=(2, 400))

@@ -78,6 +78,7 @@ PHYSICS_FUNCTIONS: tuple[Callable[..., Any], ...] = (
     equations.viscous_pair,
     equations.weighted_viscous_pair,
     equations.p_over_rho2,
+    eos_module.whole_power,
     leapfrog.half_kick,
     leapfrog.drift,
 )
