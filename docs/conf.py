@@ -61,6 +61,8 @@ exclude_patterns = ["build", ".venv*", "**/.ipynb_checkpoints"]
 # -- MyST: GitHub-style heading anchors, so links like scenes.md#spin-down resolve
 myst_heading_anchors = 4
 myst_enable_extensions = ["dollarmath", "amsmath"]
+# the notebooks write display math inside paragraphs (`text: $$ ... $$ more text`), as Jupyter allows
+myst_dmath_double_inline = True
 # the MathJax 2 below finds the \( \) that MyST writes; the MathJax 3/4 options MyST would set do not apply
 myst_update_mathjax = False
 

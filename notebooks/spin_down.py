@@ -34,9 +34,11 @@ END_TIME = 1.14  # the paper's comparison time (s)
 # The flow stays azimuthal, $\mathbf v = v(r,t)\,\hat{\boldsymbol\theta}$, with
 # no pressure gradient along $\theta$, so the $\theta$ momentum equation is
 # pure diffusion of $v$:
+#
 # $$\frac{\partial v}{\partial t} = \nu\Big(\frac{\partial^2 v}{\partial r^2}
 #   + \frac1r\frac{\partial v}{\partial r} - \frac{v}{r^2}\Big),
 #   \qquad v(R,t) = 0,\qquad v(r,0) = \Omega r .$$
+#
 # Separating $v = f(r)\,e^{-\lambda t}$ gives Bessel's equation of order one,
 # $f'' + f'/r + (\lambda/\nu - 1/r^2) f = 0$, whose solution regular at the
 # centre is $J_1(kr)$ with $k^2 = \lambda/\nu$. The wall condition
@@ -45,8 +47,10 @@ END_TIME = 1.14  # the paper's comparison time (s)
 # coefficients: expand $\Omega r = \sum_n a_n J_1(l_n r/R)$ and use the
 # orthogonality $\int_0^R r J_1(l_m r/R) J_1(l_n r/R)\,dr = \delta_{mn} R^2 J_2(l_n)^2/2$
 # together with $\int_0^R r^2 J_1(l_n r/R)\,dr = R^3 J_2(l_n)/l_n$:
+#
 # $$a_n = \frac{2\,\Omega R}{l_n J_2(l_n)},\qquad
 #   v(r,t) = 2\Omega R\sum_{n\ge1} \frac{J_1(l_n r/R)}{l_n J_2(l_n)}\, e^{-l_n^2\nu t/R^2}.$$
+#
 # At $t = 0$ the series converges slowly (it has to build the jump from
 # $\Omega R$ to 0 at the wall); for $t > 0$ the factor $e^{-l_n^2\nu t/R^2}$
 # makes it converge fast. `analytic.spin_down.tangential_velocity` sums it

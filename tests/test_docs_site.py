@@ -120,6 +120,44 @@ def test_site_loads_nothing_from_the_network(site: Path) -> None:
         assert (site / "_static" / "mathjax" / "config" / f"{config}.js").is_file(), f"{mathjax}: no {config}"
 
 
+class _StrayDollars(HTMLParser):
+    """Text outside math, code and scripts that still holds a ``$``: a formula
+    MyST did not parse, which MathJax then garbles ("Math Processing Error")."""
+
+    _VOID = frozenset({"br", "img", "meta", "link", "input", "hr", "source", "wbr"})
+    _SKIP = frozenset({"script", "style", "pre", "code", "textarea"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._inside: list[bool] = []
+        self.found: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if tag in self._VOID:
+            return
+        classes = (dict(attrs).get("class") or "").split()
+        self._inside.append(tag in self._SKIP or "math" in classes)
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag not in self._VOID and self._inside:
+            self._inside.pop()
+
+    def handle_data(self, data: str) -> None:
+        if "$" in data and not any(self._inside):
+            self.found.append(" ".join(data.split())[:80])
+
+
+def test_every_formula_of_the_notebooks_and_pages_is_parsed_as_math(site: Path) -> None:
+    stray = []
+    for page in sorted(site.rglob("*.html")):
+        if {"_modules", "_sources", "_static"} & set(page.relative_to(site).parts):
+            continue  # highlighted source and copies, not pages
+        parser = _StrayDollars()
+        parser.feed(page.read_text(encoding="utf-8"))
+        stray += [f"{page.relative_to(site)}: {text!r}" for text in parser.found]
+    assert not stray, "formulas left as text:\n" + "\n".join(stray[:20])
+
+
 def test_every_notebook_of_the_reading_order_has_a_page(site: Path) -> None:
     hrefs = {value for _, _, value in _parse(site / "docs" / "notebooks.html").links}
     for name in ORDER:

@@ -18,6 +18,10 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +30,8 @@ from sphref import cli, neighbours
 from sphref.oracle import cases, check, export, reference, tolerance
 from sphref.oracle import targets as oracle_targets
 from sphref.viscosity import MODELS
+
+ROOT = Path(__file__).resolve().parents[1]
 
 FLOAT64 = tolerance.CLASSES["float64"]
 FLOAT32 = tolerance.CLASSES["float32"]
@@ -337,12 +343,45 @@ EARLIER_FILES = {
 }
 
 
-def test_the_earlier_cases_are_the_same_bytes_and_the_new_ones_come_last(small_cases):
-    from sphref.oracle import export
+#: prints the SHA-256 of the EARLIER_FILES cases as an export writes them
+_DIGESTS = """
+import hashlib, json, sys
+from sphref.oracle import check, export
+arrays = dict(check.built_cases(include_large=False))
+print(json.dumps({n: hashlib.sha256(export.npz_bytes(arrays[n])).hexdigest() for n in sys.argv[1:]}))
+"""
 
-    arrays = dict(small_cases)
-    for name, digest in EARLIER_FILES.items():
-        assert hashlib.sha256(export.npz_bytes(arrays[name])).hexdigest() == digest
+
+def _portable_numpy_env() -> dict[str, str]:
+    """The environment in which NumPy runs its portable loops: the digests
+    were recorded on a host without AVX-512, where ``numpy.exp`` is not
+    NumPy's own AVX-512 routine (which differs in the last bit of some
+    answers, docs/oracle.md#files), so on a host with it those loops are
+    switched off (``NPY_DISABLE_CPU_FEATURES``, read when NumPy starts)."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    wide = [
+        feature
+        for feature in __cpu_dispatch__
+        if __cpu_features__.get(feature) and (feature.startswith("AVX512") or feature == "X86_V4")
+    ]
+    path = os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))
+    env = dict(os.environ, PYTHONPATH=path)
+    if wide:
+        env["NPY_DISABLE_CPU_FEATURES"] = " ".join(wide)
+    return env
+
+
+def test_the_earlier_cases_are_the_same_bytes_and_the_new_ones_come_last(small_cases):
+    done = subprocess.run(
+        [sys.executable, "-c", _DIGESTS, *EARLIER_FILES],
+        env=_portable_numpy_env(),
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=True,
+    )
+    assert json.loads(done.stdout) == EARLIER_FILES
     names = [name for name, _ in small_cases]
     off = [f"rhs-walls-tait-{model}-wall-viscosity-off" for model in MODELS]
     assert names[-len(off) :] == off

@@ -35,7 +35,9 @@ that a single-precision code gets exactly the reference's particles.
 
 Everything is generated from fixed seeds with NumPy operations whose results
 do not depend on the machine's thread count, so :func:`all_cases` gives the
-same bits every time. Cost: building every case takes about 5 s and their
+same bits every time on one machine (across machines the answers' last bit
+can follow NumPy's ``exp``, which is its own SIMD routine on AVX-512 hosts:
+docs/oracle.md#the-cases). Cost: building every case takes about 5 s and their
 answers another 10 (the large cases dominate both).
 """
 

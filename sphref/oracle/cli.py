@@ -45,7 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
         "export",
         help="write the golden cases (NPZ per case) and manifest.json into DIR",
         description="Write the golden cases and DIR/manifest.json (hashes, meanings, units); "
-        "the same bytes on every export.",
+        "the same bytes on every export on this machine.",
     )
     export.add_argument("dir", metavar="DIR", help="output directory (new, empty, or a previous export)")
     check = commands.add_parser(
