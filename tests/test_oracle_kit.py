@@ -356,7 +356,7 @@ def _portable_numpy_env() -> dict[str, str]:
     """The environment in which NumPy runs its portable loops: the digests
     were recorded on a host without AVX-512, where ``numpy.exp`` is not
     NumPy's own AVX-512 routine (which differs in the last bit of some
-    answers, docs/oracle.md#files), so on a host with it those loops are
+    answers, docs/oracle.md#the-cases), so on a host with it those loops are
     switched off (``NPY_DISABLE_CPU_FEATURES``, read when NumPy starts)."""
     from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
 
