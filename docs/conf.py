@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
 sys.path[:0] = [str(ROOT), str(NOTEBOOKS), str(ROOT / "docs" / "_ext")]
 
-from render import INLINE_BACKEND, ORDER  # noqa: E402  (notebooks/render.py)
+from render import INLINE_BACKEND, MATHJAX_QUERY, ORDER  # noqa: E402  (notebooks/render.py)
 
 import sphref  # noqa: E402
 
@@ -95,4 +95,4 @@ html_title = "sphref"
 html_static_path: list[str] = []
 html_extra_path = ["_extra"]
 # MathJax 2, copied into _static/mathjax by sphref_docs.copy_mathjax (no network)
-mathjax_path = "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe"  # as notebooks/render.py
+mathjax_path = f"mathjax/MathJax.js?{MATHJAX_QUERY}"  # as notebooks/render.py

@@ -134,6 +134,32 @@ def _mathjax_source() -> Path:
     return Path(jupyter_server_mathjax.__file__).resolve().parent / "static"
 
 
+#: the local MathJax configuration every page loads after the combined one:
+#: the copy ships only the STIX-Web fonts, and MathJax's default TeX fonts
+#: (absent) fail some formulas ("Math Processing Error" on a prime, f')
+_MATHJAX_LOCAL_CONFIG = """\
+MathJax.Hub.Config({
+  "HTML-CSS": {availableFonts: [], preferredFont: null, webFont: "STIX-Web", imageFont: null},
+  SVG: {font: "STIX-Web"}
+});
+MathJax.Ajax.loadComplete("[MathJax]/config/local/sphref.js");
+"""
+
+#: how a page next to the copy (``mathjax/``) loads MathJax: the combined
+#: TeX/MathML configuration, the Safe extension and the local fonts above
+MATHJAX_QUERY = "config=TeX-AMS-MML_HTMLorMML-full,Safe,local/sphref"
+
+
+def install_mathjax(target: Path) -> None:
+    """Copy MathJax 2 (``jupyter-server-mathjax``) to ``target`` with the local
+    configuration ``config/local/sphref.js`` (:data:`MATHJAX_QUERY` loads it)."""
+    if not (target / "MathJax.js").exists():
+        shutil.copytree(_mathjax_source(), target, dirs_exist_ok=True)
+    local = target / "config" / "local" / "sphref.js"
+    local.parent.mkdir(parents=True, exist_ok=True)
+    local.write_text(_MATHJAX_LOCAL_CONFIG)
+
+
 def _index_page(rows: Sequence[tuple[str, str, float, int]]) -> str:
     items = "\n".join(
         f'<li><a href="{name}.html">{html.escape(title)}</a> '
@@ -166,12 +192,10 @@ def render(names: Sequence[str], out: Path) -> list[tuple[str, str, float, int]]
     import nbformat
     from nbconvert import HTMLExporter
 
-    mathjax = _mathjax_source()
     out.mkdir(parents=True, exist_ok=True)
-    if not (out / "mathjax" / "MathJax.js").exists():
-        shutil.copytree(mathjax, out / "mathjax", dirs_exist_ok=True)
+    install_mathjax(out / "mathjax")
     exporter = HTMLExporter(
-        mathjax_url="mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe",
+        mathjax_url=f"mathjax/MathJax.js?{MATHJAX_QUERY}",
         # require.js serves interactive widgets, which these notebooks do not have; the
         # template would load it from the network, so it gets an empty inline script instead
         require_js_url="data:text/javascript,",

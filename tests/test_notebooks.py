@@ -69,6 +69,13 @@ def test_render_writes_an_offline_page(tmp_path: Path) -> None:
     assert len(figures) == render.promised_figures(render.notebook_path("kernel_consistency"))
     assert (out / "mathjax" / "MathJax.js").exists()
     assert 'src="mathjax/MathJax.js' in page
+    # every configuration the page's address asks for is in the copy (the local one sets the
+    # fonts the copy has: without it a prime, f', is a "Math Processing Error")
+    (query,) = re.findall(r'src="mathjax/MathJax\.js\?config=([^"&]+)', page)
+    for config in query.split(","):
+        assert (out / "mathjax" / "config" / f"{config}.js").is_file(), config
+    assert "local/sphref" in query.split(",")
+    assert 'webFont: "STIX-Web"' in (out / "mathjax" / "config" / "local" / "sphref.js").read_text()
     remote = re.findall(r"""<(?:script|link)[^>]+(?:src|href)=["']https?://[^"']+""", page)
     assert not remote, remote
     index = (out / "index.html").read_text()

@@ -34,7 +34,6 @@ on GitHub and still build with every warning an error:
 from __future__ import annotations
 
 import re
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -125,11 +124,9 @@ def rewrite_source(app: Any, docname: str, source: list[str]) -> None:
 def copy_mathjax(app: Any, exception: Exception | None) -> None:
     if exception is not None or app.builder.format != "html":
         return
-    from render import _mathjax_source
+    from render import install_mathjax
 
-    target = Path(app.outdir) / "_static" / "mathjax"
-    if not (target / "MathJax.js").exists():
-        shutil.copytree(_mathjax_source(), target, dirs_exist_ok=True)
+    install_mathjax(Path(app.outdir) / "_static" / "mathjax")
 
 
 #: abbreviations of the docstrings that end no sentence
