@@ -112,6 +112,9 @@ def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout:
         timeout=timeout,
         kernel_name="python3",
         resources={"metadata": {"path": str(workdir)}},
+        # the kernel process's own log (its notice that a local kernel talks over TCP without
+        # encryption, on every start) kept to errors; cell outputs and errors are not affected
+        extra_arguments=["--IPKernelApp.log_level=ERROR"],
     )
     client.execute(env=env)
     return notebook
