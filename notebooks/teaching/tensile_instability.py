@@ -11,7 +11,7 @@ from sphref.scenes import rigid_rotation
 from . import Exercise
 
 #: the start density offset of the background-pressure exercise (kg/m^2)
-DELTA_RHO = 0.02
+EXERCISE_DELTA_RHO = 0.02
 #: the smoothing length of the wall exercise, in spacings
 WALL_H_OVER_DX = 1.4
 
@@ -32,11 +32,11 @@ def _disc() -> rigid_rotation.Params:
 
 def _tait_pressure() -> float:
     p = _disc()
-    return float(eos.make("tait", p.sound_speed).pressure(np.array([1.0 + DELTA_RHO]))[0])
+    return float(eos.make("tait", p.sound_speed).pressure(np.array([1.0 + EXERCISE_DELTA_RHO]))[0])
 
 
 def _linear_pressure() -> float:
-    return _disc().sound_speed ** 2 * DELTA_RHO
+    return _disc().sound_speed ** 2 * EXERCISE_DELTA_RHO
 
 
 def _least_offset(weight: str) -> float:
