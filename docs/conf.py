@@ -30,15 +30,12 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
 sys.path[:0] = [str(ROOT), str(NOTEBOOKS), str(ROOT / "docs" / "_ext")]
 
-from render import INLINE_BACKEND, MATHJAX_QUERY, ORDER  # noqa: E402  (notebooks/render.py)
+from render import MATHJAX_QUERY, ORDER, kernel_environment  # noqa: E402  (notebooks/render.py)
 
 import sphref  # noqa: E402
 
 # -- the notebooks' kernel: ``teaching`` beside them, figures inline (as notebooks/render.py's execute)
-os.environ["PYTHONPATH"] = os.pathsep.join(
-    filter(None, [str(NOTEBOOKS), str(ROOT), os.environ.get("PYTHONPATH", "")])
-)
-os.environ["MPLBACKEND"] = INLINE_BACKEND
+os.environ.update(kernel_environment(os.environ))
 
 project = "sphref"
 author = "the sphref authors"

@@ -32,7 +32,7 @@ import shutil
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -91,6 +91,20 @@ def image_count(notebook: Any) -> int:
     )
 
 
+#: the kernel every notebook runs in (the jupytext files name none)
+KERNELSPEC = {"name": "python3", "display_name": "Python 3", "language": "python"}
+
+
+def kernel_environment(base: Mapping[str, str]) -> dict[str, str]:
+    """``base`` with what a notebook's kernel needs: figures inline, and on
+    ``PYTHONPATH`` the ``teaching`` package beside the notebooks (as when
+    Jupyter is opened in this folder) and this checkout's ``sphref``."""
+    path = os.pathsep.join(
+        filter(None, [str(NOTEBOOK_DIR), str(NOTEBOOK_DIR.parent), base.get("PYTHONPATH")])
+    )
+    return dict(base, MPLBACKEND=INLINE_BACKEND, PYTHONPATH=path)
+
+
 def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout: int = CELL_TIMEOUT_S) -> Any:
     """Convert ``path`` with jupytext and execute it in a new kernel whose
     working directory is ``workdir``; any cell error raises
@@ -100,11 +114,8 @@ def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout:
     import nbclient
 
     notebook = jupytext.read(path)
-    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    # the notebooks import their exercises from ``teaching`` beside them, as
-    # they do when Jupyter is opened in this folder
-    python_path = os.pathsep.join(filter(None, [str(NOTEBOOK_DIR), os.environ.get("PYTHONPATH", "")]))
-    env = dict(os.environ, MPLBACKEND=INLINE_BACKEND, PYTHONPATH=python_path)
+    notebook.metadata["kernelspec"] = dict(KERNELSPEC)
+    env = kernel_environment(os.environ)
     if temp_dir is not None:
         env["TMPDIR"] = str(temp_dir)
     client = nbclient.NotebookClient(

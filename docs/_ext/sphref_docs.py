@@ -26,9 +26,10 @@ on GitHub and still build with every warning an error:
 - :func:`setup` adds the docstrings' "eq." and "Fig." to the abbreviations
   at which ``autosummary`` does not end a module's one-line summary
   ("continuity (the paper's eq. 5), ..." is not cut after "eq.").
-- :func:`copy_mathjax` copies MathJax 2 (``jupyter-server-mathjax``, the
-  copy ``notebooks/render.py`` uses) into ``_static/mathjax``, which
-  ``mathjax_path`` points at: the pages load nothing from the network.
+- :func:`copy_mathjax` installs MathJax 2 into ``_static/mathjax`` with
+  ``notebooks/render.py``'s :func:`install_mathjax` (the copy and its font
+  configuration the rendered notebooks use), which ``mathjax_path`` points
+  at: the pages load nothing from the network.
 """
 
 from __future__ import annotations
@@ -48,9 +49,10 @@ _RELATIVE_LINK = re.compile(r"\[([^\]\n]+)\]\(((?:\.\./|\./)?[^()\s:#]+)(#[^()\s
 def read_notebook(text: str) -> Any:
     """A jupytext percent notebook, with the Python 3 kernel and language."""
     import jupytext
+    from render import KERNELSPEC
 
     notebook = jupytext.reads(text, fmt="py:percent")
-    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    notebook.metadata["kernelspec"] = dict(KERNELSPEC)
     notebook.metadata["language_info"] = {"name": "python", "pygments_lexer": "ipython3"}
     return notebook
 
