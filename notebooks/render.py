@@ -80,6 +80,21 @@ def promised_figures(path: Path) -> int:
     return int(found[0])
 
 
+def parameters(path: Path) -> dict[str, Any]:
+    """The values the notebook's parameter cell sets (its first code cell,
+    tagged ``parameters``: plain assignments, run alone with ``math``)."""
+    import math
+
+    import jupytext
+
+    cell = next(cell for cell in jupytext.read(path).cells if cell.cell_type == "code")
+    if "parameters" not in cell.metadata.get("tags", []):
+        raise ValueError(f"{path.name}: the first code cell is not tagged parameters")
+    values: dict[str, Any] = {}
+    exec(cell.source, {"math": math}, values)
+    return values
+
+
 def image_count(notebook: Any) -> int:
     """Image outputs (PNG or SVG) of an executed notebook."""
     return sum(

@@ -24,6 +24,10 @@ from sphref import diagnostics, layouts, scenes
 from sphref.scenes import lamb_oseen
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "lamb_oseen.py"
+if str(NOTEBOOK.parent) not in sys.path:
+    sys.path.insert(0, str(NOTEBOOK.parent))
+
+import render  # noqa: E402  (notebooks/render.py)
 
 
 def _notebook_functions() -> dict[str, Any]:
@@ -45,18 +49,8 @@ def _notebook_functions() -> dict[str, Any]:
 
 
 def _parameters() -> dict[str, Any]:
-    """The notebook's parameter cell (its module-level constants)."""
-    tree = ast.parse(NOTEBOOK.read_text())
-    found: dict[str, Any] = {}
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
-            name = node.targets[0].id
-            if name.isupper():
-                try:
-                    found[name] = ast.literal_eval(node.value)
-                except ValueError:
-                    pass
-    return found
+    """The notebook's parameter cell."""
+    return render.parameters(NOTEBOOK)
 
 
 @pytest.fixture(scope="module")

@@ -20,7 +20,6 @@ import math
 import sys
 from pathlib import Path
 
-import jupytext
 from scipy import integrate
 from scipy.special import j1, jn_zeros
 
@@ -31,15 +30,12 @@ NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 if str(NOTEBOOK_DIR) not in sys.path:
     sys.path.insert(0, str(NOTEBOOK_DIR))
 
+import render  # noqa: E402  (notebooks/render.py)
 from teaching import spin_down as lesson  # noqa: E402
 
 
 def _parameters() -> dict[str, object]:
-    notebook = jupytext.read(NOTEBOOK_DIR / "spin_down.py")
-    cell = next(c for c in notebook.cells if "parameters" in c.metadata.get("tags", []))
-    values: dict[str, object] = {}
-    exec(cell.source, {}, values)
-    return values
+    return render.parameters(NOTEBOOK_DIR / "spin_down.py")
 
 
 def test_the_exercises_answer_for_the_default_run() -> None:

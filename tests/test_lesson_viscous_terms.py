@@ -34,6 +34,7 @@ NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 if str(NOTEBOOK_DIR) not in sys.path:
     sys.path.insert(0, str(NOTEBOOK_DIR))
 
+import render  # noqa: E402  (notebooks/render.py)
 from teaching import viscous_terms as lesson  # noqa: E402
 
 NUMBER_WORDS = {3: "three", 4: "four", 5: "five", 6: "six"}
@@ -44,10 +45,7 @@ def _notebook():
 
 
 def _parameters() -> dict[str, object]:
-    cell = next(c for c in _notebook().cells if "parameters" in c.metadata.get("tags", []))
-    values: dict[str, object] = {}
-    exec(cell.source, {}, values)
-    return values
+    return render.parameters(NOTEBOOK_DIR / "viscous_terms.py")
 
 
 def test_the_title_counts_the_terms_of_the_package() -> None:

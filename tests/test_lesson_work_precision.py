@@ -16,6 +16,10 @@ from sphref import kernel, layouts, neighbours
 from sphref.sweep import charts
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "work_precision.py"
+if str(NOTEBOOK.parent) not in sys.path:
+    sys.path.insert(0, str(NOTEBOOK.parent))
+
+import render  # noqa: E402  (notebooks/render.py)
 
 
 def _tree() -> ast.Module:
@@ -23,15 +27,8 @@ def _tree() -> ast.Module:
 
 
 def _parameters() -> dict[str, Any]:
-    found: dict[str, Any] = {}
-    for node in _tree().body:
-        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
-            if node.targets[0].id.isupper():
-                try:
-                    found[node.targets[0].id] = ast.literal_eval(node.value)
-                except ValueError:
-                    pass
-    return found
+    """The notebook's parameter cell."""
+    return render.parameters(NOTEBOOK)
 
 
 def _function(name: str) -> Any:

@@ -161,15 +161,9 @@ def test_an_exercise_module_and_its_notebook_agree_on_every_parameter_they_share
     ``teaching`` module named as one of the notebook's parameter cell holds
     the same value (a changed default fails here, not silently in the answer)."""
     import importlib
-    import math
-
-    import jupytext
 
     for name in _teaching_modules():
-        cells = [cell for cell in jupytext.read(render.notebook_path(name)).cells if cell.cell_type == "code"]
-        parameters: dict[str, object] = {"math": math}
-        exec(cells[0].source, parameters)  # the cell tagged parameters: plain assignments
         module = importlib.import_module(f"teaching.{name}")
-        for key, value in parameters.items():
+        for key, value in render.parameters(render.notebook_path(name)).items():
             if key.isupper() and hasattr(module, key):
                 assert getattr(module, key) == value, f"{name}: {key} is {value!r} in the notebook"
