@@ -107,7 +107,7 @@ def image_count(notebook: Any) -> int:
 
 
 #: the kernel every notebook runs in (the jupytext files name none)
-KERNELSPEC = {"name": "python3", "display_name": "Python 3", "language": "python"}
+NOTEBOOK_KERNEL = {"name": "python3", "display_name": "Python 3", "language": "python"}
 
 
 def kernel_environment(base: Mapping[str, str]) -> dict[str, str]:
@@ -129,7 +129,7 @@ def execute(path: Path, *, workdir: Path, temp_dir: Path | None = None, timeout:
     import nbclient
 
     notebook = jupytext.read(path)
-    notebook.metadata["kernelspec"] = dict(KERNELSPEC)
+    notebook.metadata["kernelspec"] = dict(NOTEBOOK_KERNEL)
     env = kernel_environment(os.environ)
     if temp_dir is not None:
         env["TMPDIR"] = str(temp_dir)

@@ -49,10 +49,10 @@ _RELATIVE_LINK = re.compile(r"\[([^\]\n]+)\]\(((?:\.\./|\./)?[^()\s:#]+)(#[^()\s
 def read_notebook(text: str) -> Any:
     """A jupytext percent notebook, with the Python 3 kernel and language."""
     import jupytext
-    from render import KERNELSPEC
+    from render import NOTEBOOK_KERNEL
 
     notebook = jupytext.reads(text, fmt="py:percent")
-    notebook.metadata["kernelspec"] = dict(KERNELSPEC)
+    notebook.metadata["kernelspec"] = dict(NOTEBOOK_KERNEL)
     notebook.metadata["language_info"] = {"name": "python", "pygments_lexer": "ipython3"}
     return notebook
 
