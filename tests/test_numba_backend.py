@@ -385,13 +385,15 @@ def test_a_backend_whose_loops_are_ready_compiles_and_says_nothing():
     sim = small_vortex_simulation(backend="numba")
     rhs = sim.rhs
     entries = numba_kernels.entry_points(rhs._loops, rhs.eos, rhs.viscous, rhs.kernel, rhs.h)
-    periodic_only = {"max_squared_periodic_displacement"}  # a run without periods never calls it
+    # a run without periods never calls these, one with a period never the open list
+    periodic_only = {"max_squared_periodic_displacement", "periodic_half_list"}
+    open_only = {"open_half_list"}
     names = {e.name for e in entries}
     assert names >= set(numba_kernels.PLAIN_LOOPS + numba_kernels.UPDATE_LOOPS) - periodic_only
     assert not names & periodic_only
     box = Periodic(0.0, 1.0, 0.0, 1.0)
     in_a_box = numba_kernels.entry_points(rhs._loops, rhs.eos, rhs.viscous, rhs.kernel, rhs.h, box)
-    assert {e.name for e in in_a_box} == names | periodic_only
+    assert {e.name for e in in_a_box} == (names - open_only) | periodic_only
     assert all(numba_kernels.is_ready(e) for e in entries)
     said: list[str] = []
     rhs.prepare(said.append)

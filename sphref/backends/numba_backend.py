@@ -37,9 +37,10 @@ holds, down to one), into a buffer of its own that reaches as far as its furthes
 partner; the blocks run in parallel, then
 each particle's rate is its block's sum plus the previous block's, in that
 order. No two threads ever write the same number, and each rate is summed
-in the same order whatever the number of threads. No atomics. Three
-parallel loops over the blocks per evaluation: the per-particle state rows,
-the pairs, the two parts' sums. The leap-frog's array updates are compiled
+in the same order whatever the number of threads. No atomics. Per
+evaluation: the per-particle state rows (a plain loop: a parallel one
+costs a first run more to compile than it saves), then two parallel loops
+over the blocks, the pairs and the two parts' sums. The leap-frog's array updates are compiled
 loops of :mod:`sphref.leapfrog`'s updates, the same bits as the NumPy backends'.
 
 Waiting workers spin (``OMP_WAIT_POLICY=ACTIVE``) when the machine has a
@@ -58,8 +59,8 @@ the solver's particles and rates add 73. Nothing of size N is made per step
 On top, a fixed ~160 MiB for the runtime (Python, NumPy, Numba and LLVM,
 the loaded kernels; ``benchmarks/memory.py``).
 The first run on a machine compiles the loops it uses, for its kernel,
-viscous term and EOS (:meth:`NumbaBackend.prepare`: about 10-20 s, half of
-it in a second process, said while it happens), into Numba's on-disk cache;
+viscous term and EOS (:meth:`NumbaBackend.prepare`: about 10 s on 2 cores,
+half of it in a second process, said while it happens), into Numba's on-disk cache;
 a later process loads them in about a second.
 
 Round-off: the cell order changes the order of each particle's sums from
@@ -282,7 +283,8 @@ class CellListNeighbours(NeighbourList):
         """The cell list of the positions ``x``, ``y`` (at least two)."""
         drop: BoolArray = np.zeros(x.size, dtype=bool) if self.drop_both is None else self.drop_both
         _use_threads(self.threads)
-        order, j, offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop, *self.box)
+        bounds = (float(v) for v in self.box)
+        order, j, offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop, *bounds)
         return order, offsets, j
 
     def build(self, x: ArrayLike, y: ArrayLike) -> None:
@@ -340,9 +342,10 @@ def _physics_loops(cache: bool) -> numba_kernels.PhysicsLoops:
 
 
 #: seconds a cold cache's compiling takes, for the line said meanwhile
-#: (measured on a 2-core host, benchmarks/SOLVER_RESULTS.md): the pair loop
-#: and the state rows in this process, the other loops in the second
-COMPILE_SECONDS = {"here": 10.0, "there": 8.0}
+#: (measured on a 2-core host, benchmarks/SOLVER_RESULTS.md): the pair loop,
+#: the state rows and the leap-frog's updates in this process, the neighbour
+#: search and the other plain loops in the second
+COMPILE_SECONDS = {"here": 10.0, "there": 9.0}
 
 
 def _start_compiling(names: tuple[str, ...]) -> Any:
@@ -416,14 +419,16 @@ class NumbaBackend(Backend):
         ``log`` when that takes a while: nothing when everything is in the
         on-disk cache already (a second run: loading takes about a second).
 
-        From a cold cache the loops whose types never change (neighbour
-        search, sums, checks, the leap-frog's updates:
-        :data:`~sphref.backends.numba_kernels.PLAIN_LOOPS` and
-        :data:`~sphref.backends.numba_kernels.UPDATE_LOOPS`) are compiled by
+        From a cold cache the loops that hold no physics (the neighbour
+        search of the run's kind of box, sums, checks:
+        :data:`~sphref.backends.numba_kernels.PLAIN_LOOPS`) are compiled by
         a second Python process into the cache while this one compiles the
-        pair loop for this kernel and term and the state rows for this EOS;
-        this process then loads the others. On a machine with two free cores the wait is about
-        halved. Where that process cannot run, this one compiles everything."""
+        pair loop for this kernel and term, the state rows for this EOS and
+        the leap-frog's updates; this process then loads the others. On a
+        machine with two free cores the wait is about halved. Where that
+        process cannot run, this one compiles everything. Each loop is
+        compiled without being run (:meth:`~sphref.backends.numba_kernels.EntryPoint.compile`):
+        no worker thread is left spinning on a core the other compile needs."""
         entries = numba_kernels.entry_points(
             self._loops, self.eos, self.viscous, self.kernel, self.h, self.box
         )
@@ -436,19 +441,17 @@ class NumbaBackend(Backend):
         import time
 
         started = time.perf_counter()
-        fixed = numba_kernels.PLAIN_LOOPS + (numba_kernels.UPDATE_LOOPS if self._cached else ())
-        there = tuple(e.name for e in cold if e.name in fixed)
+        there = tuple(e.name for e in cold if e.name in numba_kernels.PLAIN_LOOPS)
         helper = _start_compiling(there) if there else None
         here = [e for e in cold if e.name not in there]
         if log is not None:
             log(self._compile_line(bool(here), bool(there)))
-        _use_threads(self.threads)
         for entry in here:
-            entry.function(*entry.args)
+            entry.compile()
         if helper is not None:
             _finish_compiling(helper)
         for entry in cold:  # load what the other process compiled (or compile it, if it failed)
-            entry.function(*entry.args)
+            entry.compile()
         if log is not None:
             log(f"compiled in {time.perf_counter() - started:.1f} s")
 

@@ -356,6 +356,7 @@ def _partners(
     order) within ``reach`` (not both in ``drop``); written ascending into
     ``out`` when ``write``. Returns their number. The test is the one of
     :mod:`sphref.neighbours`: ``(x_a - x_b)^2 + (y_a - y_b)^2 <= reach^2``.
+    A box without periods: the cells are squares of side ``side``.
 
     Ranks follow the cells row by row, so a partner of higher rank lies in
     ``r``'s own row of cells after it, or in the :data:`CELLS_PER_REACH`
@@ -443,7 +444,80 @@ def _periodic_partners(
     return count
 
 
-@numba.njit(cache=True, parallel=True)
+def _half_list_of(periodic: bool) -> Any:
+    """The compiled :func:`half_list` of one kind of box: its partners found
+    by :func:`_periodic_partners` (``periodic``) or :func:`_partners`. The
+    flag is a constant of the compiled code (the other branch is not
+    compiled), so a run compiles only what its box needs. (A compiled
+    function in the closure would key Numba's on-disk cache by its identity
+    in this process: a new compile in every process.)"""
+
+    @numba.njit(cache=True, parallel=True)
+    def build(
+        x: np.ndarray,
+        y: np.ndarray,
+        reach: float,
+        drop_both: np.ndarray,
+        x_min: float,
+        x_length: float,
+        y_min: float,
+        y_length: float,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+        """:func:`half_list` for a box with periods (``periodic``) or without."""
+        n = x.shape[0]
+        # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
+        # most CELLS_PER_REACH cells away, whatever the rounding of the division
+        side = reach / CELLS_PER_REACH * (1.0 + 1e-12)
+        if not periodic:
+            x_length = y_length = 0.0
+        order, start, nx, ny, x0, y0, side_x, side_y = _cells(x, y, side, x_min, x_length, y_min, y_length)
+        xs = np.empty(n)
+        ys = np.empty(n)
+        drop = np.empty(n, dtype=np.bool_)
+        for r in range(n):  # (a parallel loop here: more to compile than it saves)
+            p = order[r]
+            xs[r] = x[p]
+            ys[r] = y[p]
+            drop[r] = drop_both[p]
+        reach2 = reach * reach
+        counts = np.zeros(n + 1, dtype=np.int64)
+        scratch = np.empty(0, dtype=np.int32)
+        for q in numba.prange(n):
+            r = np.int64(q)  # (a parallel loop's index is unsigned: one type for both loops' calls)
+            if periodic:
+                counts[r + 1] = _periodic_partners(
+                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
+                    side_x, side_y, x_length, y_length, scratch, False,
+                )  # fmt: skip
+            else:
+                counts[r + 1] = _partners(
+                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, scratch, False
+                )  # fmt: skip
+        for r in range(n):
+            counts[r + 1] += counts[r]
+        offsets = counts
+        # 32-bit indices (the caller checks n < 2^31): half the memory of int64
+        j = np.empty(offsets[n], dtype=np.int32)
+        for q in numba.prange(n):
+            r = np.int64(q)
+            run = j[offsets[r] : offsets[r + 1]]
+            if periodic:
+                _periodic_partners(
+                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
+                    side_x, side_y, x_length, y_length, run, True,
+                )  # fmt: skip
+            else:
+                _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, run, True)
+        return order, j, offsets
+
+    return build
+
+
+#: :func:`half_list` in a box without periods, and in one with a period
+open_half_list = _half_list_of(False)
+periodic_half_list = _half_list_of(True)
+
+
 def half_list(
     x: np.ndarray,
     y: np.ndarray,
@@ -453,7 +527,7 @@ def half_list(
     x_length: float,
     y_min: float,
     y_length: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(order, j, offsets)``: the particles in cell order (``order[r]`` is
     the particle of rank ``r``: by cell, row by row, ascending index within
     a cell) and every pair of ranks ``r < s`` within ``reach`` (not both in
@@ -465,52 +539,18 @@ def half_list(
     ``x_min, x_length, y_min, y_length``: the periodic box
     (:class:`sphref.pairs.Periodic`; lengths 0: not periodic), whose pairs
     across a seam are found through the wrapped cells
-    (:func:`_periodic_partners`).
+    (:func:`_periodic_partners`, compiled in :data:`periodic_half_list`;
+    without a period :data:`open_half_list` runs).
 
     Two passes over the particles (count, then fill), each particle writing
     only its own run: no two threads write the same place, and the result
     does not depend on the thread count. Memory: the positions and flags in
     cell order while it runs (17 bytes per particle)."""
-    n = x.shape[0]
-    # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
-    # most CELLS_PER_REACH cells away, whatever the rounding of the division
-    side = reach / CELLS_PER_REACH * (1.0 + 1e-12)
-    order, start, nx, ny, x0, y0, side_x, side_y = _cells(x, y, side, x_min, x_length, y_min, y_length)
-    periodic = x_length > 0.0 or y_length > 0.0
-    xs = np.empty(n)
-    ys = np.empty(n)
-    drop = np.empty(n, dtype=np.bool_)
-    for r in range(n):  # (a parallel loop here: more to compile than it saves)
-        p = order[r]
-        xs[r] = x[p]
-        ys[r] = y[p]
-        drop[r] = drop_both[p]
-    reach2 = reach * reach
-    counts = np.zeros(n + 1, dtype=np.int64)
-    scratch = np.empty(0, dtype=np.int32)
-    for r in numba.prange(n):
-        if periodic:
-            counts[r + 1] = _periodic_partners(
-                r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
-                side_x, side_y, x_length, y_length, scratch, False,
-            )  # fmt: skip
-        else:
-            counts[r + 1] = _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, scratch, False)
-    for r in range(n):
-        counts[r + 1] += counts[r]
-    offsets = counts
-    # 32-bit indices (the caller checks n < 2^31): half the memory of int64
-    j = np.empty(offsets[n], dtype=np.int32)
-    for r in numba.prange(n):
-        run = j[offsets[r] : offsets[r + 1]]
-        if periodic:
-            _periodic_partners(
-                r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
-                side_x, side_y, x_length, y_length, run, True,
-            )  # fmt: skip
-        else:
-            _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, run, True)
-    return order, j, offsets
+    build = periodic_half_list if x_length > 0.0 or y_length > 0.0 else open_half_list
+    result: tuple[np.ndarray, np.ndarray, np.ndarray] = build(
+        x, y, reach, drop_both, x_min, x_length, y_min, y_length
+    )
+    return result
 
 
 @numba.njit(cache=True, nogil=True)
@@ -701,7 +741,9 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
 
     # the compiled loops and the module's rates() take the state arrays one by
     # one (Numba compiles arrays, not a record of them): their parameter lists repeat
-    @numba.njit(cache=cache, parallel=True)
+    # a plain loop, not a parallel one: a parallel loop costs a first run
+    # about 2 s more to compile, for a gather that is a few per cent of a step
+    @numba.njit(cache=cache, nogil=True)
     def state_rows(
         block_starts: np.ndarray,
         order: np.ndarray,
@@ -721,7 +763,7 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
         :func:`sphref.equations.p_over_rho2` for the EOS ``law``; the viscous
         weight from ``weight``, or 1 when it is empty), block by block."""
         _ = stamp  # the physics' source hash: part of the compile cache's key
-        for k in numba.prange(block_starts.shape[0] - 1):
+        for k in range(block_starts.shape[0] - 1):
             for r in range(block_starts[k], block_starts[k + 1]):
                 a = order[r]
                 state[r, 0] = x[a]
@@ -898,8 +940,9 @@ def rates(
     ``weight``: the per-particle viscous weights
     (:func:`sphref.equations.viscous_weights`), empty for all 1.
 
-    Three compiled passes, each parallel over the blocks: the state rows
-    (``state``, ``(N, 8)``, a work array), the pairs, the sums. Block ``k``
+    Three compiled passes: the state rows (``state``, ``(N, 8)``, a work
+    array; a plain loop), then, each parallel over the blocks, the pairs and
+    the sums. Block ``k``
     holds the particles ``block_starts[k] <= a < block_starts[k+1]`` and
     writes only to particles below ``block_ends[k]`` (its furthest partner;
     the caller checks that it is not past ``block_starts[k+2]``), into its
@@ -1072,12 +1115,20 @@ class EntryPoint(NamedTuple):
     function: Any
     args: tuple[Any, ...]
 
+    def compile(self) -> None:
+        """Compile (or load from the on-disk cache) the machine code for
+        :attr:`args`' types without running it: no parallel region starts, so
+        no worker thread is left waiting (spinning, under
+        ``OMP_WAIT_POLICY=ACTIVE``) on a core another compile needs."""
+        self.function.compile(tuple(self.function.typeof_pyval(a) for a in self.args))
+
 
 #: the loops that hold no physics: their types never change, so a second
 #: process can compile them into the on-disk cache while this one compiles
 #: the physics loops (:func:`compile_fixed_loops`)
 PLAIN_LOOPS = (
-    "half_list",
+    "open_half_list",
+    "periodic_half_list",
     "longest_run",
     "block_ends",
     "block_sums",
@@ -1102,9 +1153,10 @@ def entry_points(
     loops (:data:`PLAIN_LOOPS`; the periodic displacement only when ``box``
     has a periodic direction), then, given ``loops``, those that hold
     physics for the EOS ``law``, the viscous term ``term`` (or ``None``) and
-    the kernel ``smoothing``. The loops are called on a box without periods
-    (the types are those of any box)."""
+    the kernel ``smoothing``: the neighbour search of ``box``'s kind
+    (:data:`open_half_list` or :data:`periodic_half_list`)."""
     n = 2
+    bounds = tuple(float(v) for v in box)
     x = np.array([0.0, 0.5 * h])
     zeros = np.zeros(n)
     rho = np.ones(n)
@@ -1116,7 +1168,11 @@ def entry_points(
     buffer = np.zeros((n, 3))
     flags = np.zeros(n, dtype=bool)
     points = [
-        EntryPoint("half_list", half_list, (x, zeros, 1.0 * h, flags, *pairs.NOT_PERIODIC)),
+        (
+            EntryPoint("periodic_half_list", periodic_half_list, (x, zeros, 1.0 * h, flags, *bounds))
+            if box.any
+            else EntryPoint("open_half_list", open_half_list, (x, zeros, 1.0 * h, flags, *bounds))
+        ),
         EntryPoint("longest_run", longest_run, (offsets,)),
         EntryPoint("block_ends", block_ends, (offsets, j, starts)),
         EntryPoint(
@@ -1196,16 +1252,20 @@ def is_ready(entry: EntryPoint) -> bool | None:
 
 
 #: the loops that hold physics but no kernel, term or EOS (the leap-frog's
-#: updates): their types never change either, so the second process can
-#: compile them too, into the cache of :mod:`sphref`'s own physics
+#: updates): their types never change either, so a second process could
+#: compile them into the cache of :mod:`sphref`'s own physics; the run's
+#: own process compiles them (the second process has the longer share)
 UPDATE_LOOPS = ("kick_drift_predict", "final_kick")
 
 
 def compile_fixed_loops(names: tuple[str, ...] = PLAIN_LOOPS + UPDATE_LOOPS) -> None:
     """Compile the loops ``names`` of :data:`PLAIN_LOOPS` and
-    :data:`UPDATE_LOOPS` into the on-disk cache: what the second process of
+    :data:`UPDATE_LOOPS` into the on-disk cache (both box kinds' neighbour
+    search): what the second process of
     :meth:`sphref.backends.numba_backend.NumbaBackend.prepare` runs."""
     loops = physics_loops(PHYSICS_STAMP, True)
-    for entry in entry_points(loops, None, None, None, 1.0, pairs.Periodic(0.0, 1.0, 0.0, 1.0)):
+    entries = entry_points(loops, None, None, None, 1.0, pairs.Periodic(0.0, 1.0, 0.0, 1.0))
+    entries += entry_points(None, None, None, None, 1.0)  # the open box's list
+    for entry in entries:
         if entry.name in names:
-            entry.function(*entry.args)
+            entry.compile()
