@@ -14,23 +14,52 @@ import statistics
 import tempfile
 from typing import Any
 
+#: the particles' orders of the benchmark case (:func:`lamb_oseen_square`)
+ORDERS = ("lattice", "scrambled")
 
-def lamb_oseen_square(dx: float, backend: str, threads: int | None = None) -> tuple[Any, Any]:
+#: the seed of the scrambled order (the same permutation for every commit)
+SCRAMBLE_SEED = 36
+
+
+def lamb_oseen_square(
+    dx: float, backend: str, threads: int | None = None, order: str = "lattice"
+) -> tuple[Any, Any]:
     """``(sim, params)``: the benchmark case, the Lamb–Oseen square of side
     24.8 at ``dx`` (0.1: 64009 particles), Morris term, the scene's skin,
     built with the public API that the commits before and after issue 22
-    both have (that of ``benchmarks/throughput.py``'s ``run_case``)."""
+    both have (that of ``benchmarks/throughput.py``'s ``run_case``).
+
+    ``order``: ``"lattice"``, the particles in the order the scene lays them
+    out (row by row: neighbours in space are neighbours in memory), or
+    ``"scrambled"``, the same particles in a random order (seed
+    :data:`SCRAMBLE_SEED`): what a vortex does to the layout's order after a
+    few turns, when neighbours in space are far apart in memory. The
+    particles' arrays are permuted and each wall's indices renamed (sorted)."""
+    import dataclasses
+
+    import numpy as np
+
     import sphref.solver
     from sphref.scenes import lamb_oseen
 
+    if order not in ORDERS:
+        raise ValueError(f"order must be one of {', '.join(ORDERS)}, got {order!r}")
     params = lamb_oseen.Params(domain="square", domain_size=24.8, dx=dx, viscous_term="morris")
     scene = lamb_oseen.LambOseen()
     scene.validate(params)
     setup = scene.build(params)
+    particles, walls = setup.particles, setup.walls
+    if order == "scrambled":
+        permutation = np.random.default_rng(SCRAMBLE_SEED).permutation(particles.n)
+        arrays = {f.name: getattr(particles, f.name)[permutation] for f in dataclasses.fields(particles)}
+        particles = dataclasses.replace(particles, **arrays)
+        new_index = np.empty_like(permutation)
+        new_index[permutation] = np.arange(permutation.size)  # particle k is now new_index[k]
+        walls = [dataclasses.replace(w, indices=np.sort(new_index[w.indices])) for w in walls]
     sim = sphref.solver.Simulation(
-        setup.particles,
+        particles,
         setup.physics,
-        walls=setup.walls,
+        walls=walls,
         limits=setup.limits,
         skin=params.skin_over_h * setup.physics.h,
         threads=threads,

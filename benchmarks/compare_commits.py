@@ -29,6 +29,11 @@ first-step times are reported apart (compile time ~ the warm-up run's
 alternating every round: old, new, then new, old, ...) and within it every
 backend.
 
+``--order scrambled`` puts the case's particles in a random order first
+(a fixed seed, the same for both commits: ``bench_util.lamb_oseen_square``),
+which is what a vortex does to the layout's order after a few turns; the
+default ``lattice`` keeps the order the scene lays them out in.
+
 Printed per backend: each commit's median M particle-steps/s with its
 min-max over the rounds; the new/old ratio as the median of the pairwise
 ratios of the same round's runs, with its min-max; whether the new median
@@ -72,7 +77,9 @@ DEFAULT_WORKTREES = Path("/tmp/sphref-bench-worktrees")
 # -- the child: one measurement ------------------------------------------------------------
 
 
-def child(tree: str, dx: float, backend: str, steps: int, warmup: int, threads: int | None) -> dict[str, Any]:
+def child(
+    tree: str, dx: float, backend: str, steps: int, warmup: int, threads: int | None, order: str
+) -> dict[str, Any]:
     """One measurement in this process, which must import ``sphref`` from ``tree``."""
     t_start = time.perf_counter()
     import sphref
@@ -88,7 +95,7 @@ def child(tree: str, dx: float, backend: str, steps: int, warmup: int, threads: 
 
     t_import = time.perf_counter()
     sim_start = time.perf_counter()
-    sim, _ = bench_util.lamb_oseen_square(dx, backend, threads)
+    sim, _ = bench_util.lamb_oseen_square(dx, backend, threads, order)
     t_init = time.perf_counter()  # scene build + Simulation (its first evaluation compiles/loads)
     sim.run(1e9, max_steps=warmup)
     t_warm = time.perf_counter()
@@ -103,6 +110,7 @@ def child(tree: str, dx: float, backend: str, steps: int, warmup: int, threads: 
     return {
         "sphref_file": str(where),
         "dx": dx,
+        "order": order,
         "backend": backend,
         "threads": getattr(sim.rhs, "threads", None),
         "n_particles": n,
@@ -153,14 +161,14 @@ def worktree(repo: Path, rev: str, base: Path) -> tuple[str, Path]:
 
 
 def measure(
-    tree: Path, dx: float, backend: str, steps: int, warmup: int, threads: int | None
+    tree: Path, dx: float, backend: str, steps: int, warmup: int, threads: int | None, order: str
 ) -> dict[str, Any]:
     """One child process; its result with the whole process's wall time."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(tree)
     env.pop("NUMBA_CACHE_DIR", None)  # each tree's own cache, in its __pycache__
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", str(tree), "--dx", repr(dx)]
-    cmd += ["--backend", backend, "--steps", str(steps), "--warmup", str(warmup)]
+    cmd += ["--backend", backend, "--steps", str(steps), "--warmup", str(warmup), "--order", order]
     if threads is not None:
         cmd += ["--threads", str(threads)]
     t0 = time.perf_counter()
@@ -194,6 +202,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--new", default="HEAD", help="the newer commit (default: HEAD)")
     parser.add_argument("--backend", nargs="+", default=["numpy", "numba"], help="default: numpy numba")
     parser.add_argument("--dx", type=float, default=0.1, help="spacing (default 0.1: 64009 particles)")
+    parser.add_argument(
+        "--order",
+        choices=bench_util.ORDERS,
+        default="lattice",
+        help="the particles' order: as laid out (default) or scrambled (a vortex after a few turns)",
+    )
     parser.add_argument("--steps", type=int, default=60, help="timed steps per run (default: 60)")
     parser.add_argument("--warmup", type=int, default=5, help="untimed steps before them (default: 5)")
     parser.add_argument("--repeat", type=int, default=5, help="interleaved rounds (default: 5)")
@@ -205,7 +219,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--child", metavar="TREE", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child is not None:
-        print(json.dumps(child(args.child, args.dx, args.backend[0], args.steps, args.warmup, args.threads)))
+        print(
+            json.dumps(
+                child(args.child, args.dx, args.backend[0], args.steps, args.warmup, args.threads, args.order)
+            )
+        )
         return 0
 
     repo = Path(git("rev-parse", "--show-toplevel", cwd=HERE))
@@ -226,7 +244,8 @@ def main(argv: list[str] | None = None) -> int:
     warmups: list[dict[str, Any]] = []
     for label in ("old", "new"):
         for backend in args.backend:
-            r = measure(Path(trees[label]["path"]), args.dx, backend, 1, args.warmup, args.threads)
+            tree = Path(trees[label]["path"])
+            r = measure(tree, args.dx, backend, 1, args.warmup, args.threads, args.order)
             r |= {"commit": label}
             warmups.append(r)
             print(
@@ -241,9 +260,8 @@ def main(argv: list[str] | None = None) -> int:
         order = ("old", "new") if repeat % 2 == 0 else ("new", "old")
         for label in order:
             for backend in args.backend:
-                r = measure(
-                    Path(trees[label]["path"]), args.dx, backend, args.steps, args.warmup, args.threads
-                )
+                tree = Path(trees[label]["path"])
+                r = measure(tree, args.dx, backend, args.steps, args.warmup, args.threads, args.order)
                 r |= {"commit": label, "repeat": repeat, "position": len(runs)}
                 runs.append(r)
                 print(
@@ -257,7 +275,10 @@ def main(argv: list[str] | None = None) -> int:
 
     summary: dict[str, Any] = {"backends": {}, "numba_over_numpy": {}}
     n = runs[0]["n_particles"] if runs else None
-    print(f"\nN = {n}, {args.steps} timed steps, {args.repeat} rounds; M particle-steps/s, median (min-max)")
+    print(
+        f"\nN = {n}, {args.order} order, {args.steps} timed steps, {args.repeat} rounds;"
+        " M particle-steps/s, median (min-max)"
+    )
     for backend in args.backend:
         entry: dict[str, Any] = {}
         for label in ("old", "new"):
@@ -323,6 +344,7 @@ def main(argv: list[str] | None = None) -> int:
                 "case": {
                     "scene": "lamb-oseen square 24.8, morris",
                     "dx": args.dx,
+                    "order": args.order,
                     "n_particles": n,
                     "steps": args.steps,
                     "warmup_steps": args.warmup,
