@@ -250,9 +250,42 @@ def test_the_users_wait_policy_is_kept(monkeypatch):
 
 
 def test_without_the_users_choice_the_policy_follows_the_idle_cores(monkeypatch):
-    for idle, want in ((2.0, "ACTIVE"), (0.5, "PASSIVE")):
+    """A free core for each worker: a bounded spin (never ``ACTIVE``, which
+    spins for as long as the process lives); else they sleep at once."""
+    spin = str(numba_backend.SPIN_COUNT)
+    for idle, want in ((2.0, (None, spin)), (0.5, ("PASSIVE", None))):
         monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
         monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
         monkeypatch.setattr(numba_backend, "idle_cores", lambda *a, idle=idle: idle)
         numba_backend._choose_wait_policy(2)
-        assert os.environ["OMP_WAIT_POLICY"] == want
+        assert (os.environ.get("OMP_WAIT_POLICY"), os.environ.get("GOMP_SPINCOUNT")) == want
+
+
+def test_after_a_run_the_idle_workers_stop_spinning(tmp_path):
+    """A process that ran a two-thread Numba run and then waits uses (almost)
+    no CPU: its workers spun for a bounded count and sleep. Spinning without
+    end would cost the whole wait (3 s of CPU in 3 s); the bounded spin
+    costs about 0.1-0.3 s, so 1.5 s leaves room for a slow or loaded host.
+    A fresh process with the machine's own choice (no ``OMP_WAIT_POLICY``,
+    no ``GOMP_SPINCOUNT``), and the idle-core sample fixed to "free" so the
+    spinning case is the one tested."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("two threads need two CPUs")
+    code = (
+        "import sys, time\n"
+        f"sys.path.insert(0, {str(Path(__file__).resolve().parent)!r})\n"
+        "from sphref.backends import numba_backend\n"
+        "numba_backend.idle_cores = lambda *a: 2.0\n"
+        "from _solver_helpers import small_vortex_simulation\n"
+        "sim = small_vortex_simulation(backend='numba')\n"
+        "assert sim.rhs.threads == 2 and sim.run(0.02).ok\n"
+        "c = time.process_time(); time.sleep(3.0); print(time.process_time() - c)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+    env["NUMBA_NUM_THREADS"] = "2"
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert float(done.stdout.split()[-1]) < 1.5

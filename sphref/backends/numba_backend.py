@@ -43,10 +43,15 @@ costs a first run more to compile than it saves), then two parallel loops
 over the blocks, the pairs and the two parts' sums. The leap-frog's array updates are compiled
 loops of :mod:`sphref.leapfrog`'s updates, the same bits as the NumPy backends'.
 
-Waiting workers spin (``OMP_WAIT_POLICY=ACTIVE``) when the machine has a
-free core for each of them when the backend is first made, else they sleep
-(:func:`wait_policy`); ``OMP_WAIT_POLICY`` or ``GOMP_SPINCOUNT`` set by the
-user is kept. No result depends on it.
+Waiting workers spin for a while (``GOMP_SPINCOUNT``: :data:`SPIN_COUNT`
+spins, a fraction of a second, longer than the gaps between a step's
+parallel loops) and then sleep, when the machine has a free core for each of
+them when the backend is first made; else they sleep at once
+(``OMP_WAIT_POLICY=PASSIVE``, :func:`wait_policy`). Spinning without end
+(``OMP_WAIT_POLICY=ACTIVE``) would keep a core busy for as long as the
+process lives once a run is over: a notebook's kernel, a test session.
+``OMP_WAIT_POLICY`` or ``GOMP_SPINCOUNT`` set by the user is kept. No result
+depends on it.
 
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
@@ -142,15 +147,26 @@ def wait_policy(threads: int, idle: float | None) -> str:
     return "ACTIVE" if idle >= threads - 0.5 else "PASSIVE"
 
 
+#: spins of an idle OpenMP worker before it sleeps, when it spins at all
+#: (``GOMP_SPINCOUNT``): about 0.1-0.3 s on a 2-core host of 2026
+#: (benchmarks/SOLVER_RESULTS.md), so the workers spin through a run's
+#: steps and are asleep a moment after it
+SPIN_COUNT = 10_000_000
+
+
 def _choose_wait_policy(threads: int) -> None:
-    """Set ``OMP_WAIT_POLICY`` by :func:`wait_policy` for the machine as it is
-    now, once per process and before Numba's thread pool starts (it reads the
-    variable then), unless the user set it or ``GOMP_SPINCOUNT``. It changes
-    no result, only how long a step waits."""
+    """Choose how idle workers wait, by :func:`wait_policy` for the machine
+    as it is now, once per process and before Numba's thread pool starts (it
+    reads the variables then): ``ACTIVE`` as ``GOMP_SPINCOUNT`` =
+    :data:`SPIN_COUNT` (a bounded spin), ``PASSIVE`` as
+    ``OMP_WAIT_POLICY=PASSIVE``; nothing when the user set either variable.
+    It changes no result, only how long a step waits."""
     if "OMP_WAIT_POLICY" in os.environ or "GOMP_SPINCOUNT" in os.environ:
         return
-    policy = wait_policy(threads, idle_cores() if threads > 1 else None)
-    os.environ["OMP_WAIT_POLICY"] = policy
+    if wait_policy(threads, idle_cores() if threads > 1 else None) == "ACTIVE":
+        os.environ["GOMP_SPINCOUNT"] = str(SPIN_COUNT)
+    else:
+        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
 
 
 def _use_threads(threads: int) -> None:

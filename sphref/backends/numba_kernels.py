@@ -1118,8 +1118,8 @@ class EntryPoint(NamedTuple):
     def compile(self) -> None:
         """Compile (or load from the on-disk cache) the machine code for
         :attr:`args`' types without running it: no parallel region starts, so
-        no worker thread is left waiting (spinning, under
-        ``OMP_WAIT_POLICY=ACTIVE``) on a core another compile needs."""
+        no worker thread is left waiting (spinning, when the workers spin) on
+        a core another compile needs."""
         self.function.compile(tuple(self.function.typeof_pyval(a) for a in self.args))
 
 
