@@ -9,19 +9,17 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
-from _extras import need
+from _notebook_cells import NOTEBOOKS, namespace_of
 from scipy import integrate
 
 from analytic import couette, poiseuille
 from sphref import scenes
 from sphref.scenes import channel
 
-NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOK = NOTEBOOKS / "channel_flows.py"
 if str(NOTEBOOKS) not in sys.path:
     sys.path.insert(0, str(NOTEBOOKS))
@@ -32,22 +30,8 @@ from teaching import channel_flows as lesson  # noqa: E402
 @pytest.fixture(scope="module")
 def notebook() -> dict[str, Any]:
     """The notebook's namespace up to its runs (the series and the helper functions)."""
-    jupytext = need("jupytext")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    namespace: dict[str, Any] = {}
-    try:
-        for cell in jupytext.read(NOTEBOOK).cells:
-            if cell.cell_type == "code":
-                source = cell.source.split("runs = {")[0]  # the run cell's functions, not its runs
-                exec(compile(source, str(NOTEBOOK), "exec"), namespace)
-                if "def run(" in cell.source:
-                    break
-    finally:
-        plt.close("all")
+    # the run cell's functions, not its runs
+    namespace = namespace_of(NOTEBOOK, lambda source: (source.split("runs = {")[0], "def run(" in source))
     assert "exact" in namespace and "runs" not in namespace
     return namespace
 

@@ -9,16 +9,14 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
-from _extras import need
+from _notebook_cells import NOTEBOOKS, namespace_of
 
 from sphref import kernel
 
-NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOK = NOTEBOOKS / "kernels.py"
 if str(NOTEBOOKS) not in sys.path:
     sys.path.insert(0, str(NOTEBOOKS))
@@ -29,23 +27,13 @@ from teaching import kernels as lesson  # noqa: E402
 @pytest.fixture(scope="module")
 def notebook() -> dict[str, Any]:
     """The notebook's namespace after its first section (the kernels; no transform, no run)."""
-    jupytext = need("jupytext")
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    def code(source: str) -> tuple[str, bool]:
+        if "def transform(" in source:
+            return source.split("kh = np.linspace")[0], True  # the transform's functions, not its figure
+        return source, False
 
-    namespace: dict[str, Any] = {}
-    try:
-        for cell in jupytext.read(NOTEBOOK).cells:
-            if cell.cell_type == "code":
-                if "def transform(" in cell.source:
-                    namespace["transform_source"] = cell.source.split("kh = np.linspace")[0]
-                    break
-                exec(compile(cell.source, str(NOTEBOOK), "exec"), namespace)
-    finally:
-        plt.close("all")
-    exec(compile(namespace.pop("transform_source"), str(NOTEBOOK), "exec"), namespace)
+    namespace = namespace_of(NOTEBOOK, code)
     assert "radial" in namespace and "runs" not in namespace and "spectra" not in namespace
     return namespace
 

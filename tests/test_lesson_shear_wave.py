@@ -9,17 +9,15 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
-from _extras import need
+from _notebook_cells import NOTEBOOKS, namespace_of
 
 from analytic import taylor_green as exact
 from sphref import kernel
 
-NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOK = NOTEBOOKS / "shear_wave.py"
 if str(NOTEBOOKS) not in sys.path:
     sys.path.insert(0, str(NOTEBOOKS))
@@ -30,21 +28,7 @@ from teaching import shear_wave as lesson  # noqa: E402
 @pytest.fixture(scope="module")
 def notebook() -> dict[str, Any]:
     """The notebook's namespace after its operator analysis (no run)."""
-    jupytext = need("jupytext")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    namespace: dict[str, Any] = {}
-    try:
-        for cell in jupytext.read(NOTEBOOK).cells:
-            if cell.cell_type == "code":
-                if "def run(" in cell.source:
-                    break
-                exec(compile(cell.source, str(NOTEBOOK), "exec"), namespace)
-    finally:
-        plt.close("all")
+    namespace = namespace_of(NOTEBOOK, lambda source: ("", True) if "def run(" in source else (source, False))
     assert "operator_ratio" in namespace and "runs" not in namespace
     return namespace
 
