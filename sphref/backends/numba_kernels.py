@@ -115,8 +115,6 @@ PHYSICS_SOURCES = tuple(
 #: a hash of :data:`PHYSICS_SOURCES` (see the module docstring: the compile cache's key)
 PHYSICS_STAMP = hashlib.sha256(b"".join(path.read_bytes() for path in PHYSICS_SOURCES)).hexdigest()
 
-_compiled_methods: dict[Any, Any] = {}
-
 #: the plain Python functions registered with Numba so far (those of
 #: :data:`PHYSICS_FUNCTIONS`, then the helpers a method calls)
 _registered: set[Any] = set()
@@ -155,59 +153,40 @@ def _register_helpers(function: Any) -> None:
         _register_helpers(helper)
 
 
-def _compiled_method(self: Any, name: str) -> Any:
-    """The method ``name`` of the ``NamedTuple`` type ``self``'s class,
-    compiled from its own Python source (once per method), or ``None`` when
-    the class has no such method."""
+def _method_of(self: Any, name: str) -> Any:
+    """The method ``name`` of the ``NamedTuple`` type ``self``'s class, its
+    helpers registered with Numba (:func:`_register_helpers`), or ``None``
+    when the class has no such method."""
     method = getattr(getattr(self, "instance_class", None), name, None)
     if method is None:
         return None
-    compiled = _compiled_methods.get(method)
-    if compiled is None:
+    if method not in _registered:
+        _registered.add(method)
         _register_helpers(method)
-        compiled = _compiled_methods[method] = numba.njit(inline="always")(method)
-    return compiled
+    return method
 
 
 def _method_overload(name: str, arity: int) -> None:
     """Compile ``x.name(...)`` of ``arity`` arguments (1 to 3) for any
     ``NamedTuple`` ``x`` whose class has a method ``name``: the method's own
-    Python source, for that class. (Numba types an overload by its
-    signature, hence one typer per arity.)"""
+    Python source, for that class, inlined into the caller (one level: the
+    method itself is the overload's implementation, whatever its argument
+    names, hence ``strict=False``). Numba types an overload by its
+    signature, hence one typer per arity."""
 
     def typer_1(self: Any, a: Any) -> Any:
-        compiled = _compiled_method(self, name)
-        if compiled is None:
-            return None
-
-        def call(self: Any, a: Any) -> Any:  # pragma: no cover - compiled
-            return compiled(self, a)
-
-        return call
+        return _method_of(self, name)
 
     def typer_2(self: Any, a: Any, b: Any) -> Any:
-        compiled = _compiled_method(self, name)
-        if compiled is None:
-            return None
-
-        def call(self: Any, a: Any, b: Any) -> Any:  # pragma: no cover - compiled
-            return compiled(self, a, b)
-
-        return call
+        return _method_of(self, name)
 
     def typer_3(self: Any, a: Any, b: Any, c: Any) -> Any:
-        compiled = _compiled_method(self, name)
-        if compiled is None:
-            return None
-
-        def call(self: Any, a: Any, b: Any, c: Any) -> Any:  # pragma: no cover - compiled
-            return compiled(self, a, b, c)
-
-        return call
+        return _method_of(self, name)
 
     typers: dict[int, Callable[..., Any]] = {1: typer_1, 2: typer_2, 3: typer_3}
     typer = typers[arity]
-    overload_method(types.BaseNamedTuple, name, inline="always")(typer)
+    # strict: Numba's keyword, passed on to its overload (its stub omits it)
+    overload_method(types.BaseNamedTuple, name, inline="always", strict=False)(typer)  # type: ignore[call-arg]
 
 
 def compile_physics() -> None:
@@ -220,12 +199,9 @@ def compile_physics() -> None:
     for name, arity in PHYSICS_METHODS.items():
         _method_overload(name, arity)
 
-    @overload(kernel.exp, inline="always")
+    @overload(kernel.exp, inline="always", strict=False)
     def _exp(x: Any) -> Any:
-        def series(x: Any) -> Any:  # pragma: no cover - compiled
-            return kernel.series_exp(x)
-
-        return series
+        return kernel.series_exp
 
 
 compile_physics()
