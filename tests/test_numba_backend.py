@@ -386,8 +386,8 @@ def test_a_backend_whose_loops_are_ready_compiles_and_says_nothing():
     rhs = sim.rhs
     entries = numba_kernels.entry_points(rhs._loops, rhs.eos, rhs.viscous, rhs.kernel, rhs.h)
     # a run without periods never calls these, one with a period never the open list
-    periodic_only = {"max_squared_periodic_displacement", "periodic_half_list"}
-    open_only = {"open_half_list"}
+    periodic_only = {"max_squared_periodic_displacement", "periodic_partner_runs"}
+    open_only = {"open_partner_runs"}
     names = {e.name for e in entries}
     assert names >= set(numba_kernels.PLAIN_LOOPS + numba_kernels.UPDATE_LOOPS) - periodic_only
     assert not names & periodic_only

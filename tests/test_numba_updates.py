@@ -228,47 +228,11 @@ def test_the_one_pass_check_clears_a_sound_state_by_itself():
     assert not sim.rhs.clearly_sound(sim.particles, LIMITS)
 
 
-def test_idle_workers_spin_only_when_a_free_core_waits_for_each():
-    policy = numba_backend.wait_policy
-    assert policy(2, 2.0) == "ACTIVE" and policy(2, 1.5) == "ACTIVE"
-    assert policy(2, 1.4) == "PASSIVE" and policy(2, 0.0) == "PASSIVE"
-    assert policy(1, 2.0) == "PASSIVE"  # no worker
-    assert policy(2, None) == "PASSIVE"  # unknown: sleep, the safe choice
-    assert policy(4, 3.6) == "ACTIVE" and policy(4, 3.4) == "PASSIVE"
-    idle = numba_backend.idle_cores(0.02)
-    assert idle is None or 0.0 <= idle <= (os.cpu_count() or 1) + 1e-9
-
-
-def test_the_users_wait_policy_is_kept(monkeypatch):
-    for variable, value in (("OMP_WAIT_POLICY", "PASSIVE"), ("GOMP_SPINCOUNT", "1000")):
-        monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
-        monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
-        monkeypatch.setenv(variable, value)
-        monkeypatch.setattr(numba_backend, "idle_cores", lambda *a: 2.0)
-        numba_backend._choose_wait_policy(2)
-        assert os.environ.get("OMP_WAIT_POLICY") == (value if variable == "OMP_WAIT_POLICY" else None)
-
-
-def test_without_the_users_choice_the_policy_follows_the_idle_cores(monkeypatch):
-    """A free core for each worker: a bounded spin (never ``ACTIVE``, which
-    spins for as long as the process lives); else they sleep at once."""
-    spin = str(numba_backend.SPIN_COUNT)
-    for idle, want in ((2.0, (None, spin)), (0.5, ("PASSIVE", None))):
-        monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
-        monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
-        monkeypatch.setattr(numba_backend, "idle_cores", lambda *a, idle=idle: idle)
-        numba_backend._choose_wait_policy(2)
-        assert (os.environ.get("OMP_WAIT_POLICY"), os.environ.get("GOMP_SPINCOUNT")) == want
-
-
-def test_after_a_run_the_idle_workers_stop_spinning(tmp_path):
+def test_after_a_run_the_idle_workers_sleep(tmp_path):
     """A process that ran a two-thread Numba run and then waits uses (almost)
-    no CPU: its workers spun for a bounded count and sleep. Spinning without
-    end would cost the whole wait (3 s of CPU in 3 s); the bounded spin
-    costs about 0.1-0.3 s, so 1.5 s leaves room for a slow or loaded host.
-    A fresh process with the machine's own choice (no ``OMP_WAIT_POLICY``,
-    no ``GOMP_SPINCOUNT``), and the idle-core sample fixed to "free" so the
-    spinning case is the one tested."""
+    no CPU: its worker threads sleep. A spinning worker would cost the whole
+    wait (3 s of CPU in 3 s); 1.5 s leaves room for a slow or loaded host.
+    A fresh process, with no OpenMP wait policy set."""
     import subprocess
     import sys
     from pathlib import Path
@@ -279,13 +243,60 @@ def test_after_a_run_the_idle_workers_stop_spinning(tmp_path):
         "import sys, time\n"
         f"sys.path.insert(0, {str(Path(__file__).resolve().parent)!r})\n"
         "from sphref.backends import numba_backend\n"
-        "numba_backend.idle_cores = lambda *a: 2.0\n"
         "from _solver_helpers import small_vortex_simulation\n"
         "sim = small_vortex_simulation(backend='numba')\n"
         "assert sim.rhs.threads == 2 and sim.run(0.02).ok\n"
+        "from sphref.backends import numba_kernels\n"
+        "assert numba_kernels._pools  # the run's loops ran on worker threads\n"
         "c = time.process_time(); time.sleep(3.0); print(time.process_time() - c)\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
     env["NUMBA_NUM_THREADS"] = "2"
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert float(done.stdout.split()[-1]) < 1.5
+
+
+def test_a_loop_in_parts_covers_the_range_once_and_raises_what_a_part_raised():
+    """:func:`numba_kernels.in_parts`: contiguous parts of equal size (at most
+    one per item), each item once; a part's exception reaches the caller
+    after every part has finished."""
+    from sphref.backends import numba_kernels
+
+    for threads, count in ((1, 5), (2, 5), (3, 7), (4, 2), (2, 0)):
+        parts: list[tuple[int, int]] = []
+        numba_kernels.in_parts(threads, lambda lo, hi, out: out.append((lo, hi)), count, parts)
+        parts.sort()
+        assert [k for lo, hi in parts for k in range(lo, hi)] == list(range(count))
+        assert len(parts) == max(1, min(threads, count))
+        assert max(hi - lo for lo, hi in parts) - min(hi - lo for lo, hi in parts) <= 1
+
+    finished: list[int] = []
+
+    def loop(lo: int, hi: int) -> None:
+        if lo > 0:
+            raise RuntimeError("a worker's part failed")
+        finished.append(lo)
+
+    with pytest.raises(RuntimeError, match="a worker's part failed"):
+        numba_kernels.in_parts(2, loop, 4)
+    assert finished == [0]
+
+
+def test_a_forked_child_runs_the_loops_on_its_own_threads():
+    """After a parallel neighbour search, a child forked from this process
+    (``multiprocessing``'s fork start method) runs one too: the parent's
+    worker threads do not exist in the child, which makes its own (else the
+    child would wait for ever on the parent's pool). Same pairs in both."""
+    import multiprocessing
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        pytest.skip("no fork on this platform")
+    from sphref.backends import numba_kernels
+
+    x, y = np.meshgrid(np.arange(40) * 0.1, np.arange(40) * 0.1)
+    args = (x.ravel(), y.ravel(), 0.25, np.zeros(x.size, dtype=bool), 0.0, 0.0, 0.0, 0.0, 2)
+    parent = numba_kernels.half_list(*args)
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        child = pool.apply_async(numba_kernels.half_list, args).get(timeout=120)
+    for a, b in zip(parent, child, strict=True):
+        assert np.array_equal(a, b)

@@ -38,20 +38,20 @@ partner; the blocks run in parallel, then
 each particle's rate is its block's sum plus the previous block's, in that
 order. No two threads ever write the same number, and each rate is summed
 in the same order whatever the number of threads. No atomics. Per
-evaluation: the per-particle state rows (a plain loop: a parallel one
-costs a first run more to compile than it saves), then two parallel loops
-over the blocks, the pairs and the two parts' sums. The leap-frog's array updates are compiled
-loops of :mod:`sphref.leapfrog`'s updates, the same bits as the NumPy backends'.
+evaluation: the per-particle state rows (one thread: in parts it would be
+one more loop for a first run to compile, for a few per cent of a step),
+then two parallel loops over the blocks, the pairs and the two parts' sums.
+The leap-frog's array updates are compiled loops of
+:mod:`sphref.leapfrog`'s updates, the same bits as the NumPy backends'.
 
-Waiting workers spin for a while (``GOMP_SPINCOUNT``: :data:`SPIN_COUNT`
-spins, a fraction of a second, longer than the gaps between a step's
-parallel loops) and then sleep, when the machine has a free core for each of
-them when the backend is first made; else they sleep at once
-(``OMP_WAIT_POLICY=PASSIVE``, :func:`wait_policy`). Spinning without end
-(``OMP_WAIT_POLICY=ACTIVE``) would keep a core busy for as long as the
-process lives once a run is over: a notebook's kernel, a test session.
-``OMP_WAIT_POLICY`` or ``GOMP_SPINCOUNT`` set by the user is kept. No result
-depends on it.
+The parallel loops run on Python threads
+(:func:`sphref.backends.numba_kernels.in_parts`): each is a compiled loop
+that releases the GIL over a part of the blocks (or of the particles, in
+the neighbour search), the calling thread taking the first part. Numba's
+own ``parallel=True`` would cost a first run about a second of compiling
+per parallel loop and an OpenMP team whose idle workers spin; here an idle
+worker sleeps, and a part starts in some tens of microseconds.
+``threads`` is capped at ``NUMBA_NUM_THREADS`` when the user sets it.
 
 Cost: about 8 ns of CPU per pair of the skinned list per evaluation on one
 thread (benchmarks/SOLVER_RESULTS.md);
@@ -64,8 +64,9 @@ the solver's particles and rates add 73. Nothing of size N is made per step
 On top, a fixed ~160 MiB for the runtime (Python, NumPy, Numba and LLVM,
 the loaded kernels; ``benchmarks/memory.py``).
 The first run on a machine compiles the loops it uses, for its kernel,
-viscous term and EOS (:meth:`NumbaBackend.prepare`: about 10 s on 2 cores,
-half of it in a second process, said while it happens), into Numba's on-disk cache;
+viscous term and EOS (:meth:`NumbaBackend.prepare`: some seconds on 2
+cores, a part of it in a second process, said while it happens), into
+Numba's on-disk cache;
 a later process loads them in about a second.
 
 Round-off: the cell order changes the order of each particle's sums from
@@ -107,73 +108,12 @@ _NO_WEIGHTS = np.empty(0)
 BUFFER_ROOM = 64
 
 
-#: seconds over which :func:`idle_cores` samples the machine
-IDLE_SAMPLE_SECONDS = 0.1
-
-
-def idle_cores(seconds: float = IDLE_SAMPLE_SECONDS) -> float | None:
-    """Cores the machine left idle over the next ``seconds`` (from the
-    ``cpu`` line of ``/proc/stat``), or ``None`` where that cannot be read."""
-    import time
-
-    def sample() -> tuple[int, int]:
-        with open("/proc/stat") as f:
-            fields = [int(v) for v in f.readline().split()[1:]]
-        return fields[3] + fields[4], sum(fields)  # idle + iowait, all
-
-    try:
-        idle0, total0 = sample()
-        time.sleep(seconds)
-        idle1, total1 = sample()
-    except (OSError, ValueError, IndexError):
-        return None
-    if total1 <= total0:
-        return None
-    return (idle1 - idle0) / (total1 - total0) * (os.cpu_count() or 1)
-
-
-def wait_policy(threads: int, idle: float | None) -> str:
-    """OpenMP's wait policy for ``threads`` threads with ``idle`` cores free:
-    ``ACTIVE`` (idle workers spin) when a free core waits for every worker
-    (``idle >= threads - 0.5``), else ``PASSIVE`` (they sleep).
-
-    Why: on an otherwise idle machine a spinning worker starts each parallel
-    loop at once, while waking a sleeping one costs more than the loop's
-    work at these sizes; on a loaded machine a spinning worker takes the
-    core from a thread that works. The measurements are in
-    benchmarks/SOLVER_RESULTS.md ("The worker threads' wait policy")."""
-    if threads <= 1 or idle is None:
-        return "PASSIVE"
-    return "ACTIVE" if idle >= threads - 0.5 else "PASSIVE"
-
-
-#: spins of an idle OpenMP worker before it sleeps, when it spins at all
-#: (``GOMP_SPINCOUNT``): about 0.1-0.3 s on a 2-core host of 2026
-#: (benchmarks/SOLVER_RESULTS.md), so the workers spin through a run's
-#: steps and are asleep a moment after it
-SPIN_COUNT = 10_000_000
-
-
-def _choose_wait_policy(threads: int) -> None:
-    """Choose how idle workers wait, by :func:`wait_policy` for the machine
-    as it is now, once per process and before Numba's thread pool starts (it
-    reads the variables then): ``ACTIVE`` as ``GOMP_SPINCOUNT`` =
-    :data:`SPIN_COUNT` (a bounded spin), ``PASSIVE`` as
-    ``OMP_WAIT_POLICY=PASSIVE``; nothing when the user set either variable.
-    It changes no result, only how long a step waits."""
-    if "OMP_WAIT_POLICY" in os.environ or "GOMP_SPINCOUNT" in os.environ:
-        return
-    if wait_policy(threads, idle_cores() if threads > 1 else None) == "ACTIVE":
-        os.environ["GOMP_SPINCOUNT"] = str(SPIN_COUNT)
-    else:
-        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
-
-
-def _use_threads(threads: int) -> None:
-    """Numba's thread count for the next parallel call: ``threads``, at most
-    the pool's size (the results do not depend on it)."""
-    pool: int = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import, not declared
-    numba.set_num_threads(max(1, min(threads, pool)))
+def _threads_for(threads: int) -> int:
+    """The threads a parallel loop runs on: ``threads``, at most
+    ``NUMBA_NUM_THREADS`` (Numba's own limit on its threads, which a user
+    may have set; the results do not depend on it)."""
+    limit: int = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import, not declared
+    return max(1, min(threads, limit))
 
 
 #: the cell list's indices are 32-bit (16 -> 8 bytes per pair)
@@ -200,7 +140,6 @@ class CellListNeighbours(NeighbourList):
         self._own: tuple[IndexArray, IndexArray] | None = None
         super().__init__(*args, **kwargs)
         self.threads = threads
-        _choose_wait_policy(threads)
 
     @property
     def n_pairs(self) -> int:
@@ -298,9 +237,10 @@ class CellListNeighbours(NeighbourList):
     def _built(self, x: FloatArray, y: FloatArray) -> tuple[IndexArray, IndexArray, IndexArray]:
         """The cell list of the positions ``x``, ``y`` (at least two)."""
         drop: BoolArray = np.zeros(x.size, dtype=bool) if self.drop_both is None else self.drop_both
-        _use_threads(self.threads)
-        bounds = (float(v) for v in self.box)
-        order, j, offsets = numba_kernels.half_list(x, y, self.radius + self.skin, drop, *bounds)
+        x_min, x_length, y_min, y_length = (float(v) for v in self.box)
+        order, j, offsets = numba_kernels.half_list(
+            x, y, self.radius + self.skin, drop, x_min, x_length, y_min, y_length, _threads_for(self.threads)
+        )
         return order, offsets, j
 
     def build(self, x: ArrayLike, y: ArrayLike) -> None:
@@ -375,7 +315,7 @@ def _start_compiling(names: tuple[str, ...]) -> Any:
 
     package_root = str(Path(numba_kernels.__file__).resolve().parents[2])
     path = os.pathsep.join(p for p in (package_root, os.environ.get("PYTHONPATH", "")) if p)
-    env = dict(os.environ, PYTHONPATH=path, NUMBA_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE")
+    env = dict(os.environ, PYTHONPATH=path)
     code = f"from sphref.backends import numba_kernels; numba_kernels.compile_fixed_loops({names!r})"
     try:
         return subprocess.Popen(
@@ -417,7 +357,6 @@ class NumbaBackend(Backend):
         box: Periodic = NOT_PERIODIC,
     ) -> None:
         super().__init__(h, eos, viscous, threads=threads, kernel=kernel, box=box)
-        _choose_wait_policy(self.threads)
         self._cached = _from_sphref(eos, viscous, kernel)
         self._loops = _physics_loops(self._cached)
         self._predicted: FloatArray = np.empty((3, 0))
@@ -711,7 +650,6 @@ class NumbaBackend(Backend):
             return out
         starts, ends, max_run = self._blocks(offsets, j, n)
         rows = int((ends - starts[:-1]).sum())
-        _use_threads(self.threads)
         # work arrays, kept between calls (fresh ones cost page faults); the
         # buffer's rows change a little with each neighbour build, so it keeps
         # some room
@@ -723,6 +661,7 @@ class NumbaBackend(Backend):
         self._work = (state, buffer)
         numba_kernels.rates(
             self._loops,
+            _threads_for(self.threads),
             starts,
             ends,
             order,

@@ -44,6 +44,8 @@ Thread safety and determinism: see :mod:`sphref.backends.numba_backend`.
 from __future__ import annotations
 
 import hashlib
+import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from types import FunctionType, ModuleType
 from typing import Any, Callable, NamedTuple
@@ -213,6 +215,48 @@ def exp_block(x: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - com
     floating-point options (for the accuracy test)."""
     for k in range(x.shape[0]):
         out[k] = kernel.exp(x[k])
+
+
+# -- the parallel loops: compiled loops over parts of a range, on threads ------------------
+
+#: the worker threads of :func:`in_parts`, one pool per process and size
+#: (a forked child makes its own: a pool's threads do not survive a fork)
+_pools: dict[tuple[int, int], ThreadPoolExecutor] = {}
+
+
+def _pool(workers: int) -> ThreadPoolExecutor:
+    """This process's pool of ``workers`` threads (made on first use)."""
+    key = (os.getpid(), workers)
+    pool = _pools.get(key)
+    if pool is None:
+        pool = _pools[key] = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="sphref-numba")
+    return pool
+
+
+def in_parts(threads: int, loop: Any, count: int, *args: Any) -> None:
+    """``loop(lo, hi, *args)`` over ``0 <= k < count`` cut into ``threads``
+    contiguous parts of equal size (at most ``count``), run at once: the
+    calling thread takes the first part, worker threads the others.
+
+    ``loop`` is a compiled loop that releases the GIL (``nogil``) and whose
+    parts write to different places, so the result does not depend on
+    ``threads``. Why threads and not Numba's ``parallel=True``: each of
+    its parallel loops costs a first run about a second more to compile
+    (benchmarks/SOLVER_RESULTS.md), while a part here starts in some tens of
+    microseconds, small against a step's loops at the sizes that use more
+    than one thread. Idle workers sleep."""
+    parts = max(1, min(threads, count))
+    if parts == 1:
+        loop(0, count, *args)
+        return
+    cuts = [count * t // parts for t in range(parts + 1)]
+    pool = _pool(parts - 1)
+    futures = [pool.submit(loop, cuts[t], cuts[t + 1], *args) for t in range(1, parts)]
+    try:
+        loop(cuts[0], cuts[1], *args)
+    finally:  # the others write into the same arrays: wait for them whatever happens here
+        for future in futures:
+            future.result()
 
 
 # -- the cell-list neighbour search ---------------------------------------------------
@@ -420,78 +464,92 @@ def _periodic_partners(
     return count
 
 
-def _half_list_of(periodic: bool) -> Any:
-    """The compiled :func:`half_list` of one kind of box: its partners found
-    by :func:`_periodic_partners` (``periodic``) or :func:`_partners`. The
-    flag is a constant of the compiled code (the other branch is not
-    compiled), so a run compiles only what its box needs. (A compiled
-    function in the closure would key Numba's on-disk cache by its identity
-    in this process: a new compile in every process.)"""
+@numba.njit(cache=True, nogil=True)
+def cell_order(
+    x: np.ndarray,
+    y: np.ndarray,
+    reach: float,
+    drop_both: np.ndarray,
+    x_min: float,
+    x_length: float,
+    y_min: float,
+    y_length: float,
+) -> tuple[
+    np.ndarray, np.ndarray, int, int, float, float, float, float, np.ndarray, np.ndarray, np.ndarray
+]:  # pragma: no cover - compiled
+    """The first part of :func:`half_list`: the particles binned into cells
+    (:func:`_cells`: ``order``, each cell's ``start``, the grid ``nx, ny,
+    x0, y0, side_x, side_y``) and their positions and boundary flags in
+    that order (``xs, ys, drop``), for :func:`open_partner_runs` or
+    :func:`periodic_partner_runs`."""
+    n = x.shape[0]
+    # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
+    # most CELLS_PER_REACH cells away, whatever the rounding of the division
+    side = reach / CELLS_PER_REACH * (1.0 + 1e-12)
+    order, start, nx, ny, x0, y0, side_x, side_y = _cells(x, y, side, x_min, x_length, y_min, y_length)
+    xs = np.empty(n)
+    ys = np.empty(n)
+    drop = np.empty(n, dtype=np.bool_)
+    for r in range(n):
+        p = order[r]
+        xs[r] = x[p]
+        ys[r] = y[p]
+        drop[r] = drop_both[p]
+    return order, start, nx, ny, x0, y0, side_x, side_y, xs, ys, drop
 
-    @numba.njit(cache=True, parallel=True)
-    def build(
-        x: np.ndarray,
-        y: np.ndarray,
-        reach: float,
-        drop_both: np.ndarray,
-        x_min: float,
+
+def _partner_runs_of(periodic: bool) -> Any:
+    """The compiled partner search of one kind of box, over the ranks ``lo
+    <= r < hi``: by :func:`_periodic_partners` (``periodic``) or
+    :func:`_partners`. The flag is a constant of the compiled code (the
+    other branch is not compiled), so a run compiles only what its box
+    needs. (A compiled function in the closure would key Numba's on-disk
+    cache by its identity in this process: a new compile in every process.)"""
+
+    @numba.njit(cache=True, nogil=True)
+    def partner_runs(
+        lo: int,
+        hi: int,
+        xs: np.ndarray,
+        ys: np.ndarray,
+        reach2: float,
+        drop: np.ndarray,
+        start: np.ndarray,
+        nx: int,
+        ny: int,
+        x0: float,
+        y0: float,
+        side_x: float,
+        side_y: float,
         x_length: float,
-        y_min: float,
         y_length: float,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-        """:func:`half_list` for a box with periods (``periodic``) or without."""
-        n = x.shape[0]
-        # a hair above reach / CELLS_PER_REACH: a partner at the reach is then at
-        # most CELLS_PER_REACH cells away, whatever the rounding of the division
-        side = reach / CELLS_PER_REACH * (1.0 + 1e-12)
-        if not periodic:
-            x_length = y_length = 0.0
-        order, start, nx, ny, x0, y0, side_x, side_y = _cells(x, y, side, x_min, x_length, y_min, y_length)
-        xs = np.empty(n)
-        ys = np.empty(n)
-        drop = np.empty(n, dtype=np.bool_)
-        for r in range(n):  # (a parallel loop here: more to compile than it saves)
-            p = order[r]
-            xs[r] = x[p]
-            ys[r] = y[p]
-            drop[r] = drop_both[p]
-        reach2 = reach * reach
-        counts = np.zeros(n + 1, dtype=np.int64)
-        scratch = np.empty(0, dtype=np.int32)
-        for q in numba.prange(n):
-            r = np.int64(q)  # (a parallel loop's index is unsigned: one type for both loops' calls)
+        offsets: np.ndarray,
+        j: np.ndarray,
+        write: bool,
+    ) -> None:  # pragma: no cover - compiled
+        """The partners of the ranks ``lo <= r < hi`` (see :func:`half_list`):
+        their number into ``offsets[r + 1]`` (``write`` false: the count
+        pass), or the partners themselves into ``j[offsets[r]:offsets[r +
+        1]]`` (``write``: the fill pass). ``x_length, y_length``: the box's
+        periods (both 0 without)."""
+        for r in range(lo, hi):
+            run = j[offsets[r] : offsets[r + 1]] if write else j
             if periodic:
-                counts[r + 1] = _periodic_partners(
+                count = _periodic_partners(
                     r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
-                    side_x, side_y, x_length, y_length, scratch, False,
+                    side_x, side_y, x_length, y_length, run, write,
                 )  # fmt: skip
             else:
-                counts[r + 1] = _partners(
-                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, scratch, False
-                )  # fmt: skip
-        for r in range(n):
-            counts[r + 1] += counts[r]
-        offsets = counts
-        # 32-bit indices (the caller checks n < 2^31): half the memory of int64
-        j = np.empty(offsets[n], dtype=np.int32)
-        for q in numba.prange(n):
-            r = np.int64(q)
-            run = j[offsets[r] : offsets[r + 1]]
-            if periodic:
-                _periodic_partners(
-                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
-                    side_x, side_y, x_length, y_length, run, True,
-                )  # fmt: skip
-            else:
-                _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side, run, True)
-        return order, j, offsets
+                count = _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side_x, run, write)
+            if not write:
+                offsets[r + 1] = count
 
-    return build
+    return partner_runs
 
 
-#: :func:`half_list` in a box without periods, and in one with a period
-open_half_list = _half_list_of(False)
-periodic_half_list = _half_list_of(True)
+#: the partner search in a box without periods, and in one with a period
+open_partner_runs = _partner_runs_of(False)
+periodic_partner_runs = _partner_runs_of(True)
 
 
 def half_list(
@@ -503,6 +561,7 @@ def half_list(
     x_length: float,
     y_min: float,
     y_length: float,
+    threads: int = 1,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(order, j, offsets)``: the particles in cell order (``order[r]`` is
     the particle of rank ``r``: by cell, row by row, ascending index within
@@ -515,18 +574,31 @@ def half_list(
     ``x_min, x_length, y_min, y_length``: the periodic box
     (:class:`sphref.pairs.Periodic`; lengths 0: not periodic), whose pairs
     across a seam are found through the wrapped cells
-    (:func:`_periodic_partners`, compiled in :data:`periodic_half_list`;
-    without a period :data:`open_half_list` runs).
+    (:func:`_periodic_partners`, compiled in :data:`periodic_partner_runs`;
+    without a period :data:`open_partner_runs` runs).
 
-    Two passes over the particles (count, then fill), each particle writing
-    only its own run: no two threads write the same place, and the result
-    does not depend on the thread count. Memory: the positions and flags in
-    cell order while it runs (17 bytes per particle)."""
-    build = periodic_half_list if x_length > 0.0 or y_length > 0.0 else open_half_list
-    result: tuple[np.ndarray, np.ndarray, np.ndarray] = build(
+    The cells (:func:`cell_order`, one thread), then two passes over the
+    ranks (count, then fill), each cut into ``threads`` parts run in
+    parallel (:func:`in_parts`), each rank writing only its own run: no two
+    threads write the same place, and the result does not depend on the
+    thread count. Memory: the positions and flags in cell order while it
+    runs (17 bytes per particle)."""
+    periodic = x_length > 0.0 or y_length > 0.0
+    runs = periodic_partner_runs if periodic else open_partner_runs
+    if not periodic:
+        x_length = y_length = 0.0
+    order, start, nx, ny, x0, y0, side_x, side_y, xs, ys, drop = cell_order(
         x, y, reach, drop_both, x_min, x_length, y_min, y_length
     )
-    return result
+    n = x.shape[0]
+    grid = (xs, ys, reach * reach, drop, start, nx, ny, x0, y0, side_x, side_y, x_length, y_length)
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    in_parts(threads, runs, n, *grid, offsets, np.empty(0, dtype=np.int32), False)
+    np.cumsum(offsets, out=offsets)
+    # 32-bit indices (the caller checks n < 2^31): half the memory of int64
+    j = np.empty(offsets[n], dtype=np.int32)
+    in_parts(threads, runs, n, *grid, offsets, j, True)
+    return order, j, offsets
 
 
 @numba.njit(cache=True, nogil=True)
@@ -717,11 +789,10 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
 
     # the compiled loops and the module's rates() take the state arrays one by
     # one (Numba compiles arrays, not a record of them): their parameter lists repeat
-    # a plain loop, not a parallel one: a parallel loop costs a first run
-    # about 2 s more to compile, for a gather that is a few per cent of a step
+    # one thread: in parts it would cost a first run another compiled loop,
+    # for a gather that is a few per cent of a step
     @numba.njit(cache=cache, nogil=True)
     def state_rows(
-        block_starts: np.ndarray,
         order: np.ndarray,
         x: np.ndarray,
         y: np.ndarray,
@@ -737,22 +808,23 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
         loop, row ``r`` for particle ``order[r]`` (the list's order),
         columns :data:`STATE_COLUMNS` (``P / rho^2`` by
         :func:`sphref.equations.p_over_rho2` for the EOS ``law``; the viscous
-        weight from ``weight``, or 1 when it is empty), block by block."""
+        weight from ``weight``, or 1 when it is empty)."""
         _ = stamp  # the physics' source hash: part of the compile cache's key
-        for k in range(block_starts.shape[0] - 1):
-            for r in range(block_starts[k], block_starts[k + 1]):
-                a = order[r]
-                state[r, 0] = x[a]
-                state[r, 1] = y[a]
-                state[r, 2] = vx[a]
-                state[r, 3] = vy[a]
-                state[r, 4] = rho[a]
-                state[r, 5] = mass[a]
-                state[r, 6] = equations.p_over_rho2(law, rho[a])
-                state[r, 7] = weight[a] if weight.shape[0] else 1.0
+        for r in range(order.shape[0]):
+            a = order[r]
+            state[r, 0] = x[a]
+            state[r, 1] = y[a]
+            state[r, 2] = vx[a]
+            state[r, 3] = vy[a]
+            state[r, 4] = rho[a]
+            state[r, 5] = mass[a]
+            state[r, 6] = equations.p_over_rho2(law, rho[a])
+            state[r, 7] = weight[a] if weight.shape[0] else 1.0
 
-    @numba.njit(cache=cache, parallel=True)
+    @numba.njit(cache=cache, nogil=True)
     def pair_blocks(
+        lo: int,
+        hi: int,
         block_starts: np.ndarray,
         block_ends: np.ndarray,
         offsets: np.ndarray,
@@ -769,12 +841,13 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
     ) -> None:  # pragma: no cover - compiled
         """The pair loop (:func:`_particle_block`, ``smoothing``: the kernel,
         ``term``: the viscous term or ``None``, ``weighted``: with the viscous
-        weights; ``x_length, y_length``: the box's periods), the blocks in
-        parallel, each into its own rows of ``buffer`` (rows from
-        :func:`block_buffer_starts`)."""
+        weights; ``x_length, y_length``: the box's periods) of the blocks
+        ``lo <= k < hi``, each into its own rows of ``buffer`` (rows from
+        :func:`block_buffer_starts`): the blocks of one part of
+        :func:`in_parts`."""
         _ = stamp
         base = block_buffer_starts(block_starts, block_ends)
-        for k in numba.prange(block_starts.shape[0] - 1):
+        for k in range(lo, hi):
             rows = buffer[base[k] : base[k + 1]]
             rows[:, :] = 0.0
             _particle_block(
@@ -850,8 +923,10 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
     return PhysicsLoops(state_rows, pair_blocks, kick_drift_predict, final_kick)
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def block_sums(
+    lo: int,
+    hi: int,
     block_starts: np.ndarray,
     block_ends: np.ndarray,
     order: np.ndarray,
@@ -860,21 +935,22 @@ def block_sums(
     ax: np.ndarray,
     ay: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    """Each particle's rate: its own block's sum plus what the previous block
-    wrote to it, in that order (the same bits for any thread count), into
-    ``drho``, ``ax``, ``ay`` at the particle ``order[r]`` of each rank ``r``."""
+    """Each particle's rate, for the blocks ``lo <= k < hi``: its own
+    block's sum plus what the previous block wrote to it, in that order (the
+    same bits for any thread count), into ``drho``, ``ax``, ``ay`` at the
+    particle ``order[r]`` of each rank ``r``."""
     base = block_buffer_starts(block_starts, block_ends)
-    for k in numba.prange(block_starts.shape[0] - 1):
-        lo, hi = block_starts[k], block_starts[k + 1]
+    for k in range(lo, hi):
+        first, last = block_starts[k], block_starts[k + 1]
         own = base[k]
-        for r in range(lo, hi):
+        for r in range(first, last):
             a = order[r]
-            drho[a] = buffer[own + r - lo, 0]
-            ax[a] = buffer[own + r - lo, 1]
-            ay[a] = buffer[own + r - lo, 2]
+            drho[a] = buffer[own + r - first, 0]
+            ax[a] = buffer[own + r - first, 1]
+            ay[a] = buffer[own + r - first, 2]
         if k > 0:  # what the block before wrote into this one
             before = base[k - 1] - block_starts[k - 1]
-            for r in range(lo, block_ends[k - 1]):
+            for r in range(first, block_ends[k - 1]):
                 a = order[r]
                 drho[a] += buffer[before + r, 0]
                 ax[a] += buffer[before + r, 1]
@@ -883,6 +959,7 @@ def block_sums(
 
 def rates(
     loops: PhysicsLoops,
+    threads: int,
     block_starts: np.ndarray,
     block_ends: np.ndarray,
     order: np.ndarray,
@@ -917,8 +994,8 @@ def rates(
     (:func:`sphref.equations.viscous_weights`), empty for all 1.
 
     Three compiled passes: the state rows (``state``, ``(N, 8)``, a work
-    array; a plain loop), then, each parallel over the blocks, the pairs and
-    the sums. Block ``k``
+    array; one thread), then, each over the blocks cut into ``threads``
+    parts (:func:`in_parts`), the pairs and the sums. Block ``k``
     holds the particles ``block_starts[k] <= a < block_starts[k+1]`` and
     writes only to particles below ``block_ends[k]`` (its furthest partner;
     the caller checks that it is not past ``block_starts[k+2]``), into its
@@ -926,9 +1003,13 @@ def rates(
     number; each particle's rate is then its own block's sum plus what the
     previous block wrote to it, in that order: the same bits for any thread
     count."""
-    loops.state_rows(block_starts, order, x, y, vx, vy, rho, mass, weight, law, state)
+    loops.state_rows(order, x, y, vx, vy, rho, mass, weight, law, state)
     weighted = weight.shape[0] > 0
-    loops.pair_blocks(
+    n_blocks = block_starts.shape[0] - 1
+    in_parts(
+        threads,
+        loops.pair_blocks,
+        n_blocks,
         block_starts,
         block_ends,
         offsets,
@@ -943,7 +1024,7 @@ def rates(
         x_length,
         y_length,
     )
-    block_sums(block_starts, block_ends, order, buffer, drho, ax, ay)
+    in_parts(threads, block_sums, n_blocks, block_starts, block_ends, order, buffer, drho, ax, ay)
 
 
 # -- the blow-up check's reductions ------------------------------------------------------
@@ -1093,9 +1174,7 @@ class EntryPoint(NamedTuple):
 
     def compile(self) -> None:
         """Compile (or load from the on-disk cache) the machine code for
-        :attr:`args`' types without running it: no parallel region starts, so
-        no worker thread is left waiting (spinning, when the workers spin) on
-        a core another compile needs."""
+        :attr:`args`' types without running it."""
         self.function.compile(tuple(self.function.typeof_pyval(a) for a in self.args))
 
 
@@ -1103,8 +1182,9 @@ class EntryPoint(NamedTuple):
 #: process can compile them into the on-disk cache while this one compiles
 #: the physics loops (:func:`compile_fixed_loops`)
 PLAIN_LOOPS = (
-    "open_half_list",
-    "periodic_half_list",
+    "cell_order",
+    "open_partner_runs",
+    "periodic_partner_runs",
     "longest_run",
     "block_ends",
     "block_sums",
@@ -1130,7 +1210,7 @@ def entry_points(
     has a periodic direction), then, given ``loops``, those that hold
     physics for the EOS ``law``, the viscous term ``term`` (or ``None``) and
     the kernel ``smoothing``: the neighbour search of ``box``'s kind
-    (:data:`open_half_list` or :data:`periodic_half_list`)."""
+    (:data:`open_partner_runs` or :data:`periodic_partner_runs`)."""
     n = 2
     bounds = tuple(float(v) for v in box)
     x = np.array([0.0, 0.5 * h])
@@ -1143,16 +1223,23 @@ def entry_points(
     ends = np.array([n], dtype=np.int64)
     buffer = np.zeros((n, 3))
     flags = np.zeros(n, dtype=bool)
+    # the arguments of a partner search: as cell_order gives them for one cell
+    grid = (x, zeros, float(h * h), flags, np.array([0, n], dtype=np.int32), 1, 1, 0.0, 0.0, 1.0, 1.0)
+    periods = (float(box.x_length), float(box.y_length))
+    partners = (0, n, *grid, *periods, np.zeros(n + 1, dtype=np.int64), j[:0], False)
     points = [
+        EntryPoint("cell_order", cell_order, (x, zeros, 1.0 * h, flags, *bounds)),
         (
-            EntryPoint("periodic_half_list", periodic_half_list, (x, zeros, 1.0 * h, flags, *bounds))
+            EntryPoint("periodic_partner_runs", periodic_partner_runs, partners)
             if box.any
-            else EntryPoint("open_half_list", open_half_list, (x, zeros, 1.0 * h, flags, *bounds))
+            else EntryPoint("open_partner_runs", open_partner_runs, partners)
         ),
         EntryPoint("longest_run", longest_run, (offsets,)),
         EntryPoint("block_ends", block_ends, (offsets, j, starts)),
         EntryPoint(
-            "block_sums", block_sums, (starts, ends, order, buffer, zeros.copy(), zeros.copy(), zeros.copy())
+            "block_sums",
+            block_sums,
+            (0, 1, starts, ends, order, buffer, zeros.copy(), zeros.copy(), zeros.copy()),
         ),
         EntryPoint("max_squared_norm", max_squared_norm, (x, zeros)),
         EntryPoint("max_squared_displacement", max_squared_displacement, (x, zeros, x, zeros)),
@@ -1177,12 +1264,28 @@ def entry_points(
         EntryPoint(
             "state_rows",
             loops.state_rows,
-            (starts, order, x, zeros, zeros, zeros, rho, rho, no_weights, law, state.copy()),
+            (order, x, zeros, zeros, zeros, rho, rho, no_weights, law, state.copy()),
         ),
         EntryPoint(
             "pair_blocks",
             loops.pair_blocks,
-            (starts, ends, offsets, j, state, float(h), smoothing, term, False, 1, buffer.copy(), 0.0, 0.0),
+            (
+                0,
+                1,
+                starts,
+                ends,
+                offsets,
+                j,
+                state,
+                float(h),
+                smoothing,
+                term,
+                False,
+                1,
+                buffer.copy(),
+                0.0,
+                0.0,
+            ),
         ),
         EntryPoint(
             "kick_drift_predict",
@@ -1229,12 +1332,13 @@ def is_ready(entry: EntryPoint) -> bool | None:
 
 #: the loops that hold physics but no kernel, term or EOS (the leap-frog's
 #: updates): their types never change either, so a second process could
-#: compile them into the cache of :mod:`sphref`'s own physics; the run's
-#: own process compiles them (the second process has the longer share)
+#: compile them into the cache of :mod:`sphref`'s own physics
+#: (:func:`compile_fixed_loops`); :meth:`~sphref.backends.numba_backend.NumbaBackend.prepare`
+#: compiles them in the run's own process, to even out the two shares
 UPDATE_LOOPS = ("kick_drift_predict", "final_kick")
 
 
-def compile_fixed_loops(names: tuple[str, ...] = PLAIN_LOOPS + UPDATE_LOOPS) -> None:
+def compile_fixed_loops(names: tuple[str, ...] = PLAIN_LOOPS) -> None:
     """Compile the loops ``names`` of :data:`PLAIN_LOOPS` and
     :data:`UPDATE_LOOPS` into the on-disk cache (both box kinds' neighbour
     search): what the second process of
