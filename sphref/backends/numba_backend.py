@@ -298,9 +298,9 @@ def _physics_loops(cache: bool) -> numba_kernels.PhysicsLoops:
 
 
 #: seconds a cold cache's compiling takes, for the line said meanwhile
-#: (measured on a 2-core host, benchmarks/SOLVER_RESULTS.md): the pair loop,
-#: the state rows and the leap-frog's updates in this process, the neighbour
-#: search and the other plain loops in the second
+#: (measured on a 2-core host, benchmarks/SOLVER_RESULTS.md): the pair loop
+#: and the state rows in this process, the neighbour search, the leap-frog's
+#: updates and the other fixed loops in the second
 COMPILE_SECONDS = {"here": 10.0, "there": 9.0}
 
 
@@ -374,16 +374,17 @@ class NumbaBackend(Backend):
         ``log`` when that takes a while: nothing when everything is in the
         on-disk cache already (a second run: loading takes about a second).
 
-        From a cold cache the loops that hold no physics (the neighbour
-        search of the run's kind of box, sums, checks:
-        :data:`~sphref.backends.numba_kernels.PLAIN_LOOPS`) are compiled by
-        a second Python process into the cache while this one compiles the
-        pair loop for this kernel and term, the state rows for this EOS and
-        the leap-frog's updates; this process then loads the others. On a
-        machine with two free cores the wait is about halved. Where that
-        process cannot run, this one compiles everything. Each loop is
-        compiled without being run (:meth:`~sphref.backends.numba_kernels.EntryPoint.compile`):
-        no worker thread is left spinning on a core the other compile needs."""
+        From a cold cache the loops whose types never change (the
+        neighbour search of the run's kind of box, sums, checks:
+        :data:`~sphref.backends.numba_kernels.PLAIN_LOOPS`; the leap-frog's
+        updates, :data:`~sphref.backends.numba_kernels.UPDATE_LOOPS`, when
+        the run's physics is :mod:`sphref`'s own and so cached) are
+        compiled by a second Python process into the cache while this one
+        compiles the pair loop for this kernel and term and the state rows
+        for this EOS; this process then loads the others. On a machine with
+        two free cores the wait is about halved. Where that process cannot
+        run, this one compiles everything. Each loop is compiled without
+        being run (:meth:`~sphref.backends.numba_kernels.EntryPoint.compile`)."""
         entries = numba_kernels.entry_points(
             self._loops, self.eos, self.viscous, self.kernel, self.h, self.box
         )
@@ -396,7 +397,9 @@ class NumbaBackend(Backend):
         import time
 
         started = time.perf_counter()
-        there = tuple(e.name for e in cold if e.name in numba_kernels.PLAIN_LOOPS)
+        # the updates' loops are this process's own unless cached on disk
+        fixed = numba_kernels.PLAIN_LOOPS + (numba_kernels.UPDATE_LOOPS if self._cached else ())
+        there = tuple(e.name for e in cold if e.name in fixed)
         helper = _start_compiling(there) if there else None
         here = [e for e in cold if e.name not in there]
         if log is not None:

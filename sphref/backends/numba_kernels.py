@@ -1331,14 +1331,13 @@ def is_ready(entry: EntryPoint) -> bool | None:
 
 
 #: the loops that hold physics but no kernel, term or EOS (the leap-frog's
-#: updates): their types never change either, so a second process could
+#: updates): their types never change either, so a second process can
 #: compile them into the cache of :mod:`sphref`'s own physics
-#: (:func:`compile_fixed_loops`); :meth:`~sphref.backends.numba_backend.NumbaBackend.prepare`
-#: compiles them in the run's own process, to even out the two shares
+#: (:func:`compile_fixed_loops`)
 UPDATE_LOOPS = ("kick_drift_predict", "final_kick")
 
 
-def compile_fixed_loops(names: tuple[str, ...] = PLAIN_LOOPS) -> None:
+def compile_fixed_loops(names: tuple[str, ...] = PLAIN_LOOPS + UPDATE_LOOPS) -> None:
     """Compile the loops ``names`` of :data:`PLAIN_LOOPS` and
     :data:`UPDATE_LOOPS` into the on-disk cache (both box kinds' neighbour
     search): what the second process of
