@@ -16,6 +16,10 @@ Command (the lead's case, about a minute cold at load 1)::
 
     python benchmarks/first_run.py --json benchmarks/first_run.json -- run lamb-oseen
 
+``--pairs N``: N cold-then-warm pairs, each on its own new cache (one
+commit's runs vary by 1.5x within minutes on a shared 2-core host: the
+median of the pairs' ratios, with their range, is the number to quote).
+
 Quick (a short run of the same scene)::
 
     python benchmarks/first_run.py -- run lamb-oseen --end-time 0.5
@@ -107,28 +111,47 @@ def table(name: str, r: dict[str, Any]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tree", type=Path, default=HERE.parent, help="the checkout to run (PYTHONPATH)")
-    parser.add_argument("--json", type=Path, help="write the numbers here")
+    parser.add_argument("--json", type=Path, help="write the numbers here (atomically)")
+    parser.add_argument("--pairs", type=int, default=1, help="cold-then-warm pairs, each on a new cache")
     parser.add_argument("command", nargs="+", help="the sphref command, e.g. run lamb-oseen")
     args = parser.parse_args(argv)
+    if args.pairs < 1:
+        parser.error(f"--pairs must be at least 1, got {args.pairs}")
     load_before = os.getloadavg()[0]
-    with tempfile.TemporaryDirectory(prefix="first-run-") as work:
-        cache = Path(work) / "numba-cache"
-        cache.mkdir()
-        cold = one_run(args.tree, cache, Path(work) / "cold", args.command)
-        warm = one_run(args.tree, cache, Path(work) / "warm", args.command)
+    pairs = []
+    for k in range(args.pairs):
+        with tempfile.TemporaryDirectory(prefix="first-run-") as work:
+            cache = Path(work) / "numba-cache"
+            cache.mkdir()
+            cold = one_run(args.tree, cache, Path(work) / "cold", args.command)
+            warm = one_run(args.tree, cache, Path(work) / "warm", args.command)
+        pairs.append({"cold": cold, "warm": warm, "load_after": os.getloadavg()[0]})
+        print(table(f"pair {k + 1}: cold", cold))
+        print(table(f"pair {k + 1}: warm", warm))
+        cold_cpu = cold["cpu_s"] + cold["children_cpu_s"]
+        warm_cpu = warm["cpu_s"] + warm["children_cpu_s"]
+        print(
+            f"pair {k + 1}: cold / warm: wall {cold['wall_s'] / warm['wall_s']:.2f}, CPU of this process"
+            f" {cold['cpu_s'] / warm['cpu_s']:.2f}, CPU of all processes {cold_cpu / warm_cpu:.2f}",
+            flush=True,
+        )
     load_after = os.getloadavg()[0]
+    ratios = [p["cold"]["wall_s"] / p["warm"]["wall_s"] for p in pairs]
+    ratio = bench_util.spread(ratios)
     print(f"{bench_util.cpu_model()}; load {load_before:.1f} -> {load_after:.1f}; tree {args.tree}")
-    print(table("cold", cold))
-    print(table("warm", warm))
-    cold_cpu = cold["cpu_s"] + cold["children_cpu_s"]
-    warm_cpu = warm["cpu_s"] + warm["children_cpu_s"]
     print(
-        f"cold / warm: wall {cold['wall_s'] / warm['wall_s']:.2f}, CPU of this process"
-        f" {cold['cpu_s'] / warm['cpu_s']:.2f}, CPU of all processes {cold_cpu / warm_cpu:.2f}"
+        f"cold / warm wall over {len(pairs)} pair(s): median {ratio['median']:.2f}"
+        f" ({ratio['min']:.2f}-{ratio['max']:.2f}): " + ", ".join(f"{r:.2f}" for r in ratios)
     )
     if args.json is not None:
-        record = {"command": args.command, "load": [load_before, load_after], "cold": cold, "warm": warm}
-        args.json.write_text(json.dumps(record, indent=1) + "\n")
+        record = {
+            "command": args.command,
+            "machine": bench_util.machine(),
+            "load": [load_before, load_after],
+            "cold_over_warm_wall": ratio,
+            "pairs": pairs,
+        }
+        bench_util.write_json_atomic(str(args.json), record)
     return 0
 
 
