@@ -301,7 +301,7 @@ def _physics_loops(cache: bool) -> numba_kernels.PhysicsLoops:
 #: (measured on a 2-core host, benchmarks/SOLVER_RESULTS.md): the pair loop
 #: and the state rows in this process, the neighbour search, the leap-frog's
 #: updates and the other fixed loops in the second
-COMPILE_SECONDS = {"here": 10.0, "there": 9.0}
+COMPILE_SECONDS = {"here": 7.0, "there": 6.0}
 
 
 def _start_compiling(names: tuple[str, ...]) -> Any:
