@@ -355,7 +355,7 @@ def _span(c: int, n: int, periodic: bool) -> tuple[int, int]:  # pragma: no cove
     return first, min(c + span, n - 1) - first + 1
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _partners(
     r: int,
     xs: np.ndarray,
@@ -415,7 +415,7 @@ def _insert(out: np.ndarray, count: int, s: int) -> int:  # pragma: no cover - c
     return count + 1
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _periodic_partners(
     r: int,
     xs: np.ndarray,
@@ -532,17 +532,29 @@ def _partner_runs_of(periodic: bool) -> Any:
         pass), or the partners themselves into ``j[offsets[r]:offsets[r +
         1]]`` (``write``: the fill pass). ``x_length, y_length``: the box's
         periods (both 0 without)."""
-        for r in range(lo, hi):
-            run = j[offsets[r] : offsets[r + 1]] if write else j
-            if periodic:
-                count = _periodic_partners(
-                    r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
-                    side_x, side_y, x_length, y_length, run, write,
-                )  # fmt: skip
-            else:
-                count = _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side_x, run, write)
-            if not write:
-                offsets[r + 1] = count
+        # two loops, each with its flag a literal: the compiler specialises
+        # each call of the search (a flag passed on costs each pass 2x)
+        if write:
+            for r in range(lo, hi):
+                run = j[offsets[r] : offsets[r + 1]]
+                if periodic:
+                    _periodic_partners(
+                        r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
+                        side_x, side_y, x_length, y_length, run, True,
+                    )  # fmt: skip
+                else:
+                    _partners(r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side_x, run, True)
+        else:
+            for r in range(lo, hi):
+                if periodic:
+                    offsets[r + 1] = _periodic_partners(
+                        r, xs, ys, reach2, drop, start, nx, ny, x0, y0,
+                        side_x, side_y, x_length, y_length, j, False,
+                    )  # fmt: skip
+                else:
+                    offsets[r + 1] = _partners(
+                        r, xs, ys, reach2, drop, start, nx, ny, x0, y0, side_x, j, False
+                    )  # fmt: skip
 
     return partner_runs
 
