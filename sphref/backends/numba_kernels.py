@@ -532,8 +532,8 @@ def _partner_runs_of(periodic: bool) -> Any:
         pass), or the partners themselves into ``j[offsets[r]:offsets[r +
         1]]`` (``write``: the fill pass). ``x_length, y_length``: the box's
         periods (both 0 without)."""
-        # two loops, each with its flag a literal: the compiler specialises
-        # each call of the search (a flag passed on costs each pass 2x)
+        # each pass calls the search with its flag a literal (the search is
+        # inlined: compiled once per pass, for that pass alone)
         if write:
             for r in range(lo, hi):
                 run = j[offsets[r] : offsets[r + 1]]
