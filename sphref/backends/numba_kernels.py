@@ -532,8 +532,9 @@ def _partner_runs_of(periodic: bool) -> Any:
         pass), or the partners themselves into ``j[offsets[r]:offsets[r +
         1]]`` (``write``: the fill pass). ``x_length, y_length``: the box's
         periods (both 0 without)."""
-        # each pass calls the search with its flag a literal (the search is
-        # inlined: compiled once per pass, for that pass alone)
+        # each pass calls the inlined search with its flag a literal, so each
+        # is compiled for that pass alone: half the time of one loop passing
+        # ``write`` on (benchmarks/SOLVER_RESULTS.md)
         if write:
             for r in range(lo, hi):
                 run = j[offsets[r] : offsets[r + 1]]
@@ -597,8 +598,6 @@ def half_list(
     runs (17 bytes per particle)."""
     periodic = x_length > 0.0 or y_length > 0.0
     runs = periodic_partner_runs if periodic else open_partner_runs
-    if not periodic:
-        x_length = y_length = 0.0
     order, start, nx, ny, x0, y0, side_x, side_y, xs, ys, drop = cell_order(
         x, y, reach, drop_both, x_min, x_length, y_min, y_length
     )
@@ -800,9 +799,9 @@ def physics_loops(stamp: str, cache: bool) -> PhysicsLoops:
     EOS, the pair blocks per (kernel, viscous term): only what a run uses."""
 
     # the compiled loops and the module's rates() take the state arrays one by
-    # one (Numba compiles arrays, not a record of them): their parameter lists repeat
-    # one thread: in parts it would cost a first run another compiled loop,
-    # for a gather that is a few per cent of a step
+    # one (Numba compiles arrays, not a record of them): their parameter lists repeat.
+    # The state rows run on one thread: in parts they would cost a first run
+    # another compiled loop, for a gather that is a few per cent of a step
     @numba.njit(cache=cache, nogil=True)
     def state_rows(
         order: np.ndarray,
